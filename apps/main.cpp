@@ -1,0 +1,222 @@
+// cytoquake command line: argument parsing and output formatting only; the work is done by
+// the sim, io and stability libraries.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+
+#include "cytoquake/version.hpp"
+#include "io/config_toml.hpp"
+#include "io/format_error.hpp"
+#include "io/network_json.hpp"
+#include "sim/force_field.hpp"
+#include "sim/minimizer.hpp"
+#include "sim/network_builder.hpp"
+
+namespace {
+
+using namespace cytoquake;
+using nlohmann::json;
+
+// Exit statuses: 0 success, 1 bad input or failure, 2 usage error (CLI11), 3 the minimiser
+// stopped without reaching the force tolerance (its output is still written).
+constexpr int kExitFailure = 1;
+constexpr int kExitNotConverged = 3;
+
+io::Config load_config(const std::string& path) { return path.empty() ? io::Config{} : io::read_config(path); }
+
+void refuse_overwrite(const std::string& path, bool force) {
+  if (!force && std::filesystem::exists(path))
+    throw std::runtime_error(path + ": output file exists (use --force to overwrite)");
+}
+
+std::string fixed(double v, int prec = 6) {
+  std::ostringstream os;
+  os.setf(std::ios::fixed);
+  os.precision(prec);
+  os << v;
+  return os.str();
+}
+
+struct EnergyReport {
+  double total = 0.0;
+  std::vector<sim::TermEnergy> terms;
+  double max_force = 0.0;
+};
+
+EnergyReport evaluate(sim::ForceField& ff, std::span<const double> x) {
+  EnergyReport r;
+  r.terms = ff.energy_by_term(x);
+  std::vector<double> f(x.size());
+  r.total = ff.energy_and_forces(x, f);
+  r.max_force = sim::max_bead_norm(f);
+  return r;
+}
+
+json terms_json(const EnergyReport& r) {
+  json t = json::object();
+  for (const auto& e : r.terms) t[e.name] = e.energy;
+  return t;
+}
+
+void print_energy_table(const EnergyReport& r, double kT, std::ostream& os) {
+  os << "  total            " << fixed(r.total) << " pN nm  (" << fixed(r.total / kT, 3) << " kT)\n";
+  for (const auto& e : r.terms) {
+    std::string name = e.name;
+    name.resize(16, ' ');
+    os << "    " << name << " " << fixed(e.energy) << " pN nm\n";
+  }
+  os << "  max bead force   " << fixed(r.max_force) << " pN\n";
+}
+
+int cmd_energy(const std::string& net_path, const std::string& cfg_path, bool as_json) {
+  const io::Config cfg = load_config(cfg_path);
+  const io::NetworkDocument doc = io::read_network(net_path, cfg.mechanics);
+  sim::ForceField ff(doc.network, cfg.mechanics);
+  const auto x = doc.network.positions();
+  const EnergyReport r = evaluate(ff, x);
+  if (as_json) {
+    std::cout << json{{"total_pN_nm", r.total}, {"terms", terms_json(r)}, {"max_force_pN", r.max_force}}.dump()
+              << "\n";
+  } else {
+    const auto& n = doc.network;
+    std::cout << net_path << ": " << n.filaments.size() << " filaments, " << n.num_beads() << " beads, "
+              << n.linkers.size() << " linkers, " << n.motors.size() << " motors\n";
+    print_energy_table(r, cfg.mechanics.kT, std::cout);
+  }
+  return 0;
+}
+
+int cmd_minimize(const std::string& net_path, const std::string& out, const std::string& cfg_path, double ftol,
+                 std::int64_t max_iter, bool force, bool as_json) {
+  io::Config cfg = load_config(cfg_path);
+  if (ftol > 0.0) cfg.minimizer.force_tolerance = ftol;
+  if (max_iter > 0) cfg.minimizer.max_iterations = max_iter;
+  cfg.minimizer.validate();
+  refuse_overwrite(out, force);
+  io::NetworkDocument doc = io::read_network(net_path, cfg.mechanics);
+  sim::ForceField ff(doc.network, cfg.mechanics);
+  auto x = doc.network.positions();
+  const EnergyReport before = evaluate(ff, x);
+  auto objective = [&ff](std::span<const double> xs, std::span<double> g) {
+    const double u = ff.energy_and_forces(xs, g);
+    for (double& v : g) v = -v;
+    return u;
+  };
+  const sim::MinimizeResult res = sim::minimize_cg(objective, x, cfg.minimizer);
+  const EnergyReport after = evaluate(ff, x);
+  doc.network.set_positions(x);
+  doc.meta["minimize"] = {{"stop_reason", std::string(sim::to_string(res.reason))},
+                          {"iterations", res.iterations},
+                          {"force_tolerance_pN", cfg.minimizer.force_tolerance},
+                          {"max_force_pN", after.max_force},
+                          {"cytoquake_version", kVersion}};
+  io::write_network(out, doc);
+  if (as_json) {
+    std::cout << json{{"stop_reason", std::string(sim::to_string(res.reason))},
+                      {"iterations", res.iterations},
+                      {"evaluations", res.evaluations},
+                      {"energy_before_pN_nm", before.total},
+                      {"energy_after_pN_nm", after.total},
+                      {"terms_before", terms_json(before)},
+                      {"terms_after", terms_json(after)},
+                      {"max_force_pN", after.max_force}}
+                     .dump()
+              << "\n";
+  } else {
+    std::cout << net_path << ": " << doc.network.num_beads() << " beads\n";
+    std::cout << "before minimisation:\n";
+    print_energy_table(before, cfg.mechanics.kT, std::cout);
+    std::cout << "after minimisation (" << sim::to_string(res.reason) << ", " << res.iterations << " iterations, "
+              << res.evaluations << " evaluations, F_T = " << cfg.minimizer.force_tolerance << " pN):\n";
+    print_energy_table(after, cfg.mechanics.kT, std::cout);
+    std::cout << "wrote " << out << "\n";
+  }
+  return res.reason == sim::StopReason::ForceTolerance ? 0 : kExitNotConverged;
+}
+
+int cmd_generate(const sim::RandomNetworkSpec& spec, std::uint64_t seed, const std::string& out,
+                 const std::string& cfg_path, bool force) {
+  const io::Config cfg = load_config(cfg_path);
+  refuse_overwrite(out, force);
+  std::mt19937_64 rng(seed);
+  io::NetworkDocument doc;
+  doc.network = sim::random_network(spec, cfg.mechanics, rng);
+  doc.meta["generator"] = {{"command", "cytoquake generate"},
+                           {"seed", seed},
+                           {"filaments", spec.filaments},
+                           {"cylinders_per_filament", spec.cylinders_per_filament},
+                           {"linkers", spec.linkers},
+                           {"motors", spec.motors},
+                           {"hinge_angle_sd_rad", spec.hinge_angle_sd},
+                           {"cytoquake_version", kVersion}};
+  io::write_network(out, doc);
+  std::cout << "wrote " << out << ": " << doc.network.filaments.size() << " filaments, " << doc.network.num_beads()
+            << " beads, " << doc.network.linkers.size() << " linkers, " << doc.network.motors.size() << " motors\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"cytoquake: mechanical stability analysis of active cytoskeletal networks"};
+  app.set_version_flag("--version", std::string("cytoquake ") + kVersion);
+  app.require_subcommand(1);
+
+  std::string net_path, cfg_path, out;
+  bool as_json = false, force = false;
+
+  auto* energy = app.add_subcommand("energy", "Energy of a network, per term, and its largest bead force");
+  energy->add_option("network", net_path, "network JSON file")->required();
+  energy->add_option("--config", cfg_path, "parameter file (TOML)");
+  energy->add_flag("--json", as_json, "print one JSON object");
+
+  double ftol = 0.0;
+  std::int64_t max_iter = 0;
+  std::string min_net;
+  auto* minimize = app.add_subcommand("minimize", "Minimise the mechanical energy and write the minimised network");
+  minimize->add_option("network", min_net, "network JSON file")->required();
+  minimize->add_option("--out", out, "output network JSON file")->required();
+  minimize->add_option("--config", cfg_path, "parameter file (TOML)");
+  minimize->add_option("--ftol", ftol, "force tolerance F_T in pN (overrides the config)")->check(CLI::PositiveNumber);
+  minimize->add_option("--max-iterations", max_iter, "iteration cap (overrides the config)")
+      ->check(CLI::PositiveNumber);
+  minimize->add_flag("--force", force, "overwrite an existing output file");
+  minimize->add_flag("--json", as_json, "print one JSON object");
+
+  sim::RandomNetworkSpec spec;
+  std::uint64_t seed = 1;
+  double box_side = 1000.0;
+  auto* generate = app.add_subcommand("generate", "Write a reproducible random network");
+  generate->add_option("--out", out, "output network JSON file")->required();
+  generate->add_option("--seed", seed, "RNG seed")->capture_default_str();
+  generate->add_option("--box", box_side, "cubic box side, nm")->capture_default_str()->check(CLI::PositiveNumber);
+  generate->add_option("--filaments", spec.filaments, "number of filaments")->capture_default_str();
+  generate->add_option("--cylinders", spec.cylinders_per_filament, "full cylinders per filament")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  generate->add_option("--linkers", spec.linkers, "bound alpha-actinin linkers")->capture_default_str();
+  generate->add_option("--motors", spec.motors, "bound NMIIA minifilaments")->capture_default_str();
+  generate->add_option("--hinge-sd", spec.hinge_angle_sd, "hinge deflection standard deviation, rad")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  generate->add_option("--config", cfg_path, "parameter file (TOML)");
+  generate->add_flag("--force", force, "overwrite an existing output file");
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*energy) return cmd_energy(net_path, cfg_path, as_json);
+    if (*minimize) return cmd_minimize(min_net, out, cfg_path, ftol, max_iter, force, as_json);
+    if (*generate) {
+      spec.box = {box_side, box_side, box_side};
+      return cmd_generate(spec, seed, out, cfg_path, force);
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "cytoquake: error: " << e.what() << "\n";
+    return kExitFailure;
+  }
+  return kExitFailure;
+}

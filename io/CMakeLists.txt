@@ -1,0 +1,8 @@
+# File formats: network JSON, parameter TOML (and, later, HDF5 trajectories).
+add_library(cytoquake_io
+  atomic_file.cpp
+  network_json.cpp
+  config_toml.cpp
+)
+target_link_libraries(cytoquake_io PUBLIC cytoquake_sim nlohmann_json::nlohmann_json
+                      PRIVATE tomlplusplus::tomlplusplus PkgConfig::HDF5)

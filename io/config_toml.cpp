@@ -1,0 +1,128 @@
+#include "io/config_toml.hpp"
+
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "io/atomic_file.hpp"
+#include "io/format_error.hpp"
+
+namespace cytoquake::io {
+
+namespace {
+
+std::string type_name(const toml::node& n) {
+  std::ostringstream os;
+  os << n.type();
+  return os.str();
+}
+
+std::string at(const std::string& source, const toml::source_region& r) {
+  return source + ":" + std::to_string(r.begin.line);
+}
+
+template <class P>
+void read_section(const toml::table& tbl, const std::string& section, P& p,
+                  std::span<const sim::ParamField<P>> fields, const std::string& source) {
+  for (const auto& [key, node] : tbl) {
+    const std::string k(key.str());
+    const sim::ParamField<P>* field = nullptr;
+    for (const auto& f : fields)
+      if (f.key == k) field = &f;
+    const std::string where = at(source, node.source()) + ": " + section + "." + k;
+    if (!field) {
+      std::string list;
+      for (const auto& f : fields) list += std::string(list.empty() ? "" : ", ") + std::string(f.key);
+      throw FormatError(where + ": unknown key (valid keys in [" + section + "]: " + list + ")");
+    }
+    std::string range = field->range.describe();
+    if (!field->unit.empty()) range.append(" ").append(field->unit);
+    double value = 0.0;
+    if (auto* m = std::get_if<double P::*>(&field->member)) {
+      if (auto v = node.as_floating_point()) value = v->get();
+      else if (auto i = node.as_integer()) value = static_cast<double>(i->get());
+      else throw FormatError(where + ": must be a number in " + range + ", found " + type_name(node));
+      if (!field->range.contains(value))
+        throw FormatError(where + " = " + std::to_string(value) + " is outside its valid range " + range);
+      p.**m = value;
+    } else {
+      auto* i = node.as_integer();
+      if (!i)
+        throw FormatError(where + ": must be an integer in " + range + ", found " +
+                          type_name(node));
+      if (!field->range.contains(static_cast<double>(i->get())))
+        throw FormatError(where + " = " + std::to_string(i->get()) + " is outside its valid range " + range);
+      p.*std::get<std::int64_t P::*>(field->member) = i->get();
+    }
+  }
+}
+
+template <class P>
+void write_section(std::ostringstream& os, const std::string& section, const P& p,
+                   std::span<const sim::ParamField<P>> fields) {
+  os << "[" << section << "]\n";
+  os.precision(17);
+  for (const auto& f : fields) {
+    os << f.key << " = ";
+    if (auto* m = std::get_if<double P::*>(&f.member)) {
+      const double v = p.**m;
+      // Always a TOML float (with a '.' or exponent), printed to round-trip.
+      std::ostringstream num;
+      num.precision(17);
+      num << v;
+      std::string s = num.str();
+      if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+      os << s;
+    } else {
+      os << p.*std::get<std::int64_t P::*>(f.member);
+    }
+    if (!f.unit.empty()) os << "  # " << f.unit;
+    os << "\n";
+  }
+}
+
+}  // namespace
+
+Config parse_config(const std::string& text, const std::string& source) {
+  toml::table root;
+  try {
+    root = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    throw FormatError(at(source, e.source()) + ": invalid TOML: " + std::string(e.description()));
+  }
+  Config c;
+  for (const auto& [key, node] : root) {
+    const std::string k(key.str());
+    const auto* tbl = node.as_table();
+    const std::string where = at(source, node.source()) + ": " + k;
+    if (k != "mechanics" && k != "minimizer")
+      throw FormatError(where + ": unknown section (valid sections: mechanics, minimizer)");
+    if (!tbl) throw FormatError(where + ": must be a table ([" + k + "])");
+    if (k == "mechanics")
+      read_section<sim::MechanicsParams>(*tbl, k, c.mechanics, sim::MechanicsParams::fields(), source);
+    else
+      read_section<sim::MinimizerParams>(*tbl, k, c.minimizer, sim::MinimizerParams::fields(), source);
+  }
+  return c;
+}
+
+Config read_config(const std::string& path) {
+  std::string text;
+  try {
+    text = read_file(path);
+  } catch (const std::runtime_error& e) {
+    throw FormatError(e.what());
+  }
+  return parse_config(text, path);
+}
+
+std::string format_config(const Config& c) {
+  std::ostringstream os;
+  write_section<sim::MechanicsParams>(os, "mechanics", c.mechanics, sim::MechanicsParams::fields());
+  os << "\n";
+  write_section<sim::MinimizerParams>(os, "minimizer", c.minimizer, sim::MinimizerParams::fields());
+  return os.str();
+}
+
+}  // namespace cytoquake::io

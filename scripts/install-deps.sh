@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Installs every build and test dependency of cytoquake from Debian packages.
+# Idempotent and non-interactive: packages already present are skipped, and
+# `apt-get update` runs at most once per invocation (only when something is missing).
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake pkg-config
+  libpetsc-real-dev libslepc-real-dev
+  libhdf5-openmpi-dev
+  libopenblas-dev
+  libeigen3-dev
+  libgtest-dev libgmock-dev googletest
+  libbenchmark-dev
+  libtomlplusplus-dev
+  libcli11-dev
+  nlohmann-json3-dev
+  openmpi-bin
+  python3
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+echo "install-deps: done"

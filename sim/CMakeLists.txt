@@ -1,0 +1,18 @@
+# The mechanical (and, later, chemical) simulator. Depends on nothing else of cytoquake.
+add_library(cytoquake_sim
+  param_spec.cpp
+  params.cpp
+  network.cpp
+  force_field.cpp
+  minimizer.cpp
+  network_builder.cpp
+  terms/filament_stretching.cpp
+  terms/filament_bending.cpp
+  terms/linker_stretching.cpp
+  terms/motor_stretching.cpp
+  terms/excluded_volume.cpp
+  terms/cylinder_pair_integral.cpp
+  terms/boundary_repulsion.cpp
+)
+target_include_directories(cytoquake_sim PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
+target_compile_features(cytoquake_sim PUBLIC cxx_std_20)

@@ -1,0 +1,63 @@
+#pragma once
+// The mechanical energy of a network as a sum of force terms.
+//
+// The force field is what the minimiser and the stability module see: positions in
+// (flat x0 y0 z0 x1 ..., nm), energy (pN nm) and forces (pN) out, plus the terms with the
+// beads each element couples. It is built from a Network's topology and the parameters;
+// positions are passed to every call, so one ForceField serves any configuration of the
+// same topology.
+#include <memory>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "sim/force_term.hpp"
+#include "sim/network.hpp"
+#include "sim/params.hpp"
+
+namespace cytoquake::sim {
+
+/// A term produced a NaN or an infinite energy; the message names term and element.
+class NonFiniteEnergy : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct TermEnergy {
+  std::string name;
+  double energy;  ///< pN nm
+};
+
+class ForceField {
+ public:
+  ForceField(const Network& net, const MechanicsParams& params);
+
+  std::size_t num_beads() const { return num_beads_; }
+  std::size_t num_dofs() const { return 3 * num_beads_; }
+  const MechanicsParams& params() const { return params_; }
+  std::span<const std::unique_ptr<ForceTerm>> terms() const { return terms_; }
+
+  /// Refreshes every term's element lists at x (called by the evaluations below).
+  void update(std::span<const double> x);
+
+  /// Total energy at x. Throws NonFiniteEnergy.
+  double energy(std::span<const double> x);
+  /// Total energy at x; f is overwritten with the forces -dU/dx. Throws NonFiniteEnergy.
+  double energy_and_forces(std::span<const double> x, std::span<double> f);
+  /// Energy of each term, in the order of terms(). Throws NonFiniteEnergy.
+  std::vector<TermEnergy> energy_by_term(std::span<const double> x);
+
+ private:
+  [[noreturn]] void report_non_finite(const ForceTerm& t, std::span<const double> x) const;
+  void check_size(std::span<const double> x) const;
+
+  MechanicsParams params_;
+  std::size_t num_beads_;
+  std::vector<std::unique_ptr<ForceTerm>> terms_;
+};
+
+/// Largest Euclidean norm of a bead's 3-vector in f (pN for forces).
+double max_bead_norm(std::span<const double> f);
+
+}  // namespace cytoquake::sim

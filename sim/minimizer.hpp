@@ -1,0 +1,242 @@
+#pragma once
+// Nonlinear conjugate-gradient minimisation, generic over an objective (value + gradient).
+//
+// Method: Polak-Ribiere+ conjugate gradient, beta = max(0, g1.(g1 - g0) / g0.g0), with a
+// line search satisfying the strong Wolfe conditions (c1 = 1e-4, c2 = 0.1): bracketing
+// and zoom with safeguarded cubic interpolation, Nocedal & Wright, Numerical Optimization,
+// 2nd ed., Algorithms 3.5/3.6 and eq. (5.44). Restarts along steepest descent when the new
+// direction is not a descent direction, when consecutive gradients are far from orthogonal
+// (Powell: |g1.g0| >= 0.1 |g1|^2), and after a failed line search. Every accepted step
+// satisfies the sufficient-decrease (Armijo) condition, so the objective never increases.
+//
+// Coordinates are grouped in consecutive triples (beads). The run stops when the largest
+// triple norm of the gradient (the largest bead force) is at most the force tolerance,
+// when the iteration cap is reached, or when no step along steepest descent gives a
+// decrease that round-off can resolve. The reported reason is checked at the returned
+// point: force_tolerance is never reported for a point that does not meet it.
+#include <algorithm>
+#include <cmath>
+#include <concepts>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "sim/params.hpp"
+
+namespace cytoquake::sim {
+
+enum class StopReason { ForceTolerance, MaxIterations, LineSearchFailed };
+std::string_view to_string(StopReason r);
+
+struct MinimizeResult {
+  StopReason reason = StopReason::MaxIterations;
+  std::int64_t iterations = 0;   ///< line searches performed (accepted steps)
+  std::int64_t evaluations = 0;  ///< objective evaluations
+  double initial_value = 0.0;
+  double final_value = 0.0;
+  double max_force = 0.0;        ///< largest gradient triple norm at the returned point
+};
+
+/// double f(std::span<const double> x, std::span<double> grad): returns the value, writes the gradient.
+template <class F>
+concept Objective = requires(F f, std::span<const double> x, std::span<double> g) {
+  { f(x, g) } -> std::convertible_to<double>;
+};
+
+namespace detail {
+inline double max_triple_norm(std::span<const double> g) {
+  double m = 0.0;
+  for (std::size_t i = 0; i + 2 < g.size(); i += 3) m = std::max(m, std::hypot(g[i], g[i + 1], g[i + 2]));
+  return m;
+}
+inline double dotp(std::span<const double> a, std::span<const double> b) {
+  double s = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) s += a[i] * b[i];
+  return s;
+}
+// Minimiser of the cubic interpolating phi and phi' at a and b, or NaN.
+inline double cubic_min(double a, double fa, double da, double b, double fb, double db) {
+  const double d1 = da + db - 3.0 * (fa - fb) / (a - b);
+  const double disc = d1 * d1 - da * db;
+  if (!(disc >= 0.0)) return std::numeric_limits<double>::quiet_NaN();
+  const double d2 = std::copysign(std::sqrt(disc), b - a);
+  const double den = db - da + 2.0 * d2;
+  if (den == 0.0) return std::numeric_limits<double>::quiet_NaN();
+  return b - (b - a) * (db + d2 - d1) / den;
+}
+}  // namespace detail
+
+struct MinimizerHooks {
+  /// Called after every accepted step with (iteration, value, max force).
+  std::function<void(std::int64_t, double, double)> on_iteration;
+};
+
+template <Objective F>
+MinimizeResult minimize_cg(F&& f, std::span<double> x, const MinimizerParams& params,
+                           const MinimizerHooks& hooks = {}) {
+  params.validate();
+  using detail::dotp;
+  constexpr double c1 = 1e-4, c2 = 0.1;
+  constexpr double kPowell = 0.1;
+  constexpr double kExpand = 2.0;       // bracketing growth factor
+  constexpr int kMaxBracket = 60;
+  constexpr int kMaxZoom = 60;
+  constexpr double kEps = std::numeric_limits<double>::epsilon();
+
+  const std::size_t n = x.size();
+  std::vector<double> g(n), gnew(n), d(n), xt(n), gt(n);
+  MinimizeResult res;
+  double fx = f(std::span<const double>(x), std::span<double>(g));
+  ++res.evaluations;
+  res.initial_value = fx;
+  double fmax = detail::max_triple_norm(g);
+  for (std::size_t i = 0; i < n; ++i) d[i] = -g[i];
+  bool steepest = true;
+  double prev_slope = 0.0, prev_alpha = 0.0;
+
+  // phi(alpha) = f(x + alpha d): evaluates into xt/gt, returns value, sets slope.
+  auto phi = [&](double alpha, double& slope) {
+    for (std::size_t i = 0; i < n; ++i) xt[i] = x[i] + alpha * d[i];
+    const double v = f(std::span<const double>(xt), std::span<double>(gt));
+    ++res.evaluations;
+    slope = dotp(gt, d);
+    return v;
+  };
+
+  while (fmax > params.force_tolerance) {
+    if (res.iterations >= params.max_iterations) {
+      res.reason = StopReason::MaxIterations;
+      res.final_value = fx;
+      res.max_force = fmax;
+      return res;
+    }
+    const double slope0 = dotp(g, d);
+    const double dmax = detail::max_triple_norm(d);
+    double alpha = params.max_initial_displacement / dmax;
+    if (!steepest && prev_slope < 0.0 && prev_alpha > 0.0) alpha = std::max(alpha, prev_alpha * prev_slope / slope0);
+    // The smallest step that still changes x in floating point.
+    double xmax = 0.0;
+    for (double v : x) xmax = std::max(xmax, std::abs(v));
+    const double alpha_min = kEps * std::max(xmax, 1.0) / dmax;
+
+    // Strong Wolfe line search. `lo` always satisfies sufficient decrease (or is 0).
+    bool found = false;
+    double lo = 0.0, flo = fx, slo = slope0;
+    double hi = 0.0, fhi = 0.0, shi = 0.0;
+    bool bracketed = false;
+    double best_alpha = 0.0, best_f = fx;  // best Armijo point seen
+    std::vector<double> best_x, best_g;
+    auto remember = [&](double a, double v) {
+      if (v < best_f) {
+        best_f = v;
+        best_alpha = a;
+        best_x = xt;
+        best_g = gt;
+      }
+    };
+    double cur_slope = 0.0;
+    for (int it = 0; it < kMaxBracket && !found && !bracketed; ++it) {
+      const double v = phi(alpha, cur_slope);
+      if (!std::isfinite(v) || v > fx + c1 * alpha * slope0 || (it > 0 && v >= flo)) {
+        hi = alpha;
+        fhi = std::isfinite(v) ? v : std::numeric_limits<double>::max();
+        shi = std::isfinite(cur_slope) ? cur_slope : 0.0;
+        bracketed = true;
+        break;
+      }
+      remember(alpha, v);
+      if (std::abs(cur_slope) <= -c2 * slope0) {
+        found = true;
+        break;
+      }
+      if (cur_slope >= 0.0) {
+        hi = lo;
+        fhi = flo;
+        shi = slo;
+        lo = alpha;
+        flo = v;
+        slo = cur_slope;
+        bracketed = true;
+        break;
+      }
+      lo = alpha;
+      flo = v;
+      slo = cur_slope;
+      alpha *= kExpand;
+    }
+    if (!found && bracketed) {
+      for (int it = 0; it < kMaxZoom; ++it) {
+        const double width = std::abs(hi - lo);
+        if (width < alpha_min) break;
+        double a = detail::cubic_min(lo, flo, slo, hi, fhi, shi);
+        const double a_lo = std::min(lo, hi) + 0.1 * width, a_hi = std::max(lo, hi) - 0.1 * width;
+        if (!std::isfinite(a) || a < a_lo || a > a_hi) a = 0.5 * (lo + hi);
+        const double v = phi(a, cur_slope);
+        if (!std::isfinite(v) || v > fx + c1 * a * slope0 || v >= flo) {
+          hi = a;
+          fhi = std::isfinite(v) ? v : std::numeric_limits<double>::max();
+          shi = std::isfinite(cur_slope) ? cur_slope : 0.0;
+          continue;
+        }
+        remember(a, v);
+        if (std::abs(cur_slope) <= -c2 * slope0) {
+          found = true;
+          break;
+        }
+        if (cur_slope * (hi - lo) >= 0.0) {
+          hi = lo;
+          fhi = flo;
+          shi = slo;
+        }
+        lo = a;
+        flo = v;
+        slo = cur_slope;
+      }
+    }
+    if (!found && best_alpha > 0.0) found = true;  // curvature condition unmet, decrease achieved
+    if (!found) {
+      if (steepest) {
+        res.reason = StopReason::LineSearchFailed;
+        res.final_value = fx;
+        res.max_force = fmax;
+        return res;
+      }
+      // Retry along steepest descent before giving up.
+      for (std::size_t i = 0; i < n; ++i) d[i] = -g[i];
+      steepest = true;
+      continue;
+    }
+    // Accept the best sufficient-decrease point found.
+    std::copy(best_x.begin(), best_x.end(), x.begin());
+    std::copy(best_g.begin(), best_g.end(), gnew.begin());
+    fx = best_f;
+    fmax = detail::max_triple_norm(gnew);
+    ++res.iterations;
+    if (hooks.on_iteration) hooks.on_iteration(res.iterations, fx, fmax);
+
+    // Polak-Ribiere+ update with restarts.
+    const double gg = dotp(g, g);
+    const double g1g1 = dotp(gnew, gnew);
+    const double g1g0 = dotp(gnew, g);
+    double beta = gg > 0.0 ? std::max(0.0, (g1g1 - g1g0) / gg) : 0.0;
+    if (std::abs(g1g0) >= kPowell * g1g1) beta = 0.0;
+    for (std::size_t i = 0; i < n; ++i) d[i] = -gnew[i] + beta * d[i];
+    if (dotp(gnew, d) >= 0.0) {
+      for (std::size_t i = 0; i < n; ++i) d[i] = -gnew[i];
+      beta = 0.0;
+    }
+    steepest = beta == 0.0;
+    prev_slope = slope0;
+    prev_alpha = best_alpha;
+    std::swap(g, gnew);
+  }
+  res.reason = StopReason::ForceTolerance;
+  res.final_value = fx;
+  res.max_force = fmax;
+  return res;
+}
+
+}  // namespace cytoquake::sim

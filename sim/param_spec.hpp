@@ -1,0 +1,71 @@
+#pragma once
+// Declarative description of a params struct: each field's config key, its unit and its
+// valid range. validate(), the TOML reader (io/) and the writers all iterate the same
+// table, so a key, a range and its error message are written down exactly once.
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <variant>
+
+namespace cytoquake::sim {
+
+/// An interval of admissible values, open or closed at each end.
+struct Range {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool lo_open = false;
+  bool hi_open = false;
+
+  static Range at_least(double v) { return {v, std::numeric_limits<double>::infinity(), false, true}; }
+  static Range above(double v) { return {v, std::numeric_limits<double>::infinity(), true, true}; }
+  static Range closed(double a, double b) { return {a, b, false, false}; }
+
+  bool contains(double v) const;
+  /// e.g. "[0, inf)" or "(0, 1]"
+  std::string describe() const;
+};
+
+/// Thrown for a value outside its documented range; `key()` is the config key.
+class ParamError : public std::invalid_argument {
+ public:
+  ParamError(std::string key, const std::string& what) : std::invalid_argument(what), key_(std::move(key)) {}
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string key_;
+};
+
+template <class P>
+struct ParamField {
+  std::string_view key;
+  std::variant<double P::*, std::int64_t P::*> member;
+  Range range;
+  std::string_view unit;  ///< "" for dimensionless
+};
+
+/// Checks every field of `p` against its range; throws ParamError naming section.key.
+template <class P>
+void validate_fields(const P& p, std::string_view section, std::span<const ParamField<P>> fields) {
+  for (const auto& f : fields) {
+    double v = 0.0;
+    bool integral = false;
+    if (auto* m = std::get_if<double P::*>(&f.member)) {
+      v = p.**m;
+    } else {
+      v = static_cast<double>(p.*std::get<std::int64_t P::*>(f.member));
+      integral = true;
+    }
+    if (!f.range.contains(v)) {
+      std::string msg = std::string(section) + "." + std::string(f.key) + " = " +
+                        (integral ? std::to_string(static_cast<std::int64_t>(v)) : std::to_string(v)) +
+                        " is outside its valid range " + f.range.describe();
+      if (!f.unit.empty()) msg += " " + std::string(f.unit);
+      throw ParamError(std::string(f.key), msg);
+    }
+  }
+}
+
+}  // namespace cytoquake::sim

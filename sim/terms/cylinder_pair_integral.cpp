@@ -1,0 +1,383 @@
+#include "sim/terms/cylinder_pair_integral.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+namespace cytoquake::sim {
+
+namespace {
+
+// Gauss-Kronrod 10-21 on [-1, 1] (QUADPACK qk21): Kronrod abscissae (the odd-indexed ones
+// are the 10 Gauss points), Kronrod weights, Gauss weights for xgk[1], xgk[3], ..., xgk[9].
+constexpr std::array<double, 11> kXgk = {
+    0.995657163025808080735527280689003, 0.973906528517171720077964012084452, 0.930157491355708226001207180059508,
+    0.865063366688984510732096688423493, 0.780817726586416897063717578345042, 0.679409568299024406234327365114874,
+    0.562757134668604683339000099272694, 0.433395394129247190799265943165784, 0.294392862701460198131126603103866,
+    0.148874338981631210884826001129720, 0.0};
+constexpr std::array<double, 11> kWgk = {
+    0.011694638867371874278064396062192, 0.032558162307964727478818972459390, 0.054755896574351996031381300244580,
+    0.075039674810919952767043140916190, 0.093125454583697605535065465083366, 0.109387158802297641899210590325805,
+    0.123491976262065851077208367309590, 0.134709217311473325928054001771707, 0.142775938577060080797094273138717,
+    0.147739104901338491374841515972068, 0.149445554002916905664936468389821};
+constexpr std::array<double, 5> kWg = {0.066671344308688137593568809893332, 0.149451349150580593145776339657697,
+                                       0.219086362515982043995534934228163, 0.269266719309996355091226921569469,
+                                       0.295524224714752870173892994651338};
+
+// Gauss-Legendre rules mapped to [0, 1] (nodes, weights), built from the tabulated
+// positive abscissae and weights on [-1, 1].
+template <int N>
+struct UnitRule {
+  std::array<double, N> s, w;
+};
+template <int N>
+constexpr UnitRule<N> unit_rule(const std::array<double, N / 2>& x, const std::array<double, N / 2>& w) {
+  UnitRule<N> r{};
+  for (int k = 0; k < N / 2; ++k) {
+    r.s[2 * k] = 0.5 * (1.0 - x[k]);
+    r.s[2 * k + 1] = 0.5 * (1.0 + x[k]);
+    r.w[2 * k] = r.w[2 * k + 1] = 0.5 * w[k];
+  }
+  return r;
+}
+constexpr UnitRule<16> kGl16 = unit_rule<16>(
+    {0.0950125098376374401853193, 0.2816035507792589132304605, 0.4580167776572273863424194,
+     0.6178762444026437484466718, 0.7554044083550030338951012, 0.8656312023878317438804679,
+     0.9445750230732325760779884, 0.9894009349916499325961542},
+    {0.1894506104550684962853967, 0.1826034150449235888667637, 0.1691565193950025381893121,
+     0.1495959888165767320815017, 0.1246289712555338720524763, 0.0951585116824927848099251,
+     0.0622535239386478928628438, 0.0271524594117540948517806});
+constexpr UnitRule<8> kGl8 = unit_rule<8>(
+    {0.1834346424956498049394761, 0.5255324099163289858177390, 0.7966664774136267395915539,
+     0.9602898564975362316835609},
+    {0.3626837833783619829651504, 0.3137066458778872873379622, 0.2223810344533744705443560,
+     0.1012285362903762591525314});
+
+// From this many cylinder lengths from the point on, 16-point Gauss-Legendre integrates
+// q^-3 over the cylinder to round-off: the poles of q^-3 lie outside the Bernstein ellipse
+// of parameter rho = 2 + sqrt(5) ~ 4.24 of [0, 1], and the error decays like rho^-32 ~ 1e-20.
+// From three lengths on (rho ~ 12.1), 8 points reach rho^-16 ~ 5e-18. Closer, the closed
+// form is used.
+constexpr double kGaussDistanceRatio = 1.0;
+constexpr double kGauss8DistanceRatio = 3.0;
+// Below this ratio h / x0 the collinear limit formulas are exact to (h/x0)^2 < 1e-24.
+constexpr double kCollinearRatio = 1e-12;
+// Below this |y| the Taylor series of y - sin y is used (it converges to round-off with 11 terms).
+constexpr double kSeriesLimit = 1.5;
+constexpr int kMaxPanels = 256;
+
+// y - sin(y) - y^3/6 as a series in y (exact to round-off for |y| < kSeriesLimit).
+double p5_series(double y) {
+  const double y2 = y * y;
+  // coefficients (-1)^(k+1) / (2k+5)!, k = 0..10, Horner from the highest term
+  static constexpr std::array<double, 11> c = {
+      -1.0 / 120.0,
+      1.0 / 5040.0,
+      -1.0 / 362880.0,
+      1.0 / 39916800.0,
+      -1.0 / 6227020800.0,
+      1.0 / 1307674368000.0,
+      -1.0 / 355687428096000.0,
+      1.0 / 121645100408832000.0,
+      -1.0 / 51090942171709440000.0,
+      1.0 / 25852016738884976640000.0,
+      -1.0 / 15511210043330985984000000.0,
+  };
+  double s = c[10];
+  for (int k = 9; k >= 0; --k) s = s * y2 + c[k];
+  return s * y2 * y2 * y;
+}
+// An angle together with sin and cos of its double, computed algebraically from the
+// triangle that defines it (no trigonometric calls on the hot path).
+struct Angle {
+  double t;   ///< the angle
+  double s2;  ///< sin 2t
+  double c2;  ///< cos 2t
+};
+// t = atan2(y, x) with y, x the legs of a triangle of hypotenuse^2 = rho2.
+Angle make_angle(double y, double x, double rho2) {
+  return {std::atan2(y, x), 2.0 * x * y / rho2, (x * x - y * y) / rho2};
+}
+// y - sin y at y = 2t and y = 4t.
+double p3_2(const Angle& a) { return std::abs(2.0 * a.t) < kSeriesLimit ? 8.0 * a.t * a.t * a.t / 6.0 + p5_series(2.0 * a.t) : 2.0 * a.t - a.s2; }
+double p3_4(const Angle& a) {
+  const double y = 4.0 * a.t;
+  return std::abs(y) < kSeriesLimit ? y * y * y / 6.0 + p5_series(y) : y - 2.0 * a.s2 * a.c2;
+}
+// y - sin y - y^3/6 at y = 2t and y = 4t.
+double p5_2(const Angle& a) {
+  const double y = 2.0 * a.t;
+  return std::abs(y) < kSeriesLimit ? p5_series(y) : y - a.s2 - y * y * y / 6.0;
+}
+double p5_4(const Angle& a) {
+  const double y = 4.0 * a.t;
+  return std::abs(y) < kSeriesLimit ? p5_series(y) : y - 2.0 * a.s2 * a.c2 - y * y * y / 6.0;
+}
+// Antiderivatives from 0, accurate in relative terms for small arguments (all odd in t).
+double G2(const Angle& a) { return 0.25 * p3_2(a); }                          // int sin^2
+double G22(const Angle& a) { return p3_4(a) / 32.0; }                         // int sin^2 cos^2
+double G3(const Angle& a) { return (2.0 * p5_2(a) - 0.25 * p5_4(a)) / 8.0; }  // int sin^4
+
+// Integrals over the cylinder (s in [0,1]) for one point at offset d from the cylinder start:
+//   k2 = int q^-2, k3 = int q^-3, s3 = int s q^-3, t3 = int s^2 q^-3,  q = |d + s a|^2.
+struct Inner {
+  double k2 = 0.0, k3 = 0.0, s3 = 0.0, t3 = 0.0;
+};
+
+template <bool kMoments, int N>
+Inner gauss_inner(const Vec3& d, const Vec3& a, const UnitRule<N>& rule) {
+  std::array<double, N> iq;
+  for (int k = 0; k < N; ++k) {
+    const double vx = d.x + rule.s[k] * a.x, vy = d.y + rule.s[k] * a.y, vz = d.z + rule.s[k] * a.z;
+    iq[k] = 1.0 / (vx * vx + vy * vy + vz * vz);
+  }
+  Inner r;
+  for (int k = 0; k < N; ++k) {
+    const double wi2 = rule.w[k] * iq[k] * iq[k];
+    r.k2 += wi2;
+    if constexpr (kMoments) {
+      const double wi3 = wi2 * iq[k];
+      r.k3 += wi3;
+      r.s3 += wi3 * rule.s[k];
+      r.t3 += wi3 * rule.s[k] * rule.s[k];
+    }
+  }
+  return r;
+}
+
+template <bool kMoments>
+Inner inner_integrals(const Vec3& d, const Vec3& a, double L, const Vec3& dxa) {
+  Inner r;
+  const double inf = std::numeric_limits<double>::infinity();
+  double x0 = 0.0, h = 0.0, dist = 0.0;
+  if (L > 0.0) {
+    x0 = dot(d, a) / L;
+    h = norm(dxa) / L;
+    const double x1 = x0 + L;
+    // (no std::hypot: values are nm-scale, and hypot costs more than the rest of a node)
+    dist = x0 >= 0.0 ? std::sqrt(x0 * x0 + h * h) : (x1 <= 0.0 ? std::sqrt(x1 * x1 + h * h) : h);
+  } else {
+    dist = norm(d);
+  }
+  if (dist >= kGaussDistanceRatio * L) {
+    if (dist == 0.0) return {inf, inf, inf, inf};
+    return dist >= kGauss8DistanceRatio * L ? gauss_inner<kMoments>(d, a, kGl8) : gauss_inner<kMoments>(d, a, kGl16);
+  }
+
+  // Closed form in x = (d.a)/L + s L (nm along the cylinder's line), h the distance of the
+  // point from that line:  J_nk = int_x0^x1 x^k (x^2 + h^2)^-n dx.
+  double j20 = 0.0, j30 = 0.0, j31 = 0.0, j32 = 0.0;
+  const double x1 = x0 + L;
+  if (x0 >= 0.0 || x1 <= 0.0) {
+    // The foot of the perpendicular lies outside the cylinder: angle phi = atan2(h, x)
+    // measured from the line, with antiderivatives that keep their relative accuracy as
+    // phi -> 0 (near-collinear). For x1 <= 0 integrate the mirror image: J_nk -> (-1)^k J_nk.
+    const bool mirror = x1 <= 0.0;
+    const double u0 = mirror ? -x1 : x0;
+    const double u1 = mirror ? -x0 : x1;
+    if (u0 == 0.0 && h == 0.0) return {inf, inf, inf, inf};
+    if (h <= kCollinearRatio * u0) {
+      const double i0 = 1.0 / u0, i1 = 1.0 / u1;
+      const double c0 = i0 * i0 * i0, c1 = i1 * i1 * i1;
+      j20 = (c0 - c1) / 3.0;
+      j32 = j20;
+      if constexpr (kMoments) j30 = (c0 * i0 * i0 - c1 * i1 * i1) / 5.0;
+    } else {
+      // phi = atan2(h, u): sin phi = h / rho, cos phi = u / rho.
+      const double rho0 = u0 * u0 + h * h, rho1 = u1 * u1 + h * h;
+      const Angle f0 = make_angle(h, u0, rho0), f1 = make_angle(h, u1, rho1);
+      const double ih = 1.0 / h;
+      const double ih3 = ih * ih * ih;
+      j20 = (G2(f0) - G2(f1)) * ih3;
+      if constexpr (kMoments) {
+        j30 = (G3(f0) - G3(f1)) * ih3 * ih * ih;
+        j32 = (G22(f0) - G22(f1)) * ih3;
+      }
+    }
+    if constexpr (kMoments) {
+      const double r0 = 1.0 / (u0 * u0 + h * h), r1 = 1.0 / (u1 * u1 + h * h);
+      j31 = 0.25 * (r0 * r0 - r1 * r1);
+      if (mirror) j31 = -j31;
+    }
+  } else {
+    // The foot lies inside: theta = atan2(x, h) spans (-pi/2, pi/2) across zero, the
+    // antiderivatives are odd and increasing, so the difference adds two positive parts.
+    if (h == 0.0) return {inf, inf, inf, inf};
+    const double ih = 1.0 / h;
+    const double ih3 = ih * ih * ih;
+    auto parts = [&](double x, double& f20, double& f30, double& g22, double& rr) {
+      const double rho2 = x * x + h * h;
+      // theta = atan2(x, h): sin 2theta = 2xh / rho^2, cos 2theta = (h^2 - x^2) / rho^2.
+      const Angle th = make_angle(x, h, rho2);
+      f20 = 0.5 * th.t + 0.25 * th.s2;                       // int cos^2
+      f30 = 0.375 * th.t + 0.25 * th.s2 + th.s2 * th.c2 / 16.0;  // int cos^4 (sin 4theta = 2 s2 c2)
+      g22 = G22(th);                                         // int sin^2 cos^2
+      rr = 1.0 / rho2;
+    };
+    double f20a, f30a, g22a, ra, f20b, f30b, g22b, rb;
+    parts(x0, f20a, f30a, g22a, ra);
+    parts(x1, f20b, f30b, g22b, rb);
+    j20 = (f20b - f20a) * ih3;
+    if constexpr (kMoments) {
+      j30 = (f30b - f30a) * ih3 * ih * ih;
+      j32 = (g22b - g22a) * ih3;
+      j31 = 0.25 * (ra * ra - rb * rb);
+    }
+  }
+  // Back to s = (x - x0) / L, ds = dx / L.
+  const double iL = 1.0 / L;
+  r.k2 = j20 * iL;
+  if constexpr (kMoments) {
+    r.k3 = j30 * iL;
+    r.s3 = (j31 - x0 * j30) * iL * iL;
+    r.t3 = (j32 - 2.0 * x0 * j31 + x0 * x0 * j30) * iL * iL * iL;
+  }
+  return r;
+}
+
+template <int N>
+struct Panel {
+  double lo, hi;
+  std::array<double, N> val, err;
+};
+
+// Integrand over t: N = 1 (energy) or 7 (energy and the six moments).
+template <int N>
+void integrand(double t, const Vec3& P, const Vec3& a, const Vec3& b, double L, const Vec3& Pxa, const Vec3& bxa,
+               std::array<double, N>& out) {
+  const Vec3 d = P - t * b;
+  const Vec3 dxa = Pxa - t * bxa;
+  if constexpr (N == 1) {
+    out[0] = inner_integrals<false>(d, a, L, dxa).k2;
+  } else {
+    const Inner r = inner_integrals<true>(d, a, L, dxa);
+    out = {r.k2, r.k3, r.s3, r.t3, t * r.k3, t * r.s3, t * t * r.k3};
+  }
+}
+
+template <int N>
+void gk21(double lo, double hi, const Vec3& P, const Vec3& a, const Vec3& b, double L, const Vec3& Pxa,
+          const Vec3& bxa, Panel<N>& panel) {
+  const double c = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
+  std::array<double, N> fc, f1, f2, rk, rg;
+  integrand<N>(c, P, a, b, L, Pxa, bxa, fc);
+  for (int k = 0; k < N; ++k) {
+    rk[k] = kWgk[10] * fc[k];
+    rg[k] = 0.0;  // the 10-point Gauss rule has no centre node
+  }
+  for (int j = 0; j < 10; ++j) {
+    const double dx = half * kXgk[j];
+    integrand<N>(c - dx, P, a, b, L, Pxa, bxa, f1);
+    integrand<N>(c + dx, P, a, b, L, Pxa, bxa, f2);
+    for (int k = 0; k < N; ++k) {
+      const double s = f1[k] + f2[k];
+      rk[k] += kWgk[j] * s;
+      if (j % 2 == 1) rg[k] += kWg[j / 2] * s;
+    }
+  }
+  panel.lo = lo;
+  panel.hi = hi;
+  for (int k = 0; k < N; ++k) {
+    panel.val[k] = rk[k] * half;
+    panel.err[k] = std::abs(rk[k] - rg[k]) * half;
+  }
+}
+
+template <int N>
+std::array<double, N> adaptive(const Vec3& P, const Vec3& a, const Vec3& b, int& panels_used) {
+  const double L = norm(a);
+  const Vec3 Pxa = cross(P, a), bxa = cross(b, a);
+  std::array<Panel<N>, kMaxPanels> panels;
+  int n = 1;
+  gk21<N>(0.0, 1.0, P, a, b, L, Pxa, bxa, panels[0]);
+  std::array<double, N> total{};
+  for (;;) {
+    std::array<double, N> err{};
+    total.fill(0.0);
+    for (int i = 0; i < n; ++i)
+      for (int k = 0; k < N; ++k) {
+        total[k] += panels[i].val[k];
+        err[k] += panels[i].err[k];
+      }
+    bool done = true;
+    for (int k = 0; k < N; ++k) {
+      if (!std::isfinite(total[k])) {
+        panels_used = n;
+        total.fill(std::numeric_limits<double>::infinity());
+        return total;
+      }
+      if (err[k] > kCylinderPairRelTol * std::abs(total[k])) done = false;
+    }
+    if (done || n == kMaxPanels) break;
+    // Bisect the panel that contributes most to the worst relative error.
+    int worst = 0;
+    double worst_rel = -1.0;
+    for (int i = 0; i < n; ++i) {
+      double rel = 0.0;
+      for (int k = 0; k < N; ++k)
+        if (total[k] != 0.0) rel = std::max(rel, panels[i].err[k] / std::abs(total[k]));
+      if (rel > worst_rel) {
+        worst_rel = rel;
+        worst = i;
+      }
+    }
+    const double lo = panels[worst].lo, hi = panels[worst].hi, mid = 0.5 * (lo + hi);
+    gk21<N>(lo, mid, P, a, b, L, Pxa, bxa, panels[worst]);
+    gk21<N>(mid, hi, P, a, b, L, Pxa, bxa, panels[n]);
+    ++n;
+  }
+  panels_used = n;
+  return total;
+}
+
+}  // namespace
+
+CylinderPairIntegral cylinder_pair_integral(const Vec3& P, const Vec3& a, const Vec3& b, bool with_moments) {
+  CylinderPairIntegral out;
+  if (with_moments) {
+    const auto v = adaptive<7>(P, a, b, out.panels);
+    out.I = v[0];
+    out.m00 = v[1];
+    out.m10 = v[2];
+    out.m20 = v[3];
+    out.m01 = v[4];
+    out.m11 = v[5];
+    out.m02 = v[6];
+  } else {
+    out.I = adaptive<1>(P, a, b, out.panels)[0];
+  }
+  return out;
+}
+
+double segment_distance(const Vec3& p0, const Vec3& a, const Vec3& q0, const Vec3& b) {
+  // Closest points of two segments (Ericson, Real-Time Collision Detection, 5.1.9), with
+  // clamping that covers parallel and zero-length segments.
+  const Vec3 r = p0 - q0;
+  const double A = dot(a, a), E = dot(b, b), F = dot(b, r);
+  double s = 0.0, t = 0.0;
+  if (A <= 0.0 && E <= 0.0) return norm(r);
+  if (A <= 0.0) {
+    t = std::clamp(F / E, 0.0, 1.0);
+  } else {
+    const double C = dot(a, r);
+    if (E <= 0.0) {
+      s = std::clamp(-C / A, 0.0, 1.0);
+    } else {
+      const double B = dot(a, b);
+      const double denom = A * E - B * B;  // >= 0, 0 when parallel
+      s = denom > 0.0 ? std::clamp((B * F - C * E) / denom, 0.0, 1.0) : 0.0;
+      t = (B * s + F) / E;
+      if (t < 0.0) {
+        t = 0.0;
+        s = std::clamp(-C / A, 0.0, 1.0);
+      } else if (t > 1.0) {
+        t = 1.0;
+        s = std::clamp((B - C) / A, 0.0, 1.0);
+      }
+    }
+  }
+  return norm(r + s * a - t * b);
+}
+
+}  // namespace cytoquake::sim

@@ -1,0 +1,38 @@
+#pragma once
+// The excluded-volume double integral of two straight cylinders and its derivatives.
+//
+//   I = int_0^1 int_0^1 ds dt / |P + s a - t b|^4
+//
+// with cylinder i from r_i to r_i + a, cylinder j from r_j to r_j + b, P = r_i - r_j.
+// The inner integral over s is done in closed form, written in an angle variable so
+// that it stays accurate for parallel, collinear and near-collinear geometries (no 1/Delta
+// cancellation), or by 16-point Gauss-Legendre when the point r_j(t) is at least one
+// cylinder lengths from cylinder i (then that rule is accurate to round-off). The outer
+// integral over t is globally adaptive Gauss-Kronrod 10-21, bisecting until the
+// |K21 - G10| estimate of every integral is below kRelTol of its value.
+//
+// For forces the same quadrature gives the moments M_mn = int int s^m t^n Q^-3, Q = |...|^2,
+// m + n <= 2, from which the gradient follows by the chain rule (see excluded_volume.cpp).
+#include "sim/vec3.hpp"
+
+namespace cytoquake::sim {
+
+struct CylinderPairIntegral {
+  double I = 0.0;  ///< int int Q^-2, nm^-4
+  // Moments of Q^-3 (nm^-6); filled only when requested.
+  double m00 = 0.0, m10 = 0.0, m01 = 0.0, m20 = 0.0, m11 = 0.0, m02 = 0.0;
+  int panels = 0;  ///< t-subintervals used by the adaptive rule (diagnostic)
+};
+
+/// Relative accuracy the adaptive outer rule is driven to, for I and for every moment.
+inline constexpr double kCylinderPairRelTol = 1e-11;
+
+/// I alone (with_moments = false) or I and the six Q^-3 moments. Returns +inf in I when
+/// the cylinders intersect.
+CylinderPairIntegral cylinder_pair_integral(const Vec3& P, const Vec3& a, const Vec3& b, bool with_moments);
+
+/// Minimum distance between the segments [p0, p0 + a] and [q0, q0 + b] (handles parallel
+/// and degenerate segments).
+double segment_distance(const Vec3& p0, const Vec3& a, const Vec3& q0, const Vec3& b);
+
+}  // namespace cytoquake::sim

@@ -1,0 +1,58 @@
+#pragma once
+// Filament bending, one element per pair of adjacent cylinders of a filament:
+//   U = eps (1 - cos theta),  cos theta = a.b / (|a||b|),  a = r1 - r0, b = r2 - r1,
+// theta the angle between the two cylinders (0 for a straight filament). eps (pN nm) is
+// per cylinder pair and is NOT rescaled by the rest length.
+#include <cstdint>
+#include <vector>
+
+#include "sim/force_term.hpp"
+#include "sim/network.hpp"
+#include "sim/vec3.hpp"
+
+namespace cytoquake::sim {
+
+class FilamentBending final : public ElementwiseTerm<FilamentBending> {
+ public:
+  FilamentBending(const Network& net, const MechanicsParams& p);
+
+  std::string_view name() const override { return "bending"; }
+  std::size_t num_elements() const override { return eps_ == 0.0 ? 0 : hinge_.size(); }
+  ElementBeads element_beads(std::size_t e) const override {
+    const auto b = hinge_[e].b0;
+    return {{b, b + 1, b + 2}, 3};
+  }
+  std::string describe_element(std::size_t e) const override;
+
+  template <bool kForces>
+  double eval(std::span<const double> x, std::size_t e, std::span<double> f) const {
+    const std::uint32_t b0 = hinge_[e].b0;
+    const Vec3 r0 = bead(x, b0), r1 = bead(x, b0 + 1), r2 = bead(x, b0 + 2);
+    const Vec3 a = r1 - r0, b = r2 - r1;
+    const double la2 = norm2(a), lb2 = norm2(b);
+    const double inv_ab = 1.0 / std::sqrt(la2 * lb2);
+    const double c = dot(a, b) * inv_ab;
+    if constexpr (kForces) {
+      // dcos/da = b/(|a||b|) - cos a/|a|^2 ;  dcos/db = a/(|a||b|) - cos b/|b|^2
+      const Vec3 dca = inv_ab * b - (c / la2) * a;
+      const Vec3 dcb = inv_ab * a - (c / lb2) * b;
+      // U = eps(1 - c): F0 = -dU/dr0 = -eps dc/da, F2 = +eps dc/db, F1 = -(F0 + F2).
+      const Vec3 f0 = -eps_ * dca;
+      const Vec3 f2 = eps_ * dcb;
+      add_to_bead(f, b0, f0);
+      add_to_bead(f, b0 + 1, -(f0 + f2));
+      add_to_bead(f, b0 + 2, f2);
+    }
+    return eps_ * (1.0 - c);
+  }
+
+ private:
+  struct Hinge {
+    std::uint32_t b0;  ///< beads b0, b0+1, b0+2
+    std::uint32_t filament, cylinder;  ///< cylinders `cylinder` and `cylinder + 1`
+  };
+  double eps_;
+  std::vector<Hinge> hinge_;
+};
+
+}  // namespace cytoquake::sim

@@ -1,0 +1,25 @@
+#pragma once
+// Process-wide SLEPc (and PETSc, MPI) initialisation. Create exactly one SlepcSession in
+// main() before any stability work; it finalises on destruction. The arguments given to
+// it (everything after `--` on the cytoquake command line) go to the PETSc options
+// database, so `-eps_type lobpcg` and friends select solvers at run time.
+// No PETSc type appears in this header.
+#include <string>
+#include <vector>
+
+namespace cytoquake::stability {
+
+class SlepcSession {
+ public:
+  /// `petsc_args`: PETSc/SLEPc options such as {"-eps_type", "krylovschur"}.
+  explicit SlepcSession(const std::vector<std::string>& petsc_args = {});
+  ~SlepcSession();
+  SlepcSession(const SlepcSession&) = delete;
+  SlepcSession& operator=(const SlepcSession&) = delete;
+
+  static bool active();
+  int rank() const;
+  int size() const;
+};
+
+}  // namespace cytoquake::stability
