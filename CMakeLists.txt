@@ -15,6 +15,11 @@ option(CYTOQUAKE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CYTOQUAKE_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
 add_compile_options(-Wall -Wextra)
+# GCC 12 reports -Wrestrict false positives inside libstdc++'s std::string operator+
+# (GCC PR 105651, fixed in GCC 13); the warning flags correct code in every string concat.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 if(CYTOQUAKE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -27,6 +32,7 @@ pkg_check_modules(SLEPC REQUIRED IMPORTED_TARGET SLEPc)
 # The HDF5 that PETSc links: the OpenMPI build. Never a second HDF5 in one process.
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5-openmpi)
 pkg_check_modules(OPENBLAS REQUIRED IMPORTED_TARGET openblas)
+pkg_check_modules(LAPACK REQUIRED IMPORTED_TARGET lapack)
 find_package(MPI REQUIRED COMPONENTS C CXX)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)

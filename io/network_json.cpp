@@ -83,7 +83,7 @@ NetworkDocument parse_network(const std::string& text, const sim::MechanicsParam
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // syntax errors and number overflow
     r.fail("", std::string("invalid JSON: ") + e.what());
   }
   r.object(j, "top level");

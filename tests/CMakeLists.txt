@@ -1,1 +1,29 @@
+include(GoogleTest)
 
+add_library(cytoquake_test_support INTERFACE)
+target_include_directories(cytoquake_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(cytoquake_test_support INTERFACE
+  CYTOQUAKE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+  CYTOQUAKE_BINARY="$<TARGET_FILE:cytoquake>")
+
+function(cytoquake_test name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${ARGN} cytoquake_test_support GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+cytoquake_test(test_params cytoquake_sim)
+cytoquake_test(test_terms cytoquake_sim)
+cytoquake_test(test_excluded_volume cytoquake_sim)
+cytoquake_test(test_force_field cytoquake_sim cytoquake_io)
+cytoquake_test(test_minimizer cytoquake_sim cytoquake_io)
+cytoquake_test(test_network_json cytoquake_sim cytoquake_io)
+cytoquake_test(test_config_toml cytoquake_sim cytoquake_io)
+cytoquake_test(test_spectrum cytoquake_stability)
+target_link_libraries(test_spectrum PRIVATE ${CMAKE_DL_LIBS} PkgConfig::LAPACK)
+
+# The command line end to end: exit codes, messages and outputs of the real binary.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME cli COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py
+         $<TARGET_FILE:cytoquake> ${PROJECT_SOURCE_DIR}/data)
+set_tests_properties(cli PROPERTIES TIMEOUT 300)

@@ -1,0 +1,138 @@
+#!/usr/bin/env python3
+"""End-to-end tests of the cytoquake command line: outputs, JSON reports, exit codes,
+error messages, and that failed commands leave no output behind."""
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+BIN = sys.argv[1]
+DATA = sys.argv[2]
+NET = os.path.join(DATA, "networks")
+
+
+def run(*args):
+    return subprocess.run([BIN, *args], capture_output=True, text=True, timeout=600)
+
+
+class Cli(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="cq_cli_")
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp)
+
+    def path(self, name):
+        return os.path.join(self.tmp, name)
+
+    def write(self, name, text):
+        p = self.path(name)
+        with open(p, "w") as f:
+            f.write(text)
+        return p
+
+    def test_energy_json_has_the_documented_keys(self):
+        r = run("energy", os.path.join(NET, "two_filaments_linker.json"), "--json")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        lines = r.stdout.strip().splitlines()
+        self.assertEqual(len(lines), 1)
+        j = json.loads(lines[0])
+        self.assertEqual(set(j), {"total_pN_nm", "terms", "max_force_pN"})
+        self.assertEqual(set(j["terms"]),
+                         {"stretching", "bending", "linker", "motor", "excluded_volume", "boundary"})
+        # The linker is stretched from 33 to 36 nm: 1/2 * 8 * 9 = 36 pN nm.
+        self.assertAlmostEqual(j["terms"]["linker"], 36.0, places=9)
+        self.assertAlmostEqual(j["total_pN_nm"], sum(j["terms"].values()), places=9)
+
+    def test_energy_text(self):
+        r = run("energy", os.path.join(NET, "network50.json"))
+        self.assertEqual(r.returncode, 0, r.stderr)
+        for word in ("total", "bending", "excluded_volume", "max bead force", "550 beads"):
+            self.assertIn(word, r.stdout)
+
+    def test_minimize_converges_and_writes_a_valid_network(self):
+        out = self.path("min.json")
+        r = run("minimize", os.path.join(NET, "network50.json"), "--out", out, "--json")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        j = json.loads(r.stdout)
+        self.assertEqual(j["stop_reason"], "force_tolerance")
+        self.assertLessEqual(j["max_force_pN"], 1.0)
+        self.assertLess(j["energy_after_pN_nm"], j["energy_before_pN_nm"])
+        # The written network re-evaluates to the reported energy exactly.
+        e = json.loads(run("energy", out, "--json").stdout)
+        self.assertEqual(e["total_pN_nm"], j["energy_after_pN_nm"])
+        self.assertEqual(e["max_force_pN"], j["max_force_pN"])
+
+    def test_minimize_iteration_cap_reports_max_iterations(self):
+        out = self.path("capped.json")
+        r = run("minimize", os.path.join(NET, "network50.json"), "--out", out, "--max-iterations", "3", "--json")
+        self.assertEqual(r.returncode, 3, r.stderr)
+        j = json.loads(r.stdout)
+        self.assertEqual(j["stop_reason"], "max_iterations")
+        self.assertEqual(j["iterations"], 3)
+        self.assertGreater(j["max_force_pN"], 1.0)
+        self.assertTrue(os.path.exists(out))
+
+    def test_minimize_refuses_to_overwrite(self):
+        out = self.write("exists.json", "precious")
+        r = run("minimize", os.path.join(NET, "single_filament.json"), "--out", out)
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("--force", r.stderr)
+        with open(out) as f:
+            self.assertEqual(f.read(), "precious")
+
+    def test_bad_network_fails_without_output(self):
+        bad = self.write("bad.json", json.dumps({
+            "box_nm": [1000, 1000, 1000],
+            "filaments": [{"beads_nm": [[10, 10, 10], [64, 10, 10]]}],
+            "linkers": [{"a": {"filament": 0, "cylinder": 0, "position": 0.5},
+                         "b": {"filament": 4, "cylinder": 0, "position": 0.5}, "rest_length_nm": 35}]}))
+        out = self.path("never.json")
+        r = run("minimize", bad, "--out", out)
+        self.assertEqual(r.returncode, 1)
+        self.assertIn("bad.json", r.stderr)
+        self.assertIn("linkers[0].b.filament = 4", r.stderr)
+        self.assertFalse(os.path.exists(out))
+        self.assertEqual(os.listdir(self.tmp), ["bad.json"])
+
+    def test_bad_config_names_key_line_and_range(self):
+        cfg = self.write("p.toml", "[mechanics]\n\nlinker_stretching_k = -8.0\n")
+        r = run("energy", os.path.join(NET, "single_filament.json"), "--config", cfg)
+        self.assertEqual(r.returncode, 1)
+        self.assertIn("p.toml:3", r.stderr)
+        self.assertIn("mechanics.linker_stretching_k", r.stderr)
+        self.assertIn("[0, inf)", r.stderr)
+
+    def test_config_changes_the_energy(self):
+        cfg = self.write("p.toml", "[mechanics]\nlinker_stretching_k = 16.0\n")
+        j = json.loads(run("energy", os.path.join(NET, "two_filaments_linker.json"), "--json",
+                           "--config", cfg).stdout)
+        self.assertAlmostEqual(j["terms"]["linker"], 72.0, places=9)
+
+    def test_missing_file(self):
+        r = run("energy", self.path("nope.json"))
+        self.assertEqual(r.returncode, 1)
+        self.assertIn("nope.json", r.stderr)
+
+    def test_generate_is_reproducible(self):
+        a, b = self.path("a.json"), self.path("b.json")
+        self.assertEqual(run("generate", "--out", a, "--seed", "5", "--filaments", "10", "--linkers", "5",
+                             "--motors", "2").returncode, 0)
+        self.assertEqual(run("generate", "--out", b, "--seed", "5", "--filaments", "10", "--linkers", "5",
+                             "--motors", "2").returncode, 0)
+        with open(a) as fa, open(b) as fb:
+            self.assertEqual(fa.read(), fb.read())
+
+    def test_bundled_network_is_reproducible_from_its_command(self):
+        out = self.path("n50.json")
+        r = run("generate", "--out", out, "--seed", "2026")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(out) as f, open(os.path.join(NET, "network50.json")) as g:
+            self.assertEqual(json.load(f)["filaments"], json.load(g)["filaments"])
+
+
+if __name__ == "__main__":
+    unittest.main(argv=[sys.argv[0], "-v"])

@@ -1,0 +1,86 @@
+#include <gtest/gtest.h>
+
+#include "io/config_toml.hpp"
+#include "io/format_error.hpp"
+
+using namespace cytoquake::io;
+
+namespace {
+std::string error_of(const std::string& text) {
+  try {
+    parse_config(text, "params.toml");
+  } catch (const FormatError& e) {
+    return e.what();
+  }
+  return "";
+}
+void expect_error(const std::string& text, std::initializer_list<const char*> fragments) {
+  const std::string msg = error_of(text);
+  ASSERT_FALSE(msg.empty()) << "no error for:\n" << text;
+  for (const char* f : fragments) EXPECT_NE(msg.find(f), std::string::npos) << "'" << f << "' not in: " << msg;
+}
+}  // namespace
+
+TEST(ConfigToml, EveryKeyOptional) {
+  const Config c = parse_config("", "empty.toml");
+  EXPECT_EQ(c.mechanics.filament_stretching_k, 100.0);
+  EXPECT_EQ(c.minimizer.max_iterations, 100000);
+}
+
+TEST(ConfigToml, ParsesTheDocumentedKeys) {
+  const Config c = parse_config(R"(
+[mechanics]
+filament_stretching_k = 90.0      # pN/nm
+filament_bending_eps = 1000.0
+linker_stretching_k = 0           # integers are accepted for real-valued keys
+motor_head_stretching_k = 2.0
+excluded_volume_k = 1.0e4
+excluded_volume_cutoff = 75.0
+boundary_eps = 20.5
+boundary_screening_length = 3.0
+monomer_length = 2.5
+cylinder_monomers = 16
+kT = 4.28
+[minimizer]
+force_tolerance = 0.5
+max_iterations = 500
+)",
+                                "p.toml");
+  EXPECT_EQ(c.mechanics.filament_stretching_k, 90.0);
+  EXPECT_EQ(c.mechanics.linker_stretching_k, 0.0);
+  EXPECT_EQ(c.mechanics.excluded_volume_cutoff, 75.0);
+  EXPECT_EQ(c.mechanics.cylinder_monomers, 16);
+  EXPECT_EQ(c.mechanics.kT, 4.28);
+  EXPECT_EQ(c.minimizer.force_tolerance, 0.5);
+  EXPECT_EQ(c.minimizer.max_iterations, 500);
+}
+
+TEST(ConfigToml, RoundTripThroughFormat) {
+  Config c;
+  c.mechanics.boundary_eps = 0.1 + 0.2;
+  c.mechanics.cylinder_monomers = 7;
+  c.minimizer.force_tolerance = 1e-3;
+  const Config back = parse_config(format_config(c), "formatted");
+  EXPECT_EQ(back.mechanics.boundary_eps, c.mechanics.boundary_eps);
+  EXPECT_EQ(back.mechanics.cylinder_monomers, 7);
+  EXPECT_EQ(back.minimizer.force_tolerance, 1e-3);
+}
+
+TEST(ConfigToml, ErrorsNameKeyLineAndRange) {
+  expect_error("[mechanics]\nfilament_stretching_k = -1.0\n",
+               {"params.toml:2", "mechanics.filament_stretching_k", "[0, inf) pN/nm"});
+  expect_error("[mechanics]\n\nkT = 0\n", {"params.toml:3", "mechanics.kT", "(0, inf) pN nm"});
+  expect_error("[mechanics]\nfilament_stretchin_k = 1.0\n",
+               {"params.toml:2", "unknown key", "filament_stretching_k"});
+  expect_error("[mechanics]\nfilament_stretching_k = \"stiff\"\n",
+               {"params.toml:2", "must be a number", "[0, inf)"});
+  expect_error("[mechanics]\ncylinder_monomers = 20.0\n", {"params.toml:2", "must be an integer", "[1, 1000]"});
+  expect_error("[mechanics]\ncylinder_monomers = 0\n", {"params.toml:2", "cylinder_monomers = 0", "[1, 1000]"});
+  expect_error("[minimizer]\nmax_iterations = 0\n", {"params.toml:2", "minimizer.max_iterations"});
+  expect_error("[minimizer]\nforce_tolerance = nan\n", {"params.toml:2", "force_tolerance"});
+  expect_error("[minimiser]\nforce_tolerance = 1.0\n", {"params.toml:1", "unknown section", "minimizer"});
+  expect_error("mechanics = 3\n", {"params.toml:1", "must be a table"});
+  expect_error("[mechanics]\nkT = = 4\n", {"params.toml:2", "invalid TOML"});
+}
+
+TEST(ConfigToml, MissingFileIsAFormatError) { EXPECT_THROW(read_config("/nonexistent/p.toml"), FormatError); }

@@ -1,0 +1,200 @@
+// The excluded-volume double integral against an independent nested adaptive quadrature
+// (long double, Gauss-Legendre nodes derived in the test), for parallel, collinear,
+// crossing, skew, near-parallel and short cylinders; closed forms where they exist; and
+// the pair selection (cut-off, same and adjacent cylinders, neighbour-list rebuilds).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <set>
+#include <string>
+
+#include "sim/force_field.hpp"
+#include "sim/terms/cylinder_pair_integral.hpp"
+#include "sim/terms/excluded_volume.hpp"
+#include "test_support.hpp"
+
+using namespace cytoquake::sim;
+
+namespace {
+
+struct Geometry {
+  const char* name;
+  Vec3 ri, ai, rj, bj;  // cylinder i from ri to ri + ai, j from rj to rj + bj
+};
+
+double pair_I(const Geometry& g, bool moments = false) {
+  return cylinder_pair_integral(g.ri - g.rj, g.ai, g.bj, moments).I;
+}
+double ref_I(const Geometry& g) {
+  return static_cast<double>(cqtest::reference_pair_integral(g.ri - g.rj, g.ai, g.bj));
+}
+
+const Vec3 X{1, 0, 0}, Y{0, 1, 0}, Z{0, 0, 1};
+
+std::vector<Geometry> hand_geometries() {
+  const double L = 54.0;
+  return {
+      {"parallel side by side, d = 10", {0, 0, 0}, L * X, {0, 10, 0}, L * X},
+      {"parallel side by side, d = 2", {0, 0, 0}, L * X, {0, 2, 0}, L * X},
+      {"parallel offset by half a length", {0, 0, 0}, L * X, {27, 5, 0}, L * X},
+      {"antiparallel", {0, 0, 0}, L * X, {L, 8, 0}, -L * X},
+      {"collinear, gap 5", {0, 0, 0}, L * X, {L + 5, 0, 0}, L * X},
+      {"collinear, gap 0.5", {0, 0, 0}, L * X, {L + 0.5, 0, 0}, L * X},
+      {"collinear, opposite directions", {0, 0, 0}, L * X, {2 * L + 3, 0, 0}, -L * X},
+      {"nearly collinear (1e-7 rad)", {0, 0, 0}, L * X, {L + 4, 0, 0}, L * Vec3{1, 1e-7, 0}},
+      {"near-parallel (1e-6 rad)", {0, 0, 0}, L * X, {3, 6, 0}, L * Vec3{1, 1e-6, 0}},
+      {"crossing at midpoints, d = 4", {-27, 0, 0}, L * X, {0, -27, 4}, L * Y},
+      {"crossing at midpoints, d = 0.5", {-27, 0, 0}, L * X, {0, -27, 0.5}, L * Y},
+      {"T-shape end near middle", {-27, 0, 0}, L * X, {0, 3, 0}, L * Y},
+      {"skew", {0, 0, 0}, L * Vec3{0.6, 0.8, 0}, {10, -5, 7}, L * Vec3{0, 0.6, 0.8}},
+      {"skew, far", {0, 0, 0}, L * Vec3{0.6, 0.8, 0}, {60, 45, 30}, L * Vec3{0.48, 0.6, 0.64}},
+      {"short cylinder (1 monomer) near a long one", {0, 0, 0}, L * X, {20, 6, 1}, 2.7 * Vec3{0.6, 0.8, 0}},
+      {"two short cylinders far apart", {0, 0, 0}, 2.7 * X, {0, 0, 48}, 2.7 * Y},
+      {"unequal lengths, end to end at an angle", {0, 0, 0}, 30.0 * X, {33, 2, 0}, L * Vec3{0.8, 0.6, 0}},
+  };
+}
+
+}  // namespace
+
+TEST(CylinderPairIntegral, MatchesIndependentQuadrature) {
+  for (const auto& g : hand_geometries()) {
+    const double ref = ref_I(g);
+    const double got = pair_I(g);
+    EXPECT_NEAR(got, ref, 1e-10 * ref) << g.name;
+    // With moments requested the energy integral is the same to the tolerance.
+    EXPECT_NEAR(pair_I(g, true), ref, 1e-10 * ref) << g.name;
+  }
+}
+
+TEST(CylinderPairIntegral, ClosedFormCollinear) {
+  // Collinear, end to end with gap g: I = (1/(6 L^2)) [1/g^2 - 2/(g+L)^2 + 1/(g+2L)^2].
+  const double L = 54.0;
+  for (double gap : {0.1, 1.0, 5.0, 50.0}) {
+    const double exact = (1.0 / (6 * L * L)) * (1 / (gap * gap) - 2 / ((gap + L) * (gap + L)) +
+                                                1 / ((gap + 2 * L) * (gap + 2 * L)));
+    const double got = cylinder_pair_integral(Vec3{0, 0, 0} - Vec3{L + gap, 0, 0}, L * X, L * X, true).I;
+    EXPECT_NEAR(got, exact, 1e-11 * exact) << "gap " << gap;
+  }
+}
+
+TEST(CylinderPairIntegral, ClosedFormParallel) {
+  // Parallel, aligned, distance d: I = 2 int_0^1 (1 - u) / (L^2 u^2 + d^2)^2 du, in closed form
+  // with w = L / d:  I = (1/d^4) [ atan(w)/w + 1/(1+w^2) - ... ] evaluated here via its antiderivative.
+  const double L = 54.0;
+  for (double d : {0.5, 3.0, 20.0}) {
+    const double w = L / d;
+    // int_0^1 du/(w^2u^2+1)^2 = [u/(2(w^2u^2+1)) + atan(wu)/(2w)] ;  int_0^1 u du/(w^2u^2+1)^2 = [ -1/(2w^2(w^2u^2+1)) ]
+    const double i0 = 1.0 / (2 * (w * w + 1)) + std::atan(w) / (2 * w);
+    const double i1 = -1.0 / (2 * w * w * (w * w + 1)) + 1.0 / (2 * w * w);
+    const double exact = 2.0 * (i0 - i1) / (d * d * d * d);
+    const double got = cylinder_pair_integral(Vec3{0, -d, 0}, L * X, L * X, true).I;
+    EXPECT_NEAR(got, exact, 1e-11 * exact) << "d " << d;
+  }
+}
+
+TEST(CylinderPairIntegral, SymmetricUnderExchange) {
+  for (const auto& g : hand_geometries()) {
+    const Geometry swapped{g.name, g.rj, g.bj, g.ri, g.ai};
+    const double a = pair_I(g), b = pair_I(swapped);
+    EXPECT_NEAR(a, b, 1e-10 * a) << g.name;
+  }
+}
+
+TEST(CylinderPairIntegral, RandomGeometriesMatchReference) {
+  std::mt19937_64 rng(2024);
+  std::uniform_real_distribution<double> u(-60.0, 60.0), len(2.7, 54.0);
+  int checked = 0;
+  while (checked < 25) {
+    const Vec3 ri{0, 0, 0}, rj{u(rng), u(rng), u(rng)};
+    const Vec3 ai = len(rng) * cqtest::random_unit(rng), bj = len(rng) * cqtest::random_unit(rng);
+    if (segment_distance(ri, ai, rj, bj) < 0.3) continue;
+    const Geometry g{"random", ri, ai, rj, bj};
+    const double ref = ref_I(g);
+    EXPECT_NEAR(pair_I(g, true), ref, 1e-10 * ref) << "random geometry " << checked;
+    ++checked;
+  }
+}
+
+TEST(CylinderPairIntegral, MomentsAreTheGradient) {
+  // dI/dF = -2 M00 etc.: check against central differences of I in the bead positions
+  // through the ExcludedVolume force, which uses the moments.
+  Network net;
+  net.box = {1000, 1000, 1000};
+  net.filaments.push_back({{{400, 400, 400}, {454, 402, 401}}, {20}});
+  net.filaments.push_back({{{420, 380, 407}, {425, 434, 409}}, {20}});
+  MechanicsParams p;
+  ExcludedVolume ev(net, p);
+  const auto x = net.positions();
+  ev.update(x);
+  ASSERT_EQ(ev.num_elements(), 1u);
+  std::vector<double> f(x.size(), 0.0);
+  ev.add_forces(x, f);
+  const auto fd = cqtest::fd_forces(ev, x, 1e-4);
+  EXPECT_LT(cqtest::max_abs_diff(f, fd) / cqtest::max_abs(f), 1e-7);
+}
+
+TEST(CylinderPairIntegral, IntersectingCylindersGiveInfinity) {
+  const double L = 54.0;
+  EXPECT_TRUE(std::isinf(cylinder_pair_integral(Vec3{-27, 0, 0} - Vec3{0, -27, 0}, L * X, L * Y, true).I));
+}
+
+TEST(SegmentDistance, KnownCases) {
+  EXPECT_NEAR(segment_distance({0, 0, 0}, {10, 0, 0}, {5, 3, 0}, {0, 0, 10}), 3.0, 1e-12);   // skew
+  EXPECT_NEAR(segment_distance({0, 0, 0}, {10, 0, 0}, {2, 4, 0}, {5, 0, 0}), 4.0, 1e-12);    // parallel
+  EXPECT_NEAR(segment_distance({0, 0, 0}, {10, 0, 0}, {13, 4, 0}, {5, 0, 0}), 5.0, 1e-12);   // parallel, beyond the end
+  EXPECT_NEAR(segment_distance({0, 0, 0}, {10, 0, 0}, {13, 0, 0}, {5, 0, 0}), 3.0, 1e-12);   // collinear gap
+  EXPECT_NEAR(segment_distance({0, 0, 0}, {0, 0, 0}, {3, 4, 0}, {0, 0, 0}), 5.0, 1e-12);     // two points
+}
+
+TEST(ExcludedVolume, PairSelection) {
+  MechanicsParams p;
+  p.excluded_volume_cutoff = 30.0;
+  Network net;
+  net.box = {1000, 1000, 1000};
+  // A bent filament whose cylinders 0 and 3 come within 10 nm of each other, and a second
+  // filament 20 nm away from cylinders 0 and 1 (it starts 20 nm beyond their shared bead)
+  // and at least 54 nm from cylinders 2 and 3.
+  net.filaments.push_back({{{300, 300, 300}, {354, 300, 300}, {354, 354, 300}, {300, 354, 300}, {300, 310, 300}},
+                           {20, 20, 20, 16}});
+  net.filaments.push_back({{{374, 300, 300}, {374, 250, 300}}, {19}});
+  ExcludedVolume ev(net, p);
+  const auto x = net.positions();
+  ev.update(x);
+  std::set<std::string> pairs;
+  for (std::size_t e = 0; e < ev.num_elements(); ++e) pairs.insert(ev.describe_element(e));
+  // Same-filament pairs (0,2) and (1,3) are 54 nm apart: beyond 30 nm. (0,3): 10 nm.
+  EXPECT_TRUE(pairs.count("filament 0 cylinder 0 with filament 0 cylinder 3")) << ev.num_elements();
+  EXPECT_TRUE(pairs.count("filament 0 cylinder 1 with filament 1 cylinder 0"));
+  EXPECT_TRUE(pairs.count("filament 0 cylinder 0 with filament 1 cylinder 0"));
+  EXPECT_FALSE(pairs.count("filament 0 cylinder 0 with filament 0 cylinder 1"));  // adjacent
+  EXPECT_FALSE(pairs.count("filament 0 cylinder 0 with filament 0 cylinder 2"));  // 54 nm
+  EXPECT_EQ(pairs.size(), 3u);
+}
+
+TEST(ExcludedVolume, NeighbourListGivesAFunctionOfPositionsAlone) {
+  // Energy after a random walk of the beads (with list rebuilds along the way) equals the
+  // energy of a fresh term built at the final positions, bit for bit.
+  MechanicsParams p;
+  std::mt19937_64 rng(5);
+  Network net;
+  net.box = {600, 600, 600};
+  std::uniform_real_distribution<double> pos(100, 500);
+  for (int f = 0; f < 30; ++f) {
+    const Vec3 s{pos(rng), pos(rng), pos(rng)};
+    const Vec3 d = cqtest::random_unit(rng);
+    net.filaments.push_back({{s, s + 54.0 * d, s + 108.0 * d}, {20, 20}});
+  }
+  ExcludedVolume walker(net, p);
+  auto x = net.positions();
+  std::normal_distribution<double> step(0.0, 1.5);
+  for (int it = 0; it < 40; ++it) {
+    for (double& v : x) v += step(rng);
+    walker.update(x);
+  }
+  EXPECT_GT(walker.num_rebuilds(), 1u);
+  ExcludedVolume fresh(net, p);
+  fresh.update(x);
+  ASSERT_EQ(walker.num_elements(), fresh.num_elements());
+  EXPECT_EQ(walker.energy(x), fresh.energy(x));
+}

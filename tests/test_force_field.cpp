@@ -1,0 +1,105 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "io/network_json.hpp"
+#include "sim/force_field.hpp"
+#include "test_support.hpp"
+
+using namespace cytoquake;
+using namespace cytoquake::sim;
+
+namespace {
+io::NetworkDocument bundled(const char* name, const MechanicsParams& p = {}) {
+  return io::read_network(std::string(CYTOQUAKE_DATA_DIR) + "/networks/" + name, p);
+}
+}  // namespace
+
+TEST(ForceField, PerTermEnergiesSumToTotal) {
+  const auto doc = bundled("network50.json");
+  ForceField ff(doc.network, {});
+  const auto x = doc.network.positions();
+  const auto terms = ff.energy_by_term(x);
+  ASSERT_EQ(terms.size(), 6u);
+  const char* names[] = {"stretching", "bending", "linker", "motor", "excluded_volume", "boundary"};
+  double sum = 0.0;
+  for (std::size_t i = 0; i < terms.size(); ++i) {
+    EXPECT_EQ(terms[i].name, names[i]);
+    sum += terms[i].energy;
+  }
+  std::vector<double> f(x.size());
+  const double total = ff.energy_and_forces(x, f);
+  EXPECT_NEAR(total, sum, 1e-12 * std::abs(total));
+  EXPECT_NEAR(ff.energy(x), total, 1e-12 * std::abs(total));
+  // Forces are the sum of the terms' forces.
+  std::vector<double> g(x.size(), 0.0);
+  for (const auto& t : ff.terms()) t->add_forces(x, g);
+  EXPECT_LT(cqtest::max_abs_diff(f, g), 1e-12 * cqtest::max_abs(f));
+}
+
+TEST(ForceField, FiniteDifferenceForcesOnTheBundledNetwork) {
+  const auto doc = bundled("network50.json");
+  ForceField ff(doc.network, {});
+  auto x = doc.network.positions();
+  std::vector<double> f(x.size());
+  ff.energy_and_forces(x, f);
+  // Spot-check 60 coordinates spread over the network, with the element lists frozen.
+  double worst = 0.0;
+  const double h = 1e-4;
+  for (std::size_t i = 0; i < x.size(); i += x.size() / 60) {
+    const double x0 = x[i];
+    auto frozen_energy = [&] {
+      double u = 0.0;
+      for (const auto& t : ff.terms()) u += t->energy(x);
+      return u;
+    };
+    ff.update(x);
+    x[i] = x0 + h;
+    const double up = frozen_energy();
+    x[i] = x0 - h;
+    const double dn = frozen_energy();
+    x[i] = x0;
+    worst = std::max(worst, std::abs(-(up - dn) / (2 * h) - f[i]));
+  }
+  EXPECT_LT(worst / cqtest::max_abs(f), 1e-6);
+}
+
+TEST(ForceField, NonFiniteEnergyNamesTermAndElement) {
+  auto doc = bundled("two_filaments_linker.json");
+  ForceField ff(doc.network, {});
+  auto x = doc.network.positions();
+  x[3 * 5 + 1] = std::numeric_limits<double>::quiet_NaN();  // filament 1, bead 1
+  try {
+    ff.energy(x);
+    FAIL() << "expected NonFiniteEnergy";
+  } catch (const NonFiniteEnergy& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("'stretching'"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("filament 1, cylinder 0"), std::string::npos) << msg;
+  }
+  std::vector<double> f(x.size());
+  EXPECT_THROW(ff.energy_and_forces(x, f), NonFiniteEnergy);
+}
+
+TEST(ForceField, CoincidentBeadsAreReportedByTheExcludedVolume) {
+  // Two cylinders crossing exactly: the excluded-volume integral diverges.
+  Network net;
+  net.box = {1000, 1000, 1000};
+  net.filaments.push_back({{{473, 500, 500}, {527, 500, 500}}, {20}});
+  net.filaments.push_back({{{500, 473, 500}, {500, 527, 500}}, {20}});
+  ForceField ff(net, {});
+  try {
+    ff.energy(net.positions());
+    FAIL() << "expected NonFiniteEnergy";
+  } catch (const NonFiniteEnergy& e) {
+    EXPECT_NE(std::string(e.what()).find("'excluded_volume'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("filament 0 cylinder 0 with filament 1 cylinder 0"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(ForceField, MaxBeadNormIsEuclidean) {
+  const std::vector<double> f{3, 4, 0, 1, 1, 1, 0, 0, -6};
+  EXPECT_DOUBLE_EQ(max_bead_norm(f), 6.0);
+}

@@ -1,0 +1,118 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "io/network_json.hpp"
+#include "sim/force_field.hpp"
+#include "sim/minimizer.hpp"
+#include "test_support.hpp"
+
+using namespace cytoquake;
+using namespace cytoquake::sim;
+
+namespace {
+
+auto objective(ForceField& ff) {
+  return [&ff](std::span<const double> x, std::span<double> g) {
+    const double u = ff.energy_and_forces(x, g);
+    for (double& v : g) v = -v;
+    return u;
+  };
+}
+
+Network perturbed_network50(std::uint64_t seed, double sigma) {
+  auto doc = io::read_network(std::string(CYTOQUAKE_DATA_DIR) + "/networks/network50.json", {});
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n(0.0, sigma);
+  for (auto& f : doc.network.filaments)
+    for (auto& b : f.beads) b += Vec3{n(rng), n(rng), n(rng)};
+  return doc.network;
+}
+
+}  // namespace
+
+TEST(Minimizer, AnisotropicQuadraticConverges) {
+  // U = sum_i c_i x_i^2 / 2 with condition number 1e4; minimum at 0.
+  const std::size_t n = 30;
+  auto f = [&](std::span<const double> x, std::span<double> g) {
+    double u = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double c = std::pow(10.0, 4.0 * i / (n - 1));
+      u += 0.5 * c * x[i] * x[i];
+      g[i] = c * x[i];
+    }
+    return u;
+  };
+  std::vector<double> x(n, 1.0);
+  MinimizerParams p;
+  p.force_tolerance = 1e-8;
+  const auto r = minimize_cg(f, std::span<double>(x), p);
+  EXPECT_EQ(r.reason, StopReason::ForceTolerance);
+  EXPECT_LE(r.max_force, 1e-8);
+  for (double v : x) EXPECT_NEAR(v, 0.0, 1e-7);
+}
+
+TEST(Minimizer, PerturbedNetworkReachesToleranceMonotonically) {
+  const Network net = perturbed_network50(42, 2.0);
+  ForceField ff(net, {});
+  auto x = net.positions();
+  std::vector<double> energies;
+  MinimizerHooks hooks;
+  hooks.on_iteration = [&](std::int64_t, double u, double) { energies.push_back(u); };
+  const auto r = minimize_cg(objective(ff), std::span<double>(x), MinimizerParams{}, hooks);
+  EXPECT_EQ(r.reason, StopReason::ForceTolerance);
+  EXPECT_LE(r.max_force, 1.0);
+  ASSERT_FALSE(energies.empty());
+  EXPECT_LE(energies.front(), r.initial_value);
+  for (std::size_t i = 1; i < energies.size(); ++i) ASSERT_LE(energies[i], energies[i - 1]) << "iteration " << i;
+  // The reported state is the real one: recompute the largest force at the returned positions.
+  std::vector<double> f(x.size());
+  const double u = ff.energy_and_forces(x, f);
+  EXPECT_DOUBLE_EQ(u, r.final_value);
+  EXPECT_DOUBLE_EQ(max_bead_norm(f), r.max_force);
+  EXPECT_LE(max_bead_norm(f), 1.0);
+}
+
+TEST(Minimizer, IterationCapNeverReportsTolerance) {
+  const Network net = perturbed_network50(7, 2.0);
+  ForceField ff(net, {});
+  auto x = net.positions();
+  MinimizerParams p;
+  p.max_iterations = 5;
+  const auto r = minimize_cg(objective(ff), std::span<double>(x), p);
+  EXPECT_EQ(r.reason, StopReason::MaxIterations);
+  EXPECT_EQ(r.iterations, 5);
+  EXPECT_GT(r.max_force, p.force_tolerance);
+  EXPECT_LT(r.final_value, r.initial_value);
+}
+
+TEST(Minimizer, UnreachableToleranceStopsHonestly) {
+  const Network net = perturbed_network50(9, 1.0);
+  ForceField ff(net, {});
+  auto x = net.positions();
+  MinimizerParams p;
+  p.force_tolerance = 1e-13;  // below what round-off in a 1e4 pN nm energy allows
+  p.max_iterations = 3000;
+  const auto r = minimize_cg(objective(ff), std::span<double>(x), p);
+  EXPECT_NE(r.reason, StopReason::ForceTolerance);
+  EXPECT_TRUE(r.reason == StopReason::MaxIterations || r.reason == StopReason::LineSearchFailed);
+  EXPECT_GT(r.max_force, p.force_tolerance);
+}
+
+TEST(Minimizer, AlreadyConvergedDoesNothing) {
+  auto f = [](std::span<const double> x, std::span<double> g) {
+    for (std::size_t i = 0; i < x.size(); ++i) g[i] = 0.1 * x[i];
+    return 0.0;
+  };
+  std::vector<double> x{0.1, 0.2, 0.3};
+  const auto r = minimize_cg(f, std::span<double>(x), MinimizerParams{});
+  EXPECT_EQ(r.reason, StopReason::ForceTolerance);
+  EXPECT_EQ(r.iterations, 0);
+}
+
+TEST(Minimizer, StopReasonNames) {
+  EXPECT_EQ(to_string(StopReason::ForceTolerance), "force_tolerance");
+  EXPECT_EQ(to_string(StopReason::MaxIterations), "max_iterations");
+  EXPECT_EQ(to_string(StopReason::LineSearchFailed), "line_search_failed");
+}

@@ -1,0 +1,165 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "io/atomic_file.hpp"
+#include "io/format_error.hpp"
+#include "io/network_json.hpp"
+#include "sim/network_builder.hpp"
+
+using namespace cytoquake;
+using namespace cytoquake::io;
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* kValid = R"({
+  "box_nm": [1000, 1000, 1000],
+  "filaments": [
+    {"beads_nm": [[100, 100, 100], [154, 100, 100], [208, 100, 100]], "cylinder_monomers": [20, 20]},
+    {"beads_nm": [[100, 140, 100], [154, 140, 100]]}
+  ],
+  "linkers": [{"a": {"filament": 0, "cylinder": 1, "position": 0.25},
+               "b": {"filament": 1, "cylinder": 0, "position": 0.75}, "rest_length_nm": 35.0}],
+  "motors": [{"a": {"filament": 0, "cylinder": 0, "position": 0.5},
+              "b": {"filament": 1, "cylinder": 0, "position": 0.5}, "rest_length_nm": 40.0,
+              "heads_total": 20, "heads_bound": 6.3}],
+  "meta": {"note": "anything goes here", "n": [1, 2]}
+})";
+
+// Replaces the first occurrence of `from` in the valid document.
+std::string variant(const std::string& from, const std::string& to) {
+  std::string s = kValid;
+  const auto pos = s.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  return s.replace(pos, from.size(), to);
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_network(text, {}, "net.json");
+  } catch (const FormatError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+void expect_error(const std::string& text, std::initializer_list<const char*> fragments) {
+  const std::string msg = error_of(text);
+  ASSERT_FALSE(msg.empty()) << "no error for:\n" << text;
+  EXPECT_EQ(msg.rfind("net.json: ", 0), 0u) << msg;
+  for (const char* f : fragments) EXPECT_NE(msg.find(f), std::string::npos) << "'" << f << "' not in: " << msg;
+}
+
+std::string temp_dir() {
+  auto d = fs::temp_directory_path() / ("cq_json_" + std::to_string(::getpid()) + "_" +
+                                        std::to_string(std::random_device{}()));
+  fs::create_directories(d);
+  return d.string();
+}
+
+}  // namespace
+
+TEST(NetworkJson, ParsesTheDocumentedExample) {
+  const auto doc = parse_network(kValid, {}, "net.json");
+  const auto& n = doc.network;
+  ASSERT_EQ(n.filaments.size(), 2u);
+  EXPECT_EQ(n.filaments[0].cylinder_monomers, (std::vector<std::int64_t>{20, 20}));
+  EXPECT_EQ(n.filaments[1].cylinder_monomers, (std::vector<std::int64_t>{20}));  // rounded from 54 nm
+  EXPECT_EQ(n.linkers[0].a.cylinder, 1u);
+  EXPECT_EQ(n.linkers[0].b.position, 0.75);
+  EXPECT_EQ(n.motors[0].heads_bound, 6.3);
+  EXPECT_EQ(doc.meta["note"], "anything goes here");
+}
+
+TEST(NetworkJson, MissingMonomersRoundToWholeMonomers) {
+  // 40 nm / 2.7 nm = 14.8 -> 15 monomers.
+  const auto doc = parse_network(
+      R"({"box_nm": [500, 500, 500], "filaments": [{"beads_nm": [[100, 100, 100], [140, 100, 100]]}]})", {}, "x");
+  EXPECT_EQ(doc.network.filaments[0].cylinder_monomers[0], 15);
+}
+
+TEST(NetworkJson, RoundTripIsExact) {
+  std::mt19937_64 rng(77);
+  sim::RandomNetworkSpec spec;
+  spec.box = {500.0, 500.0, 500.0};
+  spec.cylinders_per_filament = 5;
+  spec.filaments = 20;
+  spec.linkers = 10;
+  spec.motors = 4;
+  NetworkDocument doc;
+  doc.network = sim::random_network(spec, {}, rng);
+  // Awkward doubles: beads displaced by values with long decimal expansions.
+  std::uniform_real_distribution<double> u(-1e-3, 1e-3);
+  for (auto& f : doc.network.filaments)
+    for (auto& b : f.beads) b += sim::Vec3{u(rng), u(rng), u(rng)};
+  doc.meta = {{"k", 0.1 + 0.2}};
+  const std::string text = format_network(doc);
+  const auto back = parse_network(text, {}, "roundtrip");
+  EXPECT_TRUE(back.network == doc.network);
+  EXPECT_EQ(back.meta, doc.meta);
+  EXPECT_EQ(format_network(back), text);
+}
+
+TEST(NetworkJson, MalformedInputsNameTheElement) {
+  expect_error("{\"box_nm\": [1000, 1000, 1000], \"filaments\": [", {"invalid JSON"});
+  expect_error("[1, 2]", {"top level", "must be an object"});
+  expect_error(R"({"filaments": []})", {"missing required key 'box_nm'"});
+  expect_error(R"({"box_nm": [1000, 1000, 1000]})", {"missing required key 'filaments'"});
+  expect_error(variant("\"meta\"", "\"extra\""), {"unknown key 'extra'", "meta"});
+  expect_error(variant("[1000, 1000, 1000]", "[1000, 1000]"), {"box_nm", "3 components"});
+  expect_error(variant("[1000, 1000, 1000]", "[1000, -5, 1000]"), {"box_nm[1]"});
+  expect_error(variant("[208, 100, 100]", "[208, 100, 1100]"), {"filaments[0].beads_nm[2]", "outside the box"});
+  expect_error(variant("[154, 140, 100]", "[154, NaN, 100]"), {"invalid JSON"});
+  expect_error(variant("[154, 140, 100]", "[154, \"nan\", 100]"), {"filaments[1].beads_nm[1][1]", "must be a number"});
+  expect_error(variant("[154, 140, 100]", "[154, 1e999, 100]"), {"invalid JSON"});
+  expect_error(variant("\"filament\": 1, \"cylinder\": 0, \"position\": 0.75",
+                       "\"filament\": 2, \"cylinder\": 0, \"position\": 0.75"),
+               {"linkers[0].b.filament = 2", "[0, 2)"});
+  expect_error(variant("\"filament\": 0, \"cylinder\": 1", "\"filament\": 0, \"cylinder\": 2"),
+               {"linkers[0].a.cylinder = 2", "[0, 2)"});
+  expect_error(variant("\"position\": 0.25", "\"position\": 1.25"), {"linkers[0].a.position", "[0, 1]"});
+  expect_error(variant("\"position\": 0.25", "\"position\": -0.1"), {"linkers[0].a.position"});
+  expect_error(variant(", \"rest_length_nm\": 35.0", ""), {"linkers[0]", "missing required key 'rest_length_nm'"});
+  expect_error(variant("\"heads_bound\": 6.3", "\"heads_bound\": 26"), {"motors[0].heads_bound", "heads_total"});
+  expect_error(variant("\"heads_total\": 20", "\"heads_total\": 20.5"), {"motors[0].heads_total", "integer"});
+  expect_error(variant("\"cylinder_monomers\": [20, 20]", "\"cylinder_monomers\": [20]"),
+               {"filaments[0].cylinder_monomers", "2 cylinders"});
+  expect_error(variant("\"cylinder_monomers\": [20, 20]", "\"cylinder_monomers\": [20, 25]"),
+               {"filaments[0].cylinder_monomers[1] = 25", "[1, 20]"});
+  expect_error(variant("[[100, 140, 100], [154, 140, 100]]", "[[100, 140, 100]]"), {"filaments[1]", "at least 2"});
+  expect_error(variant("[[100, 140, 100], [154, 140, 100]]", "[[100, 140, 100], [100.1, 140, 100]]"),
+               {"filaments[1]", "cylinder 0", "monomers"});
+  expect_error(variant("\"a\": {\"filament\": 0, \"cylinder\": 1, \"position\": 0.25}",
+                       "\"a\": {\"filament\": 0, \"cylinder\": 1, \"position\": 0.25, \"x\": 1}"),
+               {"linkers[0].a", "unknown key 'x'"});
+}
+
+TEST(NetworkJson, UnreadableFileIsAFormatError) {
+  EXPECT_THROW(read_network("/nonexistent/dir/net.json", {}), FormatError);
+}
+
+TEST(AtomicFile, WriteReplacesWholeAndFailureLeavesNoPartialFile) {
+  const std::string dir = temp_dir();
+  const std::string path = dir + "/out.json";
+  write_file_atomic(path, "first");
+  EXPECT_EQ(read_file(path), "first");
+  write_file_atomic(path, "second, longer content");
+  EXPECT_EQ(read_file(path), "second, longer content");
+  // The destination is a non-empty directory: rename fails, nothing else is touched.
+  const std::string blocked = dir + "/blocked";
+  fs::create_directories(blocked + "/inner");
+  EXPECT_THROW(write_file_atomic(blocked, "x"), std::runtime_error);
+  EXPECT_TRUE(fs::is_directory(blocked + "/inner"));
+  // No temporary files are left behind.
+  std::size_t entries = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    (void)e;
+    ++entries;
+  }
+  EXPECT_EQ(entries, 2u);  // out.json and blocked/
+  EXPECT_THROW(write_file_atomic(dir + "/no/such/dir/file", "x"), std::runtime_error);
+  fs::remove_all(dir);
+}

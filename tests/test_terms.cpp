@@ -1,0 +1,251 @@
+// Force-term tests in the style of LAMMPS's force-style tests: reference energies for
+// hand-computed geometries, central finite-difference forces on random configurations,
+// translation invariance, and one-element versus bulk evaluation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <numbers>
+#include <random>
+
+#include "sim/network.hpp"
+#include "sim/terms/boundary_repulsion.hpp"
+#include "sim/terms/excluded_volume.hpp"
+#include "sim/terms/filament_bending.hpp"
+#include "sim/terms/filament_stretching.hpp"
+#include "sim/terms/linker_stretching.hpp"
+#include "sim/terms/motor_stretching.hpp"
+#include "test_support.hpp"
+
+using namespace cytoquake::sim;
+using cqtest::fd_forces;
+using cqtest::max_abs;
+using cqtest::max_abs_diff;
+
+namespace {
+
+constexpr double kBox = 1000.0;
+
+Filament straight(Vec3 start, Vec3 dir, int cylinders, double length, std::int64_t monomers = 20) {
+  Filament f;
+  for (int i = 0; i <= cylinders; ++i) f.beads.push_back(start + (i * length) * dir);
+  f.cylinder_monomers.assign(cylinders, monomers);
+  return f;
+}
+
+// A small random network in the middle of the box: three wiggly filaments, two linkers,
+// two motors; bead positions jittered so that no term sits at a special point.
+Network random_small_network(std::mt19937_64& rng) {
+  Network net;
+  net.box = {kBox, kBox, kBox};
+  std::normal_distribution<double> jitter(0.0, 3.0);
+  const Vec3 starts[3] = {{400, 420, 500}, {430, 380, 520}, {380, 450, 470}};
+  const Vec3 dirs[3] = {{1, 0.1, 0}, {0.2, 1, 0.1}, {0.1, -0.2, 1}};
+  for (int f = 0; f < 3; ++f) {
+    Vec3 d = (1.0 / norm(dirs[f])) * dirs[f];
+    Filament fil = straight(starts[f], d, 4, 52.0);
+    for (auto& b : fil.beads) b += Vec3{jitter(rng), jitter(rng), jitter(rng)};
+    fil.cylinder_monomers = {20, 19, 20, 18};
+    net.filaments.push_back(fil);
+  }
+  net.linkers.push_back({{0, 1, 0.25}, {1, 0, 0.75}, 33.0});
+  net.linkers.push_back({{1, 2, 0.5}, {2, 1, 0.125}, 38.0});
+  net.motors.push_back({{0, 3, 0.9}, {2, 3, 0.3}, 190.0, 20, 6.3});
+  net.motors.push_back({{1, 3, 0.1}, {0, 0, 0.6}, 210.0, 17, 2.5});
+  return net;
+}
+
+std::vector<std::unique_ptr<ForceTerm>> all_terms(const Network& net, const MechanicsParams& p) {
+  std::vector<std::unique_ptr<ForceTerm>> t;
+  t.push_back(std::make_unique<FilamentStretching>(net, p));
+  t.push_back(std::make_unique<FilamentBending>(net, p));
+  t.push_back(std::make_unique<LinkerStretching>(net, p));
+  t.push_back(std::make_unique<MotorStretching>(net, p));
+  t.push_back(std::make_unique<ExcludedVolume>(net, p));
+  t.push_back(std::make_unique<BoundaryRepulsion>(net, p));
+  return t;
+}
+
+Network single_cylinder(Vec3 a, Vec3 b, std::int64_t monomers) {
+  Network n;
+  n.box = {kBox, kBox, kBox};
+  n.filaments.push_back({{a, b}, {monomers}});
+  return n;
+}
+
+}  // namespace
+
+TEST(FilamentStretching, ReferenceEnergyAndForce) {
+  MechanicsParams p;
+  // 20 monomers: l0 = 54 nm, stretched to 55 nm: U = 1/2 * 100 * 1^2 = 50 pN nm, |F| = 100 pN.
+  const Network net = single_cylinder({100, 100, 100}, {155, 100, 100}, 20);
+  FilamentStretching t(net, p);
+  const auto x = net.positions();
+  EXPECT_DOUBLE_EQ(t.energy(x), 50.0);
+  std::vector<double> f(x.size(), 0.0);
+  t.add_forces(x, f);
+  EXPECT_DOUBLE_EQ(f[0], 100.0);   // pulled towards the other bead
+  EXPECT_DOUBLE_EQ(f[3], -100.0);
+  EXPECT_NEAR(t.tension(x, 0), 100.0, 1e-12);
+  // 13 monomers, compressed: l0 = 35.1 nm at l = 30 nm: U = 50 * 5.1^2.
+  const Network net2 = single_cylinder({100, 100, 100}, {100, 130, 100}, 13);
+  FilamentStretching t2(net2, p);
+  EXPECT_NEAR(t2.energy(net2.positions()), 0.5 * 100.0 * 5.1 * 5.1, 1e-9);
+}
+
+TEST(FilamentBending, ReferenceEnergies) {
+  MechanicsParams p;
+  Network net;
+  net.box = {kBox, kBox, kBox};
+  // Right angle: eps (1 - cos 90) = eps.
+  net.filaments.push_back({{{100, 100, 100}, {154, 100, 100}, {154, 154, 100}}, {20, 20}});
+  // 60-degree deflection: eps (1 - 1/2); straight: 0.
+  const double c = std::cos(std::numbers::pi / 3), s = std::sin(std::numbers::pi / 3);
+  net.filaments.push_back({{{100, 300, 100}, {154, 300, 100}, {154 + 54 * c, 300 + 54 * s, 100}}, {20, 20}});
+  net.filaments.push_back({{{100, 500, 100}, {154, 500, 100}, {208, 500, 100}}, {20, 20}});
+  FilamentBending t(net, p);
+  const auto x = net.positions();
+  ASSERT_EQ(t.num_elements(), 3u);
+  EXPECT_NEAR(t.element_energy(x, 0), 1344.0, 1e-9);
+  EXPECT_NEAR(t.element_energy(x, 1), 672.0, 1e-9);
+  EXPECT_NEAR(t.element_energy(x, 2), 0.0, 1e-12);
+}
+
+TEST(LinkerAndMotorStretching, ReferenceEnergies) {
+  MechanicsParams p;
+  Network net;
+  net.box = {kBox, kBox, kBox};
+  net.filaments.push_back({{{100, 100, 100}, {154, 100, 100}}, {20}});
+  net.filaments.push_back({{{100, 140, 100}, {154, 140, 100}}, {20}});
+  // Sites at x = 100 + 0.25*54 on both: l = 40; linker l0 = 35: U = 1/2 * 8 * 25 = 100.
+  net.linkers.push_back({{0, 0, 0.25}, {1, 0, 0.25}, 35.0});
+  // Motor: k = 2.5 * 6.3 = 15.75, l = 40, l0 = 38: U = 1/2 * 15.75 * 4 = 31.5.
+  net.motors.push_back({{0, 0, 0.25}, {1, 0, 0.25}, 38.0, 20, 6.3});
+  const auto x = net.positions();
+  LinkerStretching lk(net, p);
+  MotorStretching mt(net, p);
+  EXPECT_NEAR(lk.energy(x), 100.0, 1e-10);
+  EXPECT_NEAR(mt.energy(x), 31.5, 1e-10);
+  EXPECT_NEAR(lk.tension(x, 0), 8.0 * 5.0, 1e-10);
+  // The linker force (40 pN along y) is split 3/4 : 1/4 between the cylinder's beads.
+  std::vector<double> f(x.size(), 0.0);
+  lk.add_forces(x, f);
+  EXPECT_NEAR(f[1], 0.75 * 40.0, 1e-10);
+  EXPECT_NEAR(f[4], 0.25 * 40.0, 1e-10);
+  EXPECT_NEAR(f[7], -0.75 * 40.0, 1e-10);
+  EXPECT_NEAR(f[10], -0.25 * 40.0, 1e-10);
+}
+
+TEST(BoundaryRepulsion, ReferenceEnergy) {
+  MechanicsParams p;
+  const Network net = single_cylinder({10, 500, 997}, {60, 500, 997}, 19);
+  BoundaryRepulsion t(net, p);
+  const auto x = net.positions();
+  const double lam = 2.7, eps = 41.0;
+  auto wall = [&](double d) { return eps * std::exp(-d / lam); };
+  const double b0 = wall(10) + wall(990) + 2 * wall(500) + wall(997) + wall(3);
+  EXPECT_NEAR(t.element_energy(x, 0), b0, 1e-12 * b0);
+  std::vector<double> f(x.size(), 0.0);
+  t.add_forces(x, f);
+  EXPECT_NEAR(f[2], -(wall(3) - wall(997)) / lam, 1e-12);  // pushed away from the z = L wall
+}
+
+TEST(AllTerms, FiniteDifferenceForcesOnRandomConfigurations) {
+  MechanicsParams p;
+  std::mt19937_64 rng(12345);
+  for (int trial = 0; trial < 5; ++trial) {
+    Network net = random_small_network(rng);
+    // Push one bead near a wall so that the boundary term is exercised.
+    net.filaments[0].beads[0] = {6.0 + trial, 420.0, 500.0};
+    auto terms = all_terms(net, p);
+    const auto x = net.positions();
+    for (auto& t : terms) {
+      t->update(x);
+      if (t->num_elements() == 0) continue;
+      std::vector<double> f(x.size(), 0.0);
+      t->add_forces(x, f);
+      const auto fd = fd_forces(*t, x, 1e-4);
+      const double scale = max_abs(f);
+      ASSERT_GT(scale, 0.0) << t->name();
+      EXPECT_LT(max_abs_diff(f, fd) / scale, 1e-6) << t->name() << " trial " << trial;
+    }
+  }
+}
+
+TEST(AllTerms, OneElementMatchesBulk) {
+  MechanicsParams p;
+  std::mt19937_64 rng(7);
+  const Network net = random_small_network(rng);
+  auto terms = all_terms(net, p);
+  const auto x = net.positions();
+  for (auto& t : terms) {
+    t->update(x);
+    std::vector<double> fb(x.size(), 0.0), fe(x.size(), 0.0);
+    const double ub = t->add_forces(x, fb);
+    double ue = 0.0, ue2 = 0.0;
+    for (std::size_t e = 0; e < t->num_elements(); ++e) {
+      ue += t->add_element_forces(x, e, fe);
+      ue2 += t->element_energy(x, e);
+      // An element's forces touch only the beads it says it couples.
+      std::vector<double> g(x.size(), 0.0);
+      t->add_element_forces(x, e, g);
+      std::vector<char> coupled(x.size() / 3, 0);
+      for (auto b : t->element_beads(e).beads()) coupled[b] = 1;
+      for (std::size_t i = 0; i < g.size(); ++i)
+        if (!coupled[i / 3]) {
+          EXPECT_EQ(g[i], 0.0) << t->name() << " element " << e;
+        }
+    }
+    EXPECT_NEAR(ub, ue, 1e-12 * std::max(1.0, std::abs(ub))) << t->name();
+    EXPECT_NEAR(ub, t->energy(x), 1e-12 * std::max(1.0, std::abs(ub))) << t->name();
+    EXPECT_NEAR(ub, ue2, 1e-12 * std::max(1.0, std::abs(ub))) << t->name();
+    EXPECT_LT(max_abs_diff(fb, fe), 1e-12 * std::max(1.0, max_abs(fb))) << t->name();
+  }
+}
+
+TEST(AllTerms, TranslationInvarianceAwayFromWalls) {
+  MechanicsParams p;
+  std::mt19937_64 rng(99);
+  const Network net = random_small_network(rng);
+  auto terms = all_terms(net, p);
+  auto x = net.positions();
+  auto y = x;
+  const Vec3 shift{37.25, -41.5, 12.125};
+  for (std::size_t i = 0; i < y.size(); i += 3) {
+    y[i] += shift.x;
+    y[i + 1] += shift.y;
+    y[i + 2] += shift.z;
+  }
+  for (auto& t : terms) {
+    if (t->name() == "boundary") continue;  // the walls break translation invariance by design
+    t->update(x);
+    std::vector<double> fx(x.size(), 0.0), fy(x.size(), 0.0);
+    const double ux = t->add_forces(x, fx);
+    t->update(y);
+    const double uy = t->add_forces(y, fy);
+    EXPECT_NEAR(ux, uy, 1e-10 * std::max(1.0, std::abs(ux))) << t->name();
+    EXPECT_LT(max_abs_diff(fx, fy), 1e-9 * std::max(1.0, max_abs(fx))) << t->name();
+    // Internal forces sum to zero.
+    Vec3 sum;
+    for (std::size_t i = 0; i < fx.size(); i += 3) sum += Vec3{fx[i], fx[i + 1], fx[i + 2]};
+    EXPECT_LT(norm(sum), 1e-9 * std::max(1.0, max_abs(fx))) << t->name();
+  }
+}
+
+TEST(AllTerms, ZeroConstantDisablesTerm) {
+  MechanicsParams p;
+  p.filament_stretching_k = 0.0;
+  p.filament_bending_eps = 0.0;
+  p.linker_stretching_k = 0.0;
+  p.motor_head_stretching_k = 0.0;
+  p.excluded_volume_k = 0.0;
+  p.boundary_eps = 0.0;
+  std::mt19937_64 rng(3);
+  const Network net = random_small_network(rng);
+  const auto x = net.positions();
+  for (auto& t : all_terms(net, p)) {
+    t->update(x);
+    EXPECT_EQ(t->num_elements(), 0u) << t->name();
+    EXPECT_EQ(t->energy(x), 0.0) << t->name();
+  }
+}
