@@ -77,7 +77,8 @@ double ForceField::energy_and_forces(std::span<const double> x, std::span<double
         for (std::size_t e = 0; e < t->num_elements(); ++e) {
           t->add_element_forces(x, e, g);
           bool bad = false;
-          for (auto b : t->element_beads(e).beads())
+          const ElementBeads eb = t->element_beads(e);
+          for (auto b : eb.beads())
             for (int d = 0; d < 3; ++d) {
               bad = bad || !std::isfinite(g[3 * b + d]);
               g[3 * b + d] = 0.0;

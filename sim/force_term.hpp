@@ -22,7 +22,9 @@ namespace cytoquake::sim {
 struct ElementBeads {
   std::array<std::uint32_t, 4> index{};
   std::uint32_t count = 0;
-  std::span<const std::uint32_t> beads() const { return {index.data(), count}; }
+  std::span<const std::uint32_t> beads() const& { return {index.data(), count}; }
+  // A span into a temporary would dangle (e.g. `for (auto b : t.element_beads(e).beads())`).
+  std::span<const std::uint32_t> beads() const&& = delete;
 };
 
 class ForceTerm {

@@ -190,7 +190,8 @@ TEST(AllTerms, OneElementMatchesBulk) {
       std::vector<double> g(x.size(), 0.0);
       t->add_element_forces(x, e, g);
       std::vector<char> coupled(x.size() / 3, 0);
-      for (auto b : t->element_beads(e).beads()) coupled[b] = 1;
+      const ElementBeads eb = t->element_beads(e);
+      for (auto b : eb.beads()) coupled[b] = 1;
       for (std::size_t i = 0; i < g.size(); ++i)
         if (!coupled[i / 3]) {
           EXPECT_EQ(g[i], 0.0) << t->name() << " element " << e;

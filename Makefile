@@ -1,0 +1,40 @@
+# The two commands of the README do all set-up: `make demo` and `make test`.
+BUILD ?= build
+SANITIZE_BUILD ?= build-sanitize
+JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+CYTOQUAKE = $(BUILD)/apps/cytoquake
+
+.PHONY: all deps build test demo sanitize bench clean
+
+all: build
+
+deps:
+	bash scripts/install-deps.sh
+
+$(BUILD)/CMakeCache.txt: | deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+
+build: deps $(BUILD)/CMakeCache.txt
+	cmake --build $(BUILD) -j $(JOBS)
+
+test: build
+	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+
+demo: build
+	@mkdir -p $(BUILD)/demo
+	$(CYTOQUAKE) minimize data/networks/network50.json --out $(BUILD)/demo/network50.min.json --force
+
+# AddressSanitizer + UndefinedBehaviorSanitizer build of everything, then the full suite.
+# LeakSanitizer is off: OpenMPI and PETSc keep allocations alive until exit by design.
+sanitize: deps
+	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCYTOQUAKE_SANITIZE=ON -DCYTOQUAKE_BUILD_BENCH=OFF
+	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
+	ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  ctest --test-dir $(SANITIZE_BUILD) --output-on-failure -j $(JOBS)
+
+# Google Benchmark programs (not part of `make test`); figures go to docs/performance.md.
+bench: build
+	$(BUILD)/bench/bench_mechanics --benchmark_counters_tabular=true
+
+clean:
+	rm -rf $(BUILD) $(SANITIZE_BUILD)

@@ -1,0 +1,79 @@
+// Mechanics benchmarks: one force evaluation and one full minimisation (to F_T = 1 pN) on
+// the bundled 50-filament network and on a network ten times larger at the same density
+// (500 filaments in a box of 10^(1/3) um per side, generated with a fixed seed).
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <random>
+
+#include "io/network_json.hpp"
+#include "sim/force_field.hpp"
+#include "sim/minimizer.hpp"
+#include "sim/network_builder.hpp"
+
+using namespace cytoquake;
+
+namespace {
+
+constexpr std::uint64_t kLargeSeed = 2026;
+
+const sim::Network& network(int scale) {
+  static const sim::Network small =
+      io::read_network(std::string(CYTOQUAKE_DATA_DIR) + "/networks/network50.json", {}).network;
+  static const sim::Network large = [] {
+    sim::RandomNetworkSpec spec;
+    const double side = 1000.0 * std::cbrt(10.0);
+    spec.box = {side, side, side};
+    spec.filaments = 500;
+    spec.linkers = 600;
+    spec.motors = 100;
+    std::mt19937_64 rng(kLargeSeed);
+    return sim::random_network(spec, {}, rng);
+  }();
+  return scale == 1 ? small : large;
+}
+
+void BM_ForceEvaluation(benchmark::State& state) {
+  const sim::Network& net = network(static_cast<int>(state.range(0)));
+  sim::ForceField ff(net, {});
+  const auto x = net.positions();
+  std::vector<double> f(x.size());
+  for (auto _ : state) benchmark::DoNotOptimize(ff.energy_and_forces(x, f));
+  const double beads = static_cast<double>(net.num_beads());
+  state.counters["beads"] = beads;
+  state.counters["ns_per_bead"] =
+      benchmark::Counter(beads * static_cast<double>(state.iterations()) * 1e-9,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+void BM_Minimization(benchmark::State& state) {
+  const sim::Network& net = network(static_cast<int>(state.range(0)));
+  sim::ForceField ff(net, {});
+  sim::MinimizeResult res;
+  for (auto _ : state) {
+    auto x = net.positions();
+    res = sim::minimize_cg(
+        [&ff](std::span<const double> xs, std::span<double> g) {
+          const double u = ff.energy_and_forces(xs, g);
+          for (double& v : g) v = -v;
+          return u;
+        },
+        std::span<double>(x), sim::MinimizerParams{});
+    benchmark::DoNotOptimize(x.data());
+  }
+  const double beads = static_cast<double>(net.num_beads());
+  state.counters["beads"] = beads;
+  state.counters["iterations"] = static_cast<double>(res.iterations);
+  state.counters["evaluations"] = static_cast<double>(res.evaluations);
+  state.counters["converged"] = res.reason == sim::StopReason::ForceTolerance ? 1.0 : 0.0;
+  state.counters["ns_per_bead"] =
+      benchmark::Counter(beads * static_cast<double>(state.iterations()) * 1e-9,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+}  // namespace
+
+BENCHMARK(BM_ForceEvaluation)->Arg(1)->Arg(10)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Minimization)->Arg(1)->Arg(10)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+BENCHMARK_MAIN();
