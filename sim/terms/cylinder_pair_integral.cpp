@@ -66,6 +66,10 @@ constexpr double kCollinearRatio = 1e-12;
 // Below this |y| the Taylor series of y - sin y is used (it converges to round-off with 11 terms).
 constexpr double kSeriesLimit = 1.5;
 constexpr int kMaxPanels = 256;
+// Geometric pre-partition of the outer interval (see adaptive()).
+constexpr double kPanelDistanceRatio = 1.0;
+constexpr int kMaxInitialPanels = 64;
+constexpr double kMinInitialPanel = 1.0 / 4096.0;
 
 // y - sin(y) - y^3/6 as a series in y (exact to round-off for |y| < kSeriesLimit).
 double p5_series(double y) {
@@ -289,8 +293,27 @@ std::array<double, N> adaptive(const Vec3& P, const Vec3& a, const Vec3& b, int&
   const double L = norm(a);
   const Vec3 Pxa = cross(P, a), bxa = cross(b, a);
   std::array<Panel<N>, kMaxPanels> panels;
-  int n = 1;
-  gk21<N>(0.0, 1.0, P, a, b, L, Pxa, bxa, panels[0]);
+  // Initial partition of [0, 1] in t, from geometry alone: the integrand's complex
+  // singularities in t lie at (distance of r_j(t) from cylinder i) / |b| from the real
+  // axis, so on a panel whose sub-cylinder stays at least kPanelDistanceRatio panel
+  // lengths from cylinder i, the 10-point Gauss error is ~ 4.24^-20 and the panel passes
+  // at once. Refining up front avoids evaluating parent panels that would be bisected.
+  const double Lb = norm(b);
+  std::array<std::pair<double, double>, kMaxInitialPanels> stack;
+  int top = 0, n = 0;
+  stack[top++] = {0.0, 1.0};
+  while (top > 0) {
+    const auto [lo, hi] = stack[--top];
+    const double w = hi - lo;
+    const bool far = segment_distance(P, a, lo * b, w * b) >= kPanelDistanceRatio * Lb * w;
+    if (far || n + top + 2 > kMaxInitialPanels || w < kMinInitialPanel) {
+      gk21<N>(lo, hi, P, a, b, L, Pxa, bxa, panels[n++]);
+    } else {
+      const double mid = 0.5 * (lo + hi);
+      stack[top++] = {mid, hi};
+      stack[top++] = {lo, mid};
+    }
+  }
   std::array<double, N> total{};
   for (;;) {
     std::array<double, N> err{};
