@@ -46,6 +46,19 @@ void BM_ForceEvaluation(benchmark::State& state) {
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
+// One term's forces alone (element lists prepared once), to show where the time goes.
+void BM_TermForces(benchmark::State& state) {
+  const sim::Network& net = network(1);
+  sim::ForceField ff(net, {});
+  const auto x = net.positions();
+  ff.update(x);
+  const sim::ForceTerm& term = *ff.terms()[static_cast<std::size_t>(state.range(0))];
+  std::vector<double> f(x.size());
+  for (auto _ : state) benchmark::DoNotOptimize(term.add_forces(x, f));
+  state.SetLabel(std::string(term.name()));
+  state.counters["elements"] = static_cast<double>(term.num_elements());
+}
+
 void BM_Minimization(benchmark::State& state) {
   const sim::Network& net = network(static_cast<int>(state.range(0)));
   sim::ForceField ff(net, {});
@@ -74,6 +87,7 @@ void BM_Minimization(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_ForceEvaluation)->Arg(1)->Arg(10)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TermForces)->DenseRange(0, 5)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Minimization)->Arg(1)->Arg(10)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 BENCHMARK_MAIN();
