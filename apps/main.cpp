@@ -79,8 +79,7 @@ int cmd_energy(const std::string& net_path, const std::string& cfg_path, bool as
   const auto x = doc.network.positions();
   const EnergyReport r = evaluate(ff, x);
   if (as_json) {
-    std::cout << json{{"total_pN_nm", r.total}, {"terms", terms_json(r)}, {"max_force_pN", r.max_force}}.dump()
-              << "\n";
+    std::cout << json{{"total_pN_nm", r.total}, {"terms", terms_json(r)}, {"max_force_pN", r.max_force}}.dump() << "\n";
   } else {
     const auto& n = doc.network;
     std::cout << net_path << ": " << n.filaments.size() << " filaments, " << n.num_beads() << " beads, "
@@ -101,12 +100,7 @@ int cmd_minimize(const std::string& net_path, const std::string& out, const std:
   sim::ForceField ff(doc.network, cfg.mechanics);
   auto x = doc.network.positions();
   const EnergyReport before = evaluate(ff, x);
-  auto objective = [&ff](std::span<const double> xs, std::span<double> g) {
-    const double u = ff.energy_and_forces(xs, g);
-    for (double& v : g) v = -v;
-    return u;
-  };
-  const sim::MinimizeResult res = sim::minimize_cg(objective, x, cfg.minimizer);
+  const sim::MinimizeResult res = sim::minimize_cg(sim::EnergyObjective(ff), x, cfg.minimizer);
   const EnergyReport after = evaluate(ff, x);
   doc.network.set_positions(x);
   doc.meta["minimize"] = {{"stop_reason", std::string(sim::to_string(res.reason))},

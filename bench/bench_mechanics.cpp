@@ -41,9 +41,8 @@ void BM_ForceEvaluation(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(ff.energy_and_forces(x, f));
   const double beads = static_cast<double>(net.num_beads());
   state.counters["beads"] = beads;
-  state.counters["ns_per_bead"] =
-      benchmark::Counter(beads * static_cast<double>(state.iterations()) * 1e-9,
-                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_bead"] = benchmark::Counter(beads * static_cast<double>(state.iterations()) * 1e-9,
+                                                     benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 // One term's forces alone (element lists prepared once), to show where the time goes.
@@ -65,13 +64,7 @@ void BM_Minimization(benchmark::State& state) {
   sim::MinimizeResult res;
   for (auto _ : state) {
     auto x = net.positions();
-    res = sim::minimize_cg(
-        [&ff](std::span<const double> xs, std::span<double> g) {
-          const double u = ff.energy_and_forces(xs, g);
-          for (double& v : g) v = -v;
-          return u;
-        },
-        std::span<double>(x), sim::MinimizerParams{});
+    res = sim::minimize_cg(sim::EnergyObjective(ff), std::span<double>(x), sim::MinimizerParams{});
     benchmark::DoNotOptimize(x.data());
   }
   const double beads = static_cast<double>(net.num_beads());
@@ -79,9 +72,8 @@ void BM_Minimization(benchmark::State& state) {
   state.counters["iterations"] = static_cast<double>(res.iterations);
   state.counters["evaluations"] = static_cast<double>(res.evaluations);
   state.counters["converged"] = res.reason == sim::StopReason::ForceTolerance ? 1.0 : 0.0;
-  state.counters["ns_per_bead"] =
-      benchmark::Counter(beads * static_cast<double>(state.iterations()) * 1e-9,
-                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_bead"] = benchmark::Counter(beads * static_cast<double>(state.iterations()) * 1e-9,
+                                                     benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 }  // namespace

@@ -23,8 +23,8 @@ std::string at(const std::string& source, const toml::source_region& r) {
 }
 
 template <class P>
-void read_section(const toml::table& tbl, const std::string& section, P& p,
-                  std::span<const sim::ParamField<P>> fields, const std::string& source) {
+void read_section(const toml::table& tbl, const std::string& section, P& p, std::span<const sim::ParamField<P>> fields,
+                  const std::string& source) {
   for (const auto& [key, node] : tbl) {
     const std::string k(key.str());
     const sim::ParamField<P>* field = nullptr;
@@ -40,17 +40,18 @@ void read_section(const toml::table& tbl, const std::string& section, P& p,
     if (!field->unit.empty()) range.append(" ").append(field->unit);
     double value = 0.0;
     if (auto* m = std::get_if<double P::*>(&field->member)) {
-      if (auto v = node.as_floating_point()) value = v->get();
-      else if (auto i = node.as_integer()) value = static_cast<double>(i->get());
-      else throw FormatError(where + ": must be a number in " + range + ", found " + type_name(node));
+      if (auto v = node.as_floating_point())
+        value = v->get();
+      else if (auto i = node.as_integer())
+        value = static_cast<double>(i->get());
+      else
+        throw FormatError(where + ": must be a number in " + range + ", found " + type_name(node));
       if (!field->range.contains(value))
         throw FormatError(where + " = " + std::to_string(value) + " is outside its valid range " + range);
-      p.**m = value;
+      p.** m = value;
     } else {
       auto* i = node.as_integer();
-      if (!i)
-        throw FormatError(where + ": must be an integer in " + range + ", found " +
-                          type_name(node));
+      if (!i) throw FormatError(where + ": must be an integer in " + range + ", found " + type_name(node));
       if (!field->range.contains(static_cast<double>(i->get())))
         throw FormatError(where + " = " + std::to_string(i->get()) + " is outside its valid range " + range);
       p.*std::get<std::int64_t P::*>(field->member) = i->get();

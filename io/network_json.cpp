@@ -77,8 +77,7 @@ class Reader {
 
 }  // namespace
 
-NetworkDocument parse_network(const std::string& text, const sim::MechanicsParams& params,
-                              const std::string& source) {
+NetworkDocument parse_network(const std::string& text, const sim::MechanicsParams& params, const std::string& source) {
   const Reader r(source);
   json j;
   try {
@@ -114,7 +113,8 @@ NetworkDocument parse_network(const std::string& text, const sim::MechanicsParam
         const double l = sim::norm(fil.beads[c + 1] - fil.beads[c]);
         const auto m = static_cast<std::int64_t>(std::llround(l / params.monomer_length));
         if (m < 1 || m > params.cylinder_monomers)
-          r.fail(where, "cylinder " + std::to_string(c) + " is " + std::to_string(l) + " nm long, " + std::to_string(m) +
+          r.fail(where, "cylinder " + std::to_string(c) + " is " + std::to_string(l) + " nm long, " +
+                            std::to_string(m) +
                             " monomers when rounded; without cylinder_monomers that must lie in [1, " +
                             std::to_string(params.cylinder_monomers) + "]");
         fil.cylinder_monomers.push_back(m);

@@ -16,8 +16,7 @@ struct NetworkDocument {
 /// Parses and validates a network document. `source` names the input in error messages.
 /// Absent `cylinder_monomers`: every cylinder's rest length is its bead distance rounded to
 /// whole monomers. Throws FormatError naming the file and the element.
-NetworkDocument parse_network(const std::string& text, const sim::MechanicsParams& params,
-                              const std::string& source);
+NetworkDocument parse_network(const std::string& text, const sim::MechanicsParams& params, const std::string& source);
 NetworkDocument read_network(const std::string& path, const sim::MechanicsParams& params);
 
 /// Serialises with full double precision (every number round-trips exactly).

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "sim/terms/boundary_repulsion.hpp"
@@ -101,6 +102,16 @@ std::vector<TermEnergy> ForceField::energy_by_term(std::span<const double> x) {
     out.push_back({std::string(t->name()), ut});
   }
   return out;
+}
+
+double EnergyObjective::operator()(std::span<const double> x, std::span<double> grad) const {
+  try {
+    const double u = ff_->energy_and_forces(x, grad);
+    for (double& v : grad) v = -v;
+    return u;
+  } catch (const NonFiniteEnergy&) {
+    return std::numeric_limits<double>::infinity();
+  }
 }
 
 double max_bead_norm(std::span<const double> f) {

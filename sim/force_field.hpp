@@ -57,6 +57,19 @@ class ForceField {
   std::vector<std::unique_ptr<ForceTerm>> terms_;
 };
 
+/// The force field as a minimiser objective: value = energy, gradient = -forces. A trial
+/// configuration with a non-finite energy (cylinders driven through each other by a long
+/// trial step) is reported as +inf, so that the line search backs off instead of aborting;
+/// check the starting configuration with ForceField::energy first to get the named error.
+class EnergyObjective {
+ public:
+  explicit EnergyObjective(ForceField& ff) : ff_(&ff) {}
+  double operator()(std::span<const double> x, std::span<double> grad) const;
+
+ private:
+  ForceField* ff_;
+};
+
 /// Largest Euclidean norm of a bead's 3-vector in f (pN for forces).
 double max_bead_norm(std::span<const double> f);
 

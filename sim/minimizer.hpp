@@ -21,6 +21,7 @@
 #include <functional>
 #include <limits>
 #include <span>
+#include <stdexcept>
 #include <string_view>
 #include <vector>
 
@@ -37,7 +38,7 @@ struct MinimizeResult {
   std::int64_t evaluations = 0;  ///< objective evaluations
   double initial_value = 0.0;
   double final_value = 0.0;
-  double max_force = 0.0;        ///< largest gradient triple norm at the returned point
+  double max_force = 0.0;  ///< largest gradient triple norm at the returned point
 };
 
 /// double f(std::span<const double> x, std::span<double> grad): returns the value, writes the gradient.
@@ -81,7 +82,7 @@ MinimizeResult minimize_cg(F&& f, std::span<double> x, const MinimizerParams& pa
   using detail::dotp;
   constexpr double c1 = 1e-4, c2 = 0.1;
   constexpr double kPowell = 0.1;
-  constexpr double kExpand = 2.0;       // bracketing growth factor
+  constexpr double kExpand = 2.0;  // bracketing growth factor
   constexpr int kMaxBracket = 60;
   constexpr int kMaxZoom = 60;
   constexpr double kEps = std::numeric_limits<double>::epsilon();
@@ -91,6 +92,7 @@ MinimizeResult minimize_cg(F&& f, std::span<double> x, const MinimizerParams& pa
   MinimizeResult res;
   double fx = f(std::span<const double>(x), std::span<double>(g));
   ++res.evaluations;
+  if (!std::isfinite(fx)) throw std::invalid_argument("minimize_cg: the objective is not finite at the start");
   res.initial_value = fx;
   double fmax = detail::max_triple_norm(g);
   for (std::size_t i = 0; i < n; ++i) d[i] = -g[i];
@@ -122,78 +124,74 @@ MinimizeResult minimize_cg(F&& f, std::span<double> x, const MinimizerParams& pa
     for (double v : x) xmax = std::max(xmax, std::abs(v));
     const double alpha_min = kEps * std::max(xmax, 1.0) / dmax;
 
-    // Strong Wolfe line search. `lo` always satisfies sufficient decrease (or is 0).
-    bool found = false;
-    double lo = 0.0, flo = fx, slo = slope0;
-    double hi = 0.0, fhi = 0.0, shi = 0.0;
-    bool bracketed = false;
-    double best_alpha = 0.0, best_f = fx;  // best Armijo point seen
+    // Strong Wolfe line search. `lo` always satisfies sufficient decrease (or is alpha = 0).
+    struct Trial {
+      double alpha, value, slope;
+    };
+    Trial lo{0.0, fx, slope0}, hi{0.0, 0.0, 0.0};
+    bool found = false, bracketed = false;
+    double best_alpha = 0.0, best_f = fx;  // best sufficient-decrease point seen
     std::vector<double> best_x, best_g;
-    auto remember = [&](double a, double v) {
-      if (v < best_f) {
-        best_f = v;
-        best_alpha = a;
+    // Evaluates phi at a; a non-finite value (e.g. overlapping cylinders) counts as too high.
+    auto trial = [&](double a) {
+      double slope = 0.0;
+      const double v = phi(a, slope);
+      if (!std::isfinite(v) || !std::isfinite(slope)) return Trial{a, std::numeric_limits<double>::max(), 0.0};
+      return Trial{a, v, slope};
+    };
+    auto sufficient = [&](const Trial& t) { return t.value <= fx + c1 * t.alpha * slope0 && t.value < lo.value; };
+    auto remember = [&](const Trial& t) {
+      if (t.value < best_f) {
+        best_f = t.value;
+        best_alpha = t.alpha;
         best_x = xt;
         best_g = gt;
       }
     };
-    double cur_slope = 0.0;
-    for (int it = 0; it < kMaxBracket && !found && !bracketed; ++it) {
-      const double v = phi(alpha, cur_slope);
-      if (!std::isfinite(v) || v > fx + c1 * alpha * slope0 || (it > 0 && v >= flo)) {
-        hi = alpha;
-        fhi = std::isfinite(v) ? v : std::numeric_limits<double>::max();
-        shi = std::isfinite(cur_slope) ? cur_slope : 0.0;
+    auto curvature_ok = [&](const Trial& t) { return std::abs(t.slope) <= -c2 * slope0; };
+    // Bracketing phase (N&W Algorithm 3.5).
+    for (int it = 0; it < kMaxBracket; ++it) {
+      const Trial t = trial(alpha);
+      if (!sufficient(t)) {
+        hi = t;
         bracketed = true;
         break;
       }
-      remember(alpha, v);
-      if (std::abs(cur_slope) <= -c2 * slope0) {
+      remember(t);
+      if (curvature_ok(t)) {
         found = true;
         break;
       }
-      if (cur_slope >= 0.0) {
+      if (t.slope >= 0.0) {
         hi = lo;
-        fhi = flo;
-        shi = slo;
-        lo = alpha;
-        flo = v;
-        slo = cur_slope;
+        lo = t;
         bracketed = true;
         break;
       }
-      lo = alpha;
-      flo = v;
-      slo = cur_slope;
+      lo = t;
       alpha *= kExpand;
     }
+    // Zoom phase (N&W Algorithm 3.6) with safeguarded cubic interpolation.
     if (!found && bracketed) {
       for (int it = 0; it < kMaxZoom; ++it) {
-        const double width = std::abs(hi - lo);
+        const double width = std::abs(hi.alpha - lo.alpha);
         if (width < alpha_min) break;
-        double a = detail::cubic_min(lo, flo, slo, hi, fhi, shi);
-        const double a_lo = std::min(lo, hi) + 0.1 * width, a_hi = std::max(lo, hi) - 0.1 * width;
-        if (!std::isfinite(a) || a < a_lo || a > a_hi) a = 0.5 * (lo + hi);
-        const double v = phi(a, cur_slope);
-        if (!std::isfinite(v) || v > fx + c1 * a * slope0 || v >= flo) {
-          hi = a;
-          fhi = std::isfinite(v) ? v : std::numeric_limits<double>::max();
-          shi = std::isfinite(cur_slope) ? cur_slope : 0.0;
+        double a = detail::cubic_min(lo.alpha, lo.value, lo.slope, hi.alpha, hi.value, hi.slope);
+        const double a_lo = std::min(lo.alpha, hi.alpha) + 0.1 * width;
+        const double a_hi = std::max(lo.alpha, hi.alpha) - 0.1 * width;
+        if (!std::isfinite(a) || a < a_lo || a > a_hi) a = 0.5 * (lo.alpha + hi.alpha);
+        const Trial t = trial(a);
+        if (!sufficient(t)) {
+          hi = t;
           continue;
         }
-        remember(a, v);
-        if (std::abs(cur_slope) <= -c2 * slope0) {
+        remember(t);
+        if (curvature_ok(t)) {
           found = true;
           break;
         }
-        if (cur_slope * (hi - lo) >= 0.0) {
-          hi = lo;
-          fhi = flo;
-          shi = slo;
-        }
-        lo = a;
-        flo = v;
-        slo = cur_slope;
+        if (t.slope * (hi.alpha - lo.alpha) >= 0.0) hi = lo;
+        lo = t;
       }
     }
     if (!found && best_alpha > 0.0) found = true;  // curvature condition unmet, decrease achieved

@@ -83,8 +83,8 @@ void Network::validate(const MechanicsParams& params) const {
       for (int d = 0; d < 3; ++d)
         if (p[d] < 0.0 || p[d] > box[d])
           throw NetworkError(bw + " = (" + fmt(p.x) + ", " + fmt(p.y) + ", " + fmt(p.z) +
-                             ") lies outside the box [0, " + fmt(box[0]) + "] x [0, " + fmt(box[1]) +
-                             "] x [0, " + fmt(box[2]) + "]");
+                             ") lies outside the box [0, " + fmt(box[0]) + "] x [0, " + fmt(box[1]) + "] x [0, " +
+                             fmt(box[2]) + "]");
     }
     if (f.cylinder_monomers.size() != f.num_cylinders())
       throw NetworkError(where + ".cylinder_monomers has " + std::to_string(f.cylinder_monomers.size()) +
@@ -113,8 +113,8 @@ void Network::validate(const MechanicsParams& params) const {
     if (m.heads_total < 1)
       throw NetworkError(where + ".heads_total = " + std::to_string(m.heads_total) + " must be >= 1");
     if (!(m.heads_bound >= 0.0 && m.heads_bound <= static_cast<double>(m.heads_total)))
-      throw NetworkError(where + ".heads_bound = " + fmt(m.heads_bound) + " is outside [0, heads_total = " +
-                         std::to_string(m.heads_total) + "]");
+      throw NetworkError(where + ".heads_bound = " + fmt(m.heads_bound) +
+                         " is outside [0, heads_total = " + std::to_string(m.heads_total) + "]");
   }
 }
 

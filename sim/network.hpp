@@ -24,7 +24,7 @@ struct BindingSite {
 };
 
 struct Filament {
-  std::vector<Vec3> beads;                ///< nm, minus end first
+  std::vector<Vec3> beads;                      ///< nm, minus end first
   std::vector<std::int64_t> cylinder_monomers;  ///< one per cylinder; rest length = monomers * monomer_length
   std::size_t num_cylinders() const { return beads.empty() ? 0 : beads.size() - 1; }
   friend bool operator==(const Filament&, const Filament&) = default;
@@ -40,9 +40,9 @@ struct Linker {
 /// NMIIA minifilament: 1/2 K_head N_bound (l - l0)^2.
 struct Motor {
   BindingSite a, b;
-  double rest_length = 0.0;     ///< nm
-  std::int64_t heads_total = 0; ///< N_total
-  double heads_bound = 0.0;     ///< N_bound, real-valued (parallel cluster model)
+  double rest_length = 0.0;      ///< nm
+  std::int64_t heads_total = 0;  ///< N_total
+  double heads_bound = 0.0;      ///< N_bound, real-valued (parallel cluster model)
   friend bool operator==(const Motor&, const Motor&) = default;
 };
 

@@ -70,8 +70,8 @@ void bind_pairs(const Network& net, std::int64_t per_cylinder, std::size_t count
     if (cand.empty()) continue;
     const std::size_t j = cand[std::uniform_int_distribution<std::size_t>(0, cand.size() - 1)(rng)];
     used[i] = used[j] = 1;
-    add(BindingSite{s[i].filament, s[i].cylinder, s[i].position}, BindingSite{s[j].filament, s[j].cylinder, s[j].position},
-        norm(s[j].r - s[i].r));
+    add(BindingSite{s[i].filament, s[i].cylinder, s[i].position},
+        BindingSite{s[j].filament, s[j].cylinder, s[j].position}, norm(s[j].r - s[i].r));
     ++placed;
   }
 }

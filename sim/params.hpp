@@ -13,17 +13,18 @@ namespace cytoquake::sim {
 inline constexpr double kDefaultKT = 4.1;
 
 struct MechanicsParams {
-  double filament_stretching_k = 100.0;     ///< pN/nm, per cylinder (not scaled by rest length)
-  double filament_bending_eps = 1344.0;     ///< pN nm, per pair of adjacent cylinders
-  double linker_stretching_k = 8.0;         ///< pN/nm, alpha-actinin
-  double motor_head_stretching_k = 2.5;     ///< pN/nm per bound NMIIA head
-  double excluded_volume_k = 1.0e5;         ///< pN nm^5 (s, t dimensionless in the double integral)
-  double excluded_volume_cutoff = 50.0;     ///< nm, minimum segment-segment distance below which a pair interacts (docs/model.md)
-  double boundary_eps = 41.0;               ///< pN nm, per bead per wall
-  double boundary_screening_length = 2.7;   ///< nm
-  double monomer_length = 2.7;              ///< nm per actin monomer
-  std::int64_t cylinder_monomers = 20;      ///< monomers in a full cylinder
-  double kT = kDefaultKT;                   ///< pN nm
+  double filament_stretching_k = 100.0;  ///< pN/nm, per cylinder (not scaled by rest length)
+  double filament_bending_eps = 1344.0;  ///< pN nm, per pair of adjacent cylinders
+  double linker_stretching_k = 8.0;      ///< pN/nm, alpha-actinin
+  double motor_head_stretching_k = 2.5;  ///< pN/nm per bound NMIIA head
+  double excluded_volume_k = 1.0e5;      ///< pN nm^5 (s, t dimensionless in the double integral)
+  double excluded_volume_cutoff =
+      50.0;                    ///< nm, minimum segment-segment distance below which a pair interacts (docs/model.md)
+  double boundary_eps = 41.0;  ///< pN nm, per bead per wall
+  double boundary_screening_length = 2.7;  ///< nm
+  double monomer_length = 2.7;             ///< nm per actin monomer
+  std::int64_t cylinder_monomers = 20;     ///< monomers in a full cylinder
+  double kT = kDefaultKT;                  ///< pN nm
 
   static std::span<const ParamField<MechanicsParams>> fields();
   /// Throws ParamError naming the first out-of-range field.
@@ -39,9 +40,9 @@ struct MechanicsDerived {
 };
 
 struct MinimizerParams {
-  double force_tolerance = 1.0;             ///< pN; stop when max bead |F| <= this
-  std::int64_t max_iterations = 100000;     ///< conjugate-gradient iterations (line searches)
-  double max_initial_displacement = 1.0;    ///< nm; largest bead move of a line search's first trial step
+  double force_tolerance = 1.0;           ///< pN; stop when max bead |F| <= this
+  std::int64_t max_iterations = 100000;   ///< conjugate-gradient iterations (line searches)
+  double max_initial_displacement = 1.0;  ///< nm; largest bead move of a line search's first trial step
 
   static std::span<const ParamField<MinimizerParams>> fields();
   void validate() const { validate_fields<MinimizerParams>(*this, "minimizer", fields()); }

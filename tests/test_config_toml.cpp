@@ -2,6 +2,7 @@
 
 #include "io/config_toml.hpp"
 #include "io/format_error.hpp"
+#include "test_support.hpp"
 
 using namespace cytoquake::io;
 
@@ -15,9 +16,7 @@ std::string error_of(const std::string& text) {
   return "";
 }
 void expect_error(const std::string& text, std::initializer_list<const char*> fragments) {
-  const std::string msg = error_of(text);
-  ASSERT_FALSE(msg.empty()) << "no error for:\n" << text;
-  for (const char* f : fragments) EXPECT_NE(msg.find(f), std::string::npos) << "'" << f << "' not in: " << msg;
+  cqtest::expect_contains(error_of(text), fragments, text);
 }
 }  // namespace
 
@@ -70,10 +69,8 @@ TEST(ConfigToml, ErrorsNameKeyLineAndRange) {
   expect_error("[mechanics]\nfilament_stretching_k = -1.0\n",
                {"params.toml:2", "mechanics.filament_stretching_k", "[0, inf) pN/nm"});
   expect_error("[mechanics]\n\nkT = 0\n", {"params.toml:3", "mechanics.kT", "(0, inf) pN nm"});
-  expect_error("[mechanics]\nfilament_stretchin_k = 1.0\n",
-               {"params.toml:2", "unknown key", "filament_stretching_k"});
-  expect_error("[mechanics]\nfilament_stretching_k = \"stiff\"\n",
-               {"params.toml:2", "must be a number", "[0, inf)"});
+  expect_error("[mechanics]\nfilament_stretchin_k = 1.0\n", {"params.toml:2", "unknown key", "filament_stretching_k"});
+  expect_error("[mechanics]\nfilament_stretching_k = \"stiff\"\n", {"params.toml:2", "must be a number", "[0, inf)"});
   expect_error("[mechanics]\ncylinder_monomers = 20.0\n", {"params.toml:2", "must be an integer", "[1, 1000]"});
   expect_error("[mechanics]\ncylinder_monomers = 0\n", {"params.toml:2", "cylinder_monomers = 0", "[1, 1000]"});
   expect_error("[minimizer]\nmax_iterations = 0\n", {"params.toml:2", "minimizer.max_iterations"});

@@ -71,8 +71,8 @@ TEST(CylinderPairIntegral, ClosedFormCollinear) {
   // Collinear, end to end with gap g: I = (1/(6 L^2)) [1/g^2 - 2/(g+L)^2 + 1/(g+2L)^2].
   const double L = 54.0;
   for (double gap : {0.1, 1.0, 5.0, 50.0}) {
-    const double exact = (1.0 / (6 * L * L)) * (1 / (gap * gap) - 2 / ((gap + L) * (gap + L)) +
-                                                1 / ((gap + 2 * L) * (gap + 2 * L)));
+    const double exact =
+        (1.0 / (6 * L * L)) * (1 / (gap * gap) - 2 / ((gap + L) * (gap + L)) + 1 / ((gap + 2 * L) * (gap + 2 * L)));
     const double got = cylinder_pair_integral(Vec3{0, 0, 0} - Vec3{L + gap, 0, 0}, L * X, L * X, true).I;
     EXPECT_NEAR(got, exact, 1e-11 * exact) << "gap " << gap;
   }
@@ -84,7 +84,8 @@ TEST(CylinderPairIntegral, ClosedFormParallel) {
   const double L = 54.0;
   for (double d : {0.5, 3.0, 20.0}) {
     const double w = L / d;
-    // int_0^1 du/(w^2u^2+1)^2 = [u/(2(w^2u^2+1)) + atan(wu)/(2w)] ;  int_0^1 u du/(w^2u^2+1)^2 = [ -1/(2w^2(w^2u^2+1)) ]
+    // int_0^1 du/(w^2u^2+1)^2 = [u/(2(w^2u^2+1)) + atan(wu)/(2w)] ;  int_0^1 u du/(w^2u^2+1)^2 = [ -1/(2w^2(w^2u^2+1))
+    // ]
     const double i0 = 1.0 / (2 * (w * w + 1)) + std::atan(w) / (2 * w);
     const double i1 = -1.0 / (2 * w * w * (w * w + 1)) + 1.0 / (2 * w * w);
     const double exact = 2.0 * (i0 - i1) / (d * d * d * d);
@@ -140,11 +141,11 @@ TEST(CylinderPairIntegral, IntersectingCylindersGiveInfinity) {
 }
 
 TEST(SegmentDistance, KnownCases) {
-  EXPECT_NEAR(segment_distance({0, 0, 0}, {10, 0, 0}, {5, 3, 0}, {0, 0, 10}), 3.0, 1e-12);   // skew
-  EXPECT_NEAR(segment_distance({0, 0, 0}, {10, 0, 0}, {2, 4, 0}, {5, 0, 0}), 4.0, 1e-12);    // parallel
-  EXPECT_NEAR(segment_distance({0, 0, 0}, {10, 0, 0}, {13, 4, 0}, {5, 0, 0}), 5.0, 1e-12);   // parallel, beyond the end
-  EXPECT_NEAR(segment_distance({0, 0, 0}, {10, 0, 0}, {13, 0, 0}, {5, 0, 0}), 3.0, 1e-12);   // collinear gap
-  EXPECT_NEAR(segment_distance({0, 0, 0}, {0, 0, 0}, {3, 4, 0}, {0, 0, 0}), 5.0, 1e-12);     // two points
+  EXPECT_NEAR(segment_distance({0, 0, 0}, {10, 0, 0}, {5, 3, 0}, {0, 0, 10}), 3.0, 1e-12);  // skew
+  EXPECT_NEAR(segment_distance({0, 0, 0}, {10, 0, 0}, {2, 4, 0}, {5, 0, 0}), 4.0, 1e-12);   // parallel
+  EXPECT_NEAR(segment_distance({0, 0, 0}, {10, 0, 0}, {13, 4, 0}, {5, 0, 0}), 5.0, 1e-12);  // parallel, beyond the end
+  EXPECT_NEAR(segment_distance({0, 0, 0}, {10, 0, 0}, {13, 0, 0}, {5, 0, 0}), 3.0, 1e-12);  // collinear gap
+  EXPECT_NEAR(segment_distance({0, 0, 0}, {0, 0, 0}, {3, 4, 0}, {0, 0, 0}), 5.0, 1e-12);    // two points
 }
 
 TEST(ExcludedVolume, PairSelection) {
@@ -155,8 +156,8 @@ TEST(ExcludedVolume, PairSelection) {
   // A bent filament whose cylinders 0 and 3 come within 10 nm of each other, and a second
   // filament 20 nm away from cylinders 0 and 1 (it starts 20 nm beyond their shared bead)
   // and at least 54 nm from cylinders 2 and 3.
-  net.filaments.push_back({{{300, 300, 300}, {354, 300, 300}, {354, 354, 300}, {300, 354, 300}, {300, 310, 300}},
-                           {20, 20, 20, 16}});
+  net.filaments.push_back(
+      {{{300, 300, 300}, {354, 300, 300}, {354, 354, 300}, {300, 354, 300}, {300, 310, 300}}, {20, 20, 20, 16}});
   net.filaments.push_back({{{374, 300, 300}, {374, 250, 300}}, {19}});
   ExcludedVolume ev(net, p);
   const auto x = net.positions();

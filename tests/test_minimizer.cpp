@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
+#include <stdexcept>
 
 #include "io/network_json.hpp"
 #include "sim/force_field.hpp"
@@ -13,13 +15,7 @@ using namespace cytoquake::sim;
 
 namespace {
 
-auto objective(ForceField& ff) {
-  return [&ff](std::span<const double> x, std::span<double> g) {
-    const double u = ff.energy_and_forces(x, g);
-    for (double& v : g) v = -v;
-    return u;
-  };
-}
+EnergyObjective objective(ForceField& ff) { return EnergyObjective(ff); }
 
 Network perturbed_network50(std::uint64_t seed, double sigma) {
   auto doc = io::read_network(std::string(CYTOQUAKE_DATA_DIR) + "/networks/network50.json", {});
@@ -109,6 +105,34 @@ TEST(Minimizer, AlreadyConvergedDoesNothing) {
   const auto r = minimize_cg(f, std::span<double>(x), MinimizerParams{});
   EXPECT_EQ(r.reason, StopReason::ForceTolerance);
   EXPECT_EQ(r.iterations, 0);
+}
+
+TEST(Minimizer, NonFiniteTrialPointsAreBackedOffFrom) {
+  // A barrier at x = 1: the first trial steps land beyond it (infinite value); the line
+  // search must shrink the step and still converge to the minimum at x = 0.9.
+  auto f = [](std::span<const double> x, std::span<double> g) {
+    if (x[0] >= 1.0) return std::numeric_limits<double>::infinity();
+    const double d = x[0] - 0.9;
+    g[0] = 2e3 * d;
+    g[1] = g[2] = 0.0;
+    return 1e3 * d * d;
+  };
+  std::vector<double> x{0.0, 0.0, 0.0};
+  MinimizerParams p;
+  p.max_initial_displacement = 50.0;
+  p.force_tolerance = 1e-6;
+  const auto r = minimize_cg(f, std::span<double>(x), p);
+  EXPECT_EQ(r.reason, StopReason::ForceTolerance);
+  EXPECT_NEAR(x[0], 0.9, 1e-9);
+}
+
+TEST(Minimizer, NonFiniteStartIsAnError) {
+  auto f = [](std::span<const double>, std::span<double> g) {
+    g[0] = 0.0;
+    return std::numeric_limits<double>::quiet_NaN();
+  };
+  std::vector<double> x{0.0, 0.0, 0.0};
+  EXPECT_THROW(minimize_cg(f, std::span<double>(x), MinimizerParams{}), std::invalid_argument);
 }
 
 TEST(Minimizer, StopReasonNames) {

@@ -8,6 +8,7 @@
 #include "io/format_error.hpp"
 #include "io/network_json.hpp"
 #include "sim/network_builder.hpp"
+#include "test_support.hpp"
 
 using namespace cytoquake;
 using namespace cytoquake::io;
@@ -48,14 +49,13 @@ std::string error_of(const std::string& text) {
 
 void expect_error(const std::string& text, std::initializer_list<const char*> fragments) {
   const std::string msg = error_of(text);
-  ASSERT_FALSE(msg.empty()) << "no error for:\n" << text;
+  cqtest::expect_contains(msg, fragments, text);
   EXPECT_EQ(msg.rfind("net.json: ", 0), 0u) << msg;
-  for (const char* f : fragments) EXPECT_NE(msg.find(f), std::string::npos) << "'" << f << "' not in: " << msg;
 }
 
 std::string temp_dir() {
-  auto d = fs::temp_directory_path() / ("cq_json_" + std::to_string(::getpid()) + "_" +
-                                        std::to_string(std::random_device{}()));
+  auto d = fs::temp_directory_path() /
+           ("cq_json_" + std::to_string(::getpid()) + "_" + std::to_string(std::random_device{}()));
   fs::create_directories(d);
   return d.string();
 }

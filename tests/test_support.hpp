@@ -1,9 +1,13 @@
 #pragma once
 // Shared helpers for the tests: random configurations, finite differences, and an
 // independent reference quadrature (Gauss-Legendre nodes derived here by Newton's method).
+#include <gtest/gtest.h>
+
 #include <cmath>
+#include <initializer_list>
 #include <random>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "sim/force_term.hpp"
@@ -46,32 +50,31 @@ inline double max_abs_diff(std::span<const double> a, std::span<const double> b)
 struct Rule {
   std::vector<long double> x, w;
 };
+// P_n(z) and P_n'(z) by the three-term recurrence.
+inline void legendre(int n, long double z, long double& p, long double& dp) {
+  long double p0 = 1, p1 = z;
+  for (int k = 2; k <= n; ++k) {
+    const long double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
+    p0 = p1;
+    p1 = p2;
+  }
+  p = p1;
+  dp = n * (z * p1 - p0) / (z * z - 1);
+}
 inline Rule gauss_legendre(int n) {
   Rule r;
   r.x.resize(n);
   r.w.resize(n);
   const long double pi = 3.141592653589793238462643383279502884L;
   for (int i = 0; i < n; ++i) {
-    long double z = std::cos(pi * (i + 0.75L) / (n + 0.5L)), dp = 0;
+    long double z = std::cos(pi * (i + 0.75L) / (n + 0.5L)), p = 0, dp = 0;
     for (int it = 0; it < 100; ++it) {
-      long double p0 = 1, p1 = z;
-      for (int k = 2; k <= n; ++k) {
-        const long double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      dp = n * (z * p1 - p0) / (z * z - 1);
-      const long double dz = p1 / dp;
+      legendre(n, z, p, dp);
+      const long double dz = p / dp;
       z -= dz;
       if (std::abs(dz) < 1e-19L) break;
     }
-    long double p0 = 1, p1 = z;
-    for (int k = 2; k <= n; ++k) {
-      const long double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
-      p0 = p1;
-      p1 = p2;
-    }
-    dp = n * (z * p1 - p0) / (z * z - 1);
+    legendre(n, z, p, dp);
     r.x[i] = z;
     r.w[i] = 2 / ((1 - z * z) * dp * dp);
   }
@@ -107,6 +110,13 @@ inline long double reference_pair_integral(const Vec3& P, const Vec3& a, const V
     return adaptive_gl(g, 0.0L, 1.0L, tol / 100);
   };
   return adaptive_gl(inner, 0.0L, 1.0L, tol);
+}
+
+/// Asserts that `message` is non-empty and contains every fragment.
+inline void expect_contains(const std::string& message, std::initializer_list<const char*> fragments,
+                            const std::string& context) {
+  ASSERT_FALSE(message.empty()) << "no error for:\n" << context;
+  for (const char* f : fragments) EXPECT_NE(message.find(f), std::string::npos) << "'" << f << "' not in: " << message;
 }
 
 inline Vec3 random_unit(std::mt19937_64& rng) {

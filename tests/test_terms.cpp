@@ -8,6 +8,7 @@
 #include <numbers>
 #include <random>
 
+#include "sim/force_field.hpp"
 #include "sim/network.hpp"
 #include "sim/terms/boundary_repulsion.hpp"
 #include "sim/terms/excluded_volume.hpp"
@@ -55,15 +56,11 @@ Network random_small_network(std::mt19937_64& rng) {
   return net;
 }
 
-std::vector<std::unique_ptr<ForceTerm>> all_terms(const Network& net, const MechanicsParams& p) {
-  std::vector<std::unique_ptr<ForceTerm>> t;
-  t.push_back(std::make_unique<FilamentStretching>(net, p));
-  t.push_back(std::make_unique<FilamentBending>(net, p));
-  t.push_back(std::make_unique<LinkerStretching>(net, p));
-  t.push_back(std::make_unique<MotorStretching>(net, p));
-  t.push_back(std::make_unique<ExcludedVolume>(net, p));
-  t.push_back(std::make_unique<BoundaryRepulsion>(net, p));
-  return t;
+// The force field's own term list: every term, built from one network and parameter set.
+std::span<const std::unique_ptr<ForceTerm>> all_terms(std::unique_ptr<ForceField>& holder, const Network& net,
+                                                      const MechanicsParams& p) {
+  holder = std::make_unique<ForceField>(net, p);
+  return holder->terms();
 }
 
 Network single_cylinder(Vec3 a, Vec3 b, std::int64_t monomers) {
@@ -84,7 +81,7 @@ TEST(FilamentStretching, ReferenceEnergyAndForce) {
   EXPECT_DOUBLE_EQ(t.energy(x), 50.0);
   std::vector<double> f(x.size(), 0.0);
   t.add_forces(x, f);
-  EXPECT_DOUBLE_EQ(f[0], 100.0);   // pulled towards the other bead
+  EXPECT_DOUBLE_EQ(f[0], 100.0);  // pulled towards the other bead
   EXPECT_DOUBLE_EQ(f[3], -100.0);
   EXPECT_NEAR(t.tension(x, 0), 100.0, 1e-12);
   // 13 monomers, compressed: l0 = 35.1 nm at l = 30 nm: U = 50 * 5.1^2.
@@ -157,7 +154,8 @@ TEST(AllTerms, FiniteDifferenceForcesOnRandomConfigurations) {
     Network net = random_small_network(rng);
     // Push one bead near a wall so that the boundary term is exercised.
     net.filaments[0].beads[0] = {6.0 + trial, 420.0, 500.0};
-    auto terms = all_terms(net, p);
+    std::unique_ptr<ForceField> ff;
+    auto terms = all_terms(ff, net, p);
     const auto x = net.positions();
     for (auto& t : terms) {
       t->update(x);
@@ -176,7 +174,8 @@ TEST(AllTerms, OneElementMatchesBulk) {
   MechanicsParams p;
   std::mt19937_64 rng(7);
   const Network net = random_small_network(rng);
-  auto terms = all_terms(net, p);
+  std::unique_ptr<ForceField> ff;
+  auto terms = all_terms(ff, net, p);
   const auto x = net.positions();
   for (auto& t : terms) {
     t->update(x);
@@ -208,7 +207,8 @@ TEST(AllTerms, TranslationInvarianceAwayFromWalls) {
   MechanicsParams p;
   std::mt19937_64 rng(99);
   const Network net = random_small_network(rng);
-  auto terms = all_terms(net, p);
+  std::unique_ptr<ForceField> ff;
+  auto terms = all_terms(ff, net, p);
   auto x = net.positions();
   auto y = x;
   const Vec3 shift{37.25, -41.5, 12.125};
@@ -244,7 +244,8 @@ TEST(AllTerms, ZeroConstantDisablesTerm) {
   std::mt19937_64 rng(3);
   const Network net = random_small_network(rng);
   const auto x = net.positions();
-  for (auto& t : all_terms(net, p)) {
+  std::unique_ptr<ForceField> ff;
+  for (auto& t : all_terms(ff, net, p)) {
     t->update(x);
     EXPECT_EQ(t->num_elements(), 0u) << t->name();
     EXPECT_EQ(t->energy(x), 0.0) << t->name();

@@ -11,11 +11,17 @@ namespace {
 
 // Gauss-Kronrod 10-21 on [-1, 1] (QUADPACK qk21): Kronrod abscissae (the odd-indexed ones
 // are the 10 Gauss points), Kronrod weights, Gauss weights for xgk[1], xgk[3], ..., xgk[9].
-constexpr std::array<double, 11> kXgk = {
-    0.995657163025808080735527280689003, 0.973906528517171720077964012084452, 0.930157491355708226001207180059508,
-    0.865063366688984510732096688423493, 0.780817726586416897063717578345042, 0.679409568299024406234327365114874,
-    0.562757134668604683339000099272694, 0.433395394129247190799265943165784, 0.294392862701460198131126603103866,
-    0.148874338981631210884826001129720, 0.0};
+constexpr std::array<double, 11> kXgk = {0.995657163025808080735527280689003,
+                                         0.973906528517171720077964012084452,
+                                         0.930157491355708226001207180059508,
+                                         0.865063366688984510732096688423493,
+                                         0.780817726586416897063717578345042,
+                                         0.679409568299024406234327365114874,
+                                         0.562757134668604683339000099272694,
+                                         0.433395394129247190799265943165784,
+                                         0.294392862701460198131126603103866,
+                                         0.148874338981631210884826001129720,
+                                         0.0};
 constexpr std::array<double, 11> kWgk = {
     0.011694638867371874278064396062192, 0.032558162307964727478818972459390, 0.054755896574351996031381300244580,
     0.075039674810919952767043140916190, 0.093125454583697605535065465083366, 0.109387158802297641899210590325805,
@@ -41,18 +47,17 @@ constexpr UnitRule<N> unit_rule(const std::array<double, N / 2>& x, const std::a
   }
   return r;
 }
-constexpr UnitRule<16> kGl16 = unit_rule<16>(
-    {0.0950125098376374401853193, 0.2816035507792589132304605, 0.4580167776572273863424194,
-     0.6178762444026437484466718, 0.7554044083550030338951012, 0.8656312023878317438804679,
-     0.9445750230732325760779884, 0.9894009349916499325961542},
-    {0.1894506104550684962853967, 0.1826034150449235888667637, 0.1691565193950025381893121,
-     0.1495959888165767320815017, 0.1246289712555338720524763, 0.0951585116824927848099251,
-     0.0622535239386478928628438, 0.0271524594117540948517806});
-constexpr UnitRule<8> kGl8 = unit_rule<8>(
-    {0.1834346424956498049394761, 0.5255324099163289858177390, 0.7966664774136267395915539,
-     0.9602898564975362316835609},
-    {0.3626837833783619829651504, 0.3137066458778872873379622, 0.2223810344533744705443560,
-     0.1012285362903762591525314});
+constexpr UnitRule<16> kGl16 =
+    unit_rule<16>({0.0950125098376374401853193, 0.2816035507792589132304605, 0.4580167776572273863424194,
+                   0.6178762444026437484466718, 0.7554044083550030338951012, 0.8656312023878317438804679,
+                   0.9445750230732325760779884, 0.9894009349916499325961542},
+                  {0.1894506104550684962853967, 0.1826034150449235888667637, 0.1691565193950025381893121,
+                   0.1495959888165767320815017, 0.1246289712555338720524763, 0.0951585116824927848099251,
+                   0.0622535239386478928628438, 0.0271524594117540948517806});
+constexpr UnitRule<8> kGl8 = unit_rule<8>({0.1834346424956498049394761, 0.5255324099163289858177390,
+                                           0.7966664774136267395915539, 0.9602898564975362316835609},
+                                          {0.3626837833783619829651504, 0.3137066458778872873379622,
+                                           0.2223810344533744705443560, 0.1012285362903762591525314});
 
 // From this many cylinder lengths from the point on, 16-point Gauss-Legendre integrates
 // q^-3 over the cylinder to round-off: the poles of q^-3 lie outside the Bernstein ellipse
@@ -104,7 +109,9 @@ Angle make_angle(double y, double x, double rho2) {
   return {std::atan2(y, x), 2.0 * x * y / rho2, (x * x - y * y) / rho2};
 }
 // y - sin y at y = 2t and y = 4t.
-double p3_2(const Angle& a) { return std::abs(2.0 * a.t) < kSeriesLimit ? 8.0 * a.t * a.t * a.t / 6.0 + p5_series(2.0 * a.t) : 2.0 * a.t - a.s2; }
+double p3_2(const Angle& a) {
+  return std::abs(2.0 * a.t) < kSeriesLimit ? 8.0 * a.t * a.t * a.t / 6.0 + p5_series(2.0 * a.t) : 2.0 * a.t - a.s2;
+}
 double p3_4(const Angle& a) {
   const double y = 4.0 * a.t;
   return std::abs(y) < kSeriesLimit ? y * y * y / 6.0 + p5_series(y) : y - 2.0 * a.s2 * a.c2;
@@ -214,9 +221,9 @@ Inner inner_integrals(const Vec3& d, const Vec3& a, double L, const Vec3& dxa) {
       const double rho2 = x * x + h * h;
       // theta = atan2(x, h): sin 2theta = 2xh / rho^2, cos 2theta = (h^2 - x^2) / rho^2.
       const Angle th = make_angle(x, h, rho2);
-      f20 = 0.5 * th.t + 0.25 * th.s2;                       // int cos^2
+      f20 = 0.5 * th.t + 0.25 * th.s2;                           // int cos^2
       f30 = 0.375 * th.t + 0.25 * th.s2 + th.s2 * th.c2 / 16.0;  // int cos^4 (sin 4theta = 2 s2 c2)
-      g22 = G22(th);                                         // int sin^2 cos^2
+      g22 = G22(th);                                             // int sin^2 cos^2
       rr = 1.0 / rho2;
     };
     double f20a, f30a, g22a, ra, f20b, f30b, g22b, rb;
@@ -261,8 +268,8 @@ void integrand(double t, const Vec3& P, const Vec3& a, const Vec3& b, double L, 
 }
 
 template <int N>
-void gk21(double lo, double hi, const Vec3& P, const Vec3& a, const Vec3& b, double L, const Vec3& Pxa,
-          const Vec3& bxa, Panel<N>& panel) {
+void gk21(double lo, double hi, const Vec3& P, const Vec3& a, const Vec3& b, double L, const Vec3& Pxa, const Vec3& bxa,
+          Panel<N>& panel) {
   const double c = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
   std::array<double, N> fc, f1, f2, rk, rg;
   integrand<N>(c, P, a, b, L, Pxa, bxa, fc);

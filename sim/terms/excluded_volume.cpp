@@ -11,8 +11,8 @@ ExcludedVolume::ExcludedVolume(const Network& net, const MechanicsParams& p)
   const auto off = net.bead_offsets();
   for (std::size_t fi = 0; fi < net.filaments.size(); ++fi)
     for (std::size_t c = 0; c < net.filaments[fi].num_cylinders(); ++c)
-      cyl_.push_back({static_cast<std::uint32_t>(off[fi] + c), static_cast<std::uint32_t>(fi),
-                      static_cast<std::uint32_t>(c)});
+      cyl_.push_back(
+          {static_cast<std::uint32_t>(off[fi] + c), static_cast<std::uint32_t>(fi), static_cast<std::uint32_t>(c)});
 }
 
 std::string ExcludedVolume::describe_element(std::size_t e) const {

@@ -48,7 +48,7 @@ class FilamentBending final : public ElementwiseTerm<FilamentBending> {
 
  private:
   struct Hinge {
-    std::uint32_t b0;  ///< beads b0, b0+1, b0+2
+    std::uint32_t b0;                  ///< beads b0, b0+1, b0+2
     std::uint32_t filament, cylinder;  ///< cylinders `cylinder` and `cylinder + 1`
   };
   double eps_;

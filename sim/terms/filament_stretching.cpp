@@ -2,16 +2,14 @@
 
 namespace cytoquake::sim {
 
-FilamentStretching::FilamentStretching(const Network& net, const MechanicsParams& p)
-    : k_(p.filament_stretching_k) {
+FilamentStretching::FilamentStretching(const Network& net, const MechanicsParams& p) : k_(p.filament_stretching_k) {
   const auto off = net.bead_offsets();
   cyl_.reserve(net.num_cylinders());
   for (std::size_t fi = 0; fi < net.filaments.size(); ++fi) {
     const auto& fil = net.filaments[fi];
     for (std::size_t c = 0; c < fil.num_cylinders(); ++c)
       cyl_.push_back({static_cast<std::uint32_t>(off[fi] + c), static_cast<std::uint32_t>(fi),
-                      static_cast<std::uint32_t>(c),
-                      static_cast<double>(fil.cylinder_monomers[c]) * p.monomer_length});
+                      static_cast<std::uint32_t>(c), static_cast<double>(fil.cylinder_monomers[c]) * p.monomer_length});
   }
 }
 

@@ -41,7 +41,7 @@ class SiteSpringTerm : public ElementwiseTerm<SiteSpringTerm> {
     const double l = norm(d);
     const double dl = l - s.l0;
     if constexpr (kForces) {
-      if (l > 0.0) {  // at l = 0 the direction is undefined; the force is taken as 0
+      if (l > 0.0) {                          // at l = 0 the direction is undefined; the force is taken as 0
         const Vec3 fa = (-s.k * dl / l) * d;  // force on site a; site b gets -fa
         add_to_bead(f, s.a0, (1.0 - s.sa) * fa);
         add_to_bead(f, s.a0 + 1, s.sa * fa);
@@ -55,8 +55,8 @@ class SiteSpringTerm : public ElementwiseTerm<SiteSpringTerm> {
  protected:
   explicit SiteSpringTerm(std::string label) : label_(std::move(label)) {}
   /// Adds a spring for element `index` of the network's linker or motor list; k = 0 skips it.
-  void add(const std::vector<std::size_t>& offsets, std::size_t index, const BindingSite& a,
-           const BindingSite& b, double l0, double k) {
+  void add(const std::vector<std::size_t>& offsets, std::size_t index, const BindingSite& a, const BindingSite& b,
+           double l0, double k) {
     if (k == 0.0) return;
     springs_.push_back({static_cast<std::uint32_t>(offsets[a.filament] + a.cylinder),
                         static_cast<std::uint32_t>(offsets[b.filament] + b.cylinder), a.position, b.position, l0, k});
