@@ -67,6 +67,7 @@ void check_site(const Network& net, const BindingSite& s, const std::string& whe
 }  // namespace
 
 void Network::validate(const MechanicsParams& params) const {
+  const double slack = kWallPenetrationLengths * params.boundary_screening_length;
   for (int d = 0; d < 3; ++d)
     if (!(std::isfinite(box[d]) && box[d] > 0.0))
       throw NetworkError("box_nm[" + std::to_string(d) + "] = " + fmt(box[d]) + " must be finite and > 0");
@@ -81,10 +82,10 @@ void Network::validate(const MechanicsParams& params) const {
       const std::string bw = where + ".beads_nm[" + std::to_string(b) + "]";
       if (!isfinite(p)) throw NetworkError(bw + " is not finite");
       for (int d = 0; d < 3; ++d)
-        if (p[d] < 0.0 || p[d] > box[d])
+        if (p[d] < -slack || p[d] > box[d] + slack)
           throw NetworkError(bw + " = (" + fmt(p.x) + ", " + fmt(p.y) + ", " + fmt(p.z) +
                              ") lies outside the box [0, " + fmt(box[0]) + "] x [0, " + fmt(box[1]) + "] x [0, " +
-                             fmt(box[2]) + "]");
+                             fmt(box[2]) + "] (beyond the soft wall's " + fmt(slack) + " nm)");
     }
     if (f.cylinder_monomers.size() != f.num_cylinders())
       throw NetworkError(where + ".cylinder_monomers has " + std::to_string(f.cylinder_monomers.size()) +

@@ -52,6 +52,11 @@ class NetworkError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+/// The walls are soft (eps_b exp(-d/lambda)), so a minimised bead may sit slightly outside
+/// the box. Positions up to this many screening lengths outside are accepted (27 nm at the
+/// defaults; holding a bead there takes eps_b/lambda e^10 ~ 3e5 pN); beyond is an error.
+inline constexpr double kWallPenetrationLengths = 10.0;
+
 struct Network {
   std::array<double, 3> box{0.0, 0.0, 0.0};  ///< nm; the box spans [0, L] on each axis
   std::vector<Filament> filaments;
@@ -68,7 +73,8 @@ struct Network {
   void set_positions(std::span<const double> x);
 
   /// Structural and geometric checks against the model parameters: bead counts, indices,
-  /// positions in [0, 1], beads inside the box, finite values, monomer counts in
+  /// positions in [0, 1], beads inside the box (up to kWallPenetrationLengths screening
+  /// lengths beyond a wall), finite values, monomer counts in
   /// [1, cylinder_monomers], heads_bound in [0, heads_total]. Throws NetworkError naming the element.
   void validate(const MechanicsParams& params) const;
 

@@ -74,6 +74,13 @@ TEST(NetworkJson, ParsesTheDocumentedExample) {
   EXPECT_EQ(doc.meta["note"], "anything goes here");
 }
 
+TEST(NetworkJson, SoftWallPenetrationIsAccepted) {
+  // A minimised bead may sit just outside a soft wall; 10 screening lengths (27 nm) is the limit.
+  EXPECT_NO_THROW(parse_network(variant("[208, 100, 100]", "[208, 100, 1003]"), {}, "net.json"));
+  EXPECT_NO_THROW(parse_network(variant("[100, 100, 100], [154", "[-26.9, 100, 100], [27.1"), {}, "net.json"));
+  expect_error(variant("[100, 100, 100], [154", "[-27.1, 100, 100], [26.9"), {"filaments[0].beads_nm[0]", "outside"});
+}
+
 TEST(NetworkJson, MissingMonomersRoundToWholeMonomers) {
   // 40 nm / 2.7 nm = 14.8 -> 15 monomers.
   const auto doc = parse_network(
