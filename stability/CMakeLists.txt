@@ -1,9 +1,11 @@
 # The stability module: Hessians and spectra through PETSc/SLEPc. It may use the
 # force-field interface of sim (sim/force_field.hpp, sim/force_term.hpp), never its
-# chemistry; PETSc types stay in this directory's sources.
+# chemistry; PETSc types stay in this directory's sources and in petsc_error.hpp.
 add_library(cytoquake_stability
   petsc_error.cpp
   slepc_session.cpp
   symmetric_eigen.cpp
+  hessian.cpp
+  modes.cpp
 )
 target_link_libraries(cytoquake_stability PUBLIC cytoquake_sim PRIVATE PkgConfig::SLEPC PkgConfig::PETSC MPI::MPI_CXX)

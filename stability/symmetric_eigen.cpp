@@ -29,7 +29,7 @@ PetscErrorCode assemble(std::int64_t n, const std::vector<MatrixEntry>& entries,
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode solve(Mat A, std::int64_t n, Spectrum* out) {
+PetscErrorCode solve(Mat A, std::int64_t n, bool keep_vectors, Spectrum* out) {
   PetscFunctionBeginUser;
   EPS eps;
   PetscCall(EPSCreate(PETSC_COMM_SELF, &eps));
@@ -46,26 +46,49 @@ PetscErrorCode solve(Mat A, std::int64_t n, Spectrum* out) {
   PetscCall(MatNorm(A, NORM_FROBENIUS, &anorm));
   out->requested = n;
   out->converged = nconv;
-  std::vector<std::pair<double, double>> pairs;
+  Vec v;
+  PetscCall(MatCreateVecs(A, &v, nullptr));
+  struct Pair {
+    double value, residual, ipr;
+    PetscInt index;
+  };
+  std::vector<Pair> pairs;
   for (PetscInt i = 0; i < nconv; ++i) {
     PetscScalar kr, ki;
-    PetscCall(EPSGetEigenvalue(eps, i, &kr, &ki));
+    PetscCall(EPSGetEigenpair(eps, i, &kr, &ki, v, nullptr));
     PetscReal err = 0.0;
     PetscCall(EPSComputeError(eps, i, EPS_ERROR_ABSOLUTE, &err));
-    pairs.emplace_back(PetscRealPart(kr), anorm > 0 ? err / anorm : err);
+    const PetscScalar* a;
+    PetscCall(VecGetArrayRead(v, &a));
+    const double r = inverse_participation_ratio(a, static_cast<std::size_t>(n));
+    PetscCall(VecRestoreArrayRead(v, &a));
+    pairs.push_back({PetscRealPart(kr), anorm > 0 ? err / anorm : err, r, i});
   }
-  std::sort(pairs.begin(), pairs.end());
-  for (const auto& [v, r] : pairs) {
-    out->eigenvalues.push_back(v);
-    out->residuals.push_back(r);
+  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.value < b.value; });
+  if (keep_vectors) out->vectors.resize(static_cast<std::size_t>(n) * pairs.size());
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    out->eigenvalues.push_back(pairs[k].value);
+    out->residuals.push_back(pairs[k].residual);
+    out->ipr.push_back(pairs[k].ipr);
+    if (keep_vectors) {
+      PetscScalar kr, ki;
+      PetscCall(EPSGetEigenpair(eps, pairs[k].index, &kr, &ki, v, nullptr));
+      PetscReal vn = 0.0;
+      PetscCall(VecNorm(v, NORM_2, &vn));
+      const PetscScalar* a;
+      PetscCall(VecGetArrayRead(v, &a));
+      for (std::int64_t i = 0; i < n; ++i) out->vectors[k * static_cast<std::size_t>(n) + i] = a[i] / vn;
+      PetscCall(VecRestoreArrayRead(v, &a));
+    }
   }
+  PetscCall(VecDestroy(&v));
   PetscCall(EPSDestroy(&eps));
   PetscFunctionReturn(0);
 }
 
 }  // namespace
 
-Spectrum full_spectrum(std::int64_t n, const std::vector<MatrixEntry>& entries) {
+Spectrum full_spectrum(std::int64_t n, const std::vector<MatrixEntry>& entries, bool keep_vectors) {
   if (!SlepcSession::active()) throw SolverError("full_spectrum: no active SlepcSession");
   if (n <= 0) throw SolverError("full_spectrum: empty matrix (n = " + std::to_string(n) + ")");
   for (const auto& e : entries)
@@ -75,10 +98,20 @@ Spectrum full_spectrum(std::int64_t n, const std::vector<MatrixEntry>& entries) 
   Mat A = nullptr;
   throw_on_error(assemble(n, entries, &A), "assembling the matrix");
   Spectrum s;
-  const PetscErrorCode ierr = solve(A, n, &s);
+  const PetscErrorCode ierr = solve(A, n, keep_vectors, &s);
   MatDestroy(&A);
   throw_on_error(ierr, "EPSSolve");
   return s;
+}
+
+double inverse_participation_ratio(const double* v, std::size_t n) {
+  double s2 = 0.0, s4 = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double q = v[i] * v[i];
+    s2 += q;
+    s4 += q * q;
+  }
+  return s4 > 0.0 ? s2 * s2 / s4 : 0.0;
 }
 
 }  // namespace cytoquake::stability

@@ -20,6 +20,7 @@ cytoquake_test(test_minimizer cytoquake_sim cytoquake_io)
 cytoquake_test(test_network_json cytoquake_sim cytoquake_io)
 cytoquake_test(test_config_toml cytoquake_sim cytoquake_io)
 cytoquake_test(test_spectrum cytoquake_stability)
+cytoquake_test(test_hessian cytoquake_stability cytoquake_io)
 target_link_libraries(test_spectrum PRIVATE ${CMAKE_DL_LIBS} PkgConfig::LAPACK)
 
 # The command line end to end: exit codes, messages and outputs of the real binary.
