@@ -11,10 +11,15 @@
 #include "cytoquake/version.hpp"
 #include "io/config_toml.hpp"
 #include "io/format_error.hpp"
+#include "io/matrix_market.hpp"
 #include "io/network_json.hpp"
 #include "sim/force_field.hpp"
 #include "sim/minimizer.hpp"
 #include "sim/network_builder.hpp"
+#include "stability/hessian.hpp"
+#include "stability/measures.hpp"
+#include "stability/modes.hpp"
+#include "stability/slepc_session.hpp"
 
 namespace {
 
@@ -153,9 +158,108 @@ int cmd_generate(const sim::RandomNetworkSpec& spec, std::uint64_t seed, const s
   return 0;
 }
 
+// Full spectra are dense: above this many dofs a partial spectrum is required.
+constexpr std::size_t kMaxFullSpectrumDofs = 6000;
+
+struct ModesOptions {
+  std::string input, cfg_path, export_hessian, hessian = "colored";
+  double step = stability::kDefaultHessianStep;
+  double lambda_t = stability::kDefaultStiffThreshold;
+  bool full = false, as_json = false, force = false;
+};
+
+io::CoordinateMatrix lower_triangle(const stability::BlockHessian& h) {
+  io::CoordinateMatrix m;
+  m.rows = m.cols = static_cast<std::int64_t>(h.dofs());
+  m.symmetric = true;
+  for (std::size_t i = 0; i < h.num_beads; ++i)
+    for (std::size_t k = h.row_start[i]; k < h.row_start[i + 1]; ++k)
+      for (int mu = 0; mu < 3; ++mu)
+        for (int nu = 0; nu < 3; ++nu) {
+          const auto r = static_cast<std::int64_t>(3 * i + mu), c = static_cast<std::int64_t>(3 * h.col[k] + nu);
+          const double v = h.blocks[9 * k + 3 * mu + nu];
+          if (c > r || v == 0.0) continue;
+          m.row.push_back(r);
+          m.col.push_back(c);
+          m.value.push_back(v);
+        }
+  return m;
+}
+
+int cmd_modes(const ModesOptions& o, const std::vector<std::string>& petsc_args) {
+  const io::Config cfg = load_config(o.cfg_path);
+  const auto method = stability::hessian_method_from_string(o.hessian);
+  if (!o.export_hessian.empty()) refuse_overwrite(o.export_hessian, o.force);
+  const io::NetworkDocument doc = io::read_network(o.input, cfg.mechanics);
+  if (doc.network.num_beads() == 0) throw std::runtime_error(o.input + ": the network has no beads");
+  const std::size_t dofs = 3 * doc.network.num_beads();
+  if (dofs > kMaxFullSpectrumDofs && !o.full)
+    throw std::runtime_error(o.input + ": " + std::to_string(dofs) + " dofs is above the " +
+                             std::to_string(kMaxFullSpectrumDofs) +
+                             "-dof limit for an implicit full spectrum; pass --full to force it");
+  stability::SlepcSession session(petsc_args);
+  sim::ForceField ff(doc.network, cfg.mechanics);
+  const auto x = doc.network.positions();
+  const stability::BlockHessian h = stability::assemble_hessian(ff, x, {method, o.step});
+  if (!o.export_hessian.empty())
+    io::write_matrix_market(o.export_hessian, lower_triangle(h),
+                            "cytoquake symmetrised Hessian (pN/nm) of " + o.input + ", dofs x0 y0 z0 x1 ...");
+  const stability::ModeSet m = stability::full_modes(h);
+  const double tau = stability::kNoiseFloorFactor * h.antisymmetric_norm;
+  const stability::ModeCounts c = stability::classify_modes(m.eigenvalues, m.ipr, tau, o.lambda_t);
+  const double worst_residual = m.residuals.empty() ? 0.0 : *std::max_element(m.residuals.begin(), m.residuals.end());
+  if (o.as_json) {
+    std::cout << json{{"dofs", dofs},
+                      {"eigenvalues", m.eigenvalues},
+                      {"ipr", m.ipr},
+                      {"residuals", m.residuals},
+                      {"requested", m.requested},
+                      {"converged", m.converged},
+                      {"n_unstable", c.unstable},
+                      {"n_soft", c.soft},
+                      {"n_stiff", c.stiff},
+                      {"mean_ipr_stable", c.mean_ipr_stable},
+                      {"geometric_mean_stable_pN_per_nm", c.geometric_mean_stable},
+                      {"noise_floor", tau},
+                      {"lambda_T", o.lambda_t},
+                      {"asymmetry", h.asymmetry},
+                      {"components", m.num_components},
+                      {"hessian_method", std::string(stability::to_string(method))},
+                      {"hessian_step_nm", o.step},
+                      {"hessian_colors", h.colors},
+                      {"hessian_seconds", h.seconds},
+                      {"eigen_seconds", m.seconds}}
+                     .dump()
+              << "\n";
+  } else {
+    std::cout << o.input << ": " << dofs << " dofs, " << m.num_components << " connected components\n"
+              << "  Hessian (" << stability::to_string(method) << ", h = " << o.step << " nm): " << h.nonzeros()
+              << " nonzeros, asymmetry " << h.asymmetry << ", " << fixed(h.seconds, 3) << " s\n"
+              << "  spectrum: " << m.converged << " of " << m.requested << " eigenpairs converged, worst residual "
+              << worst_residual << ", " << fixed(m.seconds, 3) << " s\n"
+              << "  noise floor tau = " << tau << " pN/nm, lambda_T = " << o.lambda_t << " pN/nm\n"
+              << "  unstable " << c.unstable << ", soft " << c.soft << ", stiff " << c.stiff << "\n"
+              << "  mean IPR of stable modes " << fixed(c.mean_ipr_stable, 3)
+              << ", geometric mean of stable eigenvalues " << c.geometric_mean_stable << " pN/nm\n";
+    if (!m.eigenvalues.empty())
+      std::cout << "  lowest eigenvalue " << m.eigenvalues.front() << ", highest " << m.eigenvalues.back()
+                << " pN/nm\n";
+  }
+  return m.converged == m.requested ? 0 : kExitNotConverged;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Everything after a bare `--` goes to the PETSc/SLEPc options database.
+  std::vector<std::string> petsc_args;
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]) == "--") {
+      petsc_args.assign(argv + i + 1, argv + argc);
+      argc = i;
+      break;
+    }
+
   CLI::App app{"cytoquake: mechanical stability analysis of active cytoskeletal networks"};
   app.set_version_flag("--version", std::string("cytoquake ") + kVersion);
   app.require_subcommand(1);
@@ -200,10 +304,26 @@ int main(int argc, char** argv) {
   generate->add_option("--config", cfg_path, "parameter file (TOML)");
   generate->add_flag("--force", force, "overwrite an existing output file");
 
+  ModesOptions mo;
+  auto* modes = app.add_subcommand("modes", "Hessian spectrum and mode measures of a network (-- PETSc options)");
+  modes->add_option("input", mo.input, "network JSON file")->required();
+  modes->add_option("--config", mo.cfg_path, "parameter file (TOML)");
+  modes->add_flag("--full", mo.full, "full spectrum (the default up to 6000 dofs)");
+  modes->add_option("--hessian", mo.hessian, "assembly: colored (default) or naive")
+      ->check(CLI::IsMember({"colored", "naive"}));
+  modes->add_option("--step", mo.step, "finite-difference step, nm")->capture_default_str()->check(CLI::PositiveNumber);
+  modes->add_option("--lambda-t", mo.lambda_t, "soft/stiff threshold, pN/nm")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  modes->add_option("--export-hessian", mo.export_hessian, "write the symmetrised Hessian (Matrix Market)");
+  modes->add_flag("--force", mo.force, "overwrite an existing --export-hessian file");
+  modes->add_flag("--json", mo.as_json, "print one JSON object");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*energy) return cmd_energy(net_path, cfg_path, as_json);
     if (*minimize) return cmd_minimize(min_net, out, cfg_path, ftol, max_iter, force, as_json);
+    if (*modes) return cmd_modes(mo, petsc_args);
     if (*generate) {
       spec.box = {box_side, box_side, box_side};
       return cmd_generate(spec, seed, out, cfg_path, force);

@@ -3,6 +3,7 @@ add_library(cytoquake_io
   atomic_file.cpp
   network_json.cpp
   config_toml.cpp
+  matrix_market.cpp
 )
 target_link_libraries(cytoquake_io PUBLIC cytoquake_sim nlohmann_json::nlohmann_json
                       PRIVATE tomlplusplus::tomlplusplus PkgConfig::HDF5)

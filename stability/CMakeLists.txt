@@ -7,5 +7,6 @@ add_library(cytoquake_stability
   symmetric_eigen.cpp
   hessian.cpp
   modes.cpp
+  measures.cpp
 )
 target_link_libraries(cytoquake_stability PUBLIC cytoquake_sim PRIVATE PkgConfig::SLEPC PkgConfig::PETSC MPI::MPI_CXX)

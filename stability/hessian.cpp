@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <random>
 #include <stdexcept>
 #include <string>
 
@@ -40,6 +41,9 @@ void BlockHessian::multiply(std::span<const double> v, std::span<double> y) cons
 }
 
 namespace {
+
+constexpr int kPowerIterations = 60;
+constexpr std::uint64_t kPowerIterationSeed = 20261214;
 
 struct Incidence {
   std::uint32_t term, element;
@@ -216,6 +220,38 @@ void assemble_naive(sim::ForceField& ff, std::span<const double> x, double h, co
   }
 }
 
+// ||A||_2 for the antisymmetric part A = (H - H^T)/2 of the raw matrix, by power iteration
+// on A^T A = -A^2 from a fixed start vector (deterministic).
+double antisymmetric_norm(const BlockHessian& H) {
+  BlockHessian A = H;
+  for (std::size_t i = 0; i < H.num_beads; ++i)
+    for (std::size_t k = H.row_start[i]; k < H.row_start[i + 1]; ++k) {
+      const double* b = &H.blocks[9 * block_index(H, H.col[k], i)];
+      for (int mu = 0; mu < 3; ++mu)
+        for (int nu = 0; nu < 3; ++nu) A.blocks[9 * k + 3 * mu + nu] = 0.5 * (H.blocks[9 * k + 3 * mu + nu] - b[3 * nu + mu]);
+    }
+  const std::size_t n = H.dofs();
+  std::vector<double> v(n), w(n), y(n);
+  std::mt19937_64 rng(kPowerIterationSeed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (double& e : v) e = g(rng);
+  double sigma = 0.0;
+  for (int it = 0; it < kPowerIterations; ++it) {
+    double nv = 0.0;
+    for (double e : v) nv += e * e;
+    nv = std::sqrt(nv);
+    if (nv == 0.0) return 0.0;
+    for (double& e : v) e /= nv;
+    A.multiply(v, w);
+    A.multiply(w, y);  // y = A^2 v = -(A^T A) v
+    double s2 = 0.0;
+    for (std::size_t i = 0; i < n; ++i) s2 += w[i] * w[i];
+    sigma = std::sqrt(s2);  // |A v| with |v| = 1: a lower bound that converges to ||A||_2
+    for (std::size_t i = 0; i < n; ++i) v[i] = -y[i];
+  }
+  return sigma;
+}
+
 // H <- (H + H^T)/2 on the symmetric block pattern; returns ||H - H^T||_F / ||H||_F of the input.
 void symmetrise(BlockHessian& H) {
   double diff2 = 0.0, norm2_raw = 0.0, norm2_sym = 0.0;
@@ -258,6 +294,7 @@ BlockHessian assemble_hessian(sim::ForceField& ff, std::span<const double> x, co
     assemble_colored(ff, x, opt.step, g, H);
   else
     assemble_naive(ff, x, opt.step, g, H);
+  H.antisymmetric_norm = antisymmetric_norm(H);
   symmetrise(H);
   H.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return H;
