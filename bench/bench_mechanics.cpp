@@ -9,29 +9,13 @@
 #include "io/network_json.hpp"
 #include "sim/force_field.hpp"
 #include "sim/minimizer.hpp"
-#include "sim/network_builder.hpp"
+#include "bench_networks.hpp"
 
 using namespace cytoquake;
 
 namespace {
 
-constexpr std::uint64_t kLargeSeed = 2026;
-
-const sim::Network& network(int scale) {
-  static const sim::Network small =
-      io::read_network(std::string(CYTOQUAKE_DATA_DIR) + "/networks/network50.json", {}).network;
-  static const sim::Network large = [] {
-    sim::RandomNetworkSpec spec;
-    const double side = 1000.0 * std::cbrt(10.0);
-    spec.box = {side, side, side};
-    spec.filaments = 500;
-    spec.linkers = 600;
-    spec.motors = 100;
-    std::mt19937_64 rng(kLargeSeed);
-    return sim::random_network(spec, {}, rng);
-  }();
-  return scale == 1 ? small : large;
-}
+using cqbench::network;
 
 void BM_ForceEvaluation(benchmark::State& state) {
   const sim::Network& net = network(static_cast<int>(state.range(0)));

@@ -1,5 +1,6 @@
 #include "sim/network_builder.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -28,6 +29,41 @@ Vec3 deflect(const Vec3& u, double theta, std::mt19937_64& rng) {
   return std::cos(theta) * u + std::sin(theta) * w;
 }
 
+// Uniform grid of points over the box for the neighbour queries of the builder (O(1) per
+// query instead of a scan over everything placed so far).
+class PointGrid {
+ public:
+  PointGrid(const std::array<double, 3>& box, double cell) : cell_(cell) {
+    for (int d = 0; d < 3; ++d) n_[d] = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(box[d] / cell)));
+    cells_.resize(n_[0] * n_[1] * n_[2]);
+  }
+  void insert(std::size_t index, const Vec3& p) { cells_[flat(p)].push_back(index); }
+  /// Calls fn(index) for every point in the cells within `radius` of p (a superset of the
+  /// points within radius).
+  template <class Fn>
+  void near(const Vec3& p, double radius, Fn fn) const {
+    std::size_t lo[3], hi[3];
+    for (int d = 0; d < 3; ++d) {
+      lo[d] = coord(p[d] - radius, d);
+      hi[d] = coord(p[d] + radius, d);
+    }
+    for (std::size_t a = lo[0]; a <= hi[0]; ++a)
+      for (std::size_t b = lo[1]; b <= hi[1]; ++b)
+        for (std::size_t c = lo[2]; c <= hi[2]; ++c)
+          for (std::size_t i : cells_[(a * n_[1] + b) * n_[2] + c]) fn(i);
+  }
+
+ private:
+  std::size_t coord(double v, int d) const {
+    if (!(v > 0.0)) return 0;
+    return std::min(static_cast<std::size_t>(v / cell_), n_[d] - 1);
+  }
+  std::size_t flat(const Vec3& p) const { return (coord(p.x, 0) * n_[1] + coord(p.y, 1)) * n_[2] + coord(p.z, 2); }
+  double cell_;
+  std::size_t n_[3];
+  std::vector<std::vector<std::size_t>> cells_;
+};
+
 struct Site {
   std::size_t filament, cylinder;
   double position;
@@ -51,6 +87,8 @@ void bind_pairs(const Network& net, std::int64_t per_cylinder, std::size_t count
                 std::size_t max_attempts, std::mt19937_64& rng, const char* what, Add add) {
   if (count == 0) return;
   const auto s = sites(net, per_cylinder);
+  PointGrid grid(net.box, dmax);
+  for (std::size_t k = 0; k < s.size(); ++k) grid.insert(k, s[k].r);
   std::vector<char> used(s.size(), 0);
   std::uniform_int_distribution<std::size_t> pick(0, s.size() - 1);
   std::vector<std::size_t> cand;
@@ -62,11 +100,12 @@ void bind_pairs(const Network& net, std::int64_t per_cylinder, std::size_t count
     const std::size_t i = pick(rng);
     if (used[i]) continue;
     cand.clear();
-    for (std::size_t j = 0; j < s.size(); ++j) {
-      if (used[j] || s[j].filament == s[i].filament) continue;
+    grid.near(s[i].r, dmax, [&](std::size_t j) {
+      if (used[j] || s[j].filament == s[i].filament) return;
       const double d = norm(s[j].r - s[i].r);
       if (d >= dmin && d <= dmax) cand.push_back(j);
-    }
+    });
+    std::sort(cand.begin(), cand.end());  // the draw below must not depend on the grid's order
     if (cand.empty()) continue;
     const std::size_t j = cand[std::uniform_int_distribution<std::size_t>(0, cand.size() - 1)(rng)];
     used[i] = used[j] = 1;
@@ -92,6 +131,9 @@ Network random_network(const RandomNetworkSpec& spec, const MechanicsParams& par
     std::size_t filament;
   };
   std::vector<Seg> placed;
+  // Two cylinders closer than min_separation have midpoints within lc + min_separation.
+  const double reach = lc + spec.min_separation;
+  PointGrid grid(spec.box, reach);
   std::size_t attempts = 0;
   while (net.filaments.size() < spec.filaments) {
     if (++attempts > spec.max_attempts)
@@ -109,15 +151,20 @@ Network random_network(const RandomNetworkSpec& spec, const MechanicsParams& par
       const Vec3 q = p + lc * u;
       for (int d = 0; d < 3; ++d)
         if (q[d] < spec.wall_margin || q[d] > spec.box[d] - spec.wall_margin) ok = false;
-      for (const auto& s : placed)
-        if (ok && segment_distance(p, q - p, s.p, s.a) < spec.min_separation) ok = false;
+      if (ok)
+        grid.near(0.5 * (p + q), reach, [&](std::size_t k) {
+          if (ok && segment_distance(p, q - p, placed[k].p, placed[k].a) < spec.min_separation) ok = false;
+        });
       mine.push_back({p, q - p, net.filaments.size()});
       fil.beads.push_back(q);
       fil.cylinder_monomers.push_back(params.cylinder_monomers);
       p = q;
     }
     if (!ok) continue;
-    placed.insert(placed.end(), mine.begin(), mine.end());
+    for (const auto& m : mine) {
+      grid.insert(placed.size(), m.p + 0.5 * m.a);
+      placed.push_back(m);
+    }
     net.filaments.push_back(std::move(fil));
   }
 

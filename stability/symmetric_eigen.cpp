@@ -12,6 +12,9 @@ namespace cytoquake::stability {
 
 namespace {
 
+// DSHEP method index of divide and conquer (SLEPc: 0 QR, 1 MRRR, 2 divide and conquer).
+constexpr PetscInt kDsDivideAndConquer = 2;
+
 PetscErrorCode assemble(std::int64_t n, const std::vector<MatrixEntry>& entries, Mat* A) {
   PetscFunctionBeginUser;
   std::vector<PetscInt> nnz(static_cast<std::size_t>(n), 0);
@@ -38,6 +41,11 @@ PetscErrorCode solve(Mat A, std::int64_t n, bool keep_vectors, Spectrum* out) {
   PetscCall(EPSSetType(eps, EPSLAPACK));
   PetscCall(EPSSetDimensions(eps, static_cast<PetscInt>(n), PETSC_DEFAULT, PETSC_DEFAULT));
   PetscCall(EPSSetWhichEigenpairs(eps, EPS_SMALLEST_REAL));
+  // Divide and conquer for the dense symmetric problem (what LAPACK's dsyevd does): 2.4x
+  // faster than SLEPc's default QR iteration at 1650 dofs (docs/performance.md).
+  DS ds;
+  PetscCall(EPSGetDS(eps, &ds));
+  PetscCall(DSSetMethod(ds, kDsDivideAndConquer));
   PetscCall(EPSSetFromOptions(eps));
   PetscCall(EPSSolve(eps));
   PetscInt nconv = 0;
