@@ -117,6 +117,51 @@ class Cli(unittest.TestCase):
         self.assertEqual(r.returncode, 1)
         self.assertIn("nope.json", r.stderr)
 
+    def test_modes_json(self):
+        mtx = self.path("h.mtx")
+        r = run("modes", os.path.join(NET, "two_filaments_linker.json"), "--json", "--export-hessian", mtx)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        j = json.loads(r.stdout)
+        for key in ("dofs", "eigenvalues", "ipr", "n_unstable", "n_soft", "n_stiff", "noise_floor", "asymmetry",
+                    "components", "hessian_seconds", "eigen_seconds"):
+            self.assertIn(key, j)
+        self.assertEqual(j["dofs"], 24)
+        ev = j["eigenvalues"]
+        self.assertEqual(len(ev), 24)
+        self.assertEqual(ev, sorted(ev))
+        self.assertEqual(j["n_unstable"] + j["n_soft"] + j["n_stiff"], 24)
+        self.assertEqual(j["components"], 1)
+        self.assertTrue(all(1.0 - 1e-9 <= r <= 24 + 1e-9 for r in j["ipr"]))
+        # The exported matrix: symmetric coordinate file whose trace equals the sum of eigenvalues.
+        with open(mtx) as f:
+            lines = [l for l in f.read().splitlines() if not l.startswith("%")]
+        self.assertTrue(open(mtx).readline().startswith("%%MatrixMarket matrix coordinate real symmetric"))
+        n, m, nnz = map(int, lines[0].split())
+        self.assertEqual((n, m), (24, 24))
+        entries = [l.split() for l in lines[1:]]
+        self.assertEqual(len(entries), nnz)
+        self.assertTrue(all(int(a) >= int(b) for a, b, _ in entries))
+        trace = sum(float(v) for a, b, v in entries if a == b)
+        self.assertAlmostEqual(trace, sum(ev), delta=1e-9 * max(abs(x) for x in ev) * 24)
+
+    def test_modes_naive_and_petsc_options(self):
+        net = os.path.join(NET, "single_filament.json")
+        a = json.loads(run("modes", net, "--json").stdout)
+        b = json.loads(run("modes", net, "--json", "--hessian", "naive", "--", "-ds_method", "1").stdout)
+        self.assertEqual(b["hessian_method"], "naive")
+        for x, y in zip(a["eigenvalues"], b["eigenvalues"]):
+            self.assertAlmostEqual(x, y, delta=1e-8)
+        r = run("modes", net, "--", "-eps_type", "nonexistent_solver")
+        self.assertNotEqual(r.returncode, 0)
+
+    def test_modes_bad_input(self):
+        empty = self.write("empty.json", json.dumps({"box_nm": [100, 100, 100], "filaments": []}))
+        r = run("modes", empty)
+        self.assertEqual(r.returncode, 1)
+        self.assertIn("no beads", r.stderr)
+        r = run("modes", os.path.join(NET, "single_filament.json"), "--hessian", "dense")
+        self.assertNotEqual(r.returncode, 0)
+
     def test_generate_is_reproducible(self):
         a, b = self.path("a.json"), self.path("b.json")
         self.assertEqual(run("generate", "--out", a, "--seed", "5", "--filaments", "10", "--linkers", "5",
