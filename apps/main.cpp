@@ -1,6 +1,7 @@
 // cytoquake command line: argument parsing and output formatting only; the work is done by
 // the sim, io and stability libraries.
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -20,6 +21,7 @@
 #include "stability/measures.hpp"
 #include "stability/modes.hpp"
 #include "stability/slepc_session.hpp"
+#include "stability/spacings.hpp"
 
 namespace {
 
@@ -160,11 +162,14 @@ int cmd_generate(const sim::RandomNetworkSpec& spec, std::uint64_t seed, const s
 
 // Full spectra are dense: above this many dofs a partial spectrum is required.
 constexpr std::size_t kMaxFullSpectrumDofs = 6000;
+constexpr std::size_t kDosBins = 60;
 
 struct ModesOptions {
   std::string input, cfg_path, export_hessian, hessian = "colored";
   double step = stability::kDefaultHessianStep;
   double lambda_t = stability::kDefaultStiffThreshold;
+  stability::SpacingSelection spacing;
+  std::size_t dos_bins = kDosBins;
   bool full = false, as_json = false, force = false;
 };
 
@@ -207,6 +212,12 @@ int cmd_modes(const ModesOptions& o, const std::vector<std::string>& petsc_args)
   const stability::ModeSet m = stability::full_modes(h);
   const double tau = stability::kNoiseFloorFactor * h.antisymmetric_norm;
   const stability::ModeCounts c = stability::classify_modes(m.eigenvalues, m.ipr, tau, o.lambda_t);
+  stability::SpacingSelection sel = o.spacing;
+  sel.lambda_min = std::max(sel.lambda_min, tau);
+  const stability::SpacingStats sp = stability::mode_spacing_statistics(m.eigenvalues, m.ipr, sel);
+  const double lo = m.eigenvalues.empty() ? 0.0 : m.eigenvalues.front();
+  const double hi = m.eigenvalues.empty() ? 1.0 : std::nextafter(m.eigenvalues.back(), INFINITY);
+  const auto dos = stability::density_histogram(m.eigenvalues, lo, hi > lo ? hi : lo + 1.0, o.dos_bins);
   const double worst_residual = m.residuals.empty() ? 0.0 : *std::max_element(m.residuals.begin(), m.residuals.end());
   if (o.as_json) {
     std::cout << json{{"dofs", dofs},
@@ -221,6 +232,17 @@ int cmd_modes(const ModesOptions& o, const std::vector<std::string>& petsc_args)
                       {"mean_ipr_stable", c.mean_ipr_stable},
                       {"geometric_mean_stable_pN_per_nm", c.geometric_mean_stable},
                       {"noise_floor", tau},
+                      {"dos", {{"lo_pN_per_nm", lo}, {"hi_pN_per_nm", hi}, {"density", dos}}},
+                      {"level_spacing",
+                       {{"levels", sp.levels},
+                        {"lambda_min", sel.lambda_min},
+                        {"lambda_max", sel.lambda_max},
+                        {"ipr_min", sel.ipr_min},
+                        {"ks_poisson", sp.ks_poisson},
+                        {"ks_wigner", sp.ks_wigner},
+                        {"mean_ratio", sp.mean_ratio},
+                        {"histogram", sp.histogram},
+                        {"histogram_max", sp.histogram_max}}},
                       {"lambda_T", o.lambda_t},
                       {"asymmetry", h.asymmetry},
                       {"components", m.num_components},
@@ -240,7 +262,10 @@ int cmd_modes(const ModesOptions& o, const std::vector<std::string>& petsc_args)
               << "  noise floor tau = " << tau << " pN/nm, lambda_T = " << o.lambda_t << " pN/nm\n"
               << "  unstable " << c.unstable << ", soft " << c.soft << ", stiff " << c.stiff << "\n"
               << "  mean IPR of stable modes " << fixed(c.mean_ipr_stable, 3)
-              << ", geometric mean of stable eigenvalues " << c.geometric_mean_stable << " pN/nm\n";
+              << ", geometric mean of stable eigenvalues " << c.geometric_mean_stable << " pN/nm\n"
+              << "  level spacings of " << sp.levels << " soft delocalised modes: mean ratio " << sp.mean_ratio
+              << " (Poisson " << stability::kPoissonMeanRatio << ", GOE " << stability::kGoeMeanRatio
+              << "), KS distance to Poisson " << sp.ks_poisson << ", to Wigner-Dyson " << sp.ks_wigner << "\n";
     if (!m.eigenvalues.empty())
       std::cout << "  lowest eigenvalue " << m.eigenvalues.front() << ", highest " << m.eigenvalues.back()
                 << " pN/nm\n";
@@ -315,6 +340,11 @@ int main(int argc, char** argv) {
   modes->add_option("--lambda-t", mo.lambda_t, "soft/stiff threshold, pN/nm")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  modes->add_option("--spacing-lambda-max", mo.spacing.lambda_max, "level spacings: modes below this, pN/nm")
+      ->capture_default_str();
+  modes->add_option("--spacing-ipr-min", mo.spacing.ipr_min, "level spacings: modes with IPR above this")
+      ->capture_default_str();
+  modes->add_option("--dos-bins", mo.dos_bins, "density-of-states bins")->capture_default_str()->check(CLI::PositiveNumber);
   modes->add_option("--export-hessian", mo.export_hessian, "write the symmetrised Hessian (Matrix Market)");
   modes->add_flag("--force", mo.force, "overwrite an existing --export-hessian file");
   modes->add_flag("--json", mo.as_json, "print one JSON object");

@@ -8,5 +8,7 @@ add_library(cytoquake_stability
   hessian.cpp
   modes.cpp
   measures.cpp
+  spacings.cpp
+  projection.cpp
 )
 target_link_libraries(cytoquake_stability PUBLIC cytoquake_sim PRIVATE PkgConfig::SLEPC PkgConfig::PETSC MPI::MPI_CXX)

@@ -22,6 +22,7 @@ cytoquake_test(test_config_toml cytoquake_sim cytoquake_io)
 cytoquake_test(test_matrix_market cytoquake_io)
 cytoquake_test(test_spectrum cytoquake_stability)
 cytoquake_test(test_hessian cytoquake_stability cytoquake_io)
+cytoquake_test(test_measures cytoquake_stability Eigen3::Eigen)
 target_link_libraries(test_spectrum PRIVATE ${CMAKE_DL_LIBS} PkgConfig::LAPACK)
 
 # The command line end to end: exit codes, messages and outputs of the real binary.
