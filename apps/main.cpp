@@ -163,6 +163,46 @@ int cmd_generate(const sim::RandomNetworkSpec& spec, std::uint64_t seed, const s
 // Full spectra are dense: above this many dofs a partial spectrum is required.
 constexpr std::size_t kMaxFullSpectrumDofs = 6000;
 constexpr std::size_t kDosBins = 60;
+constexpr std::int64_t kDefaultPartialModes = 100;
+
+// --full, --nev K --which smallest|largest|target:X, --interval A:B, or the default: the full
+// spectrum up to kMaxFullSpectrumDofs dofs, else the kDefaultPartialModes smallest.
+stability::SpectrumRequest spectrum_request(bool full, std::int64_t nev, const std::string& which,
+                                            const std::string& interval, std::size_t dofs) {
+  const int chosen = int(full) + int(nev > 0) + int(!interval.empty());
+  if (chosen > 1) throw std::runtime_error("choose one of --full, --nev and --interval");
+  if (full) return stability::SpectrumRequest::full();
+  if (!interval.empty()) {
+    const auto colon = interval.find(':');
+    double a = 0.0, b = 0.0;
+    try {
+      if (colon == std::string::npos) throw std::invalid_argument("no colon");
+      std::size_t ia = 0, ib = 0;
+      a = std::stod(interval.substr(0, colon), &ia);
+      b = std::stod(interval.substr(colon + 1), &ib);
+      if (ia != colon || ib != interval.size() - colon - 1) throw std::invalid_argument("trailing characters");
+    } catch (const std::exception&) {
+      throw std::runtime_error("--interval '" + interval + "': expected A:B with numbers A < B (pN/nm)");
+    }
+    if (!(a < b)) throw std::runtime_error("--interval '" + interval + "': expected A < B");
+    return stability::SpectrumRequest::interval(a, b);
+  }
+  if (nev > 0) {
+    if (which == "smallest") return stability::SpectrumRequest::smallest(nev);
+    if (which == "largest") return stability::SpectrumRequest::largest(nev);
+    if (which.rfind("target:", 0) == 0) {
+      try {
+        std::size_t used = 0;
+        const double t = std::stod(which.substr(7), &used);
+        if (used == which.size() - 7) return stability::SpectrumRequest::nearest(nev, t);
+      } catch (const std::exception&) {
+      }
+    }
+    throw std::runtime_error("--which '" + which + "': expected smallest, largest or target:X (X in pN/nm)");
+  }
+  if (dofs <= kMaxFullSpectrumDofs) return stability::SpectrumRequest::full();
+  return stability::SpectrumRequest::smallest(kDefaultPartialModes);
+}
 
 struct ModesOptions {
   std::string input, cfg_path, export_hessian, hessian = "colored";
@@ -170,6 +210,8 @@ struct ModesOptions {
   double lambda_t = stability::kDefaultStiffThreshold;
   stability::SpacingSelection spacing;
   std::size_t dos_bins = kDosBins;
+  std::int64_t nev = 0;
+  std::string which = "smallest", interval;
   bool full = false, as_json = false, force = false;
 };
 
@@ -198,10 +240,7 @@ int cmd_modes(const ModesOptions& o, const std::vector<std::string>& petsc_args)
   const io::NetworkDocument doc = io::read_network(o.input, cfg.mechanics);
   if (doc.network.num_beads() == 0) throw std::runtime_error(o.input + ": the network has no beads");
   const std::size_t dofs = 3 * doc.network.num_beads();
-  if (dofs > kMaxFullSpectrumDofs && !o.full)
-    throw std::runtime_error(o.input + ": " + std::to_string(dofs) + " dofs is above the " +
-                             std::to_string(kMaxFullSpectrumDofs) +
-                             "-dof limit for an implicit full spectrum; pass --full to force it");
+  const stability::SpectrumRequest req = spectrum_request(o.full, o.nev, o.which, o.interval, dofs);
   stability::SlepcSession session(petsc_args);
   sim::ForceField ff(doc.network, cfg.mechanics);
   const auto x = doc.network.positions();
@@ -209,7 +248,7 @@ int cmd_modes(const ModesOptions& o, const std::vector<std::string>& petsc_args)
   if (!o.export_hessian.empty())
     io::write_matrix_market(o.export_hessian, lower_triangle(h),
                             "cytoquake symmetrised Hessian (pN/nm) of " + o.input + ", dofs x0 y0 z0 x1 ...");
-  const stability::ModeSet m = stability::full_modes(h);
+  const stability::ModeSet m = stability::solve_modes(h, req);
   const double tau = stability::kNoiseFloorFactor * h.antisymmetric_norm;
   const stability::ModeCounts c = stability::classify_modes(m.eigenvalues, m.ipr, tau, o.lambda_t);
   stability::SpacingSelection sel = o.spacing;
@@ -224,6 +263,8 @@ int cmd_modes(const ModesOptions& o, const std::vector<std::string>& petsc_args)
                       {"eigenvalues", m.eigenvalues},
                       {"ipr", m.ipr},
                       {"residuals", m.residuals},
+                      {"spectrum", req.describe()},
+                      {"solver", m.solver},
                       {"requested", m.requested},
                       {"converged", m.converged},
                       {"n_unstable", c.unstable},
@@ -257,7 +298,7 @@ int cmd_modes(const ModesOptions& o, const std::vector<std::string>& petsc_args)
     std::cout << o.input << ": " << dofs << " dofs, " << m.num_components << " connected components\n"
               << "  Hessian (" << stability::to_string(method) << ", h = " << o.step << " nm): " << h.nonzeros()
               << " nonzeros, asymmetry " << h.asymmetry << ", " << fixed(h.seconds, 3) << " s\n"
-              << "  spectrum: " << m.converged << " of " << m.requested << " eigenpairs converged, worst residual "
+              << "  spectrum (" << req.describe() << ", " << m.solver << "): " << m.converged << " of " << m.requested << " eigenpairs converged, worst residual "
               << worst_residual << ", " << fixed(m.seconds, 3) << " s\n"
               << "  noise floor tau = " << tau << " pN/nm, lambda_T = " << o.lambda_t << " pN/nm\n"
               << "  unstable " << c.unstable << ", soft " << c.soft << ", stiff " << c.stiff << "\n"
@@ -333,7 +374,10 @@ int main(int argc, char** argv) {
   auto* modes = app.add_subcommand("modes", "Hessian spectrum and mode measures of a network (-- PETSc options)");
   modes->add_option("input", mo.input, "network JSON file")->required();
   modes->add_option("--config", mo.cfg_path, "parameter file (TOML)");
-  modes->add_flag("--full", mo.full, "full spectrum (the default up to 6000 dofs)");
+  modes->add_flag("--full", mo.full, "full spectrum (the default up to 6000 dofs, else the 100 smallest)");
+  modes->add_option("--nev", mo.nev, "number of eigenpairs of a partial spectrum")->check(CLI::PositiveNumber);
+  modes->add_option("--which", mo.which, "with --nev: smallest (default), largest or target:X");
+  modes->add_option("--interval", mo.interval, "every eigenpair in A:B (pN/nm), by spectrum slicing");
   modes->add_option("--hessian", mo.hessian, "assembly: colored (default) or naive")
       ->check(CLI::IsMember({"colored", "naive"}));
   modes->add_option("--step", mo.step, "finite-difference step, nm")->capture_default_str()->check(CLI::PositiveNumber);

@@ -8,6 +8,13 @@
 namespace cytoquake::stability {
 
 ModeSet full_modes(const BlockHessian& h, bool keep_vectors) {
+  SpectrumRequest r = SpectrumRequest::full();
+  r.vectors = keep_vectors;
+  return solve_modes(h, r);
+}
+
+ModeSet solve_modes(const BlockHessian& h, const SpectrumRequest& req) {
+  const bool keep_vectors = req.vectors;
   const auto t0 = std::chrono::steady_clock::now();
   ModeSet out;
   const auto comp = connected_components(h, &out.num_components);
@@ -22,6 +29,7 @@ ModeSet full_modes(const BlockHessian& h, bool keep_vectors) {
   };
   std::vector<Mode> modes;
   std::vector<double> vecs;
+  std::int64_t shortfall = 0;
   for (std::size_t c = 0; c < out.num_components; ++c) {
     const auto& members = beads[c];
     for (std::size_t k = 0; k < members.size(); ++k) local[members[k]] = static_cast<std::uint32_t>(k);
@@ -39,9 +47,14 @@ ModeSet full_modes(const BlockHessian& h, bool keep_vectors) {
           }
       }
     const std::int64_t n = 3 * static_cast<std::int64_t>(members.size());
-    const Spectrum s = full_spectrum(n, entries, keep_vectors);
-    out.requested += s.requested;
-    out.converged += s.converged;
+    const bool dense = req.kind == SpectrumRequest::Kind::Full || n <= kDenseComponentDofs ||
+                       (req.kind != SpectrumRequest::Kind::Interval && req.nev >= n);
+    SpectrumRequest creq = dense ? SpectrumRequest::full() : req;
+    creq.vectors = keep_vectors;
+    Spectrum s = solve_spectrum(n, entries, creq);
+    // Pairs a component owed but did not deliver make the merged selection incomplete.
+    shortfall += std::max<std::int64_t>(0, s.requested - s.converged);
+    if (out.solver.find(s.solver) == std::string::npos) out.solver += (out.solver.empty() ? "" : ",") + s.solver;
     // Residuals relative to the whole matrix, not the block.
     const double scale = h.frobenius > 0.0 ? std::sqrt(norm2) / h.frobenius : 1.0;
     for (std::size_t k = 0; k < s.eigenvalues.size(); ++k) {
@@ -53,6 +66,41 @@ ModeSet full_modes(const BlockHessian& h, bool keep_vectors) {
     }
   }
   std::stable_sort(modes.begin(), modes.end(), [](const Mode& a, const Mode& b) { return a.value < b.value; });
+  // Select the request's part of the merged spectrum.
+  const auto K = static_cast<std::size_t>(std::max<std::int64_t>(req.nev, 0));
+  switch (req.kind) {
+    case SpectrumRequest::Kind::Full:
+      break;
+    case SpectrumRequest::Kind::Smallest:
+      if (modes.size() > K) modes.resize(K);
+      break;
+    case SpectrumRequest::Kind::Largest:
+      if (modes.size() > K) modes.erase(modes.begin(), modes.end() - static_cast<std::ptrdiff_t>(K));
+      break;
+    case SpectrumRequest::Kind::Target:
+      if (modes.size() > K) {
+        std::stable_sort(modes.begin(), modes.end(), [&](const Mode& a, const Mode& b) {
+          return std::abs(a.value - req.target) < std::abs(b.value - req.target);
+        });
+        modes.resize(K);
+        std::stable_sort(modes.begin(), modes.end(), [](const Mode& a, const Mode& b) { return a.value < b.value; });
+      }
+      break;
+    case SpectrumRequest::Kind::Interval:
+      modes.erase(std::remove_if(modes.begin(), modes.end(),
+                                 [&](const Mode& m) { return m.value < req.lo || m.value > req.hi; }),
+                  modes.end());
+      break;
+  }
+  const auto total = static_cast<std::int64_t>(h.dofs());
+  const auto delivered = static_cast<std::int64_t>(modes.size());
+  switch (req.kind) {
+    case SpectrumRequest::Kind::Full: out.requested = total; break;
+    case SpectrumRequest::Kind::Interval: out.requested = delivered + shortfall; break;
+    default: out.requested = std::min<std::int64_t>(req.nev, total); break;
+  }
+  // A shortfall anywhere means the merged part may miss true eigenpairs: report it.
+  out.converged = std::max<std::int64_t>(0, std::min(delivered, out.requested) - shortfall);
   const std::size_t dofs = h.dofs();
   if (keep_vectors) out.vectors.assign(dofs * modes.size(), 0.0);
   for (std::size_t m = 0; m < modes.size(); ++m) {

@@ -3,6 +3,7 @@
 // components of the bead interaction graph (H is block diagonal over them), merged in
 // ascending order.
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "stability/hessian.hpp"
@@ -17,11 +18,21 @@ struct ModeSet {
   std::vector<std::uint32_t> component;      ///< connected component of each mode
   std::size_t num_components = 0;
   std::int64_t requested = 0, converged = 0;  ///< unconverged pairs are reported, not dropped
+  std::string solver;                        ///< solver(s) used, e.g. "krylovschur/sinvert"
   double seconds = 0.0;
   std::vector<double> vectors;               ///< optional: column-major dofs x modes, global dofs
 };
 
-/// All 3N eigenpairs of h (requires an active SlepcSession). Throws SolverError.
+/// Components up to this many dofs are always solved densely (then the request's part is
+/// selected): an iterative solver's set-up costs more than a dense solve there.
+inline constexpr std::int64_t kDenseComponentDofs = 600;
+
+/// The requested part of the spectrum of h (requires an active SlepcSession): each
+/// component is solved on its own and the parts are merged, e.g. the K smallest overall.
+/// Throws SolverError.
+ModeSet solve_modes(const BlockHessian& h, const SpectrumRequest& req);
+
+/// All 3N eigenpairs of h.
 ModeSet full_modes(const BlockHessian& h, bool keep_vectors = false);
 
 }  // namespace cytoquake::stability

@@ -3,7 +3,8 @@
 #include <slepceps.h>
 
 #include <algorithm>
-#include <numeric>
+#include <cmath>
+#include <sstream>
 
 #include "stability/petsc_error.hpp"
 #include "stability/slepc_session.hpp"
@@ -14,6 +15,10 @@ namespace {
 
 // DSHEP method index of divide and conquer (SLEPc: 0 QR, 1 MRRR, 2 divide and conquer).
 constexpr PetscInt kDsDivideAndConquer = 2;
+// Relative spacing of the shift below the lowest eigenvalue for the K smallest (see below).
+constexpr double kShiftMargin = 1e-3;
+constexpr int kMaxShiftSearch = 60;
+constexpr int kMaxBisections = 12;
 
 PetscErrorCode assemble(std::int64_t n, const std::vector<MatrixEntry>& entries, Mat* A) {
   PetscFunctionBeginUser;
@@ -21,6 +26,11 @@ PetscErrorCode assemble(std::int64_t n, const std::vector<MatrixEntry>& entries,
   for (const auto& e : entries) ++nnz[static_cast<std::size_t>(e.row)];
   for (auto& c : nnz) c = std::min<PetscInt>(c, static_cast<PetscInt>(n));
   PetscCall(MatCreateSeqAIJ(PETSC_COMM_SELF, static_cast<PetscInt>(n), static_cast<PetscInt>(n), 0, nnz.data(), A));
+  PetscCall(MatSetOption(*A, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_FALSE));
+  for (PetscInt i = 0; i < static_cast<PetscInt>(n); ++i) {
+    const PetscScalar zero = 0.0;  // an explicit diagonal, so that shifts keep the pattern
+    PetscCall(MatSetValues(*A, 1, &i, 1, &i, &zero, ADD_VALUES));
+  }
   for (const auto& e : entries) {
     const PetscInt r = static_cast<PetscInt>(e.row), c = static_cast<PetscInt>(e.col);
     const PetscScalar v = e.value;
@@ -29,31 +39,193 @@ PetscErrorCode assemble(std::int64_t n, const std::vector<MatrixEntry>& entries,
   PetscCall(MatAssemblyBegin(*A, MAT_FINAL_ASSEMBLY));
   PetscCall(MatAssemblyEnd(*A, MAT_FINAL_ASSEMBLY));
   PetscCall(MatSetOption(*A, MAT_SYMMETRIC, PETSC_TRUE));
+  PetscCall(MatSetOption(*A, MAT_SYMMETRY_ETERNAL, PETSC_TRUE));
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode solve(Mat A, std::int64_t n, bool keep_vectors, Spectrum* out) {
+// Shift-and-invert with a direct LDL^T (Cholesky for symmetric matrices) from MUMPS, which
+// also handles indefinite shifted matrices and reports inertia.
+PetscErrorCode use_shift_invert(EPS eps, double sigma) {
+  PetscFunctionBeginUser;
+  ST st;
+  KSP ksp;
+  PC pc;
+  PetscCall(EPSGetST(eps, &st));
+  PetscCall(STSetType(st, STSINVERT));
+  PetscCall(EPSSetTarget(eps, sigma));
+  PetscCall(STGetKSP(st, &ksp));
+  PetscCall(KSPSetType(ksp, KSPPREONLY));
+  PetscCall(KSPGetPC(ksp, &pc));
+  PetscCall(PCSetType(pc, PCCHOLESKY));
+  PetscCall(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
+  PetscFunctionReturn(0);
+}
+
+// Number of eigenvalues of A below sigma, from the inertia of an LDL^T of A - sigma I.
+PetscErrorCode count_below(Mat A, double sigma, PetscInt* nneg) {
+  PetscFunctionBeginUser;
+  Mat B, F;
+  PetscCall(MatDuplicate(A, MAT_COPY_VALUES, &B));
+  PetscCall(MatShift(B, -sigma));
+  PetscCall(MatSetOption(B, MAT_SYMMETRIC, PETSC_TRUE));
+  KSP ksp;
+  PC pc;
+  PetscCall(KSPCreate(PETSC_COMM_SELF, &ksp));
+  PetscCall(KSPSetOperators(ksp, B, B));
+  PetscCall(KSPSetType(ksp, KSPPREONLY));
+  PetscCall(KSPGetPC(ksp, &pc));
+  PetscCall(PCSetType(pc, PCCHOLESKY));
+  PetscCall(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
+  PetscCall(PCFactorSetUpMatSolverType(pc));
+  PetscCall(PCFactorGetMatrix(pc, &F));
+  // MUMPS reports inertia only with null-pivot detection on (ICNTL(24)), and needs the root
+  // node factored without ScaLAPACK (ICNTL(13)) for the count to be exact.
+  PetscCall(MatMumpsSetIcntl(F, 24, 1));
+  PetscCall(MatMumpsSetIcntl(F, 13, 1));
+  PetscCall(KSPSetUp(ksp));
+  PetscInt nzero = 0, npos = 0;
+  PetscCall(MatGetInertia(F, nneg, &nzero, &npos));
+  PetscCall(KSPDestroy(&ksp));
+  PetscCall(MatDestroy(&B));
+  PetscFunctionReturn(0);
+}
+
+// A shift strictly below the spectrum: start under the smallest Gershgorin-free guess and
+// move down until the inertia count is zero. With every eigenvalue above sigma, the
+// eigenvalues nearest sigma (EPS_TARGET_REAL) are the algebraically smallest.
+PetscErrorCode shift_below_spectrum(Mat A, double* sigma) {
+  PetscFunctionBeginUser;
+  PetscReal fro = 0.0;
+  PetscCall(MatNorm(A, NORM_FROBENIUS, &fro));
+  PetscInt nrows = 0;
+  PetscCall(MatGetSize(A, &nrows, nullptr));
+  // Typical eigenvalue scale ||H||_F / sqrt(n); start a small fraction of it below zero.
+  double step = kShiftMargin * (fro > 0 ? fro / std::sqrt(static_cast<double>(nrows)) : 1.0);
+  double s = -step;
+  for (int it = 0; it < kMaxShiftSearch; ++it) {
+    PetscInt nneg = 0;
+    PetscCall(count_below(A, s, &nneg));
+    if (nneg == 0) {
+      *sigma = s;
+      PetscFunctionReturn(0);
+    }
+    step *= 4.0;
+    s -= step;
+  }
+  SETERRQ(PETSC_COMM_SELF, PETSC_ERR_CONV_FAILED, "no shift below the spectrum found");
+}
+
+// An upper end b > a with count_below(b) >= k: grow the interval geometrically, then halve
+// it while it holds more than 2k eigenvalues (each extra eigenvalue costs slicing work).
+PetscErrorCode slice_holding(Mat A, double a, PetscInt k, double* b) {
+  PetscFunctionBeginUser;
+  PetscReal fro = 0.0;
+  PetscCall(MatNorm(A, NORM_FROBENIUS, &fro));
+  PetscInt nrows = 0;
+  PetscCall(MatGetSize(A, &nrows, nullptr));
+  double width = std::abs(a) > 0 ? std::abs(a) : kShiftMargin * fro / std::sqrt(static_cast<double>(nrows));
+  PetscInt count = 0;
+  for (int it = 0; it < kMaxShiftSearch; ++it) {
+    PetscCall(count_below(A, a + width, &count));
+    if (count >= k) break;
+    width *= 2.0;
+  }
+  PetscCheck(count >= k, PETSC_COMM_SELF, PETSC_ERR_CONV_FAILED, "no interval holding %d eigenvalues found",
+             static_cast<int>(k));
+  double lo = 0.0, hi = width;  // count(a + lo) < k <= count(a + hi)
+  for (int it = 0; it < kMaxBisections && count > 2 * k; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    PetscInt c = 0;
+    PetscCall(count_below(A, a + mid, &c));
+    if (c >= k) {
+      hi = mid;
+      count = c;
+    } else {
+      lo = mid;
+    }
+  }
+  *b = a + hi;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode configure(EPS eps, Mat A, std::int64_t n, const SpectrumRequest& req) {
+  PetscFunctionBeginUser;
+  const auto nev = static_cast<PetscInt>(std::min<std::int64_t>(req.nev, n));
+  switch (req.kind) {
+    case SpectrumRequest::Kind::Full: {
+      PetscCall(EPSSetType(eps, EPSLAPACK));
+      PetscCall(EPSSetDimensions(eps, static_cast<PetscInt>(n), PETSC_DEFAULT, PETSC_DEFAULT));
+      PetscCall(EPSSetWhichEigenpairs(eps, EPS_SMALLEST_REAL));
+      // Divide and conquer for the dense problem (LAPACK's dsyevd algorithm): 2.4x faster
+      // than SLEPc's default QR iteration at 1650 dofs (docs/performance.md).
+      DS ds;
+      PetscCall(EPSGetDS(eps, &ds));
+      PetscCall(DSSetMethod(ds, kDsDivideAndConquer));
+      break;
+    }
+    case SpectrumRequest::Kind::Largest:
+      PetscCall(EPSSetType(eps, EPSKRYLOVSCHUR));
+      PetscCall(EPSSetDimensions(eps, nev, PETSC_DEFAULT, PETSC_DEFAULT));
+      PetscCall(EPSSetWhichEigenpairs(eps, EPS_LARGEST_REAL));
+      break;
+    case SpectrumRequest::Kind::Smallest: {
+      // The K algebraically smallest as a spectrum slice [a, b]: a below the spectrum, b
+      // with at least K eigenvalues below it, both from inertia counts. Slicing converges
+      // where a single shift-and-invert run stalls on the dense cluster of soft modes near 0
+      // (8.9 s against 1.2 s for the 100 smallest at 16,500 dofs, docs/performance.md).
+      double a = 0.0, b = 0.0;
+      PetscCall(shift_below_spectrum(A, &a));
+      PetscCall(slice_holding(A, a, nev, &b));
+      PetscCall(EPSSetType(eps, EPSKRYLOVSCHUR));
+      PetscCall(EPSSetWhichEigenpairs(eps, EPS_ALL));
+      PetscCall(EPSSetInterval(eps, a, b));
+      PetscCall(use_shift_invert(eps, 0.5 * (a + b)));
+      break;
+    }
+    case SpectrumRequest::Kind::Target:
+      PetscCall(EPSSetType(eps, EPSKRYLOVSCHUR));
+      PetscCall(EPSSetDimensions(eps, nev, PETSC_DEFAULT, PETSC_DEFAULT));
+      PetscCall(use_shift_invert(eps, req.target));
+      PetscCall(EPSSetWhichEigenpairs(eps, EPS_TARGET_MAGNITUDE));
+      break;
+    case SpectrumRequest::Kind::Interval:
+      // Spectrum slicing: Krylov-Schur with shift-and-invert at several shifts, the inertia
+      // of each LDL^T telling how many eigenvalues lie in each slice.
+      PetscCall(EPSSetType(eps, EPSKRYLOVSCHUR));
+      PetscCall(EPSSetWhichEigenpairs(eps, EPS_ALL));
+      PetscCall(EPSSetInterval(eps, req.lo, req.hi));
+      PetscCall(use_shift_invert(eps, 0.5 * (req.lo + req.hi)));
+      break;
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode solve(Mat A, std::int64_t n, const SpectrumRequest& req, Spectrum* out) {
   PetscFunctionBeginUser;
   EPS eps;
   PetscCall(EPSCreate(PETSC_COMM_SELF, &eps));
   PetscCall(EPSSetOperators(eps, A, nullptr));
   PetscCall(EPSSetProblemType(eps, EPS_HEP));
-  PetscCall(EPSSetType(eps, EPSLAPACK));
-  PetscCall(EPSSetDimensions(eps, static_cast<PetscInt>(n), PETSC_DEFAULT, PETSC_DEFAULT));
-  PetscCall(EPSSetWhichEigenpairs(eps, EPS_SMALLEST_REAL));
-  // Divide and conquer for the dense symmetric problem (what LAPACK's dsyevd does): 2.4x
-  // faster than SLEPc's default QR iteration at 1650 dofs (docs/performance.md).
-  DS ds;
-  PetscCall(EPSGetDS(eps, &ds));
-  PetscCall(DSSetMethod(ds, kDsDivideAndConquer));
+  PetscCall(configure(eps, A, n, req));
   PetscCall(EPSSetFromOptions(eps));
   PetscCall(EPSSolve(eps));
+  {
+    EPSType type;
+    ST st;
+    STType sttype;
+    PetscCall(EPSGetType(eps, &type));
+    PetscCall(EPSGetST(eps, &st));
+    PetscCall(STGetType(st, &sttype));
+    out->solver = std::string(type) + "/" + sttype;
+  }
   PetscInt nconv = 0;
   PetscCall(EPSGetConverged(eps, &nconv));
   PetscReal anorm = 0.0;
   PetscCall(MatNorm(A, NORM_FROBENIUS, &anorm));
-  out->requested = n;
-  out->converged = nconv;
+  PetscInt nev = 0;
+  PetscCall(EPSGetDimensions(eps, &nev, nullptr, nullptr));
+  if (req.kind == SpectrumRequest::Kind::Smallest) nev = static_cast<PetscInt>(std::min<std::int64_t>(req.nev, n));
+  out->requested = req.kind == SpectrumRequest::Kind::Interval ? nconv : nev;
   Vec v;
   PetscCall(MatCreateVecs(A, &v, nullptr));
   struct Pair {
@@ -73,12 +245,24 @@ PetscErrorCode solve(Mat A, std::int64_t n, bool keep_vectors, Spectrum* out) {
     pairs.push_back({PetscRealPart(kr), anorm > 0 ? err / anorm : err, r, i});
   }
   std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.value < b.value; });
-  if (keep_vectors) out->vectors.resize(static_cast<std::size_t>(n) * pairs.size());
+  // Krylov solvers may converge more pairs than asked for; deliver exactly the ones requested.
+  if (req.kind == SpectrumRequest::Kind::Smallest && static_cast<PetscInt>(pairs.size()) > nev) pairs.resize(nev);
+  if (req.kind == SpectrumRequest::Kind::Largest && static_cast<PetscInt>(pairs.size()) > nev)
+    pairs.erase(pairs.begin(), pairs.end() - nev);
+  if (req.kind == SpectrumRequest::Kind::Target && static_cast<PetscInt>(pairs.size()) > nev) {
+    std::stable_sort(pairs.begin(), pairs.end(), [&](const Pair& a, const Pair& b) {
+      return std::abs(a.value - req.target) < std::abs(b.value - req.target);
+    });
+    pairs.resize(nev);
+    std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.value < b.value; });
+  }
+  out->converged = static_cast<std::int64_t>(pairs.size());
+  if (req.vectors) out->vectors.resize(static_cast<std::size_t>(n) * pairs.size());
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     out->eigenvalues.push_back(pairs[k].value);
     out->residuals.push_back(pairs[k].residual);
     out->ipr.push_back(pairs[k].ipr);
-    if (keep_vectors) {
+    if (req.vectors) {
       PetscScalar kr, ki;
       PetscCall(EPSGetEigenpair(eps, pairs[k].index, &kr, &ki, v, nullptr));
       PetscReal vn = 0.0;
@@ -96,20 +280,43 @@ PetscErrorCode solve(Mat A, std::int64_t n, bool keep_vectors, Spectrum* out) {
 
 }  // namespace
 
-Spectrum full_spectrum(std::int64_t n, const std::vector<MatrixEntry>& entries, bool keep_vectors) {
-  if (!SlepcSession::active()) throw SolverError("full_spectrum: no active SlepcSession");
-  if (n <= 0) throw SolverError("full_spectrum: empty matrix (n = " + std::to_string(n) + ")");
+std::string SpectrumRequest::describe() const {
+  std::ostringstream os;
+  switch (kind) {
+    case Kind::Full: os << "full"; break;
+    case Kind::Smallest: os << nev << " smallest"; break;
+    case Kind::Largest: os << nev << " largest"; break;
+    case Kind::Target: os << nev << " nearest " << target; break;
+    case Kind::Interval: os << "interval [" << lo << ", " << hi << "]"; break;
+  }
+  return os.str();
+}
+
+Spectrum solve_spectrum(std::int64_t n, const std::vector<MatrixEntry>& entries, const SpectrumRequest& req) {
+  if (!SlepcSession::active()) throw SolverError("solve_spectrum: no active SlepcSession");
+  if (n <= 0) throw SolverError("solve_spectrum: empty matrix (n = " + std::to_string(n) + ")");
+  if (req.kind != SpectrumRequest::Kind::Full && req.kind != SpectrumRequest::Kind::Interval && req.nev < 1)
+    throw SolverError("solve_spectrum: nev = " + std::to_string(req.nev) + " must be >= 1");
+  if (req.kind == SpectrumRequest::Kind::Interval && !(req.lo < req.hi))
+    throw SolverError("solve_spectrum: interval [" + std::to_string(req.lo) + ", " + std::to_string(req.hi) +
+                      "] must have lo < hi");
   for (const auto& e : entries)
     if (e.row < 0 || e.row >= n || e.col < 0 || e.col >= n)
-      throw SolverError("full_spectrum: entry (" + std::to_string(e.row) + ", " + std::to_string(e.col) +
+      throw SolverError("solve_spectrum: entry (" + std::to_string(e.row) + ", " + std::to_string(e.col) +
                         ") outside [0, " + std::to_string(n) + ")");
   Mat A = nullptr;
   throw_on_error(assemble(n, entries, &A), "assembling the matrix");
   Spectrum s;
-  const PetscErrorCode ierr = solve(A, n, keep_vectors, &s);
+  const PetscErrorCode ierr = solve(A, n, req, &s);
   MatDestroy(&A);
-  throw_on_error(ierr, "EPSSolve");
+  throw_on_error(ierr, ("EPSSolve (" + req.describe() + ")").c_str());
   return s;
+}
+
+Spectrum full_spectrum(std::int64_t n, const std::vector<MatrixEntry>& entries, bool keep_vectors) {
+  SpectrumRequest r = SpectrumRequest::full();
+  r.vectors = keep_vectors;
+  return solve_spectrum(n, entries, r);
 }
 
 double inverse_participation_ratio(const double* v, std::size_t n) {

@@ -1,8 +1,10 @@
 #pragma once
-// Eigenpairs of a real symmetric sparse matrix through SLEPc. The solver is chosen at run
-// time from the PETSc options database (EPSSetFromOptions), so `-eps_type ...` applies;
-// without options a full spectrum uses SLEPc's dense LAPACK solver (EPSLAPACK).
+// Eigenpairs of a real symmetric sparse matrix through SLEPc: the full spectrum, the K
+// smallest, the K largest, the K nearest a target, or every eigenvalue in an interval
+// (spectrum slicing). Defaults are set first and EPSSetFromOptions is called last, so PETSc
+// options (`-eps_type lobpcg`, `-st_type ...`, `-eps_tol ...`) override them at run time.
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "stability/errors.hpp"
@@ -14,17 +16,37 @@ struct MatrixEntry {
   double value;
 };
 
+struct SpectrumRequest {
+  enum class Kind { Full, Smallest, Largest, Target, Interval };
+  Kind kind = Kind::Full;
+  std::int64_t nev = 0;    ///< Smallest / Largest / Target: number of eigenpairs
+  double target = 0.0;     ///< Target: pN/nm
+  double lo = 0.0, hi = 0.0;  ///< Interval: [lo, hi] pN/nm
+  bool vectors = false;    ///< keep the unit eigenvectors
+
+  static SpectrumRequest full() { return {}; }
+  static SpectrumRequest smallest(std::int64_t k) { return {Kind::Smallest, k}; }
+  static SpectrumRequest largest(std::int64_t k) { return {Kind::Largest, k}; }
+  static SpectrumRequest nearest(std::int64_t k, double t) { return {Kind::Target, k, t}; }
+  static SpectrumRequest interval(double a, double b) { return {Kind::Interval, 0, 0.0, a, b}; }
+  std::string describe() const;
+};
+
 struct Spectrum {
   std::vector<double> eigenvalues;  ///< ascending
   std::vector<double> residuals;    ///< ||H v - lambda v|| / ||H||_F, same order
   std::vector<double> ipr;          ///< inverse participation ratio (sum v_i^4)^-1 of the unit eigenvector
-  std::vector<double> vectors;      ///< column-major n x converged, if requested
-  std::int64_t requested = 0;
-  std::int64_t converged = 0;
+  std::vector<double> vectors;      ///< column-major n x size(), if requested
+  std::int64_t requested = 0;       ///< eigenpairs asked for (for an interval: found by the inertia count)
+  std::int64_t converged = 0;       ///< eigenpairs delivered
+  std::string solver;               ///< EPS type and spectral transform used
 };
 
-/// All n eigenpairs of the symmetric matrix whose entries (both triangles; duplicates are
-/// summed) are given. Requires an active SlepcSession; throws SolverError.
+/// The requested part of the spectrum of the symmetric n x n matrix given by its entries
+/// (both triangles; duplicates are summed). Requires an active SlepcSession; throws SolverError.
+Spectrum solve_spectrum(std::int64_t n, const std::vector<MatrixEntry>& entries, const SpectrumRequest& req);
+
+/// All n eigenpairs (SpectrumRequest::full()).
 Spectrum full_spectrum(std::int64_t n, const std::vector<MatrixEntry>& entries, bool keep_vectors = false);
 
 /// (sum_i v_i^4)^-1 of v / |v|: 1 for a vector on one coordinate, n for a uniform one.
