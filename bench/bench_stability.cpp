@@ -72,8 +72,21 @@ void BM_FullSpectrumBareDsyevd(benchmark::State& state) {
   state.counters["dofs"] = n;
 }
 
+// The 100 smallest modes (spectrum slicing between inertia-found bounds).
+void BM_SmallestModes(benchmark::State& state) {
+  const sim::Network& net = cqbench::network(static_cast<int>(state.range(0)));
+  sim::ForceField ff(net, {});
+  const auto h = stability::assemble_hessian(ff, net.positions());
+  stability::ModeSet m;
+  for (auto _ : state) m = stability::solve_modes(h, stability::SpectrumRequest::smallest(100));
+  state.counters["dofs"] = static_cast<double>(h.dofs());
+  state.counters["converged"] = static_cast<double>(m.converged);
+  state.counters["components"] = static_cast<double>(m.num_components);
+}
+
 }  // namespace
 
+BENCHMARK(BM_SmallestModes)->Arg(10)->Arg(100)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_HessianColored)->Arg(1)->Arg(10)->Arg(100)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_HessianNaive)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_HessianNaive)->Arg(10)->Unit(benchmark::kMillisecond)->Iterations(1);
