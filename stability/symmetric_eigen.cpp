@@ -61,39 +61,61 @@ PetscErrorCode use_shift_invert(EPS eps, double sigma) {
   PetscFunctionReturn(0);
 }
 
-// Number of eigenvalues of A below sigma, from the inertia of an LDL^T of A - sigma I.
-PetscErrorCode count_below(Mat A, double sigma, PetscInt* nneg) {
-  PetscFunctionBeginUser;
-  Mat B, F;
-  PetscCall(MatDuplicate(A, MAT_COPY_VALUES, &B));
-  PetscCall(MatShift(B, -sigma));
-  PetscCall(MatSetOption(B, MAT_SYMMETRIC, PETSC_TRUE));
-  KSP ksp;
-  PC pc;
-  PetscCall(KSPCreate(PETSC_COMM_SELF, &ksp));
-  PetscCall(KSPSetOperators(ksp, B, B));
-  PetscCall(KSPSetType(ksp, KSPPREONLY));
-  PetscCall(KSPGetPC(ksp, &pc));
-  PetscCall(PCSetType(pc, PCCHOLESKY));
-  PetscCall(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
-  PetscCall(PCFactorSetUpMatSolverType(pc));
-  PetscCall(PCFactorGetMatrix(pc, &F));
-  // MUMPS reports inertia only with null-pivot detection on (ICNTL(24)), and needs the root
-  // node factored without ScaLAPACK (ICNTL(13)) for the count to be exact.
-  PetscCall(MatMumpsSetIcntl(F, 24, 1));
-  PetscCall(MatMumpsSetIcntl(F, 13, 1));
-  PetscCall(KSPSetUp(ksp));
-  PetscInt nzero = 0, npos = 0;
-  PetscCall(MatGetInertia(F, nneg, &nzero, &npos));
-  PetscCall(KSPDestroy(&ksp));
-  PetscCall(MatDestroy(&B));
-  PetscFunctionReturn(0);
-}
+// Number of eigenvalues of A below sigma, from the inertia of an LDL^T of A - sigma I. One
+// counter serves many shifts: the copy of A keeps its nonzero pattern, so after the first
+// count MUMPS redoes only the numeric factorisation.
+class InertiaCounter {
+ public:
+  PetscErrorCode init(Mat A) {
+    PetscFunctionBeginUser;
+    A_ = A;
+    PetscCall(MatDuplicate(A, MAT_COPY_VALUES, &B_));
+    PetscCall(KSPCreate(PETSC_COMM_SELF, &ksp_));
+    PetscCall(KSPSetType(ksp_, KSPPREONLY));
+    PetscCall(KSPGetPC(ksp_, &pc_));
+    PetscCall(PCSetType(pc_, PCCHOLESKY));
+    PetscCall(PCFactorSetMatSolverType(pc_, MATSOLVERMUMPS));
+    PetscFunctionReturn(0);
+  }
+  PetscErrorCode count(double sigma, PetscInt* nneg) {
+    PetscFunctionBeginUser;
+    PetscCall(MatCopy(A_, B_, SAME_NONZERO_PATTERN));
+    PetscCall(MatShift(B_, -sigma));
+    PetscCall(MatSetOption(B_, MAT_SYMMETRIC, PETSC_TRUE));
+    PetscCall(KSPSetOperators(ksp_, B_, B_));
+    if (first_) {
+      PetscCall(PCFactorSetUpMatSolverType(pc_));
+      Mat F;
+      PetscCall(PCFactorGetMatrix(pc_, &F));
+      // MUMPS reports inertia only with null-pivot detection on (ICNTL(24)), and needs the
+      // root node factored without ScaLAPACK (ICNTL(13)) for the count to be exact.
+      PetscCall(MatMumpsSetIcntl(F, 24, 1));
+      PetscCall(MatMumpsSetIcntl(F, 13, 1));
+      first_ = false;
+    }
+    PetscCall(KSPSetUp(ksp_));
+    Mat F;
+    PetscCall(PCFactorGetMatrix(pc_, &F));
+    PetscInt nzero = 0, npos = 0;
+    PetscCall(MatGetInertia(F, nneg, &nzero, &npos));
+    PetscFunctionReturn(0);
+  }
+  ~InertiaCounter() {
+    if (ksp_) KSPDestroy(&ksp_);
+    if (B_) MatDestroy(&B_);
+  }
+
+ private:
+  Mat A_ = nullptr, B_ = nullptr;
+  KSP ksp_ = nullptr;
+  PC pc_ = nullptr;
+  bool first_ = true;
+};
 
 // A shift strictly below the spectrum: start under the smallest Gershgorin-free guess and
 // move down until the inertia count is zero. With every eigenvalue above sigma, the
 // eigenvalues nearest sigma (EPS_TARGET_REAL) are the algebraically smallest.
-PetscErrorCode shift_below_spectrum(Mat A, double* sigma) {
+PetscErrorCode shift_below_spectrum(Mat A, InertiaCounter& counter, double* sigma) {
   PetscFunctionBeginUser;
   PetscReal fro = 0.0;
   PetscCall(MatNorm(A, NORM_FROBENIUS, &fro));
@@ -104,7 +126,7 @@ PetscErrorCode shift_below_spectrum(Mat A, double* sigma) {
   double s = -step;
   for (int it = 0; it < kMaxShiftSearch; ++it) {
     PetscInt nneg = 0;
-    PetscCall(count_below(A, s, &nneg));
+    PetscCall(counter.count(s, &nneg));
     if (nneg == 0) {
       *sigma = s;
       PetscFunctionReturn(0);
@@ -116,8 +138,8 @@ PetscErrorCode shift_below_spectrum(Mat A, double* sigma) {
 }
 
 // An upper end b > a with count_below(b) >= k: grow the interval geometrically, then halve
-// it while it holds more than 2k eigenvalues (each extra eigenvalue costs slicing work).
-PetscErrorCode slice_holding(Mat A, double a, PetscInt k, double* b) {
+// it while it holds more than 1.25 k eigenvalues (each extra eigenvalue costs slicing work).
+PetscErrorCode slice_holding(Mat A, InertiaCounter& counter, double a, PetscInt k, double* b) {
   PetscFunctionBeginUser;
   PetscReal fro = 0.0;
   PetscCall(MatNorm(A, NORM_FROBENIUS, &fro));
@@ -126,17 +148,17 @@ PetscErrorCode slice_holding(Mat A, double a, PetscInt k, double* b) {
   double width = std::abs(a) > 0 ? std::abs(a) : kShiftMargin * fro / std::sqrt(static_cast<double>(nrows));
   PetscInt count = 0;
   for (int it = 0; it < kMaxShiftSearch; ++it) {
-    PetscCall(count_below(A, a + width, &count));
+    PetscCall(counter.count(a + width, &count));
     if (count >= k) break;
     width *= 2.0;
   }
   PetscCheck(count >= k, PETSC_COMM_SELF, PETSC_ERR_CONV_FAILED, "no interval holding %d eigenvalues found",
              static_cast<int>(k));
   double lo = 0.0, hi = width;  // count(a + lo) < k <= count(a + hi)
-  for (int it = 0; it < kMaxBisections && count > 2 * k; ++it) {
+  for (int it = 0; it < kMaxBisections && 4 * count > 5 * k; ++it) {
     const double mid = 0.5 * (lo + hi);
     PetscInt c = 0;
-    PetscCall(count_below(A, a + mid, &c));
+    PetscCall(counter.count(a + mid, &c));
     if (c >= k) {
       hi = mid;
       count = c;
@@ -174,8 +196,10 @@ PetscErrorCode configure(EPS eps, Mat A, std::int64_t n, const SpectrumRequest& 
       // where a single shift-and-invert run stalls on the dense cluster of soft modes near 0
       // (8.9 s against 1.2 s for the 100 smallest at 16,500 dofs, docs/performance.md).
       double a = 0.0, b = 0.0;
-      PetscCall(shift_below_spectrum(A, &a));
-      PetscCall(slice_holding(A, a, nev, &b));
+      InertiaCounter counter;
+      PetscCall(counter.init(A));
+      PetscCall(shift_below_spectrum(A, counter, &a));
+      PetscCall(slice_holding(A, counter, a, nev, &b));
       PetscCall(EPSSetType(eps, EPSKRYLOVSCHUR));
       PetscCall(EPSSetWhichEigenpairs(eps, EPS_ALL));
       PetscCall(EPSSetInterval(eps, a, b));
