@@ -17,6 +17,7 @@
 #include "sim/force_field.hpp"
 #include "sim/minimizer.hpp"
 #include "sim/network_builder.hpp"
+#include "stability/crosscheck.hpp"
 #include "stability/hessian.hpp"
 #include "stability/measures.hpp"
 #include "stability/modes.hpp"
@@ -314,6 +315,61 @@ int cmd_modes(const ModesOptions& o, const std::vector<std::string>& petsc_args)
   return m.converged == m.requested ? 0 : kExitNotConverged;
 }
 
+int cmd_crosscheck(const std::string& input, const std::string& cfg_path, std::int64_t nev, const std::string& list,
+                   bool as_json, const std::vector<std::string>& petsc_args) {
+  const io::Config cfg = load_config(cfg_path);
+  std::vector<std::string> solvers;
+  for (std::size_t start = 0; start <= list.size();) {
+    const auto comma = std::min(list.find(',', start), list.size());
+    if (comma > start) solvers.push_back(list.substr(start, comma - start));
+    start = comma + 1;
+  }
+  if (solvers.size() < 2) throw std::runtime_error("--solvers '" + list + "': give at least two solvers");
+  const io::NetworkDocument doc = io::read_network(input, cfg.mechanics);
+  if (doc.network.num_beads() == 0) throw std::runtime_error(input + ": the network has no beads");
+  stability::SlepcSession session(petsc_args);
+  sim::ForceField ff(doc.network, cfg.mechanics);
+  const stability::BlockHessian h = stability::assemble_hessian(ff, doc.network.positions());
+  const stability::Crosscheck cc = stability::crosscheck(h, nev, solvers);
+  bool all_ok = true;
+  for (const auto& r : cc.runs) all_ok = all_ok && r.error.empty() && r.converged == r.requested;
+  if (as_json) {
+    json runs = json::array(), pairs = json::array();
+    for (const auto& r : cc.runs)
+      runs.push_back({{"name", r.name},
+                      {"solver", r.solver},
+                      {"requested", r.requested},
+                      {"converged", r.converged},
+                      {"worst_residual", r.worst_residual},
+                      {"seconds", r.seconds},
+                      {"eigenvalues", r.eigenvalues},
+                      {"error", r.error}});
+    for (const auto& p : cc.pairs)
+      pairs.push_back({{"a", cc.runs[p.a].name},
+                       {"b", cc.runs[p.b].name},
+                       {"compared", p.compared},
+                       {"max_abs_diff_pN_per_nm", p.max_abs_diff},
+                       {"max_rel_diff", p.max_rel_diff}});
+    std::cout << json{{"dofs", h.dofs()}, {"nev", nev}, {"runs", runs}, {"pairs", pairs}}.dump() << "\n";
+  } else {
+    std::cout << input << ": " << h.dofs() << " dofs, the " << nev << " smallest eigenpairs\n";
+    std::printf("  %-12s %-34s %9s %12s %10s\n", "solver", "ran", "converged", "worst resid", "time (s)");
+    for (const auto& r : cc.runs) {
+      if (!r.error.empty()) {
+        std::printf("  %-12s failed: %s\n", r.name.c_str(), r.error.c_str());
+        continue;
+      }
+      std::printf("  %-12s %-34s %4lld/%-4lld %12.3e %10.3f\n", r.name.c_str(), r.solver.c_str(),
+                  static_cast<long long>(r.converged), static_cast<long long>(r.requested), r.worst_residual, r.seconds);
+    }
+    std::printf("  %-12s %-12s %8s %16s %14s\n", "solver a", "solver b", "compared", "max |dlambda|", "relative");
+    for (const auto& p : cc.pairs)
+      std::printf("  %-12s %-12s %8zu %16.3e %14.3e\n", cc.runs[p.a].name.c_str(), cc.runs[p.b].name.c_str(),
+                  p.compared, p.max_abs_diff, p.max_rel_diff);
+  }
+  return all_ok ? 0 : kExitNotConverged;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -393,11 +449,22 @@ int main(int argc, char** argv) {
   modes->add_flag("--force", mo.force, "overwrite an existing --export-hessian file");
   modes->add_flag("--json", mo.as_json, "print one JSON object");
 
+  std::string cc_input, cc_solvers = "slicing,krylovschur,lobpcg,lapack";
+  std::int64_t cc_nev = 20;
+  auto* cross = app.add_subcommand("crosscheck", "Compare eigensolvers on one Hessian (-- PETSc options)");
+  cross->add_option("input", cc_input, "network JSON file")->required();
+  cross->add_option("--config", cfg_path, "parameter file (TOML)");
+  cross->add_option("--nev", cc_nev, "number of smallest eigenpairs")->capture_default_str()->check(CLI::PositiveNumber);
+  cross->add_option("--solvers", cc_solvers, "comma-separated: lapack, slicing, or SLEPc EPS types")
+      ->capture_default_str();
+  cross->add_flag("--json", as_json, "print one JSON object");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*energy) return cmd_energy(net_path, cfg_path, as_json);
     if (*minimize) return cmd_minimize(min_net, out, cfg_path, ftol, max_iter, force, as_json);
     if (*modes) return cmd_modes(mo, petsc_args);
+    if (*cross) return cmd_crosscheck(cc_input, cfg_path, cc_nev, cc_solvers, as_json, petsc_args);
     if (*generate) {
       spec.box = {box_side, box_side, box_side};
       return cmd_generate(spec, seed, out, cfg_path, force);

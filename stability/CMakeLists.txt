@@ -10,5 +10,6 @@ add_library(cytoquake_stability
   measures.cpp
   spacings.cpp
   projection.cpp
+  crosscheck.cpp
 )
 target_link_libraries(cytoquake_stability PUBLIC cytoquake_sim PRIVATE PkgConfig::SLEPC PkgConfig::PETSC MPI::MPI_CXX)

@@ -19,6 +19,7 @@ constexpr PetscInt kDsDivideAndConquer = 2;
 constexpr double kShiftMargin = 1e-3;
 constexpr int kMaxShiftSearch = 60;
 constexpr int kMaxBisections = 12;
+constexpr PetscInt kForcedSolverMaxIterations = 1000;
 
 PetscErrorCode assemble(std::int64_t n, const std::vector<MatrixEntry>& entries, Mat* A) {
   PetscFunctionBeginUser;
@@ -191,6 +192,25 @@ PetscErrorCode configure(EPS eps, Mat A, std::int64_t n, const SpectrumRequest& 
       PetscCall(EPSSetWhichEigenpairs(eps, EPS_LARGEST_REAL));
       break;
     case SpectrumRequest::Kind::Smallest: {
+      if (!req.eps_type.empty()) {
+        PetscCall(EPSSetType(eps, req.eps_type.c_str()));
+        PetscCall(EPSSetDimensions(eps, nev, PETSC_DEFAULT, PETSC_DEFAULT));
+        const bool krylov = req.eps_type == EPSKRYLOVSCHUR || req.eps_type == EPSLANCZOS || req.eps_type == EPSARNOLDI;
+        if (req.eps_type == EPSLANCZOS) PetscCall(EPSLanczosSetReorthog(eps, EPS_LANCZOS_REORTHOG_FULL));
+        // The soft-mode cluster needs more restarts than SLEPc's default of 100.
+        PetscCall(EPSSetTolerances(eps, PETSC_DEFAULT, kForcedSolverMaxIterations));
+        if (krylov) {
+          InertiaCounter counter;
+          PetscCall(counter.init(A));
+          double sigma = 0.0;
+          PetscCall(shift_below_spectrum(A, counter, &sigma));
+          PetscCall(use_shift_invert(eps, sigma));
+          PetscCall(EPSSetWhichEigenpairs(eps, EPS_TARGET_REAL));
+        } else {
+          PetscCall(EPSSetWhichEigenpairs(eps, EPS_SMALLEST_REAL));
+        }
+        break;
+      }
       // The K algebraically smallest as a spectrum slice [a, b]: a below the spectrum, b
       // with at least K eigenvalues below it, both from inertia counts. Slicing converges
       // where a single shift-and-invert run stalls on the dense cluster of soft modes near 0

@@ -23,13 +23,34 @@ struct SpectrumRequest {
   double target = 0.0;     ///< Target: pN/nm
   double lo = 0.0, hi = 0.0;  ///< Interval: [lo, hi] pN/nm
   bool vectors = false;    ///< keep the unit eigenvectors
+  /// Smallest only: force an EPS type (e.g. "lanczos", "lobpcg") instead of the default
+  /// spectrum slicing; Krylov types then run shift-and-invert below the spectrum, the
+  /// preconditioned ones (lobpcg, rqcg, gd, jd) their own iteration towards the smallest.
+  std::string eps_type;
 
   static SpectrumRequest full() { return {}; }
-  static SpectrumRequest smallest(std::int64_t k) { return {Kind::Smallest, k}; }
-  static SpectrumRequest largest(std::int64_t k) { return {Kind::Largest, k}; }
-  static SpectrumRequest nearest(std::int64_t k, double t) { return {Kind::Target, k, t}; }
-  static SpectrumRequest interval(double a, double b) { return {Kind::Interval, 0, 0.0, a, b}; }
+  static SpectrumRequest smallest(std::int64_t k) { return make(Kind::Smallest, k); }
+  static SpectrumRequest largest(std::int64_t k) { return make(Kind::Largest, k); }
+  static SpectrumRequest nearest(std::int64_t k, double t) {
+    SpectrumRequest r = make(Kind::Target, k);
+    r.target = t;
+    return r;
+  }
+  static SpectrumRequest interval(double a, double b) {
+    SpectrumRequest r = make(Kind::Interval, 0);
+    r.lo = a;
+    r.hi = b;
+    return r;
+  }
   std::string describe() const;
+
+ private:
+  static SpectrumRequest make(Kind k, std::int64_t n) {
+    SpectrumRequest r;
+    r.kind = k;
+    r.nev = n;
+    return r;
+  }
 };
 
 struct Spectrum {

@@ -162,6 +162,19 @@ class Cli(unittest.TestCase):
         r = run("modes", os.path.join(NET, "single_filament.json"), "--hessian", "dense")
         self.assertNotEqual(r.returncode, 0)
 
+    def test_crosscheck(self):
+        r = run("crosscheck", os.path.join(NET, "network50.json"), "--nev", "8", "--solvers", "slicing,lapack",
+                "--json")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        j = json.loads(r.stdout)
+        self.assertEqual([x["name"] for x in j["runs"]], ["slicing", "lapack"])
+        self.assertEqual(len(j["pairs"]), 1)
+        self.assertEqual(j["pairs"][0]["compared"], 8)
+        self.assertLess(j["pairs"][0]["max_rel_diff"], 1e-9)
+        r = run("crosscheck", os.path.join(NET, "network50.json"), "--solvers", "lapack")
+        self.assertEqual(r.returncode, 1)
+        self.assertIn("at least two", r.stderr)
+
     def test_generate_is_reproducible(self):
         a, b = self.path("a.json"), self.path("b.json")
         self.assertEqual(run("generate", "--out", a, "--seed", "5", "--filaments", "10", "--linkers", "5",
