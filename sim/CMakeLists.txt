@@ -15,6 +15,8 @@ add_library(cytoquake_sim
   terms/boundary_repulsion.cpp
   chemistry/indexed_priority_queue.cpp
   chemistry/next_reaction.cpp
+  chemistry/chemistry_params.cpp
+  chemistry/rates.cpp
 )
 target_include_directories(cytoquake_sim PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_compile_features(cytoquake_sim PUBLIC cxx_std_20)
