@@ -17,6 +17,7 @@ add_library(cytoquake_sim
   chemistry/next_reaction.cpp
   chemistry/chemistry_params.cpp
   chemistry/rates.cpp
+  chemistry/compartments.cpp
 )
 target_include_directories(cytoquake_sim PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_compile_features(cytoquake_sim PUBLIC cxx_std_20)

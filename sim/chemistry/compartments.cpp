@@ -1,0 +1,93 @@
+#include "sim/chemistry/compartments.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace cytoquake::sim {
+
+namespace {
+constexpr double kWholeCompartmentTolerance = 1e-9;
+}
+
+CompartmentGrid::CompartmentGrid(const std::array<double, 3>& box, double side) : side_(side) {
+  if (!(side > 0.0)) throw std::invalid_argument("compartment size must be > 0 nm");
+  for (int d = 0; d < 3; ++d) {
+    const double m = box[d] / side;
+    const double r = std::round(m);
+    if (r < 1.0 || std::abs(m - r) > kWholeCompartmentTolerance * m)
+      throw std::invalid_argument("box side " + std::to_string(box[d]) + " nm is not a whole number of " +
+                                  std::to_string(side) + " nm compartments");
+    n_[d] = static_cast<std::size_t>(r);
+  }
+  nbr_start_.assign(size() + 1, 0);
+  for (std::size_t c = 0; c < size(); ++c) {
+    const auto x = coords(c);
+    for (int d = 0; d < 3; ++d)
+      for (int dir = -1; dir <= 1; dir += 2) {
+        if (dir < 0 && x[d] == 0) continue;
+        if (dir > 0 && x[d] + 1 == n_[d]) continue;
+        auto y = x;
+        y[d] = dir < 0 ? y[d] - 1 : y[d] + 1;
+        nbr_.push_back(static_cast<std::uint32_t>((y[0] * n_[1] + y[1]) * n_[2] + y[2]));
+      }
+    nbr_start_[c + 1] = nbr_.size();
+  }
+}
+
+std::array<std::size_t, 3> CompartmentGrid::coords(std::size_t c) const {
+  return {c / (n_[1] * n_[2]), (c / n_[2]) % n_[1], c % n_[2]};
+}
+
+std::size_t CompartmentGrid::index_of(const Vec3& p) const {
+  std::size_t k[3];
+  for (int d = 0; d < 3; ++d) {
+    const double v = p[d] / side_;
+    k[d] = v <= 0.0 ? 0 : std::min(n_[d] - 1, static_cast<std::size_t>(v));
+  }
+  return (k[0] * n_[1] + k[1]) * n_[2] + k[2];
+}
+
+DiffusionSystem::DiffusionSystem(const CompartmentGrid& grid, std::vector<double> rates,
+                                 std::vector<std::vector<std::int64_t>> copies)
+    : grid_(grid), rate_(std::move(rates)), copies_(std::move(copies)) {
+  if (rate_.size() != copies_.size()) throw std::invalid_argument("DiffusionSystem: one rate per species");
+  for (const auto& c : copies_)
+    if (c.size() != grid.size()) throw std::invalid_argument("DiffusionSystem: one copy number per compartment");
+  first_channel_.assign(rate_.size() * grid.size() + 1, 0);
+  for (std::size_t s = 0; s < rate_.size(); ++s)
+    for (std::size_t c = 0; c < grid.size(); ++c) {
+      first_channel_[s * grid.size() + c] = channels_.size();
+      for (const auto to : grid.neighbours(c))
+        channels_.push_back({static_cast<std::uint32_t>(s), static_cast<std::uint32_t>(c), to});
+    }
+  first_channel_.back() = channels_.size();
+}
+
+void DiffusionSystem::fire(std::size_t r) {
+  const Channel& ch = channels_[r];
+  auto& n = copies_[ch.species];
+  if (n[ch.from] <= 0) throw std::logic_error("diffusion from an empty compartment");
+  --n[ch.from];
+  ++n[ch.to];
+}
+
+std::span<const std::uint32_t> DiffusionSystem::dependents(std::size_t r) const {
+  // Every channel leaving the source and the target compartment for this species.
+  const Channel& ch = channels_[r];
+  dep_buf_.clear();
+  for (const std::uint32_t c : {ch.from, ch.to}) {
+    const std::size_t k = ch.species * grid_.size() + c;
+    for (std::size_t q = first_channel_[k]; q < first_channel_[k + 1]; ++q)
+      dep_buf_.push_back(static_cast<std::uint32_t>(q));
+  }
+  return dep_buf_;
+}
+
+std::int64_t DiffusionSystem::total(std::size_t species) const {
+  std::int64_t t = 0;
+  for (auto v : copies_[species]) t += v;
+  return t;
+}
+
+}  // namespace cytoquake::sim
