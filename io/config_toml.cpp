@@ -97,13 +97,23 @@ Config parse_config(const std::string& text, const std::string& source) {
     const std::string k(key.str());
     const auto* tbl = node.as_table();
     const std::string where = at(source, node.source()) + ": " + k;
-    if (k != "mechanics" && k != "minimizer")
-      throw FormatError(where + ": unknown section (valid sections: mechanics, minimizer)");
+    if (k != "mechanics" && k != "minimizer" && k != "chemistry" && k != "run")
+      throw FormatError(where + ": unknown section (valid sections: mechanics, minimizer, chemistry, run)");
     if (!tbl) throw FormatError(where + ": must be a table ([" + k + "])");
     if (k == "mechanics")
       read_section<sim::MechanicsParams>(*tbl, k, c.mechanics, sim::MechanicsParams::fields(), source);
-    else
+    else if (k == "minimizer")
       read_section<sim::MinimizerParams>(*tbl, k, c.minimizer, sim::MinimizerParams::fields(), source);
+    else if (k == "chemistry")
+      read_section<sim::ChemistryParams>(*tbl, k, c.chemistry, sim::ChemistryParams::fields(), source);
+    else
+      read_section<sim::RunParams>(*tbl, k, c.run, sim::RunParams::fields(), source);
+  }
+  // Relations between keys (min <= max windows), reported with the file name.
+  try {
+    c.chemistry.validate();
+  } catch (const sim::ParamError& e) {
+    throw FormatError(source + ": " + e.what());
   }
   return c;
 }
@@ -123,6 +133,10 @@ std::string format_config(const Config& c) {
   write_section<sim::MechanicsParams>(os, "mechanics", c.mechanics, sim::MechanicsParams::fields());
   os << "\n";
   write_section<sim::MinimizerParams>(os, "minimizer", c.minimizer, sim::MinimizerParams::fields());
+  os << "\n";
+  write_section<sim::ChemistryParams>(os, "chemistry", c.chemistry, sim::ChemistryParams::fields());
+  os << "\n";
+  write_section<sim::RunParams>(os, "run", c.run, sim::RunParams::fields());
   return os.str();
 }
 

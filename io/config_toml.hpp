@@ -4,13 +4,17 @@
 // an out-of-range value is a FormatError naming the file, the key, its line and the range.
 #include <string>
 
+#include "sim/chemistry/chemistry_params.hpp"
 #include "sim/params.hpp"
+#include "sim/run_params.hpp"
 
 namespace cytoquake::io {
 
 struct Config {
   sim::MechanicsParams mechanics;
   sim::MinimizerParams minimizer;
+  sim::ChemistryParams chemistry;
+  sim::RunParams run;
 };
 
 Config parse_config(const std::string& text, const std::string& source);

@@ -2,6 +2,7 @@
 add_library(cytoquake_sim
   param_spec.cpp
   params.cpp
+  run_params.cpp
   network.cpp
   force_field.cpp
   minimizer.cpp

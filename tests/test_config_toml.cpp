@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "io/config_toml.hpp"
 #include "io/format_error.hpp"
 #include "test_support.hpp"
@@ -59,7 +61,11 @@ TEST(ConfigToml, RoundTripThroughFormat) {
   c.mechanics.boundary_eps = 0.1 + 0.2;
   c.mechanics.cylinder_monomers = 7;
   c.minimizer.force_tolerance = 1e-3;
+  c.chemistry.linker_concentration = 5.48;
+  c.run.snapshot_every = 7;
   const Config back = parse_config(format_config(c), "formatted");
+  EXPECT_EQ(back.chemistry.linker_concentration, 5.48);
+  EXPECT_EQ(back.run.snapshot_every, 7);
   EXPECT_EQ(back.mechanics.boundary_eps, c.mechanics.boundary_eps);
   EXPECT_EQ(back.mechanics.cylinder_monomers, 7);
   EXPECT_EQ(back.minimizer.force_tolerance, 1e-3);
@@ -76,8 +82,34 @@ TEST(ConfigToml, ErrorsNameKeyLineAndRange) {
   expect_error("[minimizer]\nmax_iterations = 0\n", {"params.toml:2", "minimizer.max_iterations"});
   expect_error("[minimizer]\nforce_tolerance = nan\n", {"params.toml:2", "force_tolerance"});
   expect_error("[minimiser]\nforce_tolerance = 1.0\n", {"params.toml:1", "unknown section", "minimizer"});
+  expect_error("[chemistry]\nlinker_min_distance = 45.0\n", {"params.toml", "linker_min_distance", "linker_max_distance"});
+  expect_error("[run]\ndt = 0\n", {"params.toml:2", "run.dt", "(0, inf) s"});
+  expect_error("[chemistry]\nmotor_sites_per_cylinder = 0\n", {"params.toml:2", "motor_sites_per_cylinder"});
   expect_error("mechanics = 3\n", {"params.toml:1", "must be a table"});
   expect_error("[mechanics]\nkT = = 4\n", {"params.toml:2", "invalid TOML"});
+}
+
+TEST(ConfigToml, BundledConditionsParse) {
+  const double alpha[5] = {0.17, 1.495, 2.82, 4.15, 5.48};
+  const double motor[5] = {0.003, 0.0215, 0.04, 0.06, 0.08};
+  for (int i = 1; i <= 5; ++i)
+    for (int j = 1; j <= 5; ++j) {
+      const std::string path =
+          std::string(CYTOQUAKE_DATA_DIR) + "/conditions/C" + std::to_string(i) + std::to_string(j) + ".toml";
+      const Config c = read_config(path);
+      EXPECT_EQ(c.chemistry.linker_concentration, alpha[i - 1]) << path;
+      EXPECT_EQ(c.chemistry.motor_concentration, motor[j - 1]) << path;
+      EXPECT_EQ(c.run.box_size, 1000.0);
+      EXPECT_EQ(c.run.filaments, 50);
+    }
+  const int fil[4] = {50, 169, 400, 781};
+  const char* side[4] = {"1000", "1500", "2000", "2500"};
+  for (int k = 0; k < 4; ++k) {
+    const Config c = read_config(std::string(CYTOQUAKE_DATA_DIR) + "/conditions/scaling/C33_L" + side[k] + ".toml");
+    EXPECT_EQ(c.run.filaments, fil[k]);
+    // Filaments per um^3 stay at 50 (to the rounding of the counts).
+    EXPECT_NEAR(c.run.filaments / std::pow(c.run.box_size / 1000.0, 3), 50.0, 0.1);
+  }
 }
 
 TEST(ConfigToml, MissingFileIsAFormatError) { EXPECT_THROW(read_config("/nonexistent/p.toml"), FormatError); }
