@@ -243,10 +243,13 @@ int cmd_modes(const ModesOptions& o, const std::vector<std::string>& petsc_args)
   const std::size_t dofs = 3 * doc.network.num_beads();
   const stability::SpectrumRequest req = spectrum_request(o.full, o.nev, o.which, o.interval, dofs);
   stability::SlepcSession session(petsc_args);
+  // Under mpirun every process computes; only the first one writes files and prints.
+  const bool primary = session.rank() == 0;
+  if (!primary) std::cout.setstate(std::ios::failbit);
   sim::ForceField ff(doc.network, cfg.mechanics);
   const auto x = doc.network.positions();
   const stability::BlockHessian h = stability::assemble_hessian(ff, x, {method, o.step});
-  if (!o.export_hessian.empty())
+  if (!o.export_hessian.empty() && primary)
     io::write_matrix_market(o.export_hessian, lower_triangle(h),
                             "cytoquake symmetrised Hessian (pN/nm) of " + o.input + ", dofs x0 y0 z0 x1 ...");
   const stability::ModeSet m = stability::solve_modes(h, req);
@@ -328,11 +331,14 @@ int cmd_crosscheck(const std::string& input, const std::string& cfg_path, std::i
   const io::NetworkDocument doc = io::read_network(input, cfg.mechanics);
   if (doc.network.num_beads() == 0) throw std::runtime_error(input + ": the network has no beads");
   stability::SlepcSession session(petsc_args);
+  const bool primary = session.rank() == 0;
+  if (!primary) std::cout.setstate(std::ios::failbit);
   sim::ForceField ff(doc.network, cfg.mechanics);
   const stability::BlockHessian h = stability::assemble_hessian(ff, doc.network.positions());
   const stability::Crosscheck cc = stability::crosscheck(h, nev, solvers);
   bool all_ok = true;
   for (const auto& r : cc.runs) all_ok = all_ok && r.error.empty() && r.converged == r.requested;
+  if (!primary) return all_ok ? 0 : kExitNotConverged;
   if (as_json) {
     json runs = json::array(), pairs = json::array();
     for (const auto& r : cc.runs)

@@ -51,6 +51,9 @@ ModeSet solve_modes(const BlockHessian& h, const SpectrumRequest& req) {
                        (req.kind != SpectrumRequest::Kind::Interval && req.nev >= n);
     SpectrumRequest creq = dense ? SpectrumRequest::full() : req;
     creq.vectors = keep_vectors;
+    // Small components are solved by every process on its own (same result everywhere);
+    // only large ones are distributed.
+    creq.local = n <= kDenseComponentDofs;
     Spectrum s = solve_spectrum(n, entries, creq);
     // Pairs a component owed but did not deliver make the merged selection incomplete.
     shortfall += std::max<std::int64_t>(0, s.requested - s.converged);

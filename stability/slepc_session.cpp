@@ -26,6 +26,14 @@ SlepcSession::SlepcSession(const std::vector<std::string>& petsc_args) {
   char** pargv = argv.data();
   throw_on_error(SlepcInitialize(&argc, &pargv, nullptr, nullptr), "SlepcInitialize");
   g_active = true;
+  // Spectrum slicing needs exact inertia from MUMPS, which in parallel requires the root
+  // front factored without ScaLAPACK (ICNTL(13) = 1); a user's own value wins.
+  // (The spectral transform's solver reads its options with the prefix "st_".)
+  for (const char* name : {"-mat_mumps_icntl_13", "-st_mat_mumps_icntl_13"}) {
+    PetscBool set = PETSC_FALSE;
+    throw_on_error(PetscOptionsHasName(nullptr, nullptr, name, &set), "PetscOptionsHasName");
+    if (!set) throw_on_error(PetscOptionsSetValue(nullptr, name, "1"), "PetscOptionsSetValue");
+  }
 }
 
 SlepcSession::~SlepcSession() {

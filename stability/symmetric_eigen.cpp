@@ -21,18 +21,35 @@ constexpr int kMaxShiftSearch = 60;
 constexpr int kMaxBisections = 12;
 constexpr PetscInt kForcedSolverMaxIterations = 1000;
 
-PetscErrorCode assemble(std::int64_t n, const std::vector<MatrixEntry>& entries, Mat* A) {
+// Assembles the matrix on `comm`: rows are split between the processes (PETSc's default
+// split); every process holds all entries and inserts the rows it owns.
+PetscErrorCode assemble(MPI_Comm comm, std::int64_t n, const std::vector<MatrixEntry>& entries, Mat* A) {
   PetscFunctionBeginUser;
-  std::vector<PetscInt> nnz(static_cast<std::size_t>(n), 0);
-  for (const auto& e : entries) ++nnz[static_cast<std::size_t>(e.row)];
-  for (auto& c : nnz) c = std::min<PetscInt>(c, static_cast<PetscInt>(n));
-  PetscCall(MatCreateSeqAIJ(PETSC_COMM_SELF, static_cast<PetscInt>(n), static_cast<PetscInt>(n), 0, nnz.data(), A));
+  PetscInt N = static_cast<PetscInt>(n), nlocal = PETSC_DECIDE;
+  PetscCall(PetscSplitOwnership(comm, &nlocal, &N));
+  PetscInt rend = 0;
+  PetscCallMPI(MPI_Scan(&nlocal, &rend, 1, MPIU_INT, MPI_SUM, comm));
+  const PetscInt rstart = rend - nlocal;
+  std::vector<PetscInt> d_nnz(static_cast<std::size_t>(nlocal), 1), o_nnz(static_cast<std::size_t>(nlocal), 0);
+  for (const auto& e : entries) {
+    if (e.row < rstart || e.row >= rend) continue;
+    auto& slot = (e.col >= rstart && e.col < rend) ? d_nnz : o_nnz;
+    ++slot[static_cast<std::size_t>(e.row - rstart)];
+  }
+  for (auto& c : d_nnz) c = std::min(c, nlocal);
+  for (auto& c : o_nnz) c = std::min(c, N - nlocal);
+  PetscCall(MatCreate(comm, A));
+  PetscCall(MatSetSizes(*A, nlocal, nlocal, N, N));
+  PetscCall(MatSetType(*A, MATAIJ));
+  PetscCall(MatSeqAIJSetPreallocation(*A, 0, d_nnz.data()));
+  PetscCall(MatMPIAIJSetPreallocation(*A, 0, d_nnz.data(), 0, o_nnz.data()));
   PetscCall(MatSetOption(*A, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_FALSE));
-  for (PetscInt i = 0; i < static_cast<PetscInt>(n); ++i) {
+  for (PetscInt i = rstart; i < rend; ++i) {
     const PetscScalar zero = 0.0;  // an explicit diagonal, so that shifts keep the pattern
     PetscCall(MatSetValues(*A, 1, &i, 1, &i, &zero, ADD_VALUES));
   }
   for (const auto& e : entries) {
+    if (e.row < rstart || e.row >= rend) continue;
     const PetscInt r = static_cast<PetscInt>(e.row), c = static_cast<PetscInt>(e.col);
     const PetscScalar v = e.value;
     PetscCall(MatSetValues(*A, 1, &r, 1, &c, &v, ADD_VALUES));
@@ -41,6 +58,27 @@ PetscErrorCode assemble(std::int64_t n, const std::vector<MatrixEntry>& entries,
   PetscCall(MatAssemblyEnd(*A, MAT_FINAL_ASSEMBLY));
   PetscCall(MatSetOption(*A, MAT_SYMMETRIC, PETSC_TRUE));
   PetscCall(MatSetOption(*A, MAT_SYMMETRY_ETERNAL, PETSC_TRUE));
+  PetscFunctionReturn(0);
+}
+
+// (sum v_i^2)^2 / sum v_i^4 of a distributed vector.
+PetscErrorCode vec_ipr(Vec v, double* ipr) {
+  PetscFunctionBeginUser;
+  PetscInt nloc = 0;
+  PetscCall(VecGetLocalSize(v, &nloc));
+  const PetscScalar* a;
+  PetscCall(VecGetArrayRead(v, &a));
+  double local[2] = {0.0, 0.0}, global[2] = {0.0, 0.0};
+  for (PetscInt i = 0; i < nloc; ++i) {
+    const double q = a[i] * a[i];
+    local[0] += q;
+    local[1] += q * q;
+  }
+  PetscCall(VecRestoreArrayRead(v, &a));
+  MPI_Comm comm;
+  PetscCall(PetscObjectGetComm(reinterpret_cast<PetscObject>(v), &comm));
+  PetscCallMPI(MPI_Allreduce(local, global, 2, MPI_DOUBLE, MPI_SUM, comm));
+  *ipr = global[1] > 0.0 ? global[0] * global[0] / global[1] : 0.0;
   PetscFunctionReturn(0);
 }
 
@@ -71,7 +109,9 @@ class InertiaCounter {
     PetscFunctionBeginUser;
     A_ = A;
     PetscCall(MatDuplicate(A, MAT_COPY_VALUES, &B_));
-    PetscCall(KSPCreate(PETSC_COMM_SELF, &ksp_));
+    MPI_Comm comm;
+    PetscCall(PetscObjectGetComm(reinterpret_cast<PetscObject>(A), &comm));
+    PetscCall(KSPCreate(comm, &ksp_));
     PetscCall(KSPSetType(ksp_, KSPPREONLY));
     PetscCall(KSPGetPC(ksp_, &pc_));
     PetscCall(PCSetType(pc_, PCCHOLESKY));
@@ -171,12 +211,14 @@ PetscErrorCode slice_holding(Mat A, InertiaCounter& counter, double a, PetscInt 
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode configure(EPS eps, Mat A, std::int64_t n, const SpectrumRequest& req) {
+PetscErrorCode configure(EPS eps, Mat A, std::int64_t n, const SpectrumRequest& req, bool distributed) {
   PetscFunctionBeginUser;
   const auto nev = static_cast<PetscInt>(std::min<std::int64_t>(req.nev, n));
   switch (req.kind) {
     case SpectrumRequest::Kind::Full: {
-      PetscCall(EPSSetType(eps, EPSLAPACK));
+      // Serial: SLEPc's LAPACK wrapper. Distributed: ScaLAPACK's dense solver on the
+      // process grid (SLEPc's EPSSCALAPACK).
+      PetscCall(EPSSetType(eps, distributed ? EPSSCALAPACK : EPSLAPACK));
       PetscCall(EPSSetDimensions(eps, static_cast<PetscInt>(n), PETSC_DEFAULT, PETSC_DEFAULT));
       PetscCall(EPSSetWhichEigenpairs(eps, EPS_SMALLEST_REAL));
       // Divide and conquer for the dense problem (LAPACK's dsyevd algorithm): 2.4x faster
@@ -247,10 +289,14 @@ PetscErrorCode configure(EPS eps, Mat A, std::int64_t n, const SpectrumRequest& 
 PetscErrorCode solve(Mat A, std::int64_t n, const SpectrumRequest& req, Spectrum* out) {
   PetscFunctionBeginUser;
   EPS eps;
-  PetscCall(EPSCreate(PETSC_COMM_SELF, &eps));
+  MPI_Comm comm;
+  PetscCall(PetscObjectGetComm(reinterpret_cast<PetscObject>(A), &comm));
+  PetscMPIInt nproc = 1;
+  PetscCallMPI(MPI_Comm_size(comm, &nproc));
+  PetscCall(EPSCreate(comm, &eps));
   PetscCall(EPSSetOperators(eps, A, nullptr));
   PetscCall(EPSSetProblemType(eps, EPS_HEP));
-  PetscCall(configure(eps, A, n, req));
+  PetscCall(configure(eps, A, n, req, nproc > 1));
   PetscCall(EPSSetFromOptions(eps));
   PetscCall(EPSSolve(eps));
   {
@@ -282,10 +328,8 @@ PetscErrorCode solve(Mat A, std::int64_t n, const SpectrumRequest& req, Spectrum
     PetscCall(EPSGetEigenpair(eps, i, &kr, &ki, v, nullptr));
     PetscReal err = 0.0;
     PetscCall(EPSComputeError(eps, i, EPS_ERROR_ABSOLUTE, &err));
-    const PetscScalar* a;
-    PetscCall(VecGetArrayRead(v, &a));
-    const double r = inverse_participation_ratio(a, static_cast<std::size_t>(n));
-    PetscCall(VecRestoreArrayRead(v, &a));
+    double r = 0.0;
+    PetscCall(vec_ipr(v, &r));
     pairs.push_back({PetscRealPart(kr), anorm > 0 ? err / anorm : err, r, i});
   }
   std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.value < b.value; });
@@ -302,6 +346,9 @@ PetscErrorCode solve(Mat A, std::int64_t n, const SpectrumRequest& req, Spectrum
   }
   out->converged = static_cast<std::int64_t>(pairs.size());
   if (req.vectors) out->vectors.resize(static_cast<std::size_t>(n) * pairs.size());
+  VecScatter to_all = nullptr;
+  Vec vall = nullptr;
+  if (req.vectors) PetscCall(VecScatterCreateToAll(v, &to_all, &vall));
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     out->eigenvalues.push_back(pairs[k].value);
     out->residuals.push_back(pairs[k].residual);
@@ -311,12 +358,16 @@ PetscErrorCode solve(Mat A, std::int64_t n, const SpectrumRequest& req, Spectrum
       PetscCall(EPSGetEigenpair(eps, pairs[k].index, &kr, &ki, v, nullptr));
       PetscReal vn = 0.0;
       PetscCall(VecNorm(v, NORM_2, &vn));
+      PetscCall(VecScatterBegin(to_all, v, vall, INSERT_VALUES, SCATTER_FORWARD));
+      PetscCall(VecScatterEnd(to_all, v, vall, INSERT_VALUES, SCATTER_FORWARD));
       const PetscScalar* a;
-      PetscCall(VecGetArrayRead(v, &a));
+      PetscCall(VecGetArrayRead(vall, &a));
       for (std::int64_t i = 0; i < n; ++i) out->vectors[k * static_cast<std::size_t>(n) + i] = a[i] / vn;
-      PetscCall(VecRestoreArrayRead(v, &a));
+      PetscCall(VecRestoreArrayRead(vall, &a));
     }
   }
+  if (to_all) PetscCall(VecScatterDestroy(&to_all));
+  if (vall) PetscCall(VecDestroy(&vall));
   PetscCall(VecDestroy(&v));
   PetscCall(EPSDestroy(&eps));
   PetscFunctionReturn(0);
@@ -349,7 +400,7 @@ Spectrum solve_spectrum(std::int64_t n, const std::vector<MatrixEntry>& entries,
       throw SolverError("solve_spectrum: entry (" + std::to_string(e.row) + ", " + std::to_string(e.col) +
                         ") outside [0, " + std::to_string(n) + ")");
   Mat A = nullptr;
-  throw_on_error(assemble(n, entries, &A), "assembling the matrix");
+  throw_on_error(assemble(req.local ? PETSC_COMM_SELF : PETSC_COMM_WORLD, n, entries, &A), "assembling the matrix");
   Spectrum s;
   const PetscErrorCode ierr = solve(A, n, req, &s);
   MatDestroy(&A);

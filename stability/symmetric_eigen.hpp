@@ -27,6 +27,9 @@ struct SpectrumRequest {
   /// spectrum slicing; Krylov types then run shift-and-invert below the spectrum, the
   /// preconditioned ones (lobpcg, rqcg, gd, jd) their own iteration towards the smallest.
   std::string eps_type;
+  /// Solve on this process alone (PETSC_COMM_SELF) instead of all processes of the session;
+  /// every process then computes the same result redundantly (small problems).
+  bool local = false;
 
   static SpectrumRequest full() { return {}; }
   static SpectrumRequest smallest(std::int64_t k) { return make(Kind::Smallest, k); }

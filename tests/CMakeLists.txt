@@ -33,3 +33,8 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME cli COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py
          $<TARGET_FILE:cytoquake> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(cli PROPERTIES TIMEOUT 300)
+
+# Serial against `mpirun -n 2` (OMPI_ALLOW_RUN_AS_ROOT is set inside: CI runs as root).
+add_test(NAME mpi COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.py ${MPIEXEC_EXECUTABLE}
+         $<TARGET_FILE:cytoquake> ${PROJECT_SOURCE_DIR}/data)
+set_tests_properties(mpi PROPERTIES TIMEOUT 600 PROCESSORS 2)
