@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <random>
 #include <sstream>
 
@@ -14,6 +15,7 @@
 #include "io/format_error.hpp"
 #include "io/matrix_market.hpp"
 #include "io/network_json.hpp"
+#include "io/vtk.hpp"
 #include "sim/force_field.hpp"
 #include "sim/minimizer.hpp"
 #include "sim/network_builder.hpp"
@@ -36,9 +38,13 @@ constexpr int kExitNotConverged = 3;
 
 io::Config load_config(const std::string& path) { return path.empty() ? io::Config{} : io::read_config(path); }
 
+// Checked before any work: an existing output needs --force, and its directory must exist.
 void refuse_overwrite(const std::string& path, bool force) {
   if (!force && std::filesystem::exists(path))
     throw std::runtime_error(path + ": output file exists (use --force to overwrite)");
+  const auto dir = std::filesystem::path(path).parent_path();
+  if (!dir.empty() && !std::filesystem::is_directory(dir))
+    throw std::runtime_error(path + ": directory " + dir.string() + " does not exist");
 }
 
 std::string fixed(double v, int prec = 6) {
@@ -376,6 +382,82 @@ int cmd_crosscheck(const std::string& input, const std::string& cfg_path, std::i
   return all_ok ? 0 : kExitNotConverged;
 }
 
+struct ExportOptions {
+  std::string input, out, format = "vtk", cfg_path;
+  std::int64_t mode = -1;        // mode index in ascending order of eigenvalue, or -1
+  std::int64_t animate = 0;      // frames of the oscillation along the mode
+  double amplitude = 10.0;       // nm, largest bead displacement of the animation
+  bool force = false;
+};
+
+// "out.vtk" -> "out_0007.vtk"
+std::string numbered(const std::string& path, std::int64_t i) {
+  const std::filesystem::path p(path);
+  char idx[32];
+  std::snprintf(idx, sizeof idx, "_%04lld", static_cast<long long>(i));
+  return (p.parent_path() / (p.stem().string() + idx + p.extension().string())).string();
+}
+
+int cmd_export(const ExportOptions& o, const std::vector<std::string>& petsc_args) {
+  const io::Config cfg = load_config(o.cfg_path);
+  if (o.format != "vtk" && o.format != "json") throw std::runtime_error("--format must be vtk or json");
+  if (o.format == "json" && (o.mode >= 0 || o.animate > 0))
+    throw std::runtime_error("--mode and --animate need --format vtk");
+  if (o.animate > 0 && o.mode < 0) throw std::runtime_error("--animate needs --mode K");
+  const io::NetworkDocument doc = io::read_network(o.input, cfg.mechanics);
+  std::vector<std::string> outputs;
+  if (o.animate > 0)
+    for (std::int64_t i = 0; i < o.animate; ++i) outputs.push_back(numbered(o.out, i));
+  else
+    outputs.push_back(o.out);
+  for (const auto& p : outputs) refuse_overwrite(p, o.force);
+  if (o.format == "json") {
+    io::write_network(o.out, doc);
+    std::cout << "wrote " << o.out << "\n";
+    return 0;
+  }
+  io::VtkOptions vo;
+  vo.title = "cytoquake " + o.input;
+  const std::size_t dofs = 3 * doc.network.num_beads();
+  if (o.mode >= 0) {
+    if (static_cast<std::size_t>(o.mode) >= dofs)
+      throw std::runtime_error("--mode " + std::to_string(o.mode) + " is out of range [0, " + std::to_string(dofs) + ")");
+    stability::SlepcSession session(petsc_args);
+    sim::ForceField ff(doc.network, cfg.mechanics);
+    const auto h = stability::assemble_hessian(ff, doc.network.positions());
+    auto req = stability::SpectrumRequest::smallest(o.mode + 1);
+    req.vectors = true;
+    const auto m = stability::solve_modes(h, req);
+    if (m.converged < o.mode + 1) throw std::runtime_error("mode " + std::to_string(o.mode) + " did not converge");
+    vo.bead_vectors.assign(m.vectors.begin() + static_cast<std::ptrdiff_t>(o.mode * dofs),
+                           m.vectors.begin() + static_cast<std::ptrdiff_t>((o.mode + 1) * dofs));
+    vo.vector_name = "mode_" + std::to_string(o.mode);
+    std::cout << "mode " << o.mode << ": eigenvalue " << m.eigenvalues[o.mode] << " pN/nm, IPR " << m.ipr[o.mode]
+              << "\n";
+  }
+  if (o.animate == 0) {
+    io::write_vtk(o.out, doc.network, cfg.mechanics, vo);
+    std::cout << "wrote " << o.out << "\n";
+    return 0;
+  }
+  // Oscillation x + A sin(2 pi i / N) v / max_bead |v| along the mode.
+  double vmax = 0.0;
+  for (std::size_t i = 0; i < dofs; i += 3)
+    vmax = std::max(vmax, std::sqrt(vo.bead_vectors[i] * vo.bead_vectors[i] + vo.bead_vectors[i + 1] * vo.bead_vectors[i + 1] +
+                                    vo.bead_vectors[i + 2] * vo.bead_vectors[i + 2]));
+  const auto x0 = doc.network.positions();
+  for (std::int64_t i = 0; i < o.animate; ++i) {
+    const double s = o.amplitude / vmax * std::sin(2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(o.animate));
+    std::vector<double> x(x0);
+    for (std::size_t k = 0; k < dofs; ++k) x[k] += s * vo.bead_vectors[k];
+    sim::Network frame = doc.network;
+    frame.set_positions(x);
+    io::write_vtk(outputs[static_cast<std::size_t>(i)], frame, cfg.mechanics, vo);
+  }
+  std::cout << "wrote " << outputs.size() << " frames " << outputs.front() << " ... " << outputs.back() << "\n";
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -465,11 +547,25 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   cross->add_flag("--json", as_json, "print one JSON object");
 
+  ExportOptions eo;
+  auto* exporter = app.add_subcommand("export", "Write a network as VTK (ParaView) or JSON, optionally with a mode");
+  exporter->add_option("input", eo.input, "network JSON file")->required();
+  exporter->add_option("--out", eo.out, "output file (numbered with --animate)")->required();
+  exporter->add_option("--format", eo.format, "vtk or json")->capture_default_str();
+  exporter->add_option("--mode", eo.mode, "add mode K (0 = lowest eigenvalue) as point vectors");
+  exporter->add_option("--animate", eo.animate, "write N frames oscillating along the mode")->check(CLI::PositiveNumber);
+  exporter->add_option("--amplitude", eo.amplitude, "largest bead displacement of the animation, nm")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  exporter->add_option("--config", eo.cfg_path, "parameter file (TOML)");
+  exporter->add_flag("--force", eo.force, "overwrite existing output files");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*energy) return cmd_energy(net_path, cfg_path, as_json);
     if (*minimize) return cmd_minimize(min_net, out, cfg_path, ftol, max_iter, force, as_json);
     if (*modes) return cmd_modes(mo, petsc_args);
+    if (*exporter) return cmd_export(eo, petsc_args);
     if (*cross) return cmd_crosscheck(cc_input, cfg_path, cc_nev, cc_solvers, as_json, petsc_args);
     if (*generate) {
       spec.box = {box_side, box_side, box_side};

@@ -4,6 +4,7 @@ add_library(cytoquake_io
   network_json.cpp
   config_toml.cpp
   matrix_market.cpp
+  vtk.cpp
 )
 target_link_libraries(cytoquake_io PUBLIC cytoquake_sim nlohmann_json::nlohmann_json
                       PRIVATE tomlplusplus::tomlplusplus PkgConfig::HDF5)

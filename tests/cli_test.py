@@ -175,6 +175,48 @@ class Cli(unittest.TestCase):
         self.assertEqual(r.returncode, 1)
         self.assertIn("at least two", r.stderr)
 
+    def read_vtk(self, path):
+        with open(path) as f:
+            lines = f.read().splitlines()
+        self.assertEqual(lines[0], "# vtk DataFile Version 3.0")
+        self.assertEqual(lines[3], "DATASET POLYDATA")
+        out = {}
+        for i, l in enumerate(lines):
+            w = l.split()
+            if w and w[0] in ("POINTS", "LINES", "CELL_DATA", "POINT_DATA"):
+                out[w[0]] = (int(w[1]), i)
+            if w[:2] == ["SCALARS", "tension_pN"]:
+                out["tension"] = [float(x) for x in lines[i + 2:i + 2 + out["CELL_DATA"][0]]]
+            if w and w[0] == "VECTORS":
+                n = out["POINT_DATA"][0]
+                out["vectors"] = [list(map(float, x.split())) for x in lines[i + 1:i + 1 + n]]
+        return out
+
+    def test_export_vtk_with_mode_and_animation(self):
+        net = os.path.join(NET, "two_filaments_linker.json")
+        out = self.path("net.vtk")
+        r = run("export", net, "--out", out, "--mode", "6")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        v = self.read_vtk(out)
+        self.assertEqual(v["POINTS"][0], 8 + 2)            # beads, then the linker's two sites
+        self.assertEqual(v["LINES"][0], 6 + 1)             # cylinders, then the linker
+        self.assertAlmostEqual(v["tension"][-1], 8.0 * 3.0, places=9)  # stretched 33 -> 36 nm
+        self.assertTrue(all(abs(t) < 1e-9 for t in v["tension"][:-1]))
+        norm2 = sum(c * c for p in v["vectors"][:8] for c in p)
+        self.assertAlmostEqual(norm2, 1.0, places=9)       # a unit eigenvector on the beads
+        self.assertEqual(v["vectors"][8:], [[0.0, 0.0, 0.0]] * 2)
+        frames = self.path("anim.vtk")
+        r = run("export", net, "--out", frames, "--mode", "6", "--animate", "4")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(sorted(f for f in os.listdir(self.tmp) if f.startswith("anim_")),
+                         ["anim_0000.vtk", "anim_0001.vtk", "anim_0002.vtk", "anim_0003.vtk"])
+        r = run("export", net, "--out", self.path("no/such/dir/x.vtk"))
+        self.assertEqual(r.returncode, 1)
+        self.assertIn("does not exist", r.stderr)
+        r = run("export", net, "--out", self.path("y.vtk"), "--mode", "99")
+        self.assertEqual(r.returncode, 1)
+        self.assertIn("out of range", r.stderr)
+
     def test_generate_is_reproducible(self):
         a, b = self.path("a.json"), self.path("b.json")
         self.assertEqual(run("generate", "--out", a, "--seed", "5", "--filaments", "10", "--linkers", "5",
