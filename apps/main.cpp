@@ -308,8 +308,8 @@ int cmd_modes(const ModesOptions& o, const std::vector<std::string>& petsc_args)
     std::cout << o.input << ": " << dofs << " dofs, " << m.num_components << " connected components\n"
               << "  Hessian (" << stability::to_string(method) << ", h = " << o.step << " nm): " << h.nonzeros()
               << " nonzeros, asymmetry " << h.asymmetry << ", " << fixed(h.seconds, 3) << " s\n"
-              << "  spectrum (" << req.describe() << ", " << m.solver << "): " << m.converged << " of " << m.requested << " eigenpairs converged, worst residual "
-              << worst_residual << ", " << fixed(m.seconds, 3) << " s\n"
+              << "  spectrum (" << req.describe() << ", " << m.solver << "): " << m.converged << " of " << m.requested
+              << " eigenpairs converged, worst residual " << worst_residual << ", " << fixed(m.seconds, 3) << " s\n"
               << "  noise floor tau = " << tau << " pN/nm, lambda_T = " << o.lambda_t << " pN/nm\n"
               << "  unstable " << c.unstable << ", soft " << c.soft << ", stiff " << c.stiff << "\n"
               << "  mean IPR of stable modes " << fixed(c.mean_ipr_stable, 3)
@@ -372,7 +372,8 @@ int cmd_crosscheck(const std::string& input, const std::string& cfg_path, std::i
         continue;
       }
       std::printf("  %-12s %-34s %4lld/%-4lld %12.3e %10.3f\n", r.name.c_str(), r.solver.c_str(),
-                  static_cast<long long>(r.converged), static_cast<long long>(r.requested), r.worst_residual, r.seconds);
+                  static_cast<long long>(r.converged), static_cast<long long>(r.requested), r.worst_residual,
+                  r.seconds);
     }
     std::printf("  %-12s %-12s %8s %16s %14s\n", "solver a", "solver b", "compared", "max |dlambda|", "relative");
     for (const auto& p : cc.pairs)
@@ -384,9 +385,9 @@ int cmd_crosscheck(const std::string& input, const std::string& cfg_path, std::i
 
 struct ExportOptions {
   std::string input, out, format = "vtk", cfg_path;
-  std::int64_t mode = -1;        // mode index in ascending order of eigenvalue, or -1
-  std::int64_t animate = 0;      // frames of the oscillation along the mode
-  double amplitude = 10.0;       // nm, largest bead displacement of the animation
+  std::int64_t mode = -1;    // mode index in ascending order of eigenvalue, or -1
+  std::int64_t animate = 0;  // frames of the oscillation along the mode
+  double amplitude = 10.0;   // nm, largest bead displacement of the animation
   bool force = false;
 };
 
@@ -421,7 +422,8 @@ int cmd_export(const ExportOptions& o, const std::vector<std::string>& petsc_arg
   const std::size_t dofs = 3 * doc.network.num_beads();
   if (o.mode >= 0) {
     if (static_cast<std::size_t>(o.mode) >= dofs)
-      throw std::runtime_error("--mode " + std::to_string(o.mode) + " is out of range [0, " + std::to_string(dofs) + ")");
+      throw std::runtime_error("--mode " + std::to_string(o.mode) + " is out of range [0, " + std::to_string(dofs) +
+                               ")");
     stability::SlepcSession session(petsc_args);
     sim::ForceField ff(doc.network, cfg.mechanics);
     const auto h = stability::assemble_hessian(ff, doc.network.positions());
@@ -443,11 +445,13 @@ int cmd_export(const ExportOptions& o, const std::vector<std::string>& petsc_arg
   // Oscillation x + A sin(2 pi i / N) v / max_bead |v| along the mode.
   double vmax = 0.0;
   for (std::size_t i = 0; i < dofs; i += 3)
-    vmax = std::max(vmax, std::sqrt(vo.bead_vectors[i] * vo.bead_vectors[i] + vo.bead_vectors[i + 1] * vo.bead_vectors[i + 1] +
-                                    vo.bead_vectors[i + 2] * vo.bead_vectors[i + 2]));
+    vmax = std::max(
+        vmax, std::sqrt(vo.bead_vectors[i] * vo.bead_vectors[i] + vo.bead_vectors[i + 1] * vo.bead_vectors[i + 1] +
+                        vo.bead_vectors[i + 2] * vo.bead_vectors[i + 2]));
   const auto x0 = doc.network.positions();
   for (std::int64_t i = 0; i < o.animate; ++i) {
-    const double s = o.amplitude / vmax * std::sin(2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(o.animate));
+    const double s =
+        o.amplitude / vmax * std::sin(2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(o.animate));
     std::vector<double> x(x0);
     for (std::size_t k = 0; k < dofs; ++k) x[k] += s * vo.bead_vectors[k];
     sim::Network frame = doc.network;
@@ -532,7 +536,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   modes->add_option("--spacing-ipr-min", mo.spacing.ipr_min, "level spacings: modes with IPR above this")
       ->capture_default_str();
-  modes->add_option("--dos-bins", mo.dos_bins, "density-of-states bins")->capture_default_str()->check(CLI::PositiveNumber);
+  modes->add_option("--dos-bins", mo.dos_bins, "density-of-states bins")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   modes->add_option("--export-hessian", mo.export_hessian, "write the symmetrised Hessian (Matrix Market)");
   modes->add_flag("--force", mo.force, "overwrite an existing --export-hessian file");
   modes->add_flag("--json", mo.as_json, "print one JSON object");
@@ -542,7 +548,9 @@ int main(int argc, char** argv) {
   auto* cross = app.add_subcommand("crosscheck", "Compare eigensolvers on one Hessian (-- PETSc options)");
   cross->add_option("input", cc_input, "network JSON file")->required();
   cross->add_option("--config", cfg_path, "parameter file (TOML)");
-  cross->add_option("--nev", cc_nev, "number of smallest eigenpairs")->capture_default_str()->check(CLI::PositiveNumber);
+  cross->add_option("--nev", cc_nev, "number of smallest eigenpairs")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cross->add_option("--solvers", cc_solvers, "comma-separated: lapack, slicing, or SLEPc EPS types")
       ->capture_default_str();
   cross->add_flag("--json", as_json, "print one JSON object");
@@ -553,7 +561,8 @@ int main(int argc, char** argv) {
   exporter->add_option("--out", eo.out, "output file (numbered with --animate)")->required();
   exporter->add_option("--format", eo.format, "vtk or json")->capture_default_str();
   exporter->add_option("--mode", eo.mode, "add mode K (0 = lowest eigenvalue) as point vectors");
-  exporter->add_option("--animate", eo.animate, "write N frames oscillating along the mode")->check(CLI::PositiveNumber);
+  exporter->add_option("--animate", eo.animate, "write N frames oscillating along the mode")
+      ->check(CLI::PositiveNumber);
   exporter->add_option("--amplitude", eo.amplitude, "largest bead displacement of the animation, nm")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);

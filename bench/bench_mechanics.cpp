@@ -6,10 +6,10 @@
 #include <cmath>
 #include <random>
 
+#include "bench_networks.hpp"
 #include "io/network_json.hpp"
 #include "sim/force_field.hpp"
 #include "sim/minimizer.hpp"
-#include "bench_networks.hpp"
 
 using namespace cytoquake;
 

@@ -40,10 +40,12 @@ int main(int argc, char** argv) {
   for (double h : {1e-1, 3e-2, 1e-2, 3e-3, 1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 3e-6, 1e-6, 1e-7}) {
     const auto H = stability::assemble_hessian(ff, x, {stability::HessianMethod::Colored, h});
     double d2 = 0.0;
-    for (std::size_t k = 0; k < H.blocks.size(); ++k) d2 += (H.blocks[k] - ref.blocks[k]) * (H.blocks[k] - ref.blocks[k]);
+    for (std::size_t k = 0; k < H.blocks.size(); ++k)
+      d2 += (H.blocks[k] - ref.blocks[k]) * (H.blocks[k] - ref.blocks[k]);
     const auto m = stability::full_modes(H);
     double dl = 0.0;
-    for (std::size_t k = 0; k < m.eigenvalues.size(); ++k) dl = std::max(dl, std::abs(m.eigenvalues[k] - ref_modes.eigenvalues[k]));
+    for (std::size_t k = 0; k < m.eigenvalues.size(); ++k)
+      dl = std::max(dl, std::abs(m.eigenvalues[k] - ref_modes.eigenvalues[k]));
     std::printf("%10.1e %14.3e %14.3e %14.3e %14.6e\n", h, H.antisymmetric_norm, std::sqrt(d2) / rn, dl,
                 m.eigenvalues.front());
   }

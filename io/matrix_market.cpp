@@ -10,7 +10,8 @@
 namespace cytoquake::io {
 
 void write_matrix_market(const std::string& path, const CoordinateMatrix& m, const std::string& comment) {
-  std::string out = std::string("%%MatrixMarket matrix coordinate real ") + (m.symmetric ? "symmetric" : "general") + "\n";
+  std::string out =
+      std::string("%%MatrixMarket matrix coordinate real ") + (m.symmetric ? "symmetric" : "general") + "\n";
   std::istringstream lines(comment);
   for (std::string l; std::getline(lines, l);) out += "% " + l + "\n";
   out += std::to_string(m.rows) + " " + std::to_string(m.cols) + " " + std::to_string(m.value.size()) + "\n";

@@ -24,8 +24,8 @@ double spring_tension(const sim::Vec3& a, const sim::Vec3& b, double k, double l
 std::string format_vtk(const sim::Network& net, const sim::MechanicsParams& params, const VtkOptions& opt) {
   const std::size_t nb = net.num_beads();
   if (!opt.bead_vectors.empty() && opt.bead_vectors.size() != 3 * nb)
-    throw std::invalid_argument("format_vtk: bead vectors need 3 values per bead (" + std::to_string(3 * nb) + "), got " +
-                                std::to_string(opt.bead_vectors.size()));
+    throw std::invalid_argument("format_vtk: bead vectors need 3 values per bead (" + std::to_string(3 * nb) +
+                                "), got " + std::to_string(opt.bead_vectors.size()));
   std::vector<sim::Vec3> pts;
   pts.reserve(nb + 2 * (net.linkers.size() + net.motors.size()));
   for (const auto& f : net.filaments) pts.insert(pts.end(), f.beads.begin(), f.beads.end());
@@ -74,7 +74,8 @@ std::string format_vtk(const sim::Network& net, const sim::MechanicsParams& para
   }
   for (const auto& m : net.motors) {
     lines += "2 " + std::to_string(p) + " " + std::to_string(p + 1) + "\n";
-    tension.push_back(spring_tension(pts[p], pts[p + 1], params.motor_head_stretching_k * m.heads_bound, m.rest_length));
+    tension.push_back(
+        spring_tension(pts[p], pts[p + 1], params.motor_head_stretching_k * m.heads_bound, m.rest_length));
     type.push_back(2);
     p += 2;
     ++ncells;

@@ -15,7 +15,7 @@ namespace cytoquake::io {
 
 struct VtkOptions {
   std::string title = "cytoquake network";
-  std::vector<double> bead_vectors;   ///< 3 per bead (dof order), or empty
+  std::vector<double> bead_vectors;  ///< 3 per bead (dof order), or empty
   std::string vector_name = "mode";
 };
 

@@ -16,7 +16,8 @@ Crosscheck crosscheck(const BlockHessian& h, std::int64_t nev, const std::vector
       ModeSet m;
       if (name == "lapack") {
         m = solve_modes(h, SpectrumRequest::full());
-        const auto k = static_cast<std::size_t>(std::min<std::int64_t>(nev, static_cast<std::int64_t>(m.eigenvalues.size())));
+        const auto k =
+            static_cast<std::size_t>(std::min<std::int64_t>(nev, static_cast<std::int64_t>(m.eigenvalues.size())));
         m.eigenvalues.resize(k);
         m.residuals.resize(k);
         m.requested = static_cast<std::int64_t>(k);

@@ -11,20 +11,20 @@
 namespace cytoquake::stability {
 
 struct SolverRun {
-  std::string name;                  ///< as requested: "lapack", "slicing", or an EPS type
-  std::string solver;                ///< what SLEPc ran
-  std::vector<double> eigenvalues;   ///< ascending
+  std::string name;                 ///< as requested: "lapack", "slicing", or an EPS type
+  std::string solver;               ///< what SLEPc ran
+  std::vector<double> eigenvalues;  ///< ascending
   double worst_residual = 0.0;
   std::int64_t requested = 0, converged = 0;
   double seconds = 0.0;
-  std::string error;                 ///< non-empty if the solver failed
+  std::string error;  ///< non-empty if the solver failed
 };
 
 struct SolverComparison {
-  std::size_t a, b;          ///< indices into runs
-  std::size_t compared = 0;  ///< eigenvalues compared; 0 unless both runs converged every pair
-  double max_abs_diff = 0.0;   ///< pN/nm
-  double max_rel_diff = 0.0;   ///< relative to max |lambda| of the compared eigenvalues
+  std::size_t a, b;           ///< indices into runs
+  std::size_t compared = 0;   ///< eigenvalues compared; 0 unless both runs converged every pair
+  double max_abs_diff = 0.0;  ///< pN/nm
+  double max_rel_diff = 0.0;  ///< relative to max |lambda| of the compared eigenvalues
 };
 
 struct Crosscheck {

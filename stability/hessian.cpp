@@ -81,9 +81,10 @@ Graph build_graph(const sim::ForceField& ff) {
     std::sort(w.begin(), w.end(), [](const Incidence& a, const Incidence& b) {
       return a.term != b.term ? a.term < b.term : a.element < b.element;
     });
-    w.erase(std::unique(w.begin(), w.end(),
-                        [](const Incidence& a, const Incidence& b) { return a.term == b.term && a.element == b.element; }),
-            w.end());
+    w.erase(
+        std::unique(w.begin(), w.end(),
+                    [](const Incidence& a, const Incidence& b) { return a.term == b.term && a.element == b.element; }),
+        w.end());
   }
   return g;
 }
@@ -228,7 +229,8 @@ double antisymmetric_norm(const BlockHessian& H) {
     for (std::size_t k = H.row_start[i]; k < H.row_start[i + 1]; ++k) {
       const double* b = &H.blocks[9 * block_index(H, H.col[k], i)];
       for (int mu = 0; mu < 3; ++mu)
-        for (int nu = 0; nu < 3; ++nu) A.blocks[9 * k + 3 * mu + nu] = 0.5 * (H.blocks[9 * k + 3 * mu + nu] - b[3 * nu + mu]);
+        for (int nu = 0; nu < 3; ++nu)
+          A.blocks[9 * k + 3 * mu + nu] = 0.5 * (H.blocks[9 * k + 3 * mu + nu] - b[3 * nu + mu]);
     }
   const std::size_t n = H.dofs();
   std::vector<double> v(n), w(n), y(n);

@@ -48,15 +48,15 @@ struct BlockHessian {
   std::vector<double> blocks;          ///< 9 per block
 
   // Diagnostics of the assembly.
-  double asymmetry = 0.0;          ///< ||H - H^T||_F / ||H||_F before symmetrising
-  double frobenius = 0.0;          ///< ||H||_F after symmetrising, pN/nm
+  double asymmetry = 0.0;  ///< ||H - H^T||_F / ||H||_F before symmetrising
+  double frobenius = 0.0;  ///< ||H||_F after symmetrising, pN/nm
   /// ||(H - H^T)/2||_2 of the raw matrix, pN/nm: the antisymmetric part is pure
   /// finite-difference error (the exact Hessian is symmetric), estimated by power iteration.
   double antisymmetric_norm = 0.0;
-  std::size_t colors = 0;          ///< colours used (colored method), 0 for naive
+  std::size_t colors = 0;             ///< colours used (colored method), 0 for naive
   std::size_t force_evaluations = 0;  ///< element evaluations (colored) or full evaluations (naive)
-  double outside_pattern = 0.0;    ///< naive only: largest |entry| outside the block pattern (0 expected)
-  double seconds = 0.0;            ///< wall time of the assembly
+  double outside_pattern = 0.0;       ///< naive only: largest |entry| outside the block pattern (0 expected)
+  double seconds = 0.0;               ///< wall time of the assembly
 
   std::size_t dofs() const { return 3 * num_beads; }
   std::size_t nonzeros() const { return 9 * col.size(); }

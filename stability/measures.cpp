@@ -7,7 +7,8 @@ namespace cytoquake::stability {
 
 ModeCounts classify_modes(std::span<const double> eigenvalues, std::span<const double> ipr, double tau,
                           double lambda_t) {
-  if (eigenvalues.size() != ipr.size()) throw std::invalid_argument("classify_modes: eigenvalues and ipr differ in size");
+  if (eigenvalues.size() != ipr.size())
+    throw std::invalid_argument("classify_modes: eigenvalues and ipr differ in size");
   if (!(tau >= 0.0)) throw std::invalid_argument("classify_modes: noise floor must be >= 0");
   ModeCounts c;
   double ipr_sum = 0.0, log_sum = 0.0;

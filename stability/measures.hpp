@@ -14,9 +14,9 @@ inline constexpr double kDefaultStiffThreshold = 40.0;
 inline constexpr double kNoiseFloorFactor = 3.0;
 
 struct ModeCounts {
-  std::size_t unstable = 0;  ///< lambda < -tau
-  std::size_t soft = 0;      ///< -tau <= lambda < lambda_T
-  std::size_t stiff = 0;     ///< lambda >= lambda_T
+  std::size_t unstable = 0;            ///< lambda < -tau
+  std::size_t soft = 0;                ///< -tau <= lambda < lambda_T
+  std::size_t stiff = 0;               ///< lambda >= lambda_T
   double mean_ipr_stable = 0.0;        ///< mean r_k over lambda >= -tau
   double geometric_mean_stable = 0.0;  ///< exp(mean ln lambda) over lambda > tau, pN/nm (0 if none)
 };

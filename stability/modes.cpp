@@ -42,7 +42,8 @@ ModeSet solve_modes(const BlockHessian& h, const SpectrumRequest& req) {
           for (int nu = 0; nu < 3; ++nu) {
             const double v = h.blocks[9 * k + 3 * mu + nu];
             if (v == 0.0) continue;
-            entries.push_back({3 * static_cast<std::int64_t>(local[i]) + mu, 3 * static_cast<std::int64_t>(local[j]) + nu, v});
+            entries.push_back(
+                {3 * static_cast<std::int64_t>(local[i]) + mu, 3 * static_cast<std::int64_t>(local[j]) + nu, v});
             norm2 += v * v;
           }
       }
@@ -98,9 +99,15 @@ ModeSet solve_modes(const BlockHessian& h, const SpectrumRequest& req) {
   const auto total = static_cast<std::int64_t>(h.dofs());
   const auto delivered = static_cast<std::int64_t>(modes.size());
   switch (req.kind) {
-    case SpectrumRequest::Kind::Full: out.requested = total; break;
-    case SpectrumRequest::Kind::Interval: out.requested = delivered + shortfall; break;
-    default: out.requested = std::min<std::int64_t>(req.nev, total); break;
+    case SpectrumRequest::Kind::Full:
+      out.requested = total;
+      break;
+    case SpectrumRequest::Kind::Interval:
+      out.requested = delivered + shortfall;
+      break;
+    default:
+      out.requested = std::min<std::int64_t>(req.nev, total);
+      break;
   }
   // A shortfall anywhere means the merged part may miss true eigenpairs: report it.
   out.converged = std::max<std::int64_t>(0, std::min(delivered, out.requested) - shortfall);
@@ -114,8 +121,7 @@ ModeSet solve_modes(const BlockHessian& h, const SpectrumRequest& req) {
     if (keep_vectors) {
       const auto& members = beads[modes[m].component];
       for (std::size_t k = 0; k < members.size(); ++k)
-        for (int mu = 0; mu < 3; ++mu)
-          out.vectors[m * dofs + 3 * members[k] + mu] = vecs[modes[m].offset + 3 * k + mu];
+        for (int mu = 0; mu < 3; ++mu) out.vectors[m * dofs + 3 * members[k] + mu] = vecs[modes[m].offset + 3 * k + mu];
     }
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -12,15 +12,15 @@
 namespace cytoquake::stability {
 
 struct ModeSet {
-  std::vector<double> eigenvalues;           ///< ascending, pN/nm
-  std::vector<double> ipr;                   ///< inverse participation ratio of each unit mode
-  std::vector<double> residuals;             ///< ||H v - lambda v|| / ||H||_F
-  std::vector<std::uint32_t> component;      ///< connected component of each mode
+  std::vector<double> eigenvalues;       ///< ascending, pN/nm
+  std::vector<double> ipr;               ///< inverse participation ratio of each unit mode
+  std::vector<double> residuals;         ///< ||H v - lambda v|| / ||H||_F
+  std::vector<std::uint32_t> component;  ///< connected component of each mode
   std::size_t num_components = 0;
   std::int64_t requested = 0, converged = 0;  ///< unconverged pairs are reported, not dropped
-  std::string solver;                        ///< solver(s) used, e.g. "krylovschur/sinvert"
+  std::string solver;                         ///< solver(s) used, e.g. "krylovschur/sinvert"
   double seconds = 0.0;
-  std::vector<double> vectors;               ///< optional: column-major dofs x modes, global dofs
+  std::vector<double> vectors;  ///< optional: column-major dofs x modes, global dofs
 };
 
 /// Components up to this many dofs are always solved densely (then the request's part is

@@ -12,13 +12,13 @@
 namespace cytoquake::stability {
 
 struct MotionProjection {
-  std::vector<double> dk;        ///< d . v_k for every mode given
-  double lambda_p = 0.0;         ///< sum_k d_k^2 lambda_k, pN/nm
-  double dHd = 0.0;              ///< d^T H d computed directly, pN/nm (exact for any spectrum)
-  double captured_weight = 0.0;  ///< sum_k d_k^2 (1 for a full spectrum)
-  double n_soft = 0.0;           ///< mean of n_k = d_k^2 / r_k over soft modes (-tau <= lambda < lambda_T)
-  double n_stiff = 0.0;          ///< ... over stiff modes (lambda >= lambda_T)
-  double soft_stiff_ratio = 0.0; ///< n_soft / n_stiff (0 when n_stiff is 0)
+  std::vector<double> dk;         ///< d . v_k for every mode given
+  double lambda_p = 0.0;          ///< sum_k d_k^2 lambda_k, pN/nm
+  double dHd = 0.0;               ///< d^T H d computed directly, pN/nm (exact for any spectrum)
+  double captured_weight = 0.0;   ///< sum_k d_k^2 (1 for a full spectrum)
+  double n_soft = 0.0;            ///< mean of n_k = d_k^2 / r_k over soft modes (-tau <= lambda < lambda_T)
+  double n_stiff = 0.0;           ///< ... over stiff modes (lambda >= lambda_T)
+  double soft_stiff_ratio = 0.0;  ///< n_soft / n_stiff (0 when n_stiff is 0)
 };
 
 /// d: displacement (any length; it is normalised here). vectors: column-major dofs x K unit

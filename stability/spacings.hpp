@@ -20,12 +20,12 @@ struct SpacingSelection {
 };
 
 struct SpacingStats {
-  std::size_t levels = 0;              ///< selected modes
-  std::vector<double> spacings;        ///< normalised to mean 1, in order of omega
-  double ks_poisson = 0.0;             ///< Kolmogorov-Smirnov distance to 1 - e^-s
-  double ks_wigner = 0.0;              ///< ... to 1 - e^{-pi s^2 / 4}
-  double mean_ratio = 0.0;             ///< < min(s_k, s_k+1) / max(s_k, s_k+1) >
-  std::vector<double> histogram;       ///< density per bin over [0, histogram_max)
+  std::size_t levels = 0;         ///< selected modes
+  std::vector<double> spacings;   ///< normalised to mean 1, in order of omega
+  double ks_poisson = 0.0;        ///< Kolmogorov-Smirnov distance to 1 - e^-s
+  double ks_wigner = 0.0;         ///< ... to 1 - e^{-pi s^2 / 4}
+  double mean_ratio = 0.0;        ///< < min(s_k, s_k+1) / max(s_k, s_k+1) >
+  std::vector<double> histogram;  ///< density per bin over [0, histogram_max)
   double histogram_max = 0.0;
 };
 

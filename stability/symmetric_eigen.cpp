@@ -378,11 +378,21 @@ PetscErrorCode solve(Mat A, std::int64_t n, const SpectrumRequest& req, Spectrum
 std::string SpectrumRequest::describe() const {
   std::ostringstream os;
   switch (kind) {
-    case Kind::Full: os << "full"; break;
-    case Kind::Smallest: os << nev << " smallest"; break;
-    case Kind::Largest: os << nev << " largest"; break;
-    case Kind::Target: os << nev << " nearest " << target; break;
-    case Kind::Interval: os << "interval [" << lo << ", " << hi << "]"; break;
+    case Kind::Full:
+      os << "full";
+      break;
+    case Kind::Smallest:
+      os << nev << " smallest";
+      break;
+    case Kind::Largest:
+      os << nev << " largest";
+      break;
+    case Kind::Target:
+      os << nev << " nearest " << target;
+      break;
+    case Kind::Interval:
+      os << "interval [" << lo << ", " << hi << "]";
+      break;
   }
   return os.str();
 }

@@ -19,10 +19,10 @@ struct MatrixEntry {
 struct SpectrumRequest {
   enum class Kind { Full, Smallest, Largest, Target, Interval };
   Kind kind = Kind::Full;
-  std::int64_t nev = 0;    ///< Smallest / Largest / Target: number of eigenpairs
-  double target = 0.0;     ///< Target: pN/nm
+  std::int64_t nev = 0;       ///< Smallest / Largest / Target: number of eigenpairs
+  double target = 0.0;        ///< Target: pN/nm
   double lo = 0.0, hi = 0.0;  ///< Interval: [lo, hi] pN/nm
-  bool vectors = false;    ///< keep the unit eigenvectors
+  bool vectors = false;       ///< keep the unit eigenvectors
   /// Smallest only: force an EPS type (e.g. "lanczos", "lobpcg") instead of the default
   /// spectrum slicing; Krylov types then run shift-and-invert below the spectrum, the
   /// preconditioned ones (lobpcg, rqcg, gd, jd) their own iteration towards the smallest.

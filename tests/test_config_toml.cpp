@@ -82,7 +82,8 @@ TEST(ConfigToml, ErrorsNameKeyLineAndRange) {
   expect_error("[minimizer]\nmax_iterations = 0\n", {"params.toml:2", "minimizer.max_iterations"});
   expect_error("[minimizer]\nforce_tolerance = nan\n", {"params.toml:2", "force_tolerance"});
   expect_error("[minimiser]\nforce_tolerance = 1.0\n", {"params.toml:1", "unknown section", "minimizer"});
-  expect_error("[chemistry]\nlinker_min_distance = 45.0\n", {"params.toml", "linker_min_distance", "linker_max_distance"});
+  expect_error("[chemistry]\nlinker_min_distance = 45.0\n",
+               {"params.toml", "linker_min_distance", "linker_max_distance"});
   expect_error("[run]\ndt = 0\n", {"params.toml:2", "run.dt", "(0, inf) s"});
   expect_error("[chemistry]\nmotor_sites_per_cylinder = 0\n", {"params.toml:2", "motor_sites_per_cylinder"});
   expect_error("mechanics = 3\n", {"params.toml:1", "must be a table"});

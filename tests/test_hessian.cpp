@@ -9,6 +9,7 @@
 
 #include "io/network_json.hpp"
 #include "sim/force_field.hpp"
+#include "slepc_environment.hpp"
 #include "stability/crosscheck.hpp"
 #include "stability/hessian.hpp"
 #include "stability/modes.hpp"
@@ -20,16 +21,6 @@ using namespace cytoquake::sim;
 using namespace cytoquake::stability;
 
 namespace {
-
-class SlepcEnv : public ::testing::Environment {
- public:
-  void SetUp() override { session_ = std::make_unique<SlepcSession>(); }
-  void TearDown() override { session_.reset(); }
-
- private:
-  std::unique_ptr<SlepcSession> session_;
-};
-const auto* const kEnv = ::testing::AddGlobalTestEnvironment(new SlepcEnv);
 
 MechanicsParams only_springs() {
   MechanicsParams p;

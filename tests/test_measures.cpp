@@ -8,6 +8,7 @@
 #include <random>
 
 #include "sim/force_field.hpp"
+#include "slepc_environment.hpp"
 #include "stability/hessian.hpp"
 #include "stability/measures.hpp"
 #include "stability/modes.hpp"
@@ -18,18 +19,6 @@
 using namespace cytoquake;
 using namespace cytoquake::stability;
 
-namespace {
-class SlepcEnv : public ::testing::Environment {
- public:
-  void SetUp() override { session_ = std::make_unique<SlepcSession>(); }
-  void TearDown() override { session_.reset(); }
-
- private:
-  std::unique_ptr<SlepcSession> session_;
-};
-const auto* const kEnv = ::testing::AddGlobalTestEnvironment(new SlepcEnv);
-}  // namespace
-
 TEST(ClassifyModes, CountsAndMeans) {
   const std::vector<double> ev{-1.0, -1e-9, 0.0, 2e-9, 0.5, 2.0, 39.9, 40.0, 100.0};
   const std::vector<double> r{5, 6, 7, 8, 9, 10, 11, 12, 13};
@@ -38,8 +27,9 @@ TEST(ClassifyModes, CountsAndMeans) {
   EXPECT_EQ(c.soft, 6u);  // -1e-9, 0, 2e-9, 0.5, 2, 39.9
   EXPECT_EQ(c.stiff, 2u);
   EXPECT_DOUBLE_EQ(c.mean_ipr_stable, (6 + 7 + 8 + 9 + 10 + 11 + 12 + 13) / 8.0);
-  EXPECT_NEAR(c.geometric_mean_stable, std::exp((std::log(0.5) + std::log(2.0) + std::log(39.9) + std::log(40.0) +
-                                                 std::log(100.0)) / 5.0), 1e-12);
+  EXPECT_NEAR(c.geometric_mean_stable,
+              std::exp((std::log(0.5) + std::log(2.0) + std::log(39.9) + std::log(40.0) + std::log(100.0)) / 5.0),
+              1e-12);
   EXPECT_THROW(classify_modes(ev, std::vector<double>(3), 0.0), std::invalid_argument);
 }
 

@@ -7,25 +7,13 @@
 #include <numbers>
 #include <string>
 
+#include "slepc_environment.hpp"
 #include "stability/slepc_session.hpp"
 #include "stability/symmetric_eigen.hpp"
 
 using namespace cytoquake::stability;
 
 extern "C" void dsyev_(const char*, const char*, const int*, double*, const int*, double*, double*, const int*, int*);
-
-namespace {
-// gtest's main runs all tests in one process: one SLEPc session for all of them.
-class SlepcEnv : public ::testing::Environment {
- public:
-  void SetUp() override { session_ = std::make_unique<SlepcSession>(); }
-  void TearDown() override { session_.reset(); }
-
- private:
-  std::unique_ptr<SlepcSession> session_;
-};
-const auto* const kEnv = ::testing::AddGlobalTestEnvironment(new SlepcEnv);
-}  // namespace
 
 TEST(Spectrum, PathGraphLaplacian) {
   // Free chain of n unit springs: eigenvalues 2 - 2 cos(pi m / n), m = 0..n-1.

@@ -44,7 +44,8 @@ class CompartmentGrid {
 class DiffusionSystem : public ReactionSystem {
  public:
   /// rates[s] = D_s / L_comp^2 in 1/s; copies[s][c] the initial copy numbers.
-  DiffusionSystem(const CompartmentGrid& grid, std::vector<double> rates, std::vector<std::vector<std::int64_t>> copies);
+  DiffusionSystem(const CompartmentGrid& grid, std::vector<double> rates,
+                  std::vector<std::vector<std::int64_t>> copies);
 
   std::size_t num_reactions() const override { return channels_.size(); }
   double propensity(std::size_t r) const override {

@@ -21,10 +21,10 @@ double linker_unbinding_rate(const ChemistryParams& p, double tension);
 
 /// The parallel cluster model of one NMIIA minifilament.
 struct MotorRates {
-  double duty_ratio;        ///< rho = k_hb / (k0_hu + k_hb)
-  double stepping_fraction; ///< s = d_step / d_site, d_site = cylinder length / sites per cylinder
-  double walk0;             ///< k0_walk = s (1 - rho) / rho k_hb
-  double unbind0;           ///< k0_unbind = k_hb N / (exp(N ln((k0_hu + k_hb)/k0_hu)) - 1)
+  double duty_ratio;         ///< rho = k_hb / (k0_hu + k_hb)
+  double stepping_fraction;  ///< s = d_step / d_site, d_site = cylinder length / sites per cylinder
+  double walk0;              ///< k0_walk = s (1 - rho) / rho k_hb
+  double unbind0;            ///< k0_unbind = k_hb N / (exp(N ln((k0_hu + k_hb)/k0_hu)) - 1)
 
   /// full_cylinder_length in nm (54), heads_total N_total.
   MotorRates(const ChemistryParams& p, double full_cylinder_length, std::int64_t heads_total);
