@@ -1,5 +1,6 @@
 #include "io/network_json.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -86,7 +87,7 @@ NetworkDocument parse_network(const std::string& text, const sim::MechanicsParam
     r.fail("", std::string("invalid JSON: ") + e.what());
   }
   r.object(j, "top level");
-  r.allow_keys(j, "top level", {"box_nm", "filaments", "linkers", "motors", "meta"});
+  r.allow_keys(j, "top level", {"box_nm", "filaments", "linkers", "motors", "next_bead_id", "meta"});
 
   NetworkDocument doc;
   sim::Network& net = doc.network;
@@ -95,10 +96,11 @@ NetworkDocument parse_network(const std::string& text, const sim::MechanicsParam
   net.box = {b.x, b.y, b.z};
 
   const json& fils = r.array(r.require(j, "filaments", "top level"), "filaments");
+  std::size_t with_ids = 0;
   for (std::size_t fi = 0; fi < fils.size(); ++fi) {
     const std::string where = "filaments[" + std::to_string(fi) + "]";
     const json& fj = r.object(fils[fi], where);
-    r.allow_keys(fj, where, {"beads_nm", "cylinder_monomers"});
+    r.allow_keys(fj, where, {"beads_nm", "cylinder_monomers", "bead_ids"});
     sim::Filament fil;
     const json& beads = r.array(r.require(fj, "beads_nm", where), where + ".beads_nm");
     for (std::size_t k = 0; k < beads.size(); ++k)
@@ -120,8 +122,29 @@ NetworkDocument parse_network(const std::string& text, const sim::MechanicsParam
         fil.cylinder_monomers.push_back(m);
       }
     }
+    if (auto it = fj.find("bead_ids"); it != fj.end()) {
+      r.array(*it, where + ".bead_ids");
+      for (std::size_t b = 0; b < it->size(); ++b)
+        fil.bead_ids.push_back(
+            static_cast<std::uint64_t>(r.integer((*it)[b], where + ".bead_ids[" + std::to_string(b) + "]", 0)));
+      ++with_ids;
+    }
     net.filaments.push_back(std::move(fil));
   }
+  // Bead ids: on every filament or on none (then 0, 1, ... in file order).
+  if (with_ids == 0) {
+    net.assign_bead_ids();
+  } else if (with_ids != net.filaments.size()) {
+    r.fail("filaments", "bead_ids are given for " + std::to_string(with_ids) + " of " +
+                            std::to_string(net.filaments.size()) + " filaments; give them for all or none");
+  } else {
+    std::uint64_t next = 0;
+    for (const auto& f : net.filaments)
+      for (auto id : f.bead_ids) next = std::max(next, id + 1);
+    net.next_bead_id = next;
+  }
+  if (auto it = j.find("next_bead_id"); it != j.end())
+    net.next_bead_id = static_cast<std::uint64_t>(r.integer(*it, "next_bead_id", 0));
 
   if (auto it = j.find("linkers"); it != j.end()) {
     r.array(*it, "linkers");
@@ -185,7 +208,7 @@ std::string format_network(const NetworkDocument& doc) {
   for (const auto& f : net.filaments) {
     json beads = json::array();
     for (const auto& b : f.beads) beads.push_back({b.x, b.y, b.z});
-    fils.push_back({{"beads_nm", beads}, {"cylinder_monomers", f.cylinder_monomers}});
+    fils.push_back({{"beads_nm", beads}, {"cylinder_monomers", f.cylinder_monomers}, {"bead_ids", f.bead_ids}});
   }
   j["filaments"] = fils;
   json links = json::array();
@@ -200,6 +223,7 @@ std::string format_network(const NetworkDocument& doc) {
                       {"heads_total", m.heads_total},
                       {"heads_bound", m.heads_bound}});
   j["motors"] = motors;
+  j["next_bead_id"] = net.next_bead_id;
   if (!doc.meta.empty()) j["meta"] = doc.meta;
   // nlohmann's serialiser prints the shortest decimal that parses back to the same double.
   return j.dump(1) + "\n";

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <unordered_map>
 
 namespace cytoquake::sim {
 
@@ -9,6 +10,14 @@ std::size_t Network::num_beads() const {
   std::size_t n = 0;
   for (const auto& f : filaments) n += f.beads.size();
   return n;
+}
+
+void Network::assign_bead_ids() {
+  next_bead_id = 0;
+  for (auto& f : filaments) {
+    f.bead_ids.resize(f.beads.size());
+    for (auto& id : f.bead_ids) id = next_bead_id++;
+  }
 }
 
 std::size_t Network::num_cylinders() const {
@@ -95,6 +104,25 @@ void Network::validate(const MechanicsParams& params) const {
       if (m < 1 || m > params.cylinder_monomers)
         throw NetworkError(where + ".cylinder_monomers[" + std::to_string(c) + "] = " + std::to_string(m) +
                            " is outside [1, " + std::to_string(params.cylinder_monomers) + "]");
+    }
+  }
+  {
+    std::unordered_map<std::uint64_t, std::string> seen;
+    for (std::size_t fi = 0; fi < filaments.size(); ++fi) {
+      const auto& f = filaments[fi];
+      const std::string where = "filaments[" + std::to_string(fi) + "].bead_ids";
+      if (f.bead_ids.size() != f.beads.size())
+        throw NetworkError(where + " has " + std::to_string(f.bead_ids.size()) + " entries for " +
+                           std::to_string(f.beads.size()) + " beads");
+      for (std::size_t b = 0; b < f.bead_ids.size(); ++b) {
+        const std::string here = where + "[" + std::to_string(b) + "]";
+        const auto id = f.bead_ids[b];
+        if (id >= next_bead_id)
+          throw NetworkError(here + " = " + std::to_string(id) +
+                             " is not below next_bead_id = " + std::to_string(next_bead_id));
+        const auto [it, fresh] = seen.emplace(id, here);
+        if (!fresh) throw NetworkError(here + " = " + std::to_string(id) + " repeats " + it->second);
+      }
     }
   }
   for (std::size_t i = 0; i < linkers.size(); ++i) {

@@ -26,6 +26,9 @@ struct BindingSite {
 struct Filament {
   std::vector<Vec3> beads;                      ///< nm, minus end first
   std::vector<std::int64_t> cylinder_monomers;  ///< one per cylinder; rest length = monomers * monomer_length
+  /// One stable id per bead, unique in the network and never reused (beads added later get
+  /// new ids), so that displacements can be matched across configurations.
+  std::vector<std::uint64_t> bead_ids;
   std::size_t num_cylinders() const { return beads.empty() ? 0 : beads.size() - 1; }
   friend bool operator==(const Filament&, const Filament&) = default;
 };
@@ -62,6 +65,11 @@ struct Network {
   std::vector<Filament> filaments;
   std::vector<Linker> linkers;
   std::vector<Motor> motors;
+  std::uint64_t next_bead_id = 0;  ///< the id the next new bead gets (> every id in use)
+
+  /// Gives every bead of every filament a fresh id (0, 1, ... in order) and sets
+  /// next_bead_id; for networks built without ids.
+  void assign_bead_ids();
 
   std::size_t num_beads() const;
   std::size_t num_cylinders() const;
@@ -75,7 +83,8 @@ struct Network {
   /// Structural and geometric checks against the model parameters: bead counts, indices,
   /// positions in [0, 1], beads inside the box (up to kWallPenetrationLengths screening
   /// lengths beyond a wall), finite values, monomer counts in
-  /// [1, cylinder_monomers], heads_bound in [0, heads_total]. Throws NetworkError naming the element.
+  /// [1, cylinder_monomers], heads_bound in [0, heads_total], one unique bead id per bead
+  /// below next_bead_id. Throws NetworkError naming the element.
   void validate(const MechanicsParams& params) const;
 
   friend bool operator==(const Network&, const Network&) = default;

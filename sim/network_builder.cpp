@@ -178,6 +178,7 @@ Network random_network(const RandomNetworkSpec& spec, const MechanicsParams& par
                const std::int64_t n = heads(rng);
                net.motors.push_back({a, b, l, n, spec.motor_duty_ratio * static_cast<double>(n)});
              });
+  net.assign_bead_ids();
   net.validate(params);
   return net;
 }

@@ -122,8 +122,8 @@ TEST(CylinderPairIntegral, MomentsAreTheGradient) {
   // through the ExcludedVolume force, which uses the moments.
   Network net;
   net.box = {1000, 1000, 1000};
-  net.filaments.push_back({{{400, 400, 400}, {454, 402, 401}}, {20}});
-  net.filaments.push_back({{{420, 380, 407}, {425, 434, 409}}, {20}});
+  net.filaments.push_back({{{400, 400, 400}, {454, 402, 401}}, {20}, {}});
+  net.filaments.push_back({{{420, 380, 407}, {425, 434, 409}}, {20}, {}});
   MechanicsParams p;
   ExcludedVolume ev(net, p);
   const auto x = net.positions();
@@ -157,8 +157,8 @@ TEST(ExcludedVolume, PairSelection) {
   // filament 20 nm away from cylinders 0 and 1 (it starts 20 nm beyond their shared bead)
   // and at least 54 nm from cylinders 2 and 3.
   net.filaments.push_back(
-      {{{300, 300, 300}, {354, 300, 300}, {354, 354, 300}, {300, 354, 300}, {300, 310, 300}}, {20, 20, 20, 16}});
-  net.filaments.push_back({{{374, 300, 300}, {374, 250, 300}}, {19}});
+      {{{300, 300, 300}, {354, 300, 300}, {354, 354, 300}, {300, 354, 300}, {300, 310, 300}}, {20, 20, 20, 16}, {}});
+  net.filaments.push_back({{{374, 300, 300}, {374, 250, 300}}, {19}, {}});
   ExcludedVolume ev(net, p);
   const auto x = net.positions();
   ev.update(x);
@@ -184,7 +184,7 @@ TEST(ExcludedVolume, NeighbourListGivesAFunctionOfPositionsAlone) {
   for (int f = 0; f < 30; ++f) {
     const Vec3 s{pos(rng), pos(rng), pos(rng)};
     const Vec3 d = cqtest::random_unit(rng);
-    net.filaments.push_back({{s, s + 54.0 * d, s + 108.0 * d}, {20, 20}});
+    net.filaments.push_back({{s, s + 54.0 * d, s + 108.0 * d}, {20, 20}, {}});
   }
   ExcludedVolume walker(net, p);
   auto x = net.positions();

@@ -86,8 +86,8 @@ TEST(ForceField, CoincidentBeadsAreReportedByTheExcludedVolume) {
   // Two cylinders crossing exactly: the excluded-volume integral diverges.
   Network net;
   net.box = {1000, 1000, 1000};
-  net.filaments.push_back({{{473, 500, 500}, {527, 500, 500}}, {20}});
-  net.filaments.push_back({{{500, 473, 500}, {500, 527, 500}}, {20}});
+  net.filaments.push_back({{{473, 500, 500}, {527, 500, 500}}, {20}, {}});
+  net.filaments.push_back({{{500, 473, 500}, {500, 527, 500}}, {20}, {}});
   ForceField ff(net, {});
   try {
     ff.energy(net.positions());

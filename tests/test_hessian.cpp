@@ -80,8 +80,8 @@ TEST(Hessian, SpringNetworkMatchesAnalyticHessian) {
   Network net;
   net.box = {1000, 1000, 1000};
   // Two stretched/compressed cylinders joined by a stretched linker and a compressed motor.
-  net.filaments.push_back({{{400, 400, 400}, {457, 401, 399}}, {20}});
-  net.filaments.push_back({{{410, 430, 420}, {455, 445, 430}}, {19}});
+  net.filaments.push_back({{{400, 400, 400}, {457, 401, 399}}, {20}, {}});
+  net.filaments.push_back({{{410, 430, 420}, {455, 445, 430}}, {19}, {}});
   net.linkers.push_back({{0, 0, 0.3}, {1, 0, 0.6}, 30.0});
   net.motors.push_back({{0, 0, 0.9}, {1, 0, 0.1}, 60.0, 20, 4.5});
   ForceField ff(net, p);

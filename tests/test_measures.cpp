@@ -98,8 +98,8 @@ TEST(DensityHistogram, NormalisedCounts) {
 TEST(Projection, DisplacementAlongOneModeGivesItsEigenvalue) {
   sim::Network net;
   net.box = {1000, 1000, 1000};
-  net.filaments.push_back({{{400, 400, 400}, {454, 405, 401}, {505, 420, 398}, {560, 418, 405}}, {20, 20, 20}});
-  net.filaments.push_back({{{430, 440, 400}, {470, 470, 410}, {500, 515, 420}}, {20, 19}});
+  net.filaments.push_back({{{400, 400, 400}, {454, 405, 401}, {505, 420, 398}, {560, 418, 405}}, {20, 20, 20}, {}});
+  net.filaments.push_back({{{430, 440, 400}, {470, 470, 410}, {500, 515, 420}}, {20, 19}, {}});
   net.linkers.push_back({{0, 1, 0.3}, {1, 0, 0.6}, 30.0});
   sim::ForceField ff(net, {});
   const auto x = net.positions();

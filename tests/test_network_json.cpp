@@ -81,6 +81,36 @@ TEST(NetworkJson, SoftWallPenetrationIsAccepted) {
   expect_error(variant("[100, 100, 100], [154", "[-27.1, 100, 100], [26.9"), {"filaments[0].beads_nm[0]", "outside"});
 }
 
+TEST(NetworkJson, BeadIds) {
+  // Absent: 0, 1, ... in file order.
+  const auto doc = parse_network(kValid, {}, "net.json");
+  EXPECT_EQ(doc.network.filaments[0].bead_ids, (std::vector<std::uint64_t>{0, 1, 2}));
+  EXPECT_EQ(doc.network.filaments[1].bead_ids, (std::vector<std::uint64_t>{3, 4}));
+  EXPECT_EQ(doc.network.next_bead_id, 5u);
+  // Given: kept, next_bead_id defaults to max + 1 or is read.
+  const std::string ids =
+      variant("\"cylinder_monomers\": [20, 20]}", "\"cylinder_monomers\": [20, 20], \"bead_ids\": [7, 3, 11]}");
+  const std::string both = ids.substr(0, ids.find("[154, 140, 100]]") + 16) + ", \"bead_ids\": [40, 2]" +
+                           ids.substr(ids.find("[154, 140, 100]]") + 16);
+  const auto d2 = parse_network(both, {}, "net.json");
+  EXPECT_EQ(d2.network.filaments[0].bead_ids, (std::vector<std::uint64_t>{7, 3, 11}));
+  EXPECT_EQ(d2.network.next_bead_id, 41u);
+  const auto d3 = parse_network(variant("\"meta\"", "\"next_bead_id\": 100, \"meta\""), {}, "n");
+  EXPECT_EQ(d3.network.next_bead_id, 100u);
+  const auto back = parse_network(format_network(d2), {}, "rt");
+  EXPECT_TRUE(back.network == d2.network);
+  // Errors.
+  expect_error(ids, {"bead_ids are given for 1 of 2 filaments"});
+  std::string dup = both;
+  dup.replace(dup.find("[40, 2]"), 7, "[40, 3]");
+  expect_error(dup, {"filaments[1].bead_ids[1] = 3", "repeats filaments[0].bead_ids[1]"});
+  expect_error(both.substr(0, both.find("\"meta\"")) + "\"next_bead_id\": 40, " + both.substr(both.find("\"meta\"")),
+               {"filaments[1].bead_ids[0] = 40", "next_bead_id = 40"});
+  std::string shortids = both;
+  shortids.replace(shortids.find("[40, 2]"), 7, "[40]");
+  expect_error(shortids, {"filaments[1].bead_ids has 1 entries for 2 beads"});
+}
+
 TEST(NetworkJson, MissingMonomersRoundToWholeMonomers) {
   // 40 nm / 2.7 nm = 14.8 -> 15 monomers.
   const auto doc = parse_network(

@@ -66,7 +66,7 @@ std::span<const std::unique_ptr<ForceTerm>> all_terms(std::unique_ptr<ForceField
 Network single_cylinder(Vec3 a, Vec3 b, std::int64_t monomers) {
   Network n;
   n.box = {kBox, kBox, kBox};
-  n.filaments.push_back({{a, b}, {monomers}});
+  n.filaments.push_back({{a, b}, {monomers}, {}});
   return n;
 }
 
@@ -95,11 +95,11 @@ TEST(FilamentBending, ReferenceEnergies) {
   Network net;
   net.box = {kBox, kBox, kBox};
   // Right angle: eps (1 - cos 90) = eps.
-  net.filaments.push_back({{{100, 100, 100}, {154, 100, 100}, {154, 154, 100}}, {20, 20}});
+  net.filaments.push_back({{{100, 100, 100}, {154, 100, 100}, {154, 154, 100}}, {20, 20}, {}});
   // 60-degree deflection: eps (1 - 1/2); straight: 0.
   const double c = std::cos(std::numbers::pi / 3), s = std::sin(std::numbers::pi / 3);
-  net.filaments.push_back({{{100, 300, 100}, {154, 300, 100}, {154 + 54 * c, 300 + 54 * s, 100}}, {20, 20}});
-  net.filaments.push_back({{{100, 500, 100}, {154, 500, 100}, {208, 500, 100}}, {20, 20}});
+  net.filaments.push_back({{{100, 300, 100}, {154, 300, 100}, {154 + 54 * c, 300 + 54 * s, 100}}, {20, 20}, {}});
+  net.filaments.push_back({{{100, 500, 100}, {154, 500, 100}, {208, 500, 100}}, {20, 20}, {}});
   FilamentBending t(net, p);
   const auto x = net.positions();
   ASSERT_EQ(t.num_elements(), 3u);
@@ -112,8 +112,8 @@ TEST(LinkerAndMotorStretching, ReferenceEnergies) {
   MechanicsParams p;
   Network net;
   net.box = {kBox, kBox, kBox};
-  net.filaments.push_back({{{100, 100, 100}, {154, 100, 100}}, {20}});
-  net.filaments.push_back({{{100, 140, 100}, {154, 140, 100}}, {20}});
+  net.filaments.push_back({{{100, 100, 100}, {154, 100, 100}}, {20}, {}});
+  net.filaments.push_back({{{100, 140, 100}, {154, 140, 100}}, {20}, {}});
   // Sites at x = 100 + 0.25*54 on both: l = 40; linker l0 = 35: U = 1/2 * 8 * 25 = 100.
   net.linkers.push_back({{0, 0, 0.25}, {1, 0, 0.25}, 35.0});
   // Motor: k = 2.5 * 6.3 = 15.75, l = 40, l0 = 38: U = 1/2 * 15.75 * 4 = 31.5.
