@@ -7,6 +7,7 @@ add_library(cytoquake_sim
   force_field.cpp
   minimizer.cpp
   network_builder.cpp
+  filament_dynamics.cpp
   terms/filament_stretching.cpp
   terms/filament_bending.cpp
   terms/linker_stretching.cpp
