@@ -10,11 +10,14 @@
 #include <random>
 #include <sstream>
 
+#include "apps/commands.hpp"
 #include "cytoquake/version.hpp"
 #include "io/config_toml.hpp"
 #include "io/format_error.hpp"
 #include "io/matrix_market.hpp"
 #include "io/network_json.hpp"
+#include "io/run_file.hpp"
+#include "io/trajectory.hpp"
 #include "io/vtk.hpp"
 #include "sim/force_field.hpp"
 #include "sim/minimizer.hpp"
@@ -31,10 +34,8 @@ namespace {
 using namespace cytoquake;
 using nlohmann::json;
 
-// Exit statuses: 0 success, 1 bad input or failure, 2 usage error (CLI11), 3 the minimiser
-// stopped without reaching the force tolerance (its output is still written).
-constexpr int kExitFailure = 1;
-constexpr int kExitNotConverged = 3;
+using app::kExitFailure;
+using app::kExitNotConverged;
 
 io::Config load_config(const std::string& path) { return path.empty() ? io::Config{} : io::read_config(path); }
 
@@ -167,59 +168,14 @@ int cmd_generate(const sim::RandomNetworkSpec& spec, std::uint64_t seed, const s
   return 0;
 }
 
-// Full spectra are dense: above this many dofs a partial spectrum is required.
-constexpr std::size_t kMaxFullSpectrumDofs = 6000;
-constexpr std::size_t kDosBins = 60;
-constexpr std::int64_t kDefaultPartialModes = 100;
-
-// --full, --nev K --which smallest|largest|target:X, --interval A:B, or the default: the full
-// spectrum up to kMaxFullSpectrumDofs dofs, else the kDefaultPartialModes smallest.
-stability::SpectrumRequest spectrum_request(bool full, std::int64_t nev, const std::string& which,
-                                            const std::string& interval, std::size_t dofs) {
-  const int chosen = int(full) + int(nev > 0) + int(!interval.empty());
-  if (chosen > 1) throw std::runtime_error("choose one of --full, --nev and --interval");
-  if (full) return stability::SpectrumRequest::full();
-  if (!interval.empty()) {
-    const auto colon = interval.find(':');
-    double a = 0.0, b = 0.0;
-    try {
-      if (colon == std::string::npos) throw std::invalid_argument("no colon");
-      std::size_t ia = 0, ib = 0;
-      a = std::stod(interval.substr(0, colon), &ia);
-      b = std::stod(interval.substr(colon + 1), &ib);
-      if (ia != colon || ib != interval.size() - colon - 1) throw std::invalid_argument("trailing characters");
-    } catch (const std::exception&) {
-      throw std::runtime_error("--interval '" + interval + "': expected A:B with numbers A < B (pN/nm)");
-    }
-    if (!(a < b)) throw std::runtime_error("--interval '" + interval + "': expected A < B");
-    return stability::SpectrumRequest::interval(a, b);
-  }
-  if (nev > 0) {
-    if (which == "smallest") return stability::SpectrumRequest::smallest(nev);
-    if (which == "largest") return stability::SpectrumRequest::largest(nev);
-    if (which.rfind("target:", 0) == 0) {
-      try {
-        std::size_t used = 0;
-        const double t = std::stod(which.substr(7), &used);
-        if (used == which.size() - 7) return stability::SpectrumRequest::nearest(nev, t);
-      } catch (const std::exception&) {
-      }
-    }
-    throw std::runtime_error("--which '" + which + "': expected smallest, largest or target:X (X in pN/nm)");
-  }
-  if (dofs <= kMaxFullSpectrumDofs) return stability::SpectrumRequest::full();
-  return stability::SpectrumRequest::smallest(kDefaultPartialModes);
-}
-
 struct ModesOptions {
-  std::string input, cfg_path, export_hessian, hessian = "colored";
+  std::string input, cfg_path, export_hessian, out, snapshot, hessian = "colored";
   double step = stability::kDefaultHessianStep;
   double lambda_t = stability::kDefaultStiffThreshold;
   stability::SpacingSelection spacing;
-  std::size_t dos_bins = kDosBins;
-  std::int64_t nev = 0;
-  std::string which = "smallest", interval;
-  bool full = false, as_json = false, force = false;
+  std::size_t dos_bins = stability::kDosBins;
+  stability::SpectrumChoice spectrum;
+  bool as_json = false, force = false;
 };
 
 io::CoordinateMatrix lower_triangle(const stability::BlockHessian& h) {
@@ -240,93 +196,149 @@ io::CoordinateMatrix lower_triangle(const stability::BlockHessian& h) {
   return m;
 }
 
+stability::HessianMethod o_method(const ModesOptions& o) { return stability::hessian_method_from_string(o.hessian); }
+
+json analysis_json(const stability::ConfigurationAnalysis& a, const ModesOptions& o,
+                   const stability::MotionProjection* p) {
+  const auto& m = a.modes;
+  const auto& sp = a.spacing;
+  json j{{"dofs", a.hessian.dofs()},
+         {"eigenvalues", m.eigenvalues},
+         {"ipr", m.ipr},
+         {"residuals", m.residuals},
+         {"spectrum", a.request.describe()},
+         {"solver", m.solver},
+         {"requested", m.requested},
+         {"converged", m.converged},
+         {"n_unstable", a.counts.unstable},
+         {"n_soft", a.counts.soft},
+         {"n_stiff", a.counts.stiff},
+         {"mean_ipr_stable", a.counts.mean_ipr_stable},
+         {"geometric_mean_stable_pN_per_nm", a.counts.geometric_mean_stable},
+         {"noise_floor", a.noise_floor},
+         {"dos", {{"lo_pN_per_nm", a.dos_lo}, {"hi_pN_per_nm", a.dos_hi}, {"density", a.dos}}},
+         {"level_spacing",
+          {{"levels", sp.levels},
+           {"lambda_min", a.spacing_selection.lambda_min},
+           {"lambda_max", a.spacing_selection.lambda_max},
+           {"ipr_min", a.spacing_selection.ipr_min},
+           {"ks_poisson", sp.ks_poisson},
+           {"ks_wigner", sp.ks_wigner},
+           {"mean_ratio", sp.mean_ratio},
+           {"histogram", sp.histogram},
+           {"histogram_max", sp.histogram_max}}},
+         {"lambda_T", o.lambda_t},
+         {"asymmetry", a.hessian.asymmetry},
+         {"components", m.num_components},
+         {"hessian_method", std::string(stability::to_string(o_method(o)))},
+         {"hessian_step_nm", o.step},
+         {"hessian_colors", a.hessian.colors},
+         {"hessian_seconds", a.hessian.seconds},
+         {"eigen_seconds", m.seconds}};
+  if (p)
+    j["projection"] = json{{"lambda_p", p->lambda_p},
+                           {"dHd", p->dHd},
+                           {"captured_weight", p->captured_weight},
+                           {"n_soft", p->n_soft},
+                           {"n_stiff", p->n_stiff},
+                           {"soft_stiff_ratio", p->soft_stiff_ratio}};
+  return j;
+}
+
+void print_analysis(const std::string& label, const stability::ConfigurationAnalysis& a, const ModesOptions& o,
+                    const stability::MotionProjection* p) {
+  const auto& m = a.modes;
+  const auto& c = a.counts;
+  const auto& sp = a.spacing;
+  const auto& h = a.hessian;
+  std::cout << label << ": " << h.dofs() << " dofs, " << m.num_components << " connected components\n"
+            << "  Hessian (" << stability::to_string(o_method(o)) << ", h = " << o.step << " nm): " << h.nonzeros()
+            << " nonzeros, asymmetry " << h.asymmetry << ", " << fixed(h.seconds, 3) << " s\n"
+            << "  spectrum (" << a.request.describe() << ", " << m.solver << "): " << m.converged << " of "
+            << m.requested << " eigenpairs converged, worst residual " << a.max_residual << ", "
+            << fixed(m.seconds, 3) << " s\n"
+            << "  noise floor tau = " << a.noise_floor << " pN/nm, lambda_T = " << o.lambda_t << " pN/nm\n"
+            << "  unstable " << c.unstable << ", soft " << c.soft << ", stiff " << c.stiff << "\n"
+            << "  mean IPR of stable modes " << fixed(c.mean_ipr_stable, 3) << ", geometric mean of stable eigenvalues "
+            << c.geometric_mean_stable << " pN/nm\n"
+            << "  level spacings of " << sp.levels << " soft delocalised modes: mean ratio " << sp.mean_ratio
+            << " (Poisson " << stability::kPoissonMeanRatio << ", GOE " << stability::kGoeMeanRatio
+            << "), KS distance to Poisson " << sp.ks_poisson << ", to Wigner-Dyson " << sp.ks_wigner << "\n";
+  if (!m.eigenvalues.empty())
+    std::cout << "  lowest eigenvalue " << m.eigenvalues.front() << ", highest " << m.eigenvalues.back() << " pN/nm\n";
+  if (p)
+    std::cout << "  motion to the next cycle: lambda_P = " << p->lambda_p << " pN/nm, d^T H d = " << p->dHd
+              << ", captured weight " << p->captured_weight << ", n_soft/n_stiff = " << p->soft_stiff_ratio << "\n";
+}
+
+std::vector<std::uint64_t> ids_of(const sim::Network& net) {
+  std::vector<std::uint64_t> ids;
+  for (const auto& f : net.filaments) ids.insert(ids.end(), f.bead_ids.begin(), f.bead_ids.end());
+  return ids;
+}
+
 int cmd_modes(const ModesOptions& o, const std::vector<std::string>& petsc_args) {
-  const io::Config cfg = load_config(o.cfg_path);
-  const auto method = stability::hessian_method_from_string(o.hessian);
+  stability::AnalysisOptions ao;
+  ao.hessian = {stability::hessian_method_from_string(o.hessian), o.step};
+  ao.spectrum = o.spectrum;
+  ao.lambda_t = o.lambda_t;
+  ao.spacing = o.spacing;
+  ao.dos_bins = o.dos_bins;
+  ao.spectrum.check();
   if (!o.export_hessian.empty()) refuse_overwrite(o.export_hessian, o.force);
-  const io::NetworkDocument doc = io::read_network(o.input, cfg.mechanics);
-  if (doc.network.num_beads() == 0) throw std::runtime_error(o.input + ": the network has no beads");
-  const std::size_t dofs = 3 * doc.network.num_beads();
-  const stability::SpectrumRequest req = spectrum_request(o.full, o.nev, o.which, o.interval, dofs);
+  if (!o.out.empty()) refuse_overwrite(o.out, o.force);
+  const auto inputs = app::load_inputs(o.input, o.cfg_path, o.snapshot);
+  if (!o.export_hessian.empty() && inputs.size() != 1)
+    throw std::runtime_error("--export-hessian needs exactly one configuration (--snapshot I)");
+  for (const auto& in : inputs)
+    if (in.network.num_beads() == 0) throw std::runtime_error(in.label + ": the network has no beads");
+  // Consecutive cycles in the selection: the motion between them is projected on the modes.
+  auto successor = [&](std::size_t k) {
+    return k + 1 < inputs.size() && inputs[k].cycle >= 0 && inputs[k + 1].cycle == inputs[k].cycle + 1;
+  };
+  for (std::size_t k = 0; k < inputs.size(); ++k) ao.keep_vectors = ao.keep_vectors || successor(k);
   stability::SlepcSession session(petsc_args);
   // Under mpirun every process computes; only the first one writes files and prints.
   const bool primary = session.rank() == 0;
   if (!primary) std::cout.setstate(std::ios::failbit);
-  sim::ForceField ff(doc.network, cfg.mechanics);
-  const auto x = doc.network.positions();
-  const stability::BlockHessian h = stability::assemble_hessian(ff, x, {method, o.step});
-  if (!o.export_hessian.empty() && primary)
-    io::write_matrix_market(o.export_hessian, lower_triangle(h),
-                            "cytoquake symmetrised Hessian (pN/nm) of " + o.input + ", dofs x0 y0 z0 x1 ...");
-  const stability::ModeSet m = stability::solve_modes(h, req);
-  const double tau = stability::kNoiseFloorFactor * h.antisymmetric_norm;
-  const stability::ModeCounts c = stability::classify_modes(m.eigenvalues, m.ipr, tau, o.lambda_t);
-  stability::SpacingSelection sel = o.spacing;
-  sel.lambda_min = std::max(sel.lambda_min, tau);
-  const stability::SpacingStats sp = stability::mode_spacing_statistics(m.eigenvalues, m.ipr, sel);
-  const double lo = m.eigenvalues.empty() ? 0.0 : m.eigenvalues.front();
-  const double hi = m.eigenvalues.empty() ? 1.0 : std::nextafter(m.eigenvalues.back(), INFINITY);
-  const auto dos = stability::density_histogram(m.eigenvalues, lo, hi > lo ? hi : lo + 1.0, o.dos_bins);
-  const double worst_residual = m.residuals.empty() ? 0.0 : *std::max_element(m.residuals.begin(), m.residuals.end());
-  if (o.as_json) {
-    std::cout << json{{"dofs", dofs},
-                      {"eigenvalues", m.eigenvalues},
-                      {"ipr", m.ipr},
-                      {"residuals", m.residuals},
-                      {"spectrum", req.describe()},
-                      {"solver", m.solver},
-                      {"requested", m.requested},
-                      {"converged", m.converged},
-                      {"n_unstable", c.unstable},
-                      {"n_soft", c.soft},
-                      {"n_stiff", c.stiff},
-                      {"mean_ipr_stable", c.mean_ipr_stable},
-                      {"geometric_mean_stable_pN_per_nm", c.geometric_mean_stable},
-                      {"noise_floor", tau},
-                      {"dos", {{"lo_pN_per_nm", lo}, {"hi_pN_per_nm", hi}, {"density", dos}}},
-                      {"level_spacing",
-                       {{"levels", sp.levels},
-                        {"lambda_min", sel.lambda_min},
-                        {"lambda_max", sel.lambda_max},
-                        {"ipr_min", sel.ipr_min},
-                        {"ks_poisson", sp.ks_poisson},
-                        {"ks_wigner", sp.ks_wigner},
-                        {"mean_ratio", sp.mean_ratio},
-                        {"histogram", sp.histogram},
-                        {"histogram_max", sp.histogram_max}}},
-                      {"lambda_T", o.lambda_t},
-                      {"asymmetry", h.asymmetry},
-                      {"components", m.num_components},
-                      {"hessian_method", std::string(stability::to_string(method))},
-                      {"hessian_step_nm", o.step},
-                      {"hessian_colors", h.colors},
-                      {"hessian_seconds", h.seconds},
-                      {"eigen_seconds", m.seconds}}
-                     .dump()
-              << "\n";
-  } else {
-    std::cout << o.input << ": " << dofs << " dofs, " << m.num_components << " connected components\n"
-              << "  Hessian (" << stability::to_string(method) << ", h = " << o.step << " nm): " << h.nonzeros()
-              << " nonzeros, asymmetry " << h.asymmetry << ", " << fixed(h.seconds, 3) << " s\n"
-              << "  spectrum (" << req.describe() << ", " << m.solver << "): " << m.converged << " of " << m.requested
-              << " eigenpairs converged, worst residual " << worst_residual << ", " << fixed(m.seconds, 3) << " s\n"
-              << "  noise floor tau = " << tau << " pN/nm, lambda_T = " << o.lambda_t << " pN/nm\n"
-              << "  unstable " << c.unstable << ", soft " << c.soft << ", stiff " << c.stiff << "\n"
-              << "  mean IPR of stable modes " << fixed(c.mean_ipr_stable, 3)
-              << ", geometric mean of stable eigenvalues " << c.geometric_mean_stable << " pN/nm\n"
-              << "  level spacings of " << sp.levels << " soft delocalised modes: mean ratio " << sp.mean_ratio
-              << " (Poisson " << stability::kPoissonMeanRatio << ", GOE " << stability::kGoeMeanRatio
-              << "), KS distance to Poisson " << sp.ks_poisson << ", to Wigner-Dyson " << sp.ks_wigner << "\n";
-    if (!m.eigenvalues.empty())
-      std::cout << "  lowest eigenvalue " << m.eigenvalues.front() << ", highest " << m.eigenvalues.back()
-                << " pN/nm\n";
+  std::optional<io::TrajectoryWriter> writer;
+  const io::TrajectorySchema schema{{io::run_schema().table(io::kStabilityTable)}};
+  if (!o.out.empty() && primary)
+    writer.emplace(o.out, schema,
+                   std::map<std::string, std::string>{{"source", o.input},
+                                                      {"program_version", std::string("cytoquake ") + kVersion}},
+                   o.force);
+  bool all_converged = true;
+  for (std::size_t k = 0; k < inputs.size(); ++k) {
+    const auto& in = inputs[k];
+    sim::ForceField ff(in.network, in.mechanics);
+    const auto x = in.network.positions();
+    const stability::ConfigurationAnalysis a = stability::analyse_configuration(ff, x, ao);
+    if (!o.export_hessian.empty() && primary)
+      io::write_matrix_market(o.export_hessian, lower_triangle(a.hessian),
+                              "cytoquake symmetrised Hessian (pN/nm) of " + in.label + ", dofs x0 y0 z0 x1 ...");
+    stability::MotionProjection proj;
+    bool has_proj = false;
+    if (successor(k)) {
+      const auto& next = inputs[k + 1].network;
+      has_proj = stability::project_to_next(a, ids_of(in.network), x, ids_of(next), next.positions(), ao, proj);
+    }
+    const stability::MotionProjection* p = has_proj ? &proj : nullptr;
+    if (writer) writer->append(0, app::stability_record(a, in.cycle, in.t, p));
+    if (o.as_json) std::cout << analysis_json(a, o, p).dump() << "\n";
+    else print_analysis(in.label, a, o, p);
+    all_converged = all_converged && a.modes.converged == a.modes.requested;
   }
-  return m.converged == m.requested ? 0 : kExitNotConverged;
+  if (writer) {
+    writer->flush();
+    std::cout.clear();
+    if (!o.as_json && primary) std::cout << "wrote " << o.out << " (" << inputs.size() << " configurations)\n";
+  }
+  return all_converged ? 0 : kExitNotConverged;
 }
 
-int cmd_crosscheck(const std::string& input, const std::string& cfg_path, std::int64_t nev, const std::string& list,
-                   bool as_json, const std::vector<std::string>& petsc_args) {
-  const io::Config cfg = load_config(cfg_path);
+int cmd_crosscheck(const std::string& input, const std::string& cfg_path, const std::string& snapshot, std::int64_t nev,
+                   const std::string& list, bool as_json, const std::vector<std::string>& petsc_args) {
   std::vector<std::string> solvers;
   for (std::size_t start = 0; start <= list.size();) {
     const auto comma = std::min(list.find(',', start), list.size());
@@ -334,13 +346,15 @@ int cmd_crosscheck(const std::string& input, const std::string& cfg_path, std::i
     start = comma + 1;
   }
   if (solvers.size() < 2) throw std::runtime_error("--solvers '" + list + "': give at least two solvers");
-  const io::NetworkDocument doc = io::read_network(input, cfg.mechanics);
-  if (doc.network.num_beads() == 0) throw std::runtime_error(input + ": the network has no beads");
+  const auto inputs = app::load_inputs(input, cfg_path, snapshot);
+  if (inputs.size() != 1) throw std::runtime_error("crosscheck compares solvers on one configuration (--snapshot I)");
+  const auto& in = inputs.front();
+  if (in.network.num_beads() == 0) throw std::runtime_error(in.label + ": the network has no beads");
   stability::SlepcSession session(petsc_args);
   const bool primary = session.rank() == 0;
   if (!primary) std::cout.setstate(std::ios::failbit);
-  sim::ForceField ff(doc.network, cfg.mechanics);
-  const stability::BlockHessian h = stability::assemble_hessian(ff, doc.network.positions());
+  sim::ForceField ff(in.network, in.mechanics);
+  const stability::BlockHessian h = stability::assemble_hessian(ff, in.network.positions());
   const stability::Crosscheck cc = stability::crosscheck(h, nev, solvers);
   bool all_ok = true;
   for (const auto& r : cc.runs) all_ok = all_ok && r.error.empty() && r.converged == r.requested;
@@ -364,7 +378,7 @@ int cmd_crosscheck(const std::string& input, const std::string& cfg_path, std::i
                        {"max_rel_diff", p.max_rel_diff}});
     std::cout << json{{"dofs", h.dofs()}, {"nev", nev}, {"runs", runs}, {"pairs", pairs}}.dump() << "\n";
   } else {
-    std::cout << input << ": " << h.dofs() << " dofs, the " << nev << " smallest eigenpairs\n";
+    std::cout << in.label << ": " << h.dofs() << " dofs, the " << nev << " smallest eigenpairs\n";
     std::printf("  %-12s %-34s %9s %12s %10s\n", "solver", "ran", "converged", "worst resid", "time (s)");
     for (const auto& r : cc.runs) {
       if (!r.error.empty()) {
@@ -384,7 +398,7 @@ int cmd_crosscheck(const std::string& input, const std::string& cfg_path, std::i
 }
 
 struct ExportOptions {
-  std::string input, out, format = "vtk", cfg_path;
+  std::string input, out, format = "vtk", cfg_path, snapshot;
   std::int64_t mode = -1;    // mode index in ascending order of eigenvalue, or -1
   std::int64_t animate = 0;  // frames of the oscillation along the mode
   double amplitude = 10.0;   // nm, largest bead displacement of the animation
@@ -400,33 +414,45 @@ std::string numbered(const std::string& path, std::int64_t i) {
 }
 
 int cmd_export(const ExportOptions& o, const std::vector<std::string>& petsc_args) {
-  const io::Config cfg = load_config(o.cfg_path);
   if (o.format != "vtk" && o.format != "json") throw std::runtime_error("--format must be vtk or json");
   if (o.format == "json" && (o.mode >= 0 || o.animate > 0))
     throw std::runtime_error("--mode and --animate need --format vtk");
   if (o.animate > 0 && o.mode < 0) throw std::runtime_error("--animate needs --mode K");
-  const io::NetworkDocument doc = io::read_network(o.input, cfg.mechanics);
+  const auto inputs = app::load_inputs(o.input, o.cfg_path, o.snapshot);
+  if (inputs.size() > 1 && o.format != "vtk")
+    throw std::runtime_error("--snapshot A:B writes a numbered VTK series; use --format vtk (or one snapshot)");
+  if (inputs.size() > 1 && o.mode >= 0) throw std::runtime_error("--mode needs one configuration (--snapshot I)");
   std::vector<std::string> outputs;
-  if (o.animate > 0)
-    for (std::int64_t i = 0; i < o.animate; ++i) outputs.push_back(numbered(o.out, i));
+  const std::int64_t frames = o.animate > 0 ? o.animate : static_cast<std::int64_t>(inputs.size());
+  if (frames > 1)
+    for (std::int64_t i = 0; i < frames; ++i) outputs.push_back(numbered(o.out, i));
   else
     outputs.push_back(o.out);
   for (const auto& p : outputs) refuse_overwrite(p, o.force);
   if (o.format == "json") {
-    io::write_network(o.out, doc);
+    io::write_network(o.out, {inputs.front().network, json{{"source", inputs.front().label}}});
     std::cout << "wrote " << o.out << "\n";
     return 0;
   }
   io::VtkOptions vo;
-  vo.title = "cytoquake " + o.input;
-  const std::size_t dofs = 3 * doc.network.num_beads();
+  if (inputs.size() > 1) {
+    for (std::size_t i = 0; i < inputs.size(); ++i) {
+      vo.title = "cytoquake " + inputs[i].label;
+      io::write_vtk(outputs[i], inputs[i].network, inputs[i].mechanics, vo);
+    }
+    std::cout << "wrote " << outputs.size() << " frames " << outputs.front() << " ... " << outputs.back() << "\n";
+    return 0;
+  }
+  const auto& in = inputs.front();
+  vo.title = "cytoquake " + in.label;
+  const std::size_t dofs = 3 * in.network.num_beads();
   if (o.mode >= 0) {
     if (static_cast<std::size_t>(o.mode) >= dofs)
       throw std::runtime_error("--mode " + std::to_string(o.mode) + " is out of range [0, " + std::to_string(dofs) +
                                ")");
     stability::SlepcSession session(petsc_args);
-    sim::ForceField ff(doc.network, cfg.mechanics);
-    const auto h = stability::assemble_hessian(ff, doc.network.positions());
+    sim::ForceField ff(in.network, in.mechanics);
+    const auto h = stability::assemble_hessian(ff, in.network.positions());
     auto req = stability::SpectrumRequest::smallest(o.mode + 1);
     req.vectors = true;
     const auto m = stability::solve_modes(h, req);
@@ -438,7 +464,7 @@ int cmd_export(const ExportOptions& o, const std::vector<std::string>& petsc_arg
               << "\n";
   }
   if (o.animate == 0) {
-    io::write_vtk(o.out, doc.network, cfg.mechanics, vo);
+    io::write_vtk(o.out, in.network, in.mechanics, vo);
     std::cout << "wrote " << o.out << "\n";
     return 0;
   }
@@ -448,15 +474,15 @@ int cmd_export(const ExportOptions& o, const std::vector<std::string>& petsc_arg
     vmax = std::max(
         vmax, std::sqrt(vo.bead_vectors[i] * vo.bead_vectors[i] + vo.bead_vectors[i + 1] * vo.bead_vectors[i + 1] +
                         vo.bead_vectors[i + 2] * vo.bead_vectors[i + 2]));
-  const auto x0 = doc.network.positions();
+  const auto x0 = in.network.positions();
   for (std::int64_t i = 0; i < o.animate; ++i) {
     const double s =
         o.amplitude / vmax * std::sin(2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(o.animate));
     std::vector<double> x(x0);
     for (std::size_t k = 0; k < dofs; ++k) x[k] += s * vo.bead_vectors[k];
-    sim::Network frame = doc.network;
+    sim::Network frame = in.network;
     frame.set_positions(x);
-    io::write_vtk(outputs[static_cast<std::size_t>(i)], frame, cfg.mechanics, vo);
+    io::write_vtk(outputs[static_cast<std::size_t>(i)], frame, in.mechanics, vo);
   }
   std::cout << "wrote " << outputs.size() << " frames " << outputs.front() << " ... " << outputs.back() << "\n";
   return 0;
@@ -520,12 +546,14 @@ int main(int argc, char** argv) {
 
   ModesOptions mo;
   auto* modes = app.add_subcommand("modes", "Hessian spectrum and mode measures of a network (-- PETSc options)");
-  modes->add_option("input", mo.input, "network JSON file")->required();
+  modes->add_option("input", mo.input, "network JSON file or HDF5 trajectory")->required();
+  modes->add_option("--snapshot", mo.snapshot, "trajectory snapshots: I, A:B (half-open) or all (default: the last)");
+  modes->add_option("--out", mo.out, "write the results as an HDF5 /stability table");
   modes->add_option("--config", mo.cfg_path, "parameter file (TOML)");
-  modes->add_flag("--full", mo.full, "full spectrum (the default up to 6000 dofs, else the 100 smallest)");
-  modes->add_option("--nev", mo.nev, "number of eigenpairs of a partial spectrum")->check(CLI::PositiveNumber);
-  modes->add_option("--which", mo.which, "with --nev: smallest (default), largest or target:X");
-  modes->add_option("--interval", mo.interval, "every eigenpair in A:B (pN/nm), by spectrum slicing");
+  modes->add_flag("--full", mo.spectrum.full, "full spectrum (the default up to 6000 dofs, else the 100 smallest)");
+  modes->add_option("--nev", mo.spectrum.nev, "number of eigenpairs of a partial spectrum")->check(CLI::PositiveNumber);
+  modes->add_option("--which", mo.spectrum.which, "with --nev: smallest (default), largest or target:X");
+  modes->add_option("--interval", mo.spectrum.interval, "every eigenpair in A:B (pN/nm), by spectrum slicing");
   modes->add_option("--hessian", mo.hessian, "assembly: colored (default) or naive")
       ->check(CLI::IsMember({"colored", "naive"}));
   modes->add_option("--step", mo.step, "finite-difference step, nm")->capture_default_str()->check(CLI::PositiveNumber);
@@ -540,13 +568,15 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   modes->add_option("--export-hessian", mo.export_hessian, "write the symmetrised Hessian (Matrix Market)");
-  modes->add_flag("--force", mo.force, "overwrite an existing --export-hessian file");
+  modes->add_flag("--force", mo.force, "overwrite an existing --export-hessian or --out file");
   modes->add_flag("--json", mo.as_json, "print one JSON object");
 
   std::string cc_input, cc_solvers = "slicing,krylovschur,lobpcg,lapack";
   std::int64_t cc_nev = 20;
   auto* cross = app.add_subcommand("crosscheck", "Compare eigensolvers on one Hessian (-- PETSc options)");
-  cross->add_option("input", cc_input, "network JSON file")->required();
+  std::string cc_snapshot;
+  cross->add_option("input", cc_input, "network JSON file or HDF5 trajectory")->required();
+  cross->add_option("--snapshot", cc_snapshot, "trajectory snapshot I (default: the last)");
   cross->add_option("--config", cfg_path, "parameter file (TOML)");
   cross->add_option("--nev", cc_nev, "number of smallest eigenpairs")
       ->capture_default_str()
@@ -557,7 +587,8 @@ int main(int argc, char** argv) {
 
   ExportOptions eo;
   auto* exporter = app.add_subcommand("export", "Write a network as VTK (ParaView) or JSON, optionally with a mode");
-  exporter->add_option("input", eo.input, "network JSON file")->required();
+  exporter->add_option("input", eo.input, "network JSON file or HDF5 trajectory")->required();
+  exporter->add_option("--snapshot", eo.snapshot, "trajectory snapshots: I, or A:B for a VTK series (default: the last)");
   exporter->add_option("--out", eo.out, "output file (numbered with --animate)")->required();
   exporter->add_option("--format", eo.format, "vtk or json")->capture_default_str();
   exporter->add_option("--mode", eo.mode, "add mode K (0 = lowest eigenvalue) as point vectors");
@@ -569,13 +600,53 @@ int main(int argc, char** argv) {
   exporter->add_option("--config", eo.cfg_path, "parameter file (TOML)");
   exporter->add_flag("--force", eo.force, "overwrite existing output files");
 
+  app::SimulateOptions so;
+  std::string stability_every, so_hessian = "colored";
+  std::uint64_t so_seed = 0;
+  double so_duration = 0.0, so_flush = 0.0;
+  std::int64_t so_snap = 0;
+  auto* simulate = app.add_subcommand("simulate", "Run the mechanochemical simulation into an HDF5 trajectory");
+  simulate->add_option("condition", so.condition, "condition file (TOML: [mechanics] [minimizer] [chemistry] [run])");
+  simulate->add_option("--out", so.out, "output trajectory (HDF5)");
+  simulate->add_option("--resume", so.resume, "continue the run in this trajectory from its last checkpoint");
+  auto* seed_opt = simulate->add_option("--seed", so_seed, "RNG seed (overrides run.seed)");
+  auto* dur_opt = simulate->add_option("--duration", so_duration, "total simulated time, s (overrides run.duration)")
+                      ->check(CLI::PositiveNumber);
+  auto* snap_opt = simulate->add_option("--snapshot-every", so_snap, "cycles between snapshots (1: every cycle)")
+                       ->check(CLI::PositiveNumber);
+  auto* flush_opt = simulate->add_option("--flush-interval", so_flush, "wall seconds between flushes")
+                        ->check(CLI::PositiveNumber);
+  simulate->add_option("--stability", stability_every, "streaming stability analysis: every=N cycles");
+  simulate->add_flag("--full", so.stability.options.spectrum.full, "stability: full spectrum");
+  simulate->add_option("--nev", so.stability.options.spectrum.nev, "stability: eigenpairs of a partial spectrum")
+      ->check(CLI::PositiveNumber);
+  simulate->add_option("--which", so.stability.options.spectrum.which, "stability: smallest, largest or target:X");
+  simulate->add_option("--interval", so.stability.options.spectrum.interval, "stability: eigenpairs in A:B (pN/nm)");
+  simulate->add_option("--hessian", so_hessian, "stability: colored (default) or naive")
+      ->check(CLI::IsMember({"colored", "naive"}));
+  simulate->add_option("--step", so.stability.options.hessian.step, "stability: finite-difference step, nm")
+      ->check(CLI::PositiveNumber);
+  simulate->add_option("--lambda-t", so.stability.options.lambda_t, "stability: soft/stiff threshold, pN/nm")
+      ->check(CLI::PositiveNumber);
+  simulate->add_flag("--force", so.force, "overwrite an existing output trajectory");
+  simulate->add_flag("--quiet", so.quiet, "no progress line");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*energy) return cmd_energy(net_path, cfg_path, as_json);
     if (*minimize) return cmd_minimize(min_net, out, cfg_path, ftol, max_iter, force, as_json);
     if (*modes) return cmd_modes(mo, petsc_args);
+    if (*simulate) {
+      if (*seed_opt) so.seed = so_seed;
+      if (*dur_opt) so.duration = so_duration;
+      if (*snap_opt) so.snapshot_every = so_snap;
+      if (*flush_opt) so.flush_interval = so_flush;
+      if (!stability_every.empty()) so.stability.every = app::StabilitySpec::parse_every(stability_every);
+      so.stability.options.hessian.method = stability::hessian_method_from_string(so_hessian);
+      return app::cmd_simulate(so, petsc_args);
+    }
     if (*exporter) return cmd_export(eo, petsc_args);
-    if (*cross) return cmd_crosscheck(cc_input, cfg_path, cc_nev, cc_solvers, as_json, petsc_args);
+    if (*cross) return cmd_crosscheck(cc_input, cfg_path, cc_snapshot, cc_nev, cc_solvers, as_json, petsc_args);
     if (*generate) {
       spec.box = {box_side, box_side, box_side};
       return cmd_generate(spec, seed, out, cfg_path, force);

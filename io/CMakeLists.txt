@@ -5,6 +5,8 @@ add_library(cytoquake_io
   config_toml.cpp
   matrix_market.cpp
   vtk.cpp
+  trajectory.cpp
+  run_file.cpp
 )
 target_link_libraries(cytoquake_io PUBLIC cytoquake_sim nlohmann_json::nlohmann_json
                       PRIVATE tomlplusplus::tomlplusplus PkgConfig::HDF5)

@@ -4,6 +4,8 @@
 # `apt-get update` runs at most once per invocation (only when something is missing).
 set -euo pipefail
 
+# python3-h5py: the crash-safety tests open trajectories exactly as users do (h5py, in its
+# own process with its own HDF5; cytoquake itself links only the OpenMPI HDF5).
 PACKAGES=(
   build-essential cmake pkg-config
   libpetsc-real-dev libslepc-real-dev
@@ -17,6 +19,7 @@ PACKAGES=(
   nlohmann-json3-dev
   openmpi-bin
   python3
+  python3-h5py
 )
 
 missing=()

@@ -8,6 +8,9 @@ add_library(cytoquake_sim
   minimizer.cpp
   network_builder.cpp
   filament_dynamics.cpp
+  tensions.cpp
+  mechanochemistry.cpp
+  simulation.cpp
   terms/filament_stretching.cpp
   terms/filament_bending.cpp
   terms/linker_stretching.cpp

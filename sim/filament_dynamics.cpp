@@ -41,10 +41,26 @@ template <class Pred>
 UnboundElements unbind_if(Network& net, Pred gone) {
   UnboundElements out;
   std::vector<Linker> keep_l;
-  for (auto& l : net.linkers) (gone(l.a) || gone(l.b) ? out.linkers : keep_l).push_back(l);
+  for (std::size_t i = 0; i < net.linkers.size(); ++i) {
+    const Linker& l = net.linkers[i];
+    if (gone(l.a) || gone(l.b)) {
+      out.linkers.push_back(l);
+      out.linker_indices.push_back(i);
+    } else {
+      keep_l.push_back(l);
+    }
+  }
   net.linkers = std::move(keep_l);
   std::vector<Motor> keep_m;
-  for (auto& m : net.motors) (gone(m.a) || gone(m.b) ? out.motors : keep_m).push_back(m);
+  for (std::size_t i = 0; i < net.motors.size(); ++i) {
+    const Motor& m = net.motors[i];
+    if (gone(m.a) || gone(m.b)) {
+      out.motors.push_back(m);
+      out.motor_indices.push_back(i);
+    } else {
+      keep_m.push_back(m);
+    }
+  }
   net.motors = std::move(keep_m);
   return out;
 }

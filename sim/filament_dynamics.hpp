@@ -26,6 +26,8 @@ enum class FilamentEnd { Minus, Plus };
 struct UnboundElements {
   std::vector<Linker> linkers;
   std::vector<Motor> motors;
+  std::vector<std::size_t> linker_indices;  ///< their indices in net.linkers before the removal, ascending
+  std::vector<std::size_t> motor_indices;   ///< likewise in net.motors
 };
 
 /// True unless the filament is minimal (one cylinder of one monomer).

@@ -14,8 +14,7 @@ struct RunParams {
   double dt = 0.05;                   ///< s, chemistry per cycle
   double duration = 2000.0;           ///< s, total simulated time
   std::int64_t snapshot_every = 20;   ///< cycles between snapshots (1: every cycle)
-  double flush_interval = 2.0;        ///< s of wall time between trajectory flushes
-  double checkpoint_interval = 60.0;  ///< s of wall time between checkpoints
+  double flush_interval = 2.0;        ///< s of wall time between trajectory flushes (each with a checkpoint)
   std::int64_t seed = 1;              ///< RNG seed (the command line may override it)
 
   static std::span<const ParamField<RunParams>> fields();

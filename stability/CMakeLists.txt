@@ -10,6 +10,7 @@ add_library(cytoquake_stability
   measures.cpp
   spacings.cpp
   projection.cpp
+  analysis.cpp
   crosscheck.cpp
 )
 target_link_libraries(cytoquake_stability PUBLIC cytoquake_sim PRIVATE PkgConfig::SLEPC PkgConfig::PETSC MPI::MPI_CXX)

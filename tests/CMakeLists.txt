@@ -39,3 +39,12 @@ set_tests_properties(cli PROPERTIES TIMEOUT 300)
 add_test(NAME mpi COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.py ${MPIEXEC_EXECUTABLE}
          $<TARGET_FILE:cytoquake> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(mpi PROPERTIES TIMEOUT 600 PROCESSORS 2)
+
+cytoquake_test(test_trajectory cytoquake_io)
+add_executable(trajectory_crash_driver trajectory_crash_driver.cpp)
+target_link_libraries(trajectory_crash_driver PRIVATE cytoquake_io)
+# Debian's python3 with python3-h5py (scripts/install-deps.sh): the way users read the files.
+find_program(DEBIAN_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+add_test(NAME trajectory_crash COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/trajectory_crash_test.py
+         $<TARGET_FILE:trajectory_crash_driver>)
+set_tests_properties(trajectory_crash PROPERTIES TIMEOUT 300)

@@ -84,6 +84,12 @@ std::span<const std::uint32_t> DiffusionSystem::dependents(std::size_t r) const 
   return dep_buf_;
 }
 
+void DiffusionSystem::add_copies(std::size_t species, std::size_t c, std::int64_t delta) {
+  auto& n = copies_.at(species).at(c);
+  if (n + delta < 0) throw std::logic_error("copy number of species " + std::to_string(species) + " would become negative");
+  n += delta;
+}
+
 std::int64_t DiffusionSystem::total(std::size_t species) const {
   std::int64_t t = 0;
   for (auto v : copies_[species]) t += v;

@@ -57,6 +57,20 @@ class DiffusionSystem : public ReactionSystem {
 
   std::int64_t copies(std::size_t species, std::size_t c) const { return copies_[species][c]; }
   std::int64_t total(std::size_t species) const;
+  const std::vector<std::vector<std::int64_t>>& all_copies() const { return copies_; }
+  /// Changes a copy number from outside the diffusion channels (a reaction of an embedding
+  /// system); throws std::logic_error if it would become negative.
+  void add_copies(std::size_t species, std::size_t c, std::int64_t delta);
+  /// The jump channels leaving compartment c for a species: [first, last).
+  std::pair<std::size_t, std::size_t> channels_from(std::size_t species, std::size_t c) const {
+    const std::size_t k = species * grid_.size() + c;
+    return {first_channel_[k], first_channel_[k + 1]};
+  }
+  std::size_t channel_species(std::size_t r) const { return channels_[r].species; }
+  /// Source and target compartment of channel r.
+  std::pair<std::size_t, std::size_t> channel_compartments(std::size_t r) const {
+    return {channels_[r].from, channels_[r].to};
+  }
 
  private:
   struct Channel {

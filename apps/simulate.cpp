@@ -1,0 +1,469 @@
+// `cytoquake simulate`: the simulation run with its trajectory, checkpoints, progress line and
+// optional streaming stability analysis; plus the input and record helpers that `modes`,
+// `export` and `crosscheck` share with it.
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "apps/commands.hpp"
+#include "cytoquake/version.hpp"
+#include "io/format_error.hpp"
+#include "io/network_json.hpp"
+#include "io/run_file.hpp"
+#include "sim/simulation.hpp"
+#include "stability/slepc_session.hpp"
+
+namespace cytoquake::app {
+
+namespace {
+
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+constexpr double kProgressRefreshSeconds = 0.25;  // terminal line refresh
+constexpr int kProgressPercentStep = 5;           // plain lines without a terminal
+constexpr const char* kUnits = "length nm, force pN, time s, energy pN nm, stiffness pN/nm";
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop = true; }
+
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+std::string clock_text(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "--:--:--";
+  const auto s = static_cast<long long>(seconds + 0.5);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%lld:%02lld:%02lld", s / 3600, (s / 60) % 60, s % 60);
+  return buf;
+}
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+std::vector<std::uint64_t> bead_ids(const sim::Network& net) {
+  std::vector<std::uint64_t> ids;
+  for (const auto& f : net.filaments) ids.insert(ids.end(), f.bead_ids.begin(), f.bead_ids.end());
+  return ids;
+}
+
+// Snapshots and per-cycle rows into the trajectory.
+class TrajectoryObserver : public sim::Observer {
+ public:
+  TrajectoryObserver(io::TrajectoryWriter& w, std::int64_t snapshot_every)
+      : w_(w),
+        cycles_(io::run_schema().index(io::kCyclesTable)),
+        snaps_(io::run_schema().index(io::kSnapshotsTable)),
+        every_(snapshot_every) {}
+  void on_configuration(const sim::CycleRecord& r, const sim::Network& net, sim::ForceField& ff) override {
+    if (r.cycle % every_ == 0) w_.append(snaps_, io::snapshot_to_record(r, net, ff.params()));
+  }
+  void on_cycle(const sim::CycleRecord& r) override { w_.append(cycles_, io::cycle_to_record(r)); }
+
+ private:
+  io::TrajectoryWriter& w_;
+  std::size_t cycles_, snaps_;
+  std::int64_t every_;
+};
+
+// The stability module as an observer. The analysis of cycle c waits for the configuration of
+// cycle c + 1, whose motion it projects onto c's modes; then its record is written.
+class StabilityObserver : public sim::Observer {
+ public:
+  StabilityObserver(io::TrajectoryWriter& w, const StabilitySpec& spec)
+      : w_(w), table_(io::run_schema().index(io::kStabilityTable)), spec_(spec) {
+    spec_.options.keep_vectors = true;
+  }
+  void on_configuration(const sim::CycleRecord& r, const sim::Network& net, sim::ForceField& ff) override {
+    const auto ids = bead_ids(net);
+    const auto x = net.positions();
+    if (pending_) {
+      stability::MotionProjection p;
+      const bool moved = pending_->cycle + 1 == r.cycle &&
+                         stability::project_to_next(pending_->a, pending_->ids, pending_->x, ids, x, spec_.options, p);
+      emit(moved ? &p : nullptr);
+    }
+    if (r.cycle % spec_.every == 0) analyse(net, ff.params(), r.cycle, r.t);
+  }
+  // The configuration of the cycle a checkpoint ended with, when its record is still due.
+  void resume(const sim::Network& net, const sim::MechanicsParams& p, std::int64_t cycle, double t) {
+    if (cycle >= 0 && cycle % spec_.every == 0) analyse(net, p, cycle, t);
+  }
+  // The last analysed configuration has no successor: its record goes out without projection.
+  void finish() {
+    if (pending_) emit(nullptr);
+  }
+  std::int64_t analysed() const { return analysed_; }
+  const std::optional<io::Record>& last_record() const { return last_; }
+  const std::optional<io::Record>& last_projected() const { return last_projected_; }
+
+ private:
+  struct Pending {
+    std::int64_t cycle;
+    double t;
+    std::vector<std::uint64_t> ids;
+    std::vector<double> x;
+    stability::ConfigurationAnalysis a;
+  };
+  void analyse(const sim::Network& net, const sim::MechanicsParams& p, std::int64_t cycle, double t) {
+    // A fresh force field, exactly as an offline analysis of the same snapshot builds it.
+    sim::ForceField ff(net, p);
+    const auto x = net.positions();
+    pending_ = Pending{cycle, t, bead_ids(net), x, stability::analyse_configuration(ff, x, spec_.options)};
+    ++analysed_;
+  }
+  void emit(const stability::MotionProjection* p) {
+    io::Record rec = stability_record(pending_->a, pending_->cycle, pending_->t, p);
+    w_.append(table_, rec);
+    last_ = rec;
+    if (p) last_projected_ = rec;
+    pending_.reset();
+  }
+  io::TrajectoryWriter& w_;
+  std::size_t table_;
+  StabilitySpec spec_;
+  std::optional<Pending> pending_;
+  std::int64_t analysed_ = 0;
+  std::optional<io::Record> last_, last_projected_;
+};
+
+class Progress {
+ public:
+  Progress(std::int64_t first_cycle, std::int64_t total_cycles, double dt, double kT, bool quiet)
+      : first_(first_cycle), total_(total_cycles), dt_(dt), kT_(kT), quiet_(quiet), tty_(::isatty(STDERR_FILENO) == 1) {}
+  void update(const sim::CycleRecord& r) {
+    if (quiet_) return;
+    const std::int64_t done = r.cycle + 1;
+    const double wall = since(t0_);
+    const double rate = static_cast<double>(done - first_) / std::max(wall, 1e-9);
+    const double eta = static_cast<double>(total_ - done) / std::max(rate, 1e-12);
+    std::ostringstream line;
+    line.setf(std::ios::fixed);
+    line.precision(2);
+    line << "t = " << r.t << " / " << static_cast<double>(total_) * dt_ << " s  " << rate << " cycles/s  ETA "
+         << clock_text(eta) << "  U = " << r.energy / kT_ << " kT  linkers " << r.linkers << "  motors " << r.motors;
+    if (tty_) {
+      if (since(last_) < kProgressRefreshSeconds && done < total_) return;
+      last_ = Clock::now();
+      std::cerr << "\r\033[K" << line.str() << std::flush;
+      if (done == total_) std::cerr << "\n";
+    } else {
+      const auto percent = static_cast<int>(100 * done / std::max<std::int64_t>(total_, 1));
+      if (percent / kProgressPercentStep > reported_ / kProgressPercentStep || done == total_) {
+        reported_ = percent;
+        std::cerr << "[" << percent << "%] " << line.str() << "\n" << std::flush;
+      }
+    }
+  }
+  void end_line() const {
+    if (tty_ && !quiet_) std::cerr << "\n";
+  }
+  double wall() const { return since(t0_); }
+
+ private:
+  std::int64_t first_, total_;
+  double dt_, kT_;
+  bool quiet_, tty_;
+  Clock::time_point t0_ = Clock::now(), last_ = Clock::time_point{};
+  int reported_ = -1;
+};
+
+sim::SimulationParams params_of(const io::Config& c) { return {c.mechanics, c.minimizer, c.chemistry, c.run}; }
+
+double record_value(const io::Record& r, const std::string& name) {
+  const auto names = io::stability_float_scalars();
+  for (std::size_t k = 0; k < names.size(); ++k)
+    if (names[k] == name) return r.f[k];
+  const auto inames = io::stability_int_scalars();
+  for (std::size_t k = 0; k < inames.size(); ++k)
+    if (inames[k] == name) return static_cast<double>(r.i[k]);
+  throw std::logic_error("no stability column " + name);
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------
+
+bool is_hdf5(const std::string& path) {
+  static constexpr char kSignature[8] = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
+  std::ifstream in(path, std::ios::binary);
+  char head[8] = {};
+  in.read(head, sizeof head);
+  return in.gcount() == 8 && std::equal(head, head + 8, kSignature);
+}
+
+std::vector<InputConfiguration> load_inputs(const std::string& input, const std::string& cfg_path,
+                                            const std::string& snapshot_spec) {
+  if (!std::filesystem::exists(input)) throw io::FormatError(input + ": no such file");
+  std::vector<InputConfiguration> out;
+  if (!is_hdf5(input)) {
+    if (!snapshot_spec.empty())
+      throw io::FormatError(input + ": --snapshot applies to HDF5 trajectories, and this is a network file");
+    const io::Config cfg = cfg_path.empty() ? io::Config{} : io::read_config(cfg_path);
+    out.push_back({input, io::read_network(input, cfg.mechanics).network, cfg.mechanics, -1, -1, 0.0});
+    return out;
+  }
+  if (!cfg_path.empty())
+    throw io::FormatError(input + ": a trajectory carries its own parameters; --config applies to network files only");
+  io::TrajectoryReader r(input);
+  const io::Config cfg = io::read_run_config(r);
+  const std::int64_t n = r.rows(io::kSnapshotsTable);
+  const std::string spec = snapshot_spec.empty() ? std::to_string(n - 1) : snapshot_spec;
+  const auto times = n > 0 ? r.column(io::kSnapshotsTable, "t") : std::vector<double>{};
+  for (const std::int64_t i : io::parse_snapshot_spec(spec, n, input))
+    out.push_back({input + "#snapshot " + std::to_string(i), io::read_snapshot(r, i), cfg.mechanics, i,
+                   io::snapshot_cycle(r, i), times[static_cast<std::size_t>(i)]});
+  return out;
+}
+
+std::int64_t StabilitySpec::parse_every(const std::string& s) {
+  const std::string key = "every=";
+  try {
+    if (s.rfind(key, 0) != 0) throw std::invalid_argument("");
+    std::size_t used = 0;
+    const long long n = std::stoll(s.substr(key.size()), &used);
+    if (used != s.size() - key.size() || n < 1) throw std::invalid_argument("");
+    return n;
+  } catch (const std::exception&) {
+    throw std::invalid_argument("--stability '" + s + "': expected every=N with N >= 1 (analyse every N-th cycle)");
+  }
+}
+
+std::string StabilitySpec::describe() const {
+  const auto& o = options;
+  return json{{"every", every},
+              {"hessian", std::string(stability::to_string(o.hessian.method))},
+              {"step_nm", o.hessian.step},
+              {"full", o.spectrum.full},
+              {"nev", o.spectrum.nev},
+              {"which", o.spectrum.which},
+              {"interval", o.spectrum.interval},
+              {"lambda_T", o.lambda_t},
+              {"spacing_lambda_max", o.spacing.lambda_max},
+              {"spacing_ipr_min", o.spacing.ipr_min},
+              {"dos_bins", o.dos_bins}}
+      .dump();
+}
+
+StabilitySpec StabilitySpec::from_description(const std::string& text, const std::string& source) {
+  try {
+    const json j = json::parse(text);
+    StabilitySpec s;
+    s.every = j.at("every").get<std::int64_t>();
+    s.options.hessian.method = stability::hessian_method_from_string(j.at("hessian").get<std::string>());
+    s.options.hessian.step = j.at("step_nm").get<double>();
+    s.options.spectrum.full = j.at("full").get<bool>();
+    s.options.spectrum.nev = j.at("nev").get<std::int64_t>();
+    s.options.spectrum.which = j.at("which").get<std::string>();
+    s.options.spectrum.interval = j.at("interval").get<std::string>();
+    s.options.lambda_t = j.at("lambda_T").get<double>();
+    s.options.spacing.lambda_max = j.at("spacing_lambda_max").get<double>();
+    s.options.spacing.ipr_min = j.at("spacing_ipr_min").get<double>();
+    s.options.dos_bins = j.at("dos_bins").get<std::size_t>();
+    return s;
+  } catch (const std::exception& e) {
+    throw io::FormatError(source + ": malformed 'stability' attribute: " + e.what());
+  }
+}
+
+io::Record stability_record(const stability::ConfigurationAnalysis& a, std::int64_t cycle, double t,
+                            const stability::MotionProjection* p) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  io::Record r;
+  r.f = {t,
+         a.noise_floor,
+         a.hessian.asymmetry,
+         a.hessian.antisymmetric_norm,
+         a.max_abs_eigenvalue,
+         a.counts.mean_ipr_stable,
+         a.counts.geometric_mean_stable,
+         p ? p->lambda_p : nan,
+         p ? p->dHd : nan,
+         p ? p->captured_weight : nan,
+         p ? p->n_soft : nan,
+         p ? p->n_stiff : nan,
+         p ? p->soft_stiff_ratio : nan,
+         a.spacing.ks_poisson,
+         a.spacing.ks_wigner,
+         a.spacing.mean_ratio,
+         a.hessian.seconds,
+         a.modes.seconds,
+         a.max_residual};
+  r.i = {cycle,
+         static_cast<std::int64_t>(a.hessian.dofs()),
+         static_cast<std::int64_t>(a.modes.num_components),
+         a.modes.requested,
+         a.modes.converged,
+         static_cast<std::int64_t>(a.counts.unstable),
+         static_cast<std::int64_t>(a.counts.soft),
+         static_cast<std::int64_t>(a.counts.stiff),
+         static_cast<std::int64_t>(a.spacing.levels),
+         p ? 1 : 0};
+  r.af = {a.modes.eigenvalues, a.modes.ipr, a.modes.residuals};
+  return r;
+}
+
+// ---------------------------------------------------------------------------------------
+
+int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc_args) {
+  const bool resuming = !o.resume.empty();
+  if (resuming == !o.condition.empty())
+    throw std::invalid_argument("give either a condition file or --resume RUN.h5");
+  if (resuming && (!o.out.empty() || o.seed || o.snapshot_every || o.stability.every > 0))
+    throw std::invalid_argument("--resume continues a run with its own output, seed, snapshots and stability "
+                                "settings; only --duration and --flush-interval may be given");
+  io::Config cfg;
+  std::uint64_t seed = 0;
+  std::optional<sim::SimulationState> state;
+  StabilitySpec stab = o.stability;
+  std::string out = o.out, condition = o.condition;
+  bool last_stability_written = false;
+  if (resuming) {
+    out = o.resume;
+    io::TrajectoryReader r(out);
+    cfg = io::read_run_config(r);
+    seed = std::stoull(r.attribute("seed"));
+    condition = r.attribute("condition");
+    const auto cp = r.checkpoint();
+    if (!cp) throw io::FormatError(out + ": no checkpoint (the run never completed a flush)");
+    state = io::parse_checkpoint(*cp, cfg.mechanics, out);
+    if (r.has_attribute("stability")) stab = StabilitySpec::from_description(r.attribute("stability"), out);
+    if (stab.every > 0 && r.rows(io::kStabilityTable) > 0) {
+      const auto cycles = r.int_column(io::kStabilityTable, "cycle");
+      last_stability_written = cycles.back() == state->cycle - 1;
+    }
+  } else {
+    if (out.empty()) throw std::invalid_argument("--out RUN.h5 is required for a new run");
+    cfg = io::read_config(condition);
+    seed = o.seed ? *o.seed : static_cast<std::uint64_t>(cfg.run.seed);
+    cfg.run.seed = static_cast<std::int64_t>(seed);
+    if (o.snapshot_every) cfg.run.snapshot_every = *o.snapshot_every;
+  }
+  if (o.duration) cfg.run.duration = *o.duration;
+  if (o.flush_interval) cfg.run.flush_interval = *o.flush_interval;
+  // Every check before any output exists.
+  sim::SimulationParams params = params_of(cfg);
+  try {
+    params.validate();
+  } catch (const sim::ParamError& e) {
+    throw io::FormatError((resuming ? out : condition) + ": " + e.what());
+  }
+  if (stab.every > 0) stab.options.spectrum.check();
+  const auto total_cycles = static_cast<std::int64_t>(std::llround(cfg.run.duration / cfg.run.dt));
+  if (state && state->cycle >= total_cycles) {
+    std::cout << out << ": already holds " << state->cycle << " cycles (" << state->time
+              << " s); give a longer --duration to extend it\n";
+    return 0;
+  }
+  std::optional<io::TrajectoryWriter> writer;
+  if (resuming) {
+    writer.emplace(io::TrajectoryWriter::reopen(out, io::run_schema()));
+  } else {
+    std::map<std::string, std::string> attrs{{"config_toml", io::format_config(cfg)},
+                                             {"condition", condition},
+                                             {"seed", std::to_string(seed)},
+                                             {"program_version", std::string("cytoquake ") + kVersion},
+                                             {"units", kUnits},
+                                             {"created", utc_now()}};
+    if (stab.every > 0) attrs["stability"] = stab.describe();
+    writer.emplace(out, io::run_schema(), attrs, o.force);
+  }
+  std::optional<stability::SlepcSession> session;
+  if (stab.every > 0) session.emplace(petsc_args);
+
+  std::unique_ptr<sim::Simulation> simulation = state ? std::make_unique<sim::Simulation>(params, *state)
+                                                      : std::make_unique<sim::Simulation>(params, seed);
+  TrajectoryObserver traj(*writer, cfg.run.snapshot_every);
+  simulation->add_observer(traj);
+  std::optional<StabilityObserver> stab_obs;
+  if (stab.every > 0) {
+    stab_obs.emplace(*writer, stab);
+    simulation->add_observer(*stab_obs);
+    if (state && !last_stability_written)
+      stab_obs->resume(simulation->last_configuration(), params.mechanics, state->cycle - 1, state->time);
+  }
+  auto checkpoint = [&] { return io::format_checkpoint(simulation->state(), params.mechanics); };
+  if (!state) writer->flush(checkpoint());  // a resumable file from the first moment
+
+  g_stop = false;
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+
+  const std::int64_t first = simulation->cycles();
+  Progress progress(first, total_cycles, cfg.run.dt, cfg.mechanics.kT, o.quiet);
+  auto last_flush = Clock::now();
+  std::array<std::int64_t, sim::kNumReactionKinds> events{};
+  std::int64_t not_converged = 0;
+  sim::CycleRecord last;
+  while (simulation->cycles() < total_cycles && !g_stop) {
+    last = simulation->run_cycle();
+    for (std::size_t k = 0; k < events.size(); ++k) events[k] += last.events[k];
+    if (last.stop_reason != sim::StopReason::ForceTolerance) ++not_converged;
+    progress.update(last);
+    if (since(last_flush) >= cfg.run.flush_interval) {
+      writer->flush(checkpoint());
+      last_flush = Clock::now();
+    }
+  }
+  const bool interrupted = g_stop && simulation->cycles() < total_cycles;
+  if (stab_obs && !interrupted) stab_obs->finish();
+  writer->flush(checkpoint());
+  if (interrupted) progress.end_line();
+
+  const std::int64_t ran = simulation->cycles() - first;
+  const double wall = progress.wall();
+  const sim::Network& net = simulation->network();
+  double filament_length = 0.0;
+  for (const auto& f : net.filaments)
+    for (auto m : f.cylinder_monomers) filament_length += static_cast<double>(m) * cfg.mechanics.monomer_length;
+  std::cout.setf(std::ios::fixed);
+  std::cout.precision(2);
+  std::cout << (interrupted ? "interrupted" : "finished") << ": " << out << "\n"
+            << "  cycles " << simulation->cycles() << " (" << ran << " in this session), t = " << simulation->time()
+            << " s, wall " << wall << " s (" << static_cast<double>(ran) / std::max(wall, 1e-9) << " cycles/s)\n";
+  if (ran > 0) {
+    std::cout << "  U = " << last.energy << " pN nm = " << last.energy / cfg.mechanics.kT << " kT; bound linkers "
+              << last.linkers << ", motors " << last.motors << "; " << net.filaments.size()
+              << " filaments, mean length " << filament_length / static_cast<double>(net.filaments.size()) / 1000.0
+              << " um\n  events:";
+    for (std::size_t k = 0; k < events.size(); ++k)
+      if (static_cast<sim::ReactionKind>(k) != sim::ReactionKind::Diffusion)
+        std::cout << " " << sim::to_string(static_cast<sim::ReactionKind>(k)) << " " << events[k];
+    std::cout << "\n  minimisations short of the force tolerance: " << not_converged << " of " << ran << "\n";
+  }
+  if (stab_obs) {
+    std::cout << "  stability: " << stab_obs->analysed() << " configurations analysed in this session";
+    if (const auto& r = stab_obs->last_record()) {
+      std::cout.precision(4);
+      std::cout << "; last (cycle " << static_cast<std::int64_t>(record_value(*r, "cycle")) << ", "
+                << static_cast<std::int64_t>(record_value(*r, "dofs")) << " dofs): unstable "
+                << static_cast<std::int64_t>(record_value(*r, "n_unstable")) << ", soft "
+                << static_cast<std::int64_t>(record_value(*r, "n_soft")) << ", stiff "
+                << static_cast<std::int64_t>(record_value(*r, "n_stiff")) << ", mean IPR of stable modes "
+                << record_value(*r, "mean_ipr_stable") << ", noise floor " << record_value(*r, "noise_floor")
+                << " pN/nm";
+    }
+    if (const auto& r = stab_obs->last_projected())
+      std::cout << "\n  lambda_P of the last projected cycle (" << static_cast<std::int64_t>(record_value(*r, "cycle"))
+                << " -> next): " << record_value(*r, "lambda_p") << " pN/nm (d^T H d " << record_value(*r, "dHd")
+                << ", captured weight " << record_value(*r, "captured_weight") << ")";
+    std::cout << "\n";
+  }
+  return interrupted ? kExitInterrupted : 0;
+}
+
+}  // namespace cytoquake::app

@@ -1,0 +1,307 @@
+#include "io/run_file.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "io/format_error.hpp"
+#include "io/network_json.hpp"
+#include "sim/tensions.hpp"
+
+namespace cytoquake::io {
+
+namespace {
+
+using nlohmann::json;
+constexpr std::int64_t kCheckpointVersion = 1;
+
+// The per-term energy columns: every term the force field can have, in its order.
+const std::vector<std::string>& term_names() {
+  static const std::vector<std::string> names{"stretching", "bending", "linker", "motor", "excluded_volume", "boundary"};
+  return names;
+}
+
+Column f64(std::string name, std::string unit) { return {std::move(name), ColumnType::Float64, std::move(unit)}; }
+Column i64(std::string name) { return {std::move(name), ColumnType::Int64, ""}; }
+
+}  // namespace
+
+std::vector<std::string> stability_float_scalars() {
+  return {"t",           "noise_floor",    "asymmetry",         "antisymmetric_norm", "max_abs_eigenvalue",
+          "mean_ipr_stable", "geometric_mean_stable", "lambda_p", "dHd",              "captured_weight",
+          "n_soft_projection", "n_stiff_projection", "soft_stiff_ratio", "ks_poisson", "ks_wigner",
+          "mean_spacing_ratio", "hessian_seconds", "eigen_seconds", "max_residual"};
+}
+std::vector<std::string> stability_int_scalars() {
+  return {"cycle", "dofs", "components", "n_requested", "n_converged", "n_unstable", "n_soft", "n_stiff", "n_spacings",
+          "has_projection"};
+}
+std::vector<std::string> stability_float_arrays() { return {"eigenvalues", "ipr", "residuals"}; }
+
+TrajectorySchema run_schema() {
+  TableSchema cycles{kCyclesTable, {}, {}};
+  cycles.scalars = {f64("t", "s"), f64("U", "pN nm"), f64("dU", "pN nm")};
+  for (const auto& n : term_names()) cycles.scalars.push_back(f64("U_" + n, "pN nm"));
+  cycles.scalars.push_back(f64("max_force", "pN"));
+  for (const char* w : {"wall_seconds", "chemistry_seconds", "minimization_seconds", "bookkeeping_seconds"})
+    cycles.scalars.push_back(f64(w, "s"));
+  for (std::size_t k = 0; k < sim::kNumReactionKinds; ++k)
+    cycles.scalars.push_back(i64("n_" + std::string(sim::to_string(static_cast<sim::ReactionKind>(k)))));
+  for (const char* n : {"minimizer_iterations", "stop_reason", "beads", "cylinders", "filaments", "linkers", "motors",
+                        "free_actin"})
+    cycles.scalars.push_back(i64(n));
+
+  TableSchema snaps{kSnapshotsTable, {f64("t", "s"), f64("U", "pN nm"), i64("cycle"), i64("next_bead_id")}, {}};
+  snaps.arrays = {f64("box", "nm"),
+                  f64("bead_positions", "nm"),
+                  f64("linker_positions", ""),
+                  f64("linker_rest_length", "nm"),
+                  f64("motor_positions", ""),
+                  f64("motor_rest_length", "nm"),
+                  f64("motor_heads_bound", ""),
+                  f64("cylinder_tension", "pN"),
+                  f64("linker_tension", "pN"),
+                  f64("motor_tension", "pN"),
+                  i64("bead_ids"),
+                  i64("filament_beads"),
+                  i64("cylinder_monomers"),
+                  i64("linker_sites"),
+                  i64("motor_sites"),
+                  i64("motor_heads_total")};
+
+  TableSchema stab{kStabilityTable, {}, {}};
+  for (const auto& n : stability_float_scalars()) stab.scalars.push_back(f64(n, ""));
+  for (const auto& n : stability_int_scalars()) stab.scalars.push_back(i64(n));
+  for (const auto& n : stability_float_arrays()) stab.arrays.push_back(f64(n, ""));
+  // Units where they apply.
+  for (auto& c : stab.scalars) {
+    if (c.name == "t" || c.name.ends_with("_seconds")) c.unit = "s";
+    if (c.name == "noise_floor" || c.name == "max_abs_eigenvalue" || c.name == "geometric_mean_stable" ||
+        c.name == "lambda_p" || c.name == "dHd")
+      c.unit = "pN/nm";
+  }
+  stab.arrays[0].unit = "pN/nm";
+  return {{cycles, snaps, stab}};
+}
+
+Record cycle_to_record(const sim::CycleRecord& r) {
+  Record rec;
+  rec.f = {r.t, r.energy, r.energy_change};
+  for (const auto& n : term_names()) {
+    double u = 0.0;
+    for (const auto& te : r.terms)
+      if (te.name == n) u = te.energy;
+    rec.f.push_back(u);
+  }
+  rec.f.push_back(r.max_force);
+  rec.f.insert(rec.f.end(), {r.wall_seconds, r.chemistry_seconds, r.minimization_seconds, r.bookkeeping_seconds});
+  rec.i.assign(r.events.begin(), r.events.end());
+  rec.i.insert(rec.i.end(), {r.minimizer_iterations, static_cast<std::int64_t>(r.stop_reason), r.beads, r.cylinders,
+                             r.filaments, r.linkers, r.motors, r.free_actin});
+  return rec;
+}
+
+Record snapshot_to_record(const sim::CycleRecord& r, const sim::Network& net, const sim::MechanicsParams& p) {
+  Record rec;
+  rec.f = {r.t, r.energy};
+  rec.i = {r.cycle, static_cast<std::int64_t>(net.next_bead_id)};
+  std::vector<double> box(net.box.begin(), net.box.end());
+  std::vector<std::int64_t> ids, fil_beads, monomers, lsites, msites, heads;
+  for (const auto& f : net.filaments) {
+    fil_beads.push_back(static_cast<std::int64_t>(f.beads.size()));
+    for (auto id : f.bead_ids) ids.push_back(static_cast<std::int64_t>(id));
+    monomers.insert(monomers.end(), f.cylinder_monomers.begin(), f.cylinder_monomers.end());
+  }
+  std::vector<double> lpos, lrest, mpos, mrest, mbound;
+  auto site = [](std::vector<std::int64_t>& s, std::vector<double>& pos, const sim::BindingSite& b) {
+    s.push_back(static_cast<std::int64_t>(b.filament));
+    s.push_back(static_cast<std::int64_t>(b.cylinder));
+    pos.push_back(b.position);
+  };
+  for (const auto& l : net.linkers) {
+    site(lsites, lpos, l.a);
+    site(lsites, lpos, l.b);
+    lrest.push_back(l.rest_length);
+  }
+  for (const auto& m : net.motors) {
+    site(msites, mpos, m.a);
+    site(msites, mpos, m.b);
+    mrest.push_back(m.rest_length);
+    mbound.push_back(m.heads_bound);
+    heads.push_back(m.heads_total);
+  }
+  const sim::ElementTensions t = sim::element_tensions(net, p);
+  rec.af = {box, net.positions(), lpos, lrest, mpos, mrest, mbound, t.cylinders, t.linkers, t.motors};
+  rec.ai = {ids, fil_beads, monomers, lsites, msites, heads};
+  return rec;
+}
+
+std::int64_t snapshot_cycle(const TrajectoryReader& r, std::int64_t i) {
+  const auto n = r.rows(kSnapshotsTable);
+  if (i < 0 || i >= n)
+    throw FormatError(r.path() + ": snapshot " + std::to_string(i) + " is out of range [0, " + std::to_string(n) + ")");
+  return r.int_column(kSnapshotsTable, "cycle").at(static_cast<std::size_t>(i));
+}
+
+sim::Network read_snapshot(const TrajectoryReader& r, std::int64_t i) {
+  const auto n = r.rows(kSnapshotsTable);
+  const std::string where = r.path() + ": snapshot " + std::to_string(i);
+  if (i < 0 || i >= n) throw FormatError(where + " is out of range [0, " + std::to_string(n) + ")");
+  auto fa = [&](const char* name) { return r.array(kSnapshotsTable, name, i); };
+  auto ia = [&](const char* name) { return r.int_array(kSnapshotsTable, name, i); };
+  sim::Network net;
+  const auto box = fa("box");
+  if (box.size() != 3) throw FormatError(where + ": box has " + std::to_string(box.size()) + " values, expected 3");
+  net.box = {box[0], box[1], box[2]};
+  const auto pos = fa("bead_positions");
+  const auto ids = ia("bead_ids");
+  const auto fil_beads = ia("filament_beads");
+  const auto monomers = ia("cylinder_monomers");
+  std::size_t b = 0, c = 0;
+  for (const auto nb : fil_beads) {
+    if (nb < 2) throw FormatError(where + ": a filament with " + std::to_string(nb) + " beads (at least 2)");
+    sim::Filament f;
+    for (std::int64_t k = 0; k < nb; ++k, ++b) {
+      if (3 * b + 2 >= pos.size() || b >= ids.size()) throw FormatError(where + ": bead arrays are too short");
+      f.beads.push_back({pos[3 * b], pos[3 * b + 1], pos[3 * b + 2]});
+      f.bead_ids.push_back(static_cast<std::uint64_t>(ids[b]));
+    }
+    for (std::int64_t k = 0; k + 1 < nb; ++k, ++c) {
+      if (c >= monomers.size()) throw FormatError(where + ": cylinder_monomers is too short");
+      f.cylinder_monomers.push_back(monomers[c]);
+    }
+    net.filaments.push_back(std::move(f));
+  }
+  if (3 * b != pos.size() || b != ids.size() || c != monomers.size())
+    throw FormatError(where + ": bead or cylinder arrays do not match filament_beads");
+  auto sites = [&](const std::vector<std::int64_t>& s, const std::vector<double>& p, std::size_t k) {
+    return sim::BindingSite{static_cast<std::size_t>(s[2 * k]), static_cast<std::size_t>(s[2 * k + 1]), p[k]};
+  };
+  const auto ls = ia("linker_sites");
+  const auto lp = fa("linker_positions");
+  const auto lr = fa("linker_rest_length");
+  if (ls.size() != 4 * lr.size() || lp.size() != 2 * lr.size()) throw FormatError(where + ": linker arrays disagree");
+  for (std::size_t k = 0; k < lr.size(); ++k) net.linkers.push_back({sites(ls, lp, 2 * k), sites(ls, lp, 2 * k + 1), lr[k]});
+  const auto ms = ia("motor_sites");
+  const auto mp = fa("motor_positions");
+  const auto mr = fa("motor_rest_length");
+  const auto mb = fa("motor_heads_bound");
+  const auto mh = ia("motor_heads_total");
+  if (ms.size() != 4 * mr.size() || mp.size() != 2 * mr.size() || mb.size() != mr.size() || mh.size() != mr.size())
+    throw FormatError(where + ": motor arrays disagree");
+  for (std::size_t k = 0; k < mr.size(); ++k)
+    net.motors.push_back({sites(ms, mp, 2 * k), sites(ms, mp, 2 * k + 1), mr[k], mh[k], mb[k]});
+  net.next_bead_id = static_cast<std::uint64_t>(r.int_column(kSnapshotsTable, "next_bead_id").at(static_cast<std::size_t>(i)));
+  const Config cfg = read_run_config(r);
+  try {
+    net.validate(cfg.mechanics);
+  } catch (const std::exception& e) {
+    throw FormatError(where + ": " + e.what());
+  }
+  return net;
+}
+
+Config read_run_config(const TrajectoryReader& r) {
+  if (!r.has_attribute("config_toml")) throw FormatError(r.path() + ": missing root attribute 'config_toml'");
+  return parse_config(r.attribute("config_toml"), r.path() + " (attribute config_toml)");
+}
+
+// ---------------------------------------------------------------------------------------
+
+std::string format_checkpoint(const sim::SimulationState& s, const sim::MechanicsParams& p) {
+  (void)p;
+  json j;
+  j["version"] = kCheckpointVersion;
+  j["network"] = json::parse(format_network({s.network, json::object()}));
+  j["copies"] = s.chemistry.copies;
+  j["linker_tension"] = s.chemistry.linker_tension;
+  j["motor_tension"] = s.chemistry.motor_tension;
+  j["end_load"] = s.chemistry.end_load;
+  j["linker_slot"] = s.chemistry.linker_slot;
+  j["motor_slot"] = s.chemistry.motor_slot;
+  json budget = json::array(), tref = json::array(), prop = json::array();
+  for (const auto& r : s.reactions) {
+    budget.push_back(r.budget);
+    tref.push_back(r.reference_time);
+    prop.push_back(r.propensity);
+  }
+  j["nrm_budget"] = budget;
+  j["nrm_reference_time"] = tref;
+  j["nrm_propensity"] = prop;
+  j["time"] = s.time;
+  j["cycle"] = s.cycle;
+  j["energy"] = s.energy;
+  j["rng"] = s.rng;
+  j["configuration_heads_bound"] = s.configuration_heads_bound;
+  return j.dump();
+}
+
+sim::SimulationState parse_checkpoint(const std::string& text, const sim::MechanicsParams& p,
+                                      const std::string& source) {
+  try {
+    const json j = json::parse(text);
+    if (j.at("version").get<std::int64_t>() != kCheckpointVersion)
+      throw FormatError(source + ": checkpoint version " + j.at("version").dump() + " is not supported (expected " +
+                        std::to_string(kCheckpointVersion) + ")");
+    sim::SimulationState s;
+    s.network = parse_network(j.at("network").dump(), p, source + " (checkpoint network)").network;
+    s.chemistry.copies = j.at("copies").get<std::vector<std::vector<std::int64_t>>>();
+    s.chemistry.linker_tension = j.at("linker_tension").get<std::vector<double>>();
+    s.chemistry.motor_tension = j.at("motor_tension").get<std::vector<double>>();
+    s.chemistry.end_load = j.at("end_load").get<std::vector<double>>();
+    s.chemistry.linker_slot = j.at("linker_slot").get<std::vector<std::int64_t>>();
+    s.chemistry.motor_slot = j.at("motor_slot").get<std::vector<std::int64_t>>();
+    const auto budget = j.at("nrm_budget").get<std::vector<double>>();
+    const auto tref = j.at("nrm_reference_time").get<std::vector<double>>();
+    const auto prop = j.at("nrm_propensity").get<std::vector<double>>();
+    if (budget.size() != tref.size() || budget.size() != prop.size())
+      throw FormatError(source + ": checkpoint reaction arrays disagree");
+    for (std::size_t r = 0; r < budget.size(); ++r) s.reactions.push_back({budget[r], tref[r], prop[r]});
+    s.time = j.at("time").get<double>();
+    s.cycle = j.at("cycle").get<std::int64_t>();
+    s.energy = j.at("energy").get<double>();
+    s.rng = j.at("rng").get<std::string>();
+    s.configuration_heads_bound = j.at("configuration_heads_bound").get<std::vector<double>>();
+    return s;
+  } catch (const json::exception& e) {
+    throw FormatError(source + ": malformed checkpoint: " + e.what());
+  }
+}
+
+std::vector<std::int64_t> parse_snapshot_spec(const std::string& spec, std::int64_t n, const std::string& source) {
+  auto bad = [&](const std::string& why) {
+    return FormatError(source + ": --snapshot " + spec + ": " + why + " (valid: I, A:B half-open, or all, with 0 <= I < " +
+                       std::to_string(n) + ")");
+  };
+  if (n <= 0) throw FormatError(source + ": has no snapshots");
+  auto number = [&](const std::string& s) {
+    std::size_t used = 0;
+    long long v = 0;
+    try {
+      v = std::stoll(s, &used);
+    } catch (...) {
+      throw bad("'" + s + "' is not an index");
+    }
+    if (used != s.size()) throw bad("'" + s + "' is not an index");
+    return static_cast<std::int64_t>(v);
+  };
+  std::vector<std::int64_t> out;
+  if (spec == "all") {
+    for (std::int64_t i = 0; i < n; ++i) out.push_back(i);
+    return out;
+  }
+  const auto colon = spec.find(':');
+  if (colon == std::string::npos) {
+    const auto i = number(spec);
+    if (i < 0 || i >= n) throw bad("index out of range");
+    return {i};
+  }
+  const auto a = number(spec.substr(0, colon)), b = number(spec.substr(colon + 1));
+  if (a < 0 || b > n || a >= b) throw bad("range out of bounds or empty");
+  for (std::int64_t i = a; i < b; ++i) out.push_back(i);
+  return out;
+}
+
+}  // namespace cytoquake::io

@@ -1,0 +1,688 @@
+#include "io/trajectory.hpp"
+
+#include <fcntl.h>
+#include <hdf5.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <set>
+#include <stdexcept>
+
+#include "io/format_error.hpp"
+
+namespace cytoquake::io {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kDeflateLevel = 4;
+constexpr hsize_t kMaxChunk = 8192;
+constexpr std::size_t kSegmentNameWidth = 32;
+constexpr const char* kFormat = "cytoquake-trajectory";
+constexpr std::int64_t kFormatVersion = 1;
+
+[[noreturn]] void h5fail(const std::string& what) { throw std::runtime_error("HDF5: " + what); }
+
+double now_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+template <class T>
+hid_t h5type() {
+  if constexpr (std::is_same_v<T, double>) return H5T_NATIVE_DOUBLE;
+  else if constexpr (std::is_same_v<T, std::uint8_t>) return H5T_NATIVE_UINT8;
+  else return H5T_NATIVE_INT64;
+}
+
+void fsync_path(const std::string& p, bool directory) {
+  const int fd = ::open(p.c_str(), directory ? (O_RDONLY | O_DIRECTORY) : O_RDONLY);
+  if (fd < 0) throw std::runtime_error(p + ": cannot open for fsync: " + std::strerror(errno));
+  const int rc = ::fsync(fd);
+  ::close(fd);
+  if (rc != 0) throw std::runtime_error(p + ": fsync failed: " + std::strerror(errno));
+}
+
+// Owning handle for an HDF5 identifier.
+class H5 {
+ public:
+  H5(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  ~H5() {
+    if (id_ >= 0) close_(id_);
+  }
+  H5(H5&& o) noexcept : id_(o.id_), close_(o.close_) { o.id_ = -1; }
+  H5(const H5&) = delete;
+  H5& operator=(const H5&) = delete;
+  operator hid_t() const { return id_; }
+  bool ok() const { return id_ >= 0; }
+
+ private:
+  hid_t id_;
+  herr_t (*close_)(hid_t);
+};
+
+H5 link_props() {
+  H5 lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
+  H5Pset_create_intermediate_group(lcpl, 1);
+  return lcpl;
+}
+
+void set_string_attribute(hid_t obj, const std::string& name, const std::string& value) {
+  H5 type(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(type, std::max<std::size_t>(1, value.size()));
+  H5Tset_strpad(type, H5T_STR_NULLTERM);
+  H5 space(H5Screate(H5S_SCALAR), H5Sclose);
+  H5 attr(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  if (!attr.ok()) h5fail("cannot create attribute " + name);
+  if (H5Awrite(attr, type, value.c_str()) < 0) h5fail("cannot write attribute " + name);
+}
+
+void set_int_attribute(hid_t obj, const std::string& name, std::int64_t value) {
+  H5 space(H5Screate(H5S_SCALAR), H5Sclose);
+  H5 attr(H5Acreate2(obj, name.c_str(), H5T_NATIVE_INT64, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  if (!attr.ok() || H5Awrite(attr, H5T_NATIVE_INT64, &value) < 0) h5fail("cannot write attribute " + name);
+}
+
+// A plain dataset (segments, writer state): chunked and compressed when non-empty. dims2 > 0
+// makes it two-dimensional, data.size() / dims2 rows.
+template <class T>
+void write_dataset(hid_t file, const std::string& path, const std::vector<T>& data, const std::string& unit,
+                   hsize_t dims2 = 0) {
+  const int rank = dims2 > 0 ? 2 : 1;
+  const hsize_t dims[2] = {dims2 > 0 ? data.size() / dims2 : data.size(), dims2};
+  H5 space(H5Screate_simple(rank, dims, nullptr), H5Sclose);
+  H5 dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  if (!data.empty() && rank == 1) {
+    const hsize_t chunk = std::min<hsize_t>(data.size(), kMaxChunk);
+    H5Pset_chunk(dcpl, 1, &chunk);
+    H5Pset_shuffle(dcpl);
+    H5Pset_deflate(dcpl, kDeflateLevel);
+  }
+  H5 lcpl = link_props();
+  H5 d(H5Dcreate2(file, path.c_str(), h5type<T>(), space, lcpl, dcpl, H5P_DEFAULT), H5Dclose);
+  if (!d.ok()) h5fail("cannot create dataset " + path);
+  if (!data.empty() && H5Dwrite(d, h5type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
+    h5fail("cannot write dataset " + path);
+  if (!unit.empty()) set_string_attribute(d, "unit", unit);
+}
+
+// Reads a whole 1-D (or flattened 2-D) dataset; nullopt if it does not exist.
+template <class T>
+std::optional<std::vector<T>> read_all(hid_t file, const std::string& dset) {
+  if (H5Lexists(file, dset.c_str(), H5P_DEFAULT) <= 0) return std::nullopt;
+  H5 d(H5Dopen2(file, dset.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!d.ok()) return std::nullopt;
+  H5 space(H5Dget_space(d), H5Sclose);
+  const hssize_t n = H5Sget_simple_extent_npoints(space);
+  std::vector<T> out(static_cast<std::size_t>(std::max<hssize_t>(n, 0)));
+  if (!out.empty() && H5Dread(d, h5type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
+    h5fail("cannot read " + dset);
+  return out;
+}
+
+// Reads [start, start + count) of a 1-D dataset, with errors that name the file.
+template <class T>
+std::vector<T> read_range(hid_t file, const std::string& path, const std::string& dset, hsize_t start,
+                          std::optional<hsize_t> count) {
+  if (H5Lexists(file, dset.c_str(), H5P_DEFAULT) <= 0) throw FormatError(path + ": no dataset " + dset);
+  H5 d(H5Dopen2(file, dset.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!d.ok()) throw FormatError(path + ": cannot open dataset " + dset);
+  H5 space(H5Dget_space(d), H5Sclose);
+  if (H5Sget_simple_extent_ndims(space) != 1) throw FormatError(path + ": " + dset + " is not one-dimensional");
+  hsize_t n = 0;
+  H5Sget_simple_extent_dims(space, &n, nullptr);
+  const hsize_t c = count.value_or(n - std::min(start, n));
+  if (start + c > n)
+    throw FormatError(path + ": " + dset + " has " + std::to_string(n) + " values, asked for [" +
+                      std::to_string(start) + ", " + std::to_string(start + c) + ")");
+  std::vector<T> out(c);
+  if (c > 0) {
+    H5Sselect_hyperslab(space, H5S_SELECT_SET, &start, nullptr, &c, nullptr);
+    H5 mem(H5Screate_simple(1, &c, nullptr), H5Sclose);
+    if (H5Dread(d, h5type<T>(), mem, space, H5P_DEFAULT, out.data()) < 0)
+      throw FormatError(path + ": cannot read " + dset + " (a segment file may be missing)");
+  }
+  return out;
+}
+
+std::optional<std::string> read_string_attribute(hid_t obj, const std::string& name) {
+  if (H5Aexists(obj, name.c_str()) <= 0) return std::nullopt;
+  H5 a(H5Aopen(obj, name.c_str(), H5P_DEFAULT), H5Aclose);
+  H5 type(H5Aget_type(a), H5Tclose);
+  if (H5Tget_class(type) != H5T_STRING) return std::nullopt;
+  const std::size_t n = H5Tget_size(type);
+  std::string s(n, '\0');
+  H5 mem(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(mem, n);
+  if (H5Aread(a, mem, s.data()) < 0) return std::nullopt;
+  s.resize(std::strlen(s.c_str()));
+  return s;
+}
+
+std::optional<std::int64_t> read_int_attribute(hid_t obj, const std::string& name) {
+  if (H5Aexists(obj, name.c_str()) <= 0) return std::nullopt;
+  H5 a(H5Aopen(obj, name.c_str(), H5P_DEFAULT), H5Aclose);
+  std::int64_t v = 0;
+  if (H5Aread(a, H5T_NATIVE_INT64, &v) < 0) return std::nullopt;
+  return v;
+}
+
+// A master dataset: the concatenation of the same dataset in every segment (a virtual
+// dataset), or an empty plain dataset when there is nothing yet. Source paths are relative
+// (HDF5 resolves them against the master's directory), so a run directory can be moved.
+void write_virtual(hid_t file, const std::string& path, hid_t type, const std::vector<std::string>& seg_files,
+                   const std::vector<std::int64_t>& lengths, const std::string& unit) {
+  hsize_t total = 0;
+  for (auto l : lengths) total += static_cast<hsize_t>(l);
+  H5 vspace(H5Screate_simple(1, &total, nullptr), H5Sclose);
+  H5 dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  if (total > 0) {
+    // Unmapped values (a missing segment) read as NaN / INT64_MIN, never as plausible data.
+    if (H5Tequal(type, H5T_NATIVE_DOUBLE) > 0) {
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      H5Pset_fill_value(dcpl, H5T_NATIVE_DOUBLE, &nan);
+    } else {
+      const std::int64_t missing = std::numeric_limits<std::int64_t>::min();
+      H5Pset_fill_value(dcpl, H5T_NATIVE_INT64, &missing);
+    }
+    hsize_t offset = 0;
+    for (std::size_t s = 0; s < seg_files.size(); ++s) {
+      const hsize_t len = static_cast<hsize_t>(lengths[s]);
+      if (len == 0) continue;
+      H5Sselect_hyperslab(vspace, H5S_SELECT_SET, &offset, nullptr, &len, nullptr);
+      H5 src(H5Screate_simple(1, &len, nullptr), H5Sclose);
+      if (H5Pset_virtual(dcpl, vspace, seg_files[s].c_str(), path.c_str(), src) < 0) h5fail("H5Pset_virtual " + path);
+      offset += len;
+    }
+    H5Sselect_all(vspace);
+  }
+  H5 lcpl = link_props();
+  H5 d(H5Dcreate2(file, path.c_str(), type, vspace, lcpl, dcpl, H5P_DEFAULT), H5Dclose);
+  if (!d.ok()) h5fail("cannot create virtual dataset " + path);
+  if (!unit.empty()) set_string_attribute(d, "unit", unit);
+}
+
+// One segment's contents, column by column (what a segment file holds).
+struct TableData {
+  std::vector<std::vector<double>> f;          // per float scalar
+  std::vector<std::vector<std::int64_t>> i;    // per int scalar
+  std::vector<std::vector<double>> af;         // per float array, flat
+  std::vector<std::vector<std::int64_t>> ai;   // per int array, flat
+  std::vector<std::vector<std::int64_t>> start, count;  // per array (schema order)
+  std::int64_t rows = 0;
+};
+
+std::size_t count_type(const std::vector<Column>& cols, ColumnType t) {
+  return static_cast<std::size_t>(std::count_if(cols.begin(), cols.end(), [&](const Column& c) { return c.type == t; }));
+}
+
+TableData empty_table(const TableSchema& t) {
+  TableData d;
+  d.f.resize(count_type(t.scalars, ColumnType::Float64));
+  d.i.resize(count_type(t.scalars, ColumnType::Int64));
+  d.af.resize(count_type(t.arrays, ColumnType::Float64));
+  d.ai.resize(count_type(t.arrays, ColumnType::Int64));
+  d.start.resize(t.arrays.size());
+  d.count.resize(t.arrays.size());
+  return d;
+}
+
+void write_table(hid_t file, const TableSchema& t, const TableData& d) {
+  std::size_t kf = 0, ki = 0;
+  for (const auto& c : t.scalars) {
+    const std::string p = "/" + t.name + "/" + c.name;
+    if (c.type == ColumnType::Float64) write_dataset(file, p, d.f[kf++], c.unit);
+    else write_dataset(file, p, d.i[ki++], c.unit);
+  }
+  kf = ki = 0;
+  for (std::size_t a = 0; a < t.arrays.size(); ++a) {
+    const Column& c = t.arrays[a];
+    const std::string p = "/" + t.name + "/" + c.name;
+    if (c.type == ColumnType::Float64) write_dataset(file, p, d.af[kf++], c.unit);
+    else write_dataset(file, p, d.ai[ki++], c.unit);
+    write_dataset(file, p + "_start", d.start[a], "");
+    write_dataset(file, p + "_count", d.count[a], "");
+  }
+}
+
+TableData read_table(hid_t file, const std::string& path, const TableSchema& t) {
+  TableData d = empty_table(t);
+  auto need = [&](auto v, const std::string& name) {
+    if (!v) throw std::runtime_error(path + ": segment lacks " + name);
+    return std::move(*v);
+  };
+  std::size_t kf = 0, ki = 0;
+  for (const auto& c : t.scalars) {
+    const std::string p = "/" + t.name + "/" + c.name;
+    if (c.type == ColumnType::Float64) d.f[kf++] = need(read_all<double>(file, p), p);
+    else d.i[ki++] = need(read_all<std::int64_t>(file, p), p);
+  }
+  kf = ki = 0;
+  for (std::size_t a = 0; a < t.arrays.size(); ++a) {
+    const Column& c = t.arrays[a];
+    const std::string p = "/" + t.name + "/" + c.name;
+    if (c.type == ColumnType::Float64) d.af[kf++] = need(read_all<double>(file, p), p);
+    else d.ai[ki++] = need(read_all<std::int64_t>(file, p), p);
+    d.start[a] = need(read_all<std::int64_t>(file, p + "_start"), p + "_start");
+    d.count[a] = need(read_all<std::int64_t>(file, p + "_count"), p + "_count");
+  }
+  return d;
+}
+
+template <class T>
+void append_to(std::vector<T>& a, const std::vector<T>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+}
+
+void concat(TableData& a, const TableData& b) {
+  for (std::size_t k = 0; k < a.f.size(); ++k) append_to(a.f[k], b.f[k]);
+  for (std::size_t k = 0; k < a.i.size(); ++k) append_to(a.i[k], b.i[k]);
+  for (std::size_t k = 0; k < a.af.size(); ++k) append_to(a.af[k], b.af[k]);
+  for (std::size_t k = 0; k < a.ai.size(); ++k) append_to(a.ai[k], b.ai[k]);
+  for (std::size_t k = 0; k < a.start.size(); ++k) {
+    append_to(a.start[k], b.start[k]);
+    append_to(a.count[k], b.count[k]);
+  }
+  a.rows += b.rows;
+}
+
+// Writes a complete segment file atomically: temporary name, close, fsync, rename, fsync dir.
+void write_segment_file(const std::string& dir, const std::string& name, const TrajectorySchema& s,
+                        const std::vector<TableData>& data) {
+  const std::string final_path = (fs::path(dir) / name).string();
+  const std::string tmp = final_path + ".tmp";
+  {
+    H5 file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+    if (!file.ok()) h5fail("cannot create segment " + tmp);
+    for (std::size_t t = 0; t < s.tables.size(); ++t) write_table(file, s.tables[t], data[t]);
+    if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) h5fail("cannot flush segment " + tmp);
+  }
+  fsync_path(tmp, false);
+  fs::rename(tmp, final_path);
+  fsync_path(dir, true);
+}
+
+std::string segment_name(std::int64_t k) {
+  char name[32];
+  std::snprintf(name, sizeof name, "%08lld.h5", static_cast<long long>(k));
+  return name;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------
+
+const TableSchema& TrajectorySchema::table(const std::string& name) const { return tables.at(index(name)); }
+
+std::size_t TrajectorySchema::index(const std::string& name) const {
+  for (std::size_t t = 0; t < tables.size(); ++t)
+    if (tables[t].name == name) return t;
+  throw std::invalid_argument("trajectory schema has no table '" + name + "'");
+}
+
+std::size_t TrajectoryWriter::num_arrays() const {
+  std::size_t n = 0;
+  for (const auto& t : schema_.tables) n += t.arrays.size();
+  return n;
+}
+
+TrajectoryWriter::TrajectoryWriter(std::string path, TrajectorySchema schema,
+                                   std::map<std::string, std::string> attributes, bool overwrite)
+    : path_(std::move(path)), schema_(std::move(schema)), attrs_(std::move(attributes)) {
+  const fs::path p(path_);
+  const fs::path seg = p.string() + ".seg";
+  if (!overwrite && (fs::exists(p) || fs::exists(seg)))
+    throw std::runtime_error(path_ + ": output exists (use --force to overwrite)");
+  if (p.has_parent_path() && !fs::is_directory(p.parent_path()))
+    throw std::runtime_error(path_ + ": directory " + p.parent_path().string() + " does not exist");
+  for (const char* reserved : {"format", "format_version", "num_segments", "next_segment"})
+    if (attrs_.count(reserved)) throw std::invalid_argument(std::string("attribute name '") + reserved + "' is reserved");
+  fs::remove(p);
+  fs::remove_all(seg);
+  fs::create_directory(seg);
+  seg_dir_ = seg.string();
+  pending_.resize(schema_.tables.size());
+  rows_flushed_.assign(schema_.tables.size(), 0);
+  values_flushed_.assign(num_arrays(), 0);
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become exceptions, not stderr dumps
+  write_master();
+}
+
+TrajectoryWriter::TrajectoryWriter(TrajectoryWriter&& o) noexcept
+    : path_(std::move(o.path_)),
+      seg_dir_(std::move(o.seg_dir_)),
+      schema_(std::move(o.schema_)),
+      attrs_(std::move(o.attrs_)),
+      segments_(std::move(o.segments_)),
+      pending_(std::move(o.pending_)),
+      rows_flushed_(std::move(o.rows_flushed_)),
+      values_flushed_(std::move(o.values_flushed_)),
+      next_segment_(o.next_segment_),
+      checkpoint_(std::move(o.checkpoint_)),
+      retired_(std::move(o.retired_)) {
+  o.moved_from_ = true;
+}
+
+TrajectoryWriter TrajectoryWriter::reopen(std::string path, TrajectorySchema schema) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  if (!fs::exists(path)) throw FormatError(path + ": no such trajectory");
+  TrajectoryWriter w;
+  w.path_ = path;
+  w.seg_dir_ = path + ".seg";
+  w.schema_ = std::move(schema);
+  const std::size_t nt = w.schema_.tables.size(), na = w.num_arrays();
+  {
+    H5 file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+    if (!file.ok()) throw FormatError(path + ": not an HDF5 file (or unreadable)");
+    if (read_string_attribute(file, "format") != std::string(kFormat))
+      throw FormatError(path + ": not a cytoquake trajectory (root attribute 'format')");
+    // User attributes: every string attribute except the format's own.
+    std::vector<std::string> names;
+    hsize_t idx = 0;
+    H5Aiterate2(
+        file, H5_INDEX_NAME, H5_ITER_INC, &idx,
+        [](hid_t, const char* name, const H5A_info_t*, void* data) -> herr_t {
+          static_cast<std::vector<std::string>*>(data)->push_back(name);
+          return 0;
+        },
+        &names);
+    for (const auto& name : names) {
+      if (name == "format") continue;
+      if (auto v = read_string_attribute(file, name)) w.attrs_[name] = *v;
+    }
+    w.next_segment_ = read_int_attribute(file, "next_segment").value_or(0);
+    const auto levels = read_all<std::int64_t>(file, "/_writer/level").value_or(std::vector<std::int64_t>{});
+    const auto rows = read_all<std::int64_t>(file, "/_writer/rows").value_or(std::vector<std::int64_t>{});
+    const auto values = read_all<std::int64_t>(file, "/_writer/values").value_or(std::vector<std::int64_t>{});
+    const std::size_t nseg = levels.size();
+    if (rows.size() != nseg * nt || values.size() != nseg * na)
+      throw FormatError(path + ": writer state does not match this program's trajectory schema");
+    for (std::size_t s = 0; s < nseg; ++s) {
+      Segment seg;
+      seg.file = segment_name(0);
+      seg.level = levels[s];
+      seg.rows.assign(rows.begin() + s * nt, rows.begin() + (s + 1) * nt);
+      seg.values.assign(values.begin() + s * na, values.begin() + (s + 1) * na);
+      w.segments_.push_back(seg);
+    }
+    const auto ids = read_all<std::int64_t>(file, "/_writer/segment").value_or(std::vector<std::int64_t>{});
+    if (ids.size() != nseg) throw FormatError(path + ": writer state lacks /_writer/segment");
+    for (std::size_t s = 0; s < nseg; ++s) w.segments_[s].file = segment_name(ids[s]);
+    if (auto cp = read_all<std::uint8_t>(file, "/_checkpoint/state")) w.checkpoint_.assign(cp->begin(), cp->end());
+  }
+  w.pending_.resize(nt);
+  w.rows_flushed_.assign(nt, 0);
+  w.values_flushed_.assign(na, 0);
+  for (const auto& s : w.segments_) {
+    if (!fs::exists(fs::path(w.seg_dir_) / s.file))
+      throw FormatError(path + ": segment " + s.file + " is missing from " + w.seg_dir_);
+    for (std::size_t t = 0; t < nt; ++t) w.rows_flushed_[t] += s.rows[t];
+    for (std::size_t a = 0; a < na; ++a) w.values_flushed_[a] += s.values[a];
+  }
+  // Files no master refers to: a flush or merge cut short, or retired segments.
+  std::set<std::string> live;
+  for (const auto& s : w.segments_) live.insert(s.file);
+  for (const auto& e : fs::directory_iterator(w.seg_dir_))
+    if (!live.count(e.path().filename().string())) fs::remove(e.path());
+  return w;
+}
+
+TrajectoryWriter::~TrajectoryWriter() {
+  if (moved_from_) return;
+  try {
+    flush();
+    delete_retired(true);
+  } catch (...) {
+    // A destructor must not throw; the last flushed state stays valid on disk.
+  }
+}
+
+void TrajectoryWriter::append(std::size_t table, const Record& r) {
+  const TableSchema& t = schema_.tables.at(table);
+  if (r.f.size() != count_type(t.scalars, ColumnType::Float64) || r.i.size() != count_type(t.scalars, ColumnType::Int64) ||
+      r.af.size() != count_type(t.arrays, ColumnType::Float64) || r.ai.size() != count_type(t.arrays, ColumnType::Int64))
+    throw std::invalid_argument("trajectory: a record of table '" + t.name + "' does not match its schema");
+  pending_[table].push_back(r);
+}
+
+std::int64_t TrajectoryWriter::rows_pending(std::size_t table) const {
+  return static_cast<std::int64_t>(pending_.at(table).size());
+}
+
+void TrajectoryWriter::flush(const std::optional<std::string>& checkpoint) {
+  const bool any = std::any_of(pending_.begin(), pending_.end(), [](const auto& v) { return !v.empty(); });
+  if (!any && !checkpoint) return;
+  if (checkpoint) checkpoint_ = *checkpoint;
+  if (any) {
+    Segment seg;
+    seg.file = segment_name(next_segment_++);
+    std::vector<TableData> data;
+    std::size_t global_array = 0;
+    for (std::size_t t = 0; t < schema_.tables.size(); ++t) {
+      const TableSchema& ts = schema_.tables[t];
+      TableData d = empty_table(ts);
+      d.rows = static_cast<std::int64_t>(pending_[t].size());
+      for (const Record& r : pending_[t]) {
+        for (std::size_t k = 0; k < d.f.size(); ++k) d.f[k].push_back(r.f[k]);
+        for (std::size_t k = 0; k < d.i.size(); ++k) d.i[k].push_back(r.i[k]);
+      }
+      std::size_t kf = 0, ki = 0;
+      for (std::size_t a = 0; a < ts.arrays.size(); ++a) {
+        std::int64_t offset = values_flushed_[global_array + a];
+        const std::int64_t first = offset;
+        for (const Record& r : pending_[t]) {
+          const std::size_t n = ts.arrays[a].type == ColumnType::Float64 ? r.af[kf].size() : r.ai[ki].size();
+          d.start[a].push_back(offset);
+          d.count[a].push_back(static_cast<std::int64_t>(n));
+          if (ts.arrays[a].type == ColumnType::Float64) append_to(d.af[kf], r.af[kf]);
+          else append_to(d.ai[ki], r.ai[ki]);
+          offset += static_cast<std::int64_t>(n);
+        }
+        seg.values.push_back(offset - first);
+        (ts.arrays[a].type == ColumnType::Float64 ? kf : ki)++;
+      }
+      global_array += ts.arrays.size();
+      seg.rows.push_back(d.rows);
+      data.push_back(std::move(d));
+    }
+    write_segment_file(seg_dir_, seg.file, schema_, data);
+    segments_.push_back(seg);
+    for (std::size_t t = 0; t < schema_.tables.size(); ++t) {
+      rows_flushed_[t] += seg.rows[t];
+      pending_[t].clear();
+    }
+    for (std::size_t a = 0; a < seg.values.size(); ++a) values_flushed_[a] += seg.values[a];
+    merge_tail();
+  }
+  write_master();
+  delete_retired(false);
+}
+
+void TrajectoryWriter::merge_tail() {
+  // While the last kMergeFanIn segments share a level, merge them into one of the next level.
+  for (;;) {
+    const std::size_t n = segments_.size();
+    if (n < kMergeFanIn) return;
+    const std::int64_t level = segments_[n - 1].level;
+    for (std::size_t k = n - kMergeFanIn; k < n; ++k)
+      if (segments_[k].level != level) return;
+    std::vector<TableData> merged;
+    for (const auto& t : schema_.tables) merged.push_back(empty_table(t));
+    Segment out;
+    out.level = level + 1;
+    out.rows.assign(schema_.tables.size(), 0);
+    out.values.assign(num_arrays(), 0);
+    for (std::size_t k = n - kMergeFanIn; k < n; ++k) {
+      const std::string p = (fs::path(seg_dir_) / segments_[k].file).string();
+      H5 file(H5Fopen(p.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+      if (!file.ok()) h5fail("cannot open segment " + p + " for merging");
+      for (std::size_t t = 0; t < schema_.tables.size(); ++t) {
+        TableData d = read_table(file, p, schema_.tables[t]);
+        d.rows = segments_[k].rows[t];
+        concat(merged[t], d);
+        out.rows[t] += segments_[k].rows[t];
+      }
+      for (std::size_t a = 0; a < out.values.size(); ++a) out.values[a] += segments_[k].values[a];
+    }
+    out.file = segment_name(next_segment_++);
+    write_segment_file(seg_dir_, out.file, schema_, merged);
+    const double t = now_seconds();
+    for (std::size_t k = n - kMergeFanIn; k < n; ++k) retired_.push_back({segments_[k].file, t});
+    segments_.resize(n - kMergeFanIn);
+    segments_.push_back(out);
+  }
+}
+
+void TrajectoryWriter::delete_retired(bool all) {
+  // Only files retired before the current master was written are ever listed here, so the
+  // current master never refers to them.
+  const double t = now_seconds();
+  std::vector<Retired> keep;
+  for (const auto& r : retired_) {
+    if (all || t - r.since >= kRetireSeconds) {
+      std::error_code ec;
+      fs::remove(fs::path(seg_dir_) / r.file, ec);
+    } else {
+      keep.push_back(r);
+    }
+  }
+  retired_ = std::move(keep);
+}
+
+void TrajectoryWriter::write_master() {
+  const fs::path p(path_);
+  const std::string dir = p.has_parent_path() ? p.parent_path().string() : ".";
+  const std::string tmp = dir + "/." + p.filename().string() + ".tmp." + std::to_string(::getpid());
+  {
+    H5 file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+    if (!file.ok()) h5fail("cannot create " + tmp);
+    for (const auto& [k, v] : attrs_) set_string_attribute(file, k, v);
+    set_string_attribute(file, "format", kFormat);
+    set_int_attribute(file, "format_version", kFormatVersion);
+    set_int_attribute(file, "num_segments", static_cast<std::int64_t>(segments_.size()));
+    set_int_attribute(file, "next_segment", next_segment_);
+    std::vector<std::string> files;
+    std::vector<std::int64_t> levels, ids, rows, values;
+    const std::string seg_rel = p.filename().string() + ".seg/";
+    for (const auto& s : segments_) {
+      files.push_back(seg_rel + s.file);
+      levels.push_back(s.level);
+      ids.push_back(std::stoll(s.file.substr(0, s.file.find('.'))));
+      append_to(rows, s.rows);
+      append_to(values, s.values);
+    }
+    std::size_t global_array = 0;
+    for (std::size_t t = 0; t < schema_.tables.size(); ++t) {
+      const TableSchema& ts = schema_.tables[t];
+      set_int_attribute(file, "num_" + ts.name, rows_flushed_[t]);
+      std::vector<std::int64_t> nrows;
+      for (const auto& s : segments_) nrows.push_back(s.rows[t]);
+      for (const auto& c : ts.scalars)
+        write_virtual(file, "/" + ts.name + "/" + c.name,
+                      c.type == ColumnType::Float64 ? H5T_NATIVE_DOUBLE : H5T_NATIVE_INT64, files, nrows, c.unit);
+      for (std::size_t a = 0; a < ts.arrays.size(); ++a) {
+        const Column& c = ts.arrays[a];
+        const std::string base = "/" + ts.name + "/" + c.name;
+        std::vector<std::int64_t> nvals;
+        for (const auto& s : segments_) nvals.push_back(s.values[global_array + a]);
+        write_virtual(file, base, c.type == ColumnType::Float64 ? H5T_NATIVE_DOUBLE : H5T_NATIVE_INT64, files, nvals,
+                      c.unit);
+        write_virtual(file, base + "_start", H5T_NATIVE_INT64, files, nrows, "");
+        write_virtual(file, base + "_count", H5T_NATIVE_INT64, files, nrows, "");
+      }
+      global_array += ts.arrays.size();
+    }
+    write_dataset(file, "/_writer/segment", ids, "");
+    write_dataset(file, "/_writer/level", levels, "");
+    write_dataset(file, "/_writer/rows", rows, "", schema_.tables.size());
+    write_dataset(file, "/_writer/values", values, "", std::max<std::size_t>(1, num_arrays()));
+    if (!checkpoint_.empty())
+      write_dataset(file, "/_checkpoint/state", std::vector<std::uint8_t>(checkpoint_.begin(), checkpoint_.end()), "");
+    if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) h5fail("cannot flush " + tmp);
+  }
+  fsync_path(tmp, false);
+  fs::rename(tmp, p);
+  fsync_path(dir, true);
+}
+
+// ---------------------------------------------------------------------------------------
+
+TrajectoryReader::TrajectoryReader(const std::string& path) : path_(path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  if (!fs::exists(path)) throw FormatError(path + ": no such trajectory");
+  file_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (file_ < 0) throw FormatError(path + ": not an HDF5 file (or unreadable)");
+  if (read_string_attribute(file_, "format") != std::string(kFormat)) {
+    H5Fclose(file_);
+    file_ = -1;
+    throw FormatError(path + ": not a cytoquake trajectory (root attribute 'format' is not '" + kFormat + "')");
+  }
+}
+
+TrajectoryReader::~TrajectoryReader() {
+  if (file_ >= 0) H5Fclose(file_);
+}
+
+bool TrajectoryReader::has_table(const std::string& table) const {
+  return H5Lexists(file_, ("/" + table).c_str(), H5P_DEFAULT) > 0;
+}
+
+std::int64_t TrajectoryReader::rows(const std::string& table) const {
+  return read_int_attribute(file_, "num_" + table).value_or(0);
+}
+
+std::vector<double> TrajectoryReader::column(const std::string& table, const std::string& name) const {
+  return read_range<double>(file_, path_, "/" + table + "/" + name, 0, std::nullopt);
+}
+std::vector<std::int64_t> TrajectoryReader::int_column(const std::string& table, const std::string& name) const {
+  return read_range<std::int64_t>(file_, path_, "/" + table + "/" + name, 0, std::nullopt);
+}
+
+namespace {
+std::pair<hsize_t, hsize_t> record_slice(hid_t file, const std::string& path, const std::string& base, std::int64_t i,
+                                         std::int64_t n) {
+  if (i < 0 || i >= n)
+    throw FormatError(path + ": record " + std::to_string(i) + " of " + base + " is out of range [0, " +
+                      std::to_string(n) + ")");
+  const auto s = read_range<std::int64_t>(file, path, base + "_start", static_cast<hsize_t>(i), 1);
+  const auto c = read_range<std::int64_t>(file, path, base + "_count", static_cast<hsize_t>(i), 1);
+  if (s[0] < 0 || c[0] < 0) throw FormatError(path + ": " + base + " has no slice for record " + std::to_string(i));
+  return {static_cast<hsize_t>(s[0]), static_cast<hsize_t>(c[0])};
+}
+}  // namespace
+
+std::vector<double> TrajectoryReader::array(const std::string& table, const std::string& name,
+                                            std::int64_t record) const {
+  const std::string base = "/" + table + "/" + name;
+  const auto [s, c] = record_slice(file_, path_, base, record, rows(table));
+  return read_range<double>(file_, path_, base, s, c);
+}
+std::vector<std::int64_t> TrajectoryReader::int_array(const std::string& table, const std::string& name,
+                                                      std::int64_t record) const {
+  const std::string base = "/" + table + "/" + name;
+  const auto [s, c] = record_slice(file_, path_, base, record, rows(table));
+  return read_range<std::int64_t>(file_, path_, base, s, c);
+}
+
+bool TrajectoryReader::has_attribute(const std::string& name) const { return H5Aexists(file_, name.c_str()) > 0; }
+
+std::string TrajectoryReader::attribute(const std::string& name) const {
+  if (auto v = read_string_attribute(file_, name)) return *v;
+  if (auto v = read_int_attribute(file_, name)) return std::to_string(*v);
+  throw FormatError(path_ + ": missing root attribute '" + name + "'");
+}
+
+std::optional<std::string> TrajectoryReader::checkpoint() const {
+  auto v = read_all<std::uint8_t>(file_, "/_checkpoint/state");
+  if (!v) return std::nullopt;
+  return std::string(v->begin(), v->end());
+}
+
+}  // namespace cytoquake::io

@@ -1,0 +1,148 @@
+#pragma once
+// Crash-safe HDF5 trajectories (layout and guarantees: docs/trajectory-format.md).
+//
+// The file that readers open, RUN.h5, is never written in place. Every flush writes the
+// records since the previous flush to a new segment file RUN.h5.seg/NNNNNNNN.h5 (complete,
+// closed and fsync'd before it is used), then replaces RUN.h5 atomically (temporary file,
+// fsync, rename, fsync of the directory) by a small master whose datasets are HDF5 virtual
+// datasets mapping the segments in order, together with the writer's state and an optional
+// checkpoint blob. A kill -9 at any moment leaves the previous master and every segment it
+// refers to intact, so `h5py.File("RUN.h5", "r")` always opens a complete trajectory that
+// holds every record up to the last flush. A reader never blocks the writer (which never
+// opens a file a reader may hold) and the writer never disturbs an open reader (a rename
+// keeps the old inode alive).
+//
+// Segments are merged as the run goes (kMergeFanIn segments of one level become one of the
+// next level), so a run of F flushes has O(kMergeFanIn log F) segments and rewrites each
+// record O(log F) times. Merged segments are deleted kRetireSeconds after the master that
+// stopped referring to them replaced the previous one, which leaves readers that opened an
+// older master that long to read it.
+//
+// Data are organised in tables: /<table>/<scalar> holds one value per record;
+// /<table>/<array> holds every record's ragged array back to back, with the record's slice
+// at /<table>/<array>_start and /<table>/<array>_count.
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace cytoquake::io {
+
+enum class ColumnType { Float64, Int64 };
+
+struct Column {
+  std::string name;
+  ColumnType type = ColumnType::Float64;
+  std::string unit;  ///< stored as the dataset attribute "unit" (absent for "")
+};
+
+struct TableSchema {
+  std::string name;              ///< group name, e.g. "cycles"
+  std::vector<Column> scalars;   ///< one value per record
+  std::vector<Column> arrays;    ///< one ragged array per record
+};
+
+struct TrajectorySchema {
+  std::vector<TableSchema> tables;
+  const TableSchema& table(const std::string& name) const;
+  std::size_t index(const std::string& name) const;
+};
+
+/// One record of a table: float scalars in `f` and int scalars in `i` (each in schema
+/// order among the scalars of that type); float arrays in `af`, int arrays in `ai`.
+struct Record {
+  std::vector<double> f;
+  std::vector<std::int64_t> i;
+  std::vector<std::vector<double>> af;
+  std::vector<std::vector<std::int64_t>> ai;
+};
+
+inline constexpr std::size_t kMergeFanIn = 8;
+inline constexpr double kRetireSeconds = 120.0;
+
+class TrajectoryWriter {
+ public:
+  /// Creates RUN.h5 (an empty master) and RUN.h5.seg/. Refuses an existing path unless
+  /// `overwrite`. `attributes` become root attributes (string values).
+  TrajectoryWriter(std::string path, TrajectorySchema schema, std::map<std::string, std::string> attributes,
+                   bool overwrite = false);
+  /// Continues the trajectory at `path` as of its last complete flush (after a crash or a
+  /// normal end): the schema must be the one it was written with. Segment files that no
+  /// master refers to (a flush cut short) are removed.
+  static TrajectoryWriter reopen(std::string path, TrajectorySchema schema);
+  ~TrajectoryWriter();
+  TrajectoryWriter(TrajectoryWriter&&) noexcept;
+  TrajectoryWriter(const TrajectoryWriter&) = delete;
+  TrajectoryWriter& operator=(const TrajectoryWriter&) = delete;
+
+  void append(std::size_t table, const Record& r);
+  /// Makes every appended record durable and visible (a new segment and master). With a
+  /// checkpoint, the master stores it (replacing the previous one) in the same atomic step,
+  /// so that the checkpoint and the records always agree. A flush with neither new records
+  /// nor a checkpoint is a no-op.
+  void flush(const std::optional<std::string>& checkpoint = std::nullopt);
+
+  std::int64_t rows_written(std::size_t table) const { return rows_flushed_.at(table); }
+  std::int64_t rows_pending(std::size_t table) const;
+  std::size_t segments() const { return segments_.size(); }
+  const std::map<std::string, std::string>& attributes() const { return attrs_; }
+
+ private:
+  TrajectoryWriter() = default;
+  struct Segment {
+    std::string file;  ///< name inside the segment directory
+    std::int64_t level = 0;
+    std::vector<std::int64_t> rows;    ///< per table
+    std::vector<std::int64_t> values;  ///< per array of every table, in schema order
+  };
+  std::string write_segment(const std::vector<std::vector<Record>>& recs, Segment& seg);
+  void merge_tail();
+  void write_master();
+  void delete_retired(bool all);
+  std::size_t num_arrays() const;
+
+  std::string path_, seg_dir_;
+  TrajectorySchema schema_;
+  std::map<std::string, std::string> attrs_;
+  std::vector<Segment> segments_;
+  std::vector<std::vector<Record>> pending_;
+  std::vector<std::int64_t> rows_flushed_;
+  std::vector<std::int64_t> values_flushed_;  ///< per array
+  std::int64_t next_segment_ = 0;
+  std::string checkpoint_;
+  struct Retired {
+    std::string file;
+    double since;  ///< steady-clock seconds
+  };
+  std::vector<Retired> retired_;
+  bool moved_from_ = false;
+};
+
+/// Reads a trajectory (any file with the documented layout).
+class TrajectoryReader {
+ public:
+  explicit TrajectoryReader(const std::string& path);
+  ~TrajectoryReader();
+  TrajectoryReader(const TrajectoryReader&) = delete;
+  TrajectoryReader& operator=(const TrajectoryReader&) = delete;
+
+  const std::string& path() const { return path_; }
+  bool has_table(const std::string& table) const;
+  /// Records in a table (0 for an absent table).
+  std::int64_t rows(const std::string& table) const;
+  std::vector<double> column(const std::string& table, const std::string& name) const;
+  std::vector<std::int64_t> int_column(const std::string& table, const std::string& name) const;
+  std::vector<double> array(const std::string& table, const std::string& name, std::int64_t record) const;
+  std::vector<std::int64_t> int_array(const std::string& table, const std::string& name, std::int64_t record) const;
+  bool has_attribute(const std::string& name) const;
+  std::string attribute(const std::string& name) const;
+  /// The checkpoint stored by the last flush that had one, or nullopt.
+  std::optional<std::string> checkpoint() const;
+
+ private:
+  std::string path_;
+  long long file_ = -1;  // hid_t
+};
+
+}  // namespace cytoquake::io

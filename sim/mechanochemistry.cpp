@@ -1,0 +1,676 @@
+#include "sim/mechanochemistry.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "sim/tensions.hpp"
+
+namespace cytoquake::sim {
+
+namespace {
+
+constexpr int kMinus = 0, kPlus = 1;
+constexpr std::int64_t kNoSlot = -1;
+
+std::size_t sp(Species s) { return static_cast<std::size_t>(s); }
+
+// Total copies of a species in the box, from its concentration.
+std::int64_t total_copies(double concentration_uM, double copies_per_uM_box) {
+  return std::llround(concentration_uM * copies_per_uM_box);
+}
+
+std::vector<std::int64_t> spread(std::int64_t total, std::size_t n) {
+  std::vector<std::int64_t> v(n, total / static_cast<std::int64_t>(n));
+  for (std::int64_t k = 0; k < total % static_cast<std::int64_t>(n); ++k) ++v[static_cast<std::size_t>(k)];
+  return v;
+}
+
+// Filled below: the initial copies of G-actin, free linkers and free motors.
+std::vector<std::vector<std::int64_t>> initial_copies(const Network& net, const ChemistryParams& chem,
+                                                      const CompartmentGrid& grid) {
+  const double box_volume_factor = copies_per_micromolar(chem.compartment_size) * static_cast<double>(grid.size());
+  const std::int64_t nl = total_copies(chem.linker_concentration, box_volume_factor) -
+                          static_cast<std::int64_t>(net.linkers.size());
+  const std::int64_t nm = total_copies(chem.motor_concentration, box_volume_factor) -
+                          static_cast<std::int64_t>(net.motors.size());
+  if (nl < 0 || nm < 0)
+    throw std::invalid_argument("the network has more bound linkers or motors than their concentrations provide");
+  return {spread(total_copies(chem.actin_concentration, box_volume_factor), grid.size()), spread(nl, grid.size()),
+          spread(nm, grid.size())};
+}
+
+std::vector<double> diffusion_rates(const ChemistryParams& chem) {
+  // D in um^2/s over L_comp^2 in um^2.
+  const double l_um = chem.compartment_size * 1e-3;
+  return {chem.actin_diffusion / (l_um * l_um), chem.linker_diffusion / (l_um * l_um),
+          chem.motor_diffusion / (l_um * l_um)};
+}
+
+Vec3 end_direction(const Filament& f, int end) {
+  const std::size_t n = f.beads.size();
+  const Vec3 d = end == kPlus ? f.beads[n - 1] - f.beads[n - 2] : f.beads[0] - f.beads[1];
+  const double l = norm(d);
+  return l > 0.0 ? (1.0 / l) * d : Vec3{0.0, 0.0, 0.0};
+}
+
+}  // namespace
+
+std::string_view to_string(ReactionKind k) {
+  switch (k) {
+    case ReactionKind::Diffusion: return "diffusion";
+    case ReactionKind::PolymerizationPlus: return "polymerization_plus";
+    case ReactionKind::PolymerizationMinus: return "polymerization_minus";
+    case ReactionKind::DepolymerizationPlus: return "depolymerization_plus";
+    case ReactionKind::DepolymerizationMinus: return "depolymerization_minus";
+    case ReactionKind::LinkerBinding: return "linker_binding";
+    case ReactionKind::LinkerUnbinding: return "linker_unbinding";
+    case ReactionKind::MotorBinding: return "motor_binding";
+    case ReactionKind::MotorUnbinding: return "motor_unbinding";
+    case ReactionKind::MotorWalking: return "motor_walking";
+    case ReactionKind::Count: break;
+  }
+  return "unknown";
+}
+
+std::uint64_t uniform_index(std::mt19937_64& rng, std::uint64_t n) {
+  if (n == 0) throw std::invalid_argument("uniform_index: empty range");
+  // Largest multiple of n that fits, so that every residue is equally likely.
+  const std::uint64_t limit = std::numeric_limits<std::uint64_t>::max() - std::numeric_limits<std::uint64_t>::max() % n;
+  for (;;) {
+    const std::uint64_t v = rng();
+    if (v < limit) return v % n;
+  }
+}
+
+Mechanochemistry::Mechanochemistry(Network& net, const MechanicsParams& mech, const ChemistryParams& chem,
+                                   std::mt19937_64& rng)
+    : Mechanochemistry(net, mech, chem, rng, ChemistryState{}) {}
+
+Mechanochemistry::Mechanochemistry(Network& net, const MechanicsParams& mech, const ChemistryParams& chem,
+                                   std::mt19937_64& rng, const ChemistryState& st)
+    : net_(net),
+      mech_(mech),
+      chem_(chem),
+      rng_(rng),
+      grid_(net.box, chem.compartment_size),
+      diffusion_(grid_, diffusion_rates(chem),
+                 st.copies.empty() ? initial_copies(net, chem, grid_) : st.copies),
+      copies_per_uM_(copies_per_micromolar(chem.compartment_size)),
+      full_cylinder_length_(mech.monomer_length * static_cast<double>(mech.cylinder_monomers)),
+      motor_binding_constant_(0.5 * static_cast<double>(chem.motor_heads_min + chem.motor_heads_max) *
+                              chem.motor_head_binding) {
+  chem_.validate();
+  const bool fresh = st.copies.empty();
+  linker_slots_ = static_cast<std::size_t>(free_total(Species::Linker)) + net_.linkers.size();
+  motor_slots_ = static_cast<std::size_t>(free_total(Species::Motor)) + net_.motors.size();
+  diffusion_reactions_ = diffusion_.num_reactions();
+  end_base_ = diffusion_reactions_;
+  binding_base_ = end_base_ + 4 * net_.filaments.size();
+  linker_slot_base_ = binding_base_ + 2 * grid_.size();
+  motor_slot_base_ = linker_slot_base_ + linker_slots_;
+  num_reactions_ = motor_slot_base_ + 3 * motor_slots_;
+
+  linker_of_slot_.assign(linker_slots_, -1);
+  motor_of_slot_.assign(motor_slots_, -1);
+  linker_slot_rate_.assign(linker_slots_, 0.0);
+  motor_unbind_rate_.assign(motor_slots_, 0.0);
+  motor_walk_rate_.assign(motor_slots_, 0.0);
+  motor_rates_.assign(motor_slots_, MotorRates(chem_, full_cylinder_length_, chem_.motor_heads_min));
+  if (fresh) {
+    linker_tension_.assign(net_.linkers.size(), 0.0);
+    motor_tension_.assign(net_.motors.size(), 0.0);
+    end_load_.assign(2 * net_.filaments.size(), 0.0);
+    for (std::size_t i = 0; i < net_.linkers.size(); ++i) linker_slot_.push_back(static_cast<std::int64_t>(i));
+    for (std::size_t i = 0; i < net_.motors.size(); ++i) motor_slot_.push_back(static_cast<std::int64_t>(i));
+  } else {
+    if (st.linker_tension.size() != net_.linkers.size() || st.motor_tension.size() != net_.motors.size() ||
+        st.linker_slot.size() != net_.linkers.size() || st.motor_slot.size() != net_.motors.size() ||
+        st.end_load.size() != 2 * net_.filaments.size())
+      throw std::invalid_argument("chemistry checkpoint does not match its network");
+    linker_tension_ = st.linker_tension;
+    motor_tension_ = st.motor_tension;
+    linker_slot_ = st.linker_slot;
+    motor_slot_ = st.motor_slot;
+    end_load_ = st.end_load;
+  }
+  for (std::size_t i = 0; i < linker_slot_.size(); ++i) {
+    const auto s = static_cast<std::size_t>(linker_slot_[i]);
+    if (s >= linker_slots_ || linker_of_slot_[s] >= 0) throw std::invalid_argument("chemistry checkpoint: bad linker slot");
+    linker_of_slot_[s] = static_cast<std::int64_t>(i);
+    linker_slot_rate_[s] = linker_unbinding_rate(chem_, linker_tension_[i]);
+  }
+  for (std::size_t i = 0; i < motor_slot_.size(); ++i) {
+    const auto s = static_cast<std::size_t>(motor_slot_[i]);
+    if (s >= motor_slots_ || motor_of_slot_[s] >= 0) throw std::invalid_argument("chemistry checkpoint: bad motor slot");
+    motor_of_slot_[s] = static_cast<std::int64_t>(i);
+    const Motor& m = net_.motors[i];
+    motor_rates_[s] = MotorRates(chem_, full_cylinder_length_, m.heads_total);
+    motor_unbind_rate_[s] = motor_rates_[s].unbinding(chem_, m.heads_total, motor_tension_[i]);
+    motor_walk_rate_[s] = motor_rates_[s].walking(chem_, motor_tension_[i]);
+  }
+  end_comp_.assign(2 * net_.filaments.size(), 0);
+  ends_in_comp_.assign(grid_.size(), {});
+  for (std::size_t f = 0; f < net_.filaments.size(); ++f) {
+    for (int e : {kMinus, kPlus}) {
+      const auto& fil = net_.filaments[f];
+      const std::size_t c = grid_.index_of(e == kPlus ? fil.beads.back() : fil.beads.front());
+      end_comp_[2 * f + e] = static_cast<std::uint32_t>(c);
+      ends_in_comp_[c].push_back(static_cast<std::uint32_t>(end_base_ + 4 * f + (e == kPlus ? 0 : 1)));
+    }
+  }
+  cylinder_shift_.assign(net_.filaments.size(), 0);
+  build_pairs(linker_pairs_, Species::Linker);
+  if (free_total(Species::Motor) > 0) build_pairs(motor_pairs_, Species::Motor);
+}
+
+ReactionKind Mechanochemistry::kind(std::size_t r) const {
+  if (r < end_base_) return ReactionKind::Diffusion;
+  if (r < binding_base_) {
+    switch ((r - end_base_) % 4) {
+      case 0: return ReactionKind::PolymerizationPlus;
+      case 1: return ReactionKind::PolymerizationMinus;
+      case 2: return ReactionKind::DepolymerizationPlus;
+      default: return ReactionKind::DepolymerizationMinus;
+    }
+  }
+  if (r < linker_slot_base_) return (r - binding_base_) % 2 == 0 ? ReactionKind::LinkerBinding : ReactionKind::MotorBinding;
+  if (r < motor_slot_base_) return ReactionKind::LinkerUnbinding;
+  return (r - motor_slot_base_) % 3 == 0 ? ReactionKind::MotorUnbinding : ReactionKind::MotorWalking;
+}
+
+double Mechanochemistry::propensity(std::size_t r) const {
+  if (r < end_base_) return diffusion_.propensity(r);
+  if (r < binding_base_) {
+    const std::size_t f = (r - end_base_) / 4, k = (r - end_base_) % 4;
+    if (k < 2) {
+      const int end = k == 0 ? kPlus : kMinus;
+      const double k0 = end == kPlus ? chem_.polymerization_plus : chem_.polymerization_minus;
+      const auto n = static_cast<double>(copies(Species::Actin, end_comp_[2 * f + end]));
+      return ratchet_rate(k0 / copies_per_uM_ * n, end_load_[2 * f + end], chem_.ratchet_force);
+    }
+    if (!can_depolymerize(net_, f)) return 0.0;
+    return k == 2 ? chem_.depolymerization_plus : chem_.depolymerization_minus;
+  }
+  if (r < linker_slot_base_) {
+    const std::size_t c = (r - binding_base_) / 2;
+    const bool motor = (r - binding_base_) % 2 == 1;
+    const PairSet& ps = motor ? motor_pairs_ : linker_pairs_;
+    if (!ps.built) return 0.0;
+    const double k = motor ? motor_binding_constant_ : chem_.linker_binding;
+    const auto n = static_cast<double>(copies(motor ? Species::Motor : Species::Linker, c));
+    return k / copies_per_uM_ * n * static_cast<double>(ps.comp_valid[c]);
+  }
+  if (r < motor_slot_base_) {
+    const std::size_t s = r - linker_slot_base_;
+    return linker_of_slot_[s] >= 0 ? linker_slot_rate_[s] : 0.0;
+  }
+  const std::size_t q = r - motor_slot_base_, s = q / 3;
+  if (motor_of_slot_[s] < 0) return 0.0;
+  return q % 3 == 0 ? motor_unbind_rate_[s] : motor_walk_rate_[s];
+}
+
+std::span<const std::uint32_t> Mechanochemistry::dependents(std::size_t) const { return deps_; }
+
+// ---------------------------------------------------------------------------------------
+// Dependency bookkeeping. fire() collects every reaction whose propensity it may change;
+// the NRM reads them through dependents() right after.
+
+void Mechanochemistry::note_species_change(Species s, std::size_t comp) {
+  const auto [first, last] = diffusion_.channels_from(sp(s), comp);
+  for (std::size_t q = first; q < last; ++q) deps_.push_back(static_cast<std::uint32_t>(q));
+  if (s == Species::Actin) {
+    deps_.insert(deps_.end(), ends_in_comp_[comp].begin(), ends_in_comp_[comp].end());
+  } else {
+    note_binding_change(s, comp);
+  }
+}
+
+void Mechanochemistry::note_binding_change(Species s, std::size_t comp) {
+  deps_.push_back(static_cast<std::uint32_t>(binding_base_ + 2 * comp + (s == Species::Motor ? 1 : 0)));
+}
+
+void Mechanochemistry::add_slot_dependents(std::size_t first, std::size_t count) {
+  for (std::size_t q = 0; q < count; ++q) deps_.push_back(static_cast<std::uint32_t>(first + q));
+}
+
+void Mechanochemistry::update_end_compartment(std::size_t f, int end) {
+  const auto& fil = net_.filaments[f];
+  const auto c = static_cast<std::uint32_t>(grid_.index_of(end == kPlus ? fil.beads.back() : fil.beads.front()));
+  const std::uint32_t old = end_comp_[2 * f + end];
+  if (c == old) return;
+  const auto r = static_cast<std::uint32_t>(end_base_ + 4 * f + (end == kPlus ? 0 : 1));
+  auto& v = ends_in_comp_[old];
+  v.erase(std::find(v.begin(), v.end(), r));
+  ends_in_comp_[c].push_back(r);
+  end_comp_[2 * f + end] = c;
+}
+
+std::size_t Mechanochemistry::compartment_of_element(const BindingSite& a, const BindingSite& b) const {
+  return grid_.index_of(0.5 * (site_position(net_, a) + site_position(net_, b)));
+}
+
+// ---------------------------------------------------------------------------------------
+// Free binding sites and site pairs.
+
+double Mechanochemistry::site_spacing(Species s) const {
+  const auto n = s == Species::Motor ? chem_.motor_sites_per_cylinder : chem_.linker_sites_per_cylinder;
+  return full_cylinder_length_ / static_cast<double>(n);
+}
+
+BindingSite Mechanochemistry::site_now(const Site& s) const {
+  const std::size_t c = static_cast<std::size_t>(static_cast<std::int64_t>(s.cylinder) + cylinder_shift_[s.filament]);
+  const double l0 = static_cast<double>(net_.filaments[s.filament].cylinder_monomers[c]) * mech_.monomer_length;
+  return {s.filament, c, s.anchor_plus ? 1.0 - s.distance / l0 : s.distance / l0};
+}
+
+void Mechanochemistry::build_pairs(PairSet& ps, Species s) {
+  const double spacing = site_spacing(s);
+  const auto per_cyl = s == Species::Motor ? chem_.motor_sites_per_cylinder : chem_.linker_sites_per_cylinder;
+  const double dmin = s == Species::Motor ? chem_.motor_min_distance : chem_.linker_min_distance;
+  const double dmax = s == Species::Motor ? chem_.motor_max_distance : chem_.linker_max_distance;
+  ps = PairSet{};
+  // Sites held by bound elements of this species, per (filament, cylinder): positions along
+  // the cylinder in nm from bead c.
+  std::vector<std::vector<std::vector<double>>> held(net_.filaments.size());
+  for (std::size_t f = 0; f < net_.filaments.size(); ++f) held[f].resize(net_.filaments[f].num_cylinders());
+  auto hold = [&](const BindingSite& b) {
+    const double l0 = static_cast<double>(net_.filaments[b.filament].cylinder_monomers[b.cylinder]) * mech_.monomer_length;
+    held[b.filament][b.cylinder].push_back(b.position * l0);
+  };
+  if (s == Species::Motor) {
+    for (const auto& m : net_.motors) hold(m.a), hold(m.b);
+  } else {
+    for (const auto& l : net_.linkers) hold(l.a), hold(l.b);
+  }
+  std::vector<Vec3> points;
+  ps.filament_site_start.push_back(0);
+  for (std::size_t f = 0; f < net_.filaments.size(); ++f) {
+    const Filament& fil = net_.filaments[f];
+    const std::size_t nc = fil.num_cylinders();
+    for (std::size_t c = 0; c < nc; ++c) {
+      const double l0 = static_cast<double>(fil.cylinder_monomers[c]) * mech_.monomer_length;
+      // The minus-end cylinder of a longer filament grows at its minus end: its sites are
+      // measured from its plus bead so that they stay put while it grows.
+      const bool anchor_plus = c == 0 && nc > 1;
+      for (std::int64_t k = 0; k < per_cyl; ++k) {
+        const double d = (static_cast<double>(k) + 0.5) * spacing;
+        if (d >= l0) break;
+        const double from_c = anchor_plus ? l0 - d : d;
+        bool taken = false;
+        for (double h : held[f][c]) taken = taken || std::abs(h - from_c) < 0.5 * spacing;
+        if (taken) continue;
+        Site site{static_cast<std::uint32_t>(f), static_cast<std::uint32_t>(c), d, anchor_plus};
+        ps.sites.push_back(site);
+        points.push_back(site_position(net_, {f, c, from_c / l0}));
+      }
+    }
+    ps.filament_site_start.push_back(static_cast<std::uint32_t>(ps.sites.size()));
+  }
+  const std::size_t ns = ps.sites.size();
+  ps.site_valid.assign(ns, true);
+  // Cell list with cells no smaller than the window's upper end.
+  std::array<std::size_t, 3> nc{};
+  for (int a = 0; a < 3; ++a) nc[a] = std::max<std::size_t>(1, static_cast<std::size_t>(net_.box[a] / dmax));
+  auto cell_coord = [&](const Vec3& p, int a) {
+    const double v = p[a] / net_.box[a] * static_cast<double>(nc[a]);
+    return static_cast<std::size_t>(std::clamp(v, 0.0, static_cast<double>(nc[a] - 1)));
+  };
+  const std::size_t ncells = nc[0] * nc[1] * nc[2];
+  std::vector<std::uint32_t> cell_start(ncells + 1, 0), cell_sites(ns), site_cell(ns);
+  for (std::size_t i = 0; i < ns; ++i) {
+    site_cell[i] = static_cast<std::uint32_t>((cell_coord(points[i], 0) * nc[1] + cell_coord(points[i], 1)) * nc[2] +
+                                              cell_coord(points[i], 2));
+    ++cell_start[site_cell[i] + 1];
+  }
+  for (std::size_t c = 0; c < ncells; ++c) cell_start[c + 1] += cell_start[c];
+  {
+    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+    for (std::size_t i = 0; i < ns; ++i) cell_sites[fill[site_cell[i]]++] = static_cast<std::uint32_t>(i);
+  }
+  const double dmin2 = dmin * dmin, dmax2 = dmax * dmax;
+  for (std::size_t i = 0; i < ns; ++i) {
+    const std::size_t cx = cell_coord(points[i], 0), cy = cell_coord(points[i], 1), cz = cell_coord(points[i], 2);
+    for (std::size_t x = cx > 0 ? cx - 1 : 0; x <= std::min(cx + 1, nc[0] - 1); ++x)
+      for (std::size_t y = cy > 0 ? cy - 1 : 0; y <= std::min(cy + 1, nc[1] - 1); ++y)
+        for (std::size_t z = cz > 0 ? cz - 1 : 0; z <= std::min(cz + 1, nc[2] - 1); ++z) {
+          const std::size_t cell = (x * nc[1] + y) * nc[2] + z;
+          for (std::uint32_t q = cell_start[cell]; q < cell_start[cell + 1]; ++q) {
+            const std::uint32_t j = cell_sites[q];
+            if (j <= i || ps.sites[j].filament == ps.sites[i].filament) continue;
+            const Vec3 d = points[j] - points[i];
+            const double r2 = dot(d, d);
+            if (r2 < dmin2 || r2 > dmax2) continue;
+            ps.pairs.push_back({static_cast<std::uint32_t>(i), j});
+          }
+        }
+  }
+  // The cell loops visit pairs in an order fixed by the positions alone: deterministic.
+  const std::size_t np = ps.pairs.size();
+  ps.pair_valid.assign(np, true);
+  ps.pair_comp.resize(np);
+  ps.comp_pairs.assign(grid_.size(), {});
+  ps.comp_valid.assign(grid_.size(), 0);
+  ps.site_pair_start.assign(ns + 1, 0);
+  for (std::size_t p = 0; p < np; ++p) {
+    const auto [i, j] = ps.pairs[p];
+    const auto c = static_cast<std::uint32_t>(grid_.index_of(0.5 * (points[i] + points[j])));
+    ps.pair_comp[p] = c;
+    ps.comp_pairs[c].push_back(static_cast<std::uint32_t>(p));
+    ++ps.comp_valid[c];
+    ++ps.site_pair_start[i + 1];
+    ++ps.site_pair_start[j + 1];
+  }
+  for (std::size_t i = 0; i < ns; ++i) ps.site_pair_start[i + 1] += ps.site_pair_start[i];
+  ps.site_pair_list.resize(2 * np);
+  std::vector<std::uint32_t> fill(ps.site_pair_start.begin(), ps.site_pair_start.end() - 1);
+  for (std::size_t p = 0; p < np; ++p)
+    for (std::uint32_t i : ps.pairs[p]) ps.site_pair_list[fill[i]++] = static_cast<std::uint32_t>(p);
+  ps.built = true;
+}
+
+void Mechanochemistry::invalidate_site(PairSet& ps, Species s, std::uint32_t site) {
+  if (!ps.site_valid[site]) return;
+  ps.site_valid[site] = false;
+  for (std::uint32_t q = ps.site_pair_start[site]; q < ps.site_pair_start[site + 1]; ++q) {
+    const std::uint32_t p = ps.site_pair_list[q];
+    if (!ps.pair_valid[p]) continue;
+    ps.pair_valid[p] = false;
+    --ps.comp_valid[ps.pair_comp[p]];
+    note_binding_change(s, ps.pair_comp[p]);
+  }
+}
+
+// After a (de)polymerisation of filament f: sites whose cylinder or monomer is gone.
+void Mechanochemistry::invalidate_filament_sites(std::uint32_t f) {
+  const Filament& fil = net_.filaments[f];
+  for (auto [ps, s] : {std::pair<PairSet*, Species>{&linker_pairs_, Species::Linker}, {&motor_pairs_, Species::Motor}}) {
+    if (!ps->built) continue;
+    for (std::uint32_t i = ps->filament_site_start[f]; i < ps->filament_site_start[f + 1]; ++i) {
+      if (!ps->site_valid[i]) continue;
+      const Site& site = ps->sites[i];
+      const std::int64_t c = static_cast<std::int64_t>(site.cylinder) + cylinder_shift_[f];
+      const bool gone = c < 0 || c >= static_cast<std::int64_t>(fil.num_cylinders()) ||
+                        site.distance >= static_cast<double>(fil.cylinder_monomers[static_cast<std::size_t>(c)]) *
+                                             mech_.monomer_length;
+      if (gone) invalidate_site(*ps, s, i);
+    }
+  }
+}
+
+// A motor end moved onto b: the free motor site under it is taken.
+void Mechanochemistry::invalidate_sites_near(PairSet& ps, Species s, const BindingSite& b) {
+  if (!ps.built) return;
+  const double half = 0.5 * site_spacing(s);
+  const double l0 = static_cast<double>(net_.filaments[b.filament].cylinder_monomers[b.cylinder]) * mech_.monomer_length;
+  for (std::uint32_t i = ps.filament_site_start[b.filament]; i < ps.filament_site_start[b.filament + 1]; ++i) {
+    if (!ps.site_valid[i]) continue;
+    const Site& site = ps.sites[i];
+    if (static_cast<std::int64_t>(site.cylinder) + cylinder_shift_[b.filament] != static_cast<std::int64_t>(b.cylinder))
+      continue;
+    if (std::abs(site_now(site).position - b.position) * l0 < half) invalidate_site(ps, s, i);
+  }
+}
+
+std::size_t Mechanochemistry::free_pairs(Species s) const {
+  const PairSet& ps = s == Species::Motor ? motor_pairs_ : linker_pairs_;
+  if (!ps.built) return 0;
+  std::int64_t n = 0;
+  for (auto v : ps.comp_valid) n += v;
+  return static_cast<std::size_t>(n);
+}
+
+// ---------------------------------------------------------------------------------------
+// Events.
+
+void Mechanochemistry::fire(std::size_t r) {
+  deps_.clear();
+  if (r < end_base_) {
+    diffusion_.fire(r);
+    const auto d = diffusion_.dependents(r);
+    deps_.assign(d.begin(), d.end());
+    const auto s = static_cast<Species>(diffusion_.channel_species(r));
+    const auto [from, to] = diffusion_.channel_compartments(r);
+    if (s == Species::Actin) {
+      deps_.insert(deps_.end(), ends_in_comp_[from].begin(), ends_in_comp_[from].end());
+      deps_.insert(deps_.end(), ends_in_comp_[to].begin(), ends_in_comp_[to].end());
+    } else {
+      note_binding_change(s, from);
+      note_binding_change(s, to);
+    }
+    ++counts_[static_cast<std::size_t>(ReactionKind::Diffusion)];
+    return;
+  }
+  if (r < binding_base_) {
+    fire_end((r - end_base_) / 4, static_cast<int>((r - end_base_) % 4));
+    return;
+  }
+  if (r < linker_slot_base_) {
+    fire_binding((r - binding_base_) % 2 == 1 ? Species::Motor : Species::Linker, (r - binding_base_) / 2);
+    return;
+  }
+  if (r < motor_slot_base_) {
+    const std::size_t slot = r - linker_slot_base_;
+    const auto i = static_cast<std::size_t>(linker_of_slot_.at(slot));
+    const std::size_t comp = compartment_of_element(net_.linkers[i].a, net_.linkers[i].b);
+    remove_linker(i);
+    diffusion_.add_copies(sp(Species::Linker), comp, 1);
+    note_species_change(Species::Linker, comp);
+    ++counts_[static_cast<std::size_t>(ReactionKind::LinkerUnbinding)];
+    return;
+  }
+  const std::size_t q = r - motor_slot_base_, slot = q / 3;
+  const auto i = static_cast<std::size_t>(motor_of_slot_.at(slot));
+  if (q % 3 == 0) {
+    const std::size_t comp = compartment_of_element(net_.motors[i].a, net_.motors[i].b);
+    remove_motor(i);
+    diffusion_.add_copies(sp(Species::Motor), comp, 1);
+    note_species_change(Species::Motor, comp);
+    add_slot_dependents(motor_slot_base_ + 3 * slot, 3);
+    ++counts_[static_cast<std::size_t>(ReactionKind::MotorUnbinding)];
+    if (!motor_pairs_.built) {
+      // The first free motor of this chemistry step: its binding partners are the free site
+      // pairs of the configuration now (a stopping time, so the method stays exact).
+      build_pairs(motor_pairs_, Species::Motor);
+      for (std::size_t c = 0; c < grid_.size(); ++c) note_binding_change(Species::Motor, c);
+    }
+    return;
+  }
+  const int end = q % 3 == 1 ? 0 : 1;
+  BindingSite target;
+  if (walk_target(net_.motors[i], end, target)) {
+    (end == 0 ? net_.motors[i].a : net_.motors[i].b) = target;
+    invalidate_sites_near(motor_pairs_, Species::Motor, target);
+    ++counts_[static_cast<std::size_t>(ReactionKind::MotorWalking)];
+  }
+}
+
+bool Mechanochemistry::walk_target(const Motor& m, int end, BindingSite& target) const {
+  // One site spacing (d_site) towards the plus end, onto the next cylinder if needed;
+  // blocked at the plus end and by another motor end on the target site.
+  const BindingSite& b = end == 0 ? m.a : m.b;
+  const Filament& fil = net_.filaments[b.filament];
+  const double spacing = site_spacing(Species::Motor);
+  auto rest = [&](std::size_t c) { return static_cast<double>(fil.cylinder_monomers[c]) * mech_.monomer_length; };
+  double x = b.position * rest(b.cylinder) + spacing;
+  std::size_t c = b.cylinder;
+  if (x > rest(c)) {
+    x -= rest(c);
+    ++c;
+    if (c >= fil.num_cylinders() || x > rest(c)) return false;
+  }
+  target = {b.filament, c, x / rest(c)};
+  for (const Motor& o : net_.motors)
+    for (const BindingSite* s : {&o.a, &o.b})
+      if (s != &b && s->filament == target.filament && s->cylinder == c &&
+          std::abs(s->position - target.position) * rest(c) < 0.5 * spacing)
+        return false;
+  return true;
+}
+
+void Mechanochemistry::fire_end(std::size_t f, int k) {
+  const bool poly = k < 2;
+  const int end = (k == 0 || k == 2) ? kPlus : kMinus;
+  const FilamentEnd fe = end == kPlus ? FilamentEnd::Plus : FilamentEnd::Minus;
+  const std::size_t comp = end_comp_[2 * f + end];
+  const std::size_t nc_before = net_.filaments[f].num_cylinders();
+  if (poly) {
+    diffusion_.add_copies(sp(Species::Actin), comp, -1);
+    note_species_change(Species::Actin, comp);
+    polymerize(net_, f, fe, mech_);
+    ++counts_[static_cast<std::size_t>(end == kPlus ? ReactionKind::PolymerizationPlus : ReactionKind::PolymerizationMinus)];
+  } else {
+    UnboundElements u = depolymerize(net_, f, fe, mech_);
+    diffusion_.add_copies(sp(Species::Actin), comp, 1);
+    note_species_change(Species::Actin, comp);
+    // Lost elements go back to the compartment of the end that lost their site.
+    for (auto it = u.linker_indices.rbegin(); it != u.linker_indices.rend(); ++it) {
+      const auto slot = static_cast<std::size_t>(linker_slot_[*it]);
+      remove_linker(*it);
+      deps_.push_back(static_cast<std::uint32_t>(linker_slot_base_ + slot));
+      diffusion_.add_copies(sp(Species::Linker), comp, 1);
+      ++counts_[static_cast<std::size_t>(ReactionKind::LinkerUnbinding)];
+    }
+    for (auto it = u.motor_indices.rbegin(); it != u.motor_indices.rend(); ++it) {
+      const auto slot = static_cast<std::size_t>(motor_slot_[*it]);
+      remove_motor(*it);
+      add_slot_dependents(motor_slot_base_ + 3 * slot, 3);
+      diffusion_.add_copies(sp(Species::Motor), comp, 1);
+      ++counts_[static_cast<std::size_t>(ReactionKind::MotorUnbinding)];
+    }
+    if (!u.linker_indices.empty()) note_species_change(Species::Linker, comp);
+    if (!u.motor_indices.empty()) {
+      note_species_change(Species::Motor, comp);
+      if (!motor_pairs_.built) {
+        build_pairs(motor_pairs_, Species::Motor);
+        for (std::size_t c = 0; c < grid_.size(); ++c) note_binding_change(Species::Motor, c);
+      }
+    }
+    ++counts_[static_cast<std::size_t>(end == kPlus ? ReactionKind::DepolymerizationPlus
+                                                     : ReactionKind::DepolymerizationMinus)];
+  }
+  const std::size_t nc_after = net_.filaments[f].num_cylinders();
+  if (end == kMinus) cylinder_shift_[f] += static_cast<std::int32_t>(nc_after) - static_cast<std::int32_t>(nc_before);
+  invalidate_filament_sites(static_cast<std::uint32_t>(f));
+  update_end_compartment(f, end);
+  for (std::size_t q = 0; q < 4; ++q) deps_.push_back(static_cast<std::uint32_t>(end_base_ + 4 * f + q));
+}
+
+void Mechanochemistry::fire_binding(Species s, std::size_t comp) {
+  PairSet& ps = s == Species::Motor ? motor_pairs_ : linker_pairs_;
+  const auto& candidates = ps.comp_pairs[comp];
+  if (!ps.built || ps.comp_valid[comp] <= 0) throw std::logic_error("binding fired without a free site pair");
+  // Uniform over the valid pairs of the compartment, by rejection.
+  std::uint32_t p = 0;
+  do {
+    p = candidates[uniform_index(rng_, candidates.size())];
+  } while (!ps.pair_valid[p]);
+  const auto [i, j] = ps.pairs[p];
+  const BindingSite a = site_now(ps.sites[i]), b = site_now(ps.sites[j]);
+  const double l0 = norm(site_position(net_, a) - site_position(net_, b));
+  invalidate_site(ps, s, i);
+  invalidate_site(ps, s, j);
+  diffusion_.add_copies(sp(s), comp, -1);
+  note_species_change(s, comp);
+  if (s == Species::Linker) {
+    const auto slot = static_cast<std::size_t>(std::find(linker_of_slot_.begin(), linker_of_slot_.end(), -1) -
+                                               linker_of_slot_.begin());
+    if (slot >= linker_slots_) throw std::logic_error("no free linker slot");
+    net_.linkers.push_back({a, b, l0});
+    linker_tension_.push_back(0.0);
+    linker_slot_.push_back(static_cast<std::int64_t>(slot));
+    linker_of_slot_[slot] = static_cast<std::int64_t>(net_.linkers.size() - 1);
+    linker_slot_rate_[slot] = linker_unbinding_rate(chem_, 0.0);
+    deps_.push_back(static_cast<std::uint32_t>(linker_slot_base_ + slot));
+    ++counts_[static_cast<std::size_t>(ReactionKind::LinkerBinding)];
+    return;
+  }
+  const auto slot = static_cast<std::size_t>(std::find(motor_of_slot_.begin(), motor_of_slot_.end(), -1) -
+                                             motor_of_slot_.begin());
+  if (slot >= motor_slots_) throw std::logic_error("no free motor slot");
+  const auto heads = chem_.motor_heads_min +
+                     static_cast<std::int64_t>(uniform_index(
+                         rng_, static_cast<std::uint64_t>(chem_.motor_heads_max - chem_.motor_heads_min + 1)));
+  motor_rates_[slot] = MotorRates(chem_, full_cylinder_length_, heads);
+  net_.motors.push_back({a, b, l0, heads, motor_rates_[slot].heads_bound(chem_, heads, 0.0)});
+  motor_tension_.push_back(0.0);
+  motor_slot_.push_back(static_cast<std::int64_t>(slot));
+  motor_of_slot_[slot] = static_cast<std::int64_t>(net_.motors.size() - 1);
+  motor_unbind_rate_[slot] = motor_rates_[slot].unbinding(chem_, heads, 0.0);
+  motor_walk_rate_[slot] = motor_rates_[slot].walking(chem_, 0.0);
+  add_slot_dependents(motor_slot_base_ + 3 * slot, 3);
+  ++counts_[static_cast<std::size_t>(ReactionKind::MotorBinding)];
+}
+
+void Mechanochemistry::remove_linker(std::size_t i) {
+  const auto slot = static_cast<std::size_t>(linker_slot_[i]);
+  linker_of_slot_[slot] = -1;
+  net_.linkers.erase(net_.linkers.begin() + static_cast<std::ptrdiff_t>(i));
+  linker_tension_.erase(linker_tension_.begin() + static_cast<std::ptrdiff_t>(i));
+  linker_slot_.erase(linker_slot_.begin() + static_cast<std::ptrdiff_t>(i));
+  for (auto& e : linker_of_slot_)
+    if (e > static_cast<std::int64_t>(i)) --e;
+}
+
+void Mechanochemistry::remove_motor(std::size_t i) {
+  const auto slot = static_cast<std::size_t>(motor_slot_[i]);
+  motor_of_slot_[slot] = -1;
+  net_.motors.erase(net_.motors.begin() + static_cast<std::ptrdiff_t>(i));
+  motor_tension_.erase(motor_tension_.begin() + static_cast<std::ptrdiff_t>(i));
+  motor_slot_.erase(motor_slot_.begin() + static_cast<std::ptrdiff_t>(i));
+  for (auto& e : motor_of_slot_)
+    if (e > static_cast<std::int64_t>(i)) --e;
+}
+
+// ---------------------------------------------------------------------------------------
+
+void Mechanochemistry::update_mechanics(ForceField& ff) {
+  const std::vector<double> x = net_.positions();
+  // Tensions at the minimised configuration, then N_bound(F) of every motor for the next step.
+  for (std::size_t i = 0; i < net_.linkers.size(); ++i) {
+    linker_tension_[i] = linker_tension(net_, net_.linkers[i], mech_);
+    linker_slot_rate_[static_cast<std::size_t>(linker_slot_[i])] = linker_unbinding_rate(chem_, linker_tension_[i]);
+  }
+  for (std::size_t i = 0; i < net_.motors.size(); ++i) {
+    Motor& m = net_.motors[i];
+    const auto slot = static_cast<std::size_t>(motor_slot_[i]);
+    const double t = motor_tension(net_, m, mech_);
+    motor_tension_[i] = t;
+    m.heads_bound = motor_rates_[slot].heads_bound(chem_, m.heads_total, t);
+    motor_unbind_rate_[slot] = motor_rates_[slot].unbinding(chem_, m.heads_total, t);
+    motor_walk_rate_[slot] = motor_rates_[slot].walking(chem_, t);
+  }
+  // Loads on the ends: the forces that resist growth (excluded volume and walls).
+  ff.update(x);
+  std::vector<double> fext(x.size(), 0.0);
+  for (const auto& term : ff.terms())
+    if (term->name() == "excluded_volume" || term->name() == "boundary") term->add_forces(x, fext);
+  const auto offsets = net_.bead_offsets();
+  for (std::size_t f = 0; f < net_.filaments.size(); ++f) {
+    const Filament& fil = net_.filaments[f];
+    for (int e : {kMinus, kPlus}) {
+      const std::size_t bead = offsets[f] + (e == kPlus ? fil.beads.size() - 1 : 0);
+      const Vec3 force{fext[3 * bead], fext[3 * bead + 1], fext[3 * bead + 2]};
+      end_load_[2 * f + e] = std::max(0.0, -dot(force, end_direction(fil, e)));
+      update_end_compartment(f, e);
+    }
+  }
+  std::fill(cylinder_shift_.begin(), cylinder_shift_.end(), 0);
+  build_pairs(linker_pairs_, Species::Linker);
+  if (free_total(Species::Motor) > 0) build_pairs(motor_pairs_, Species::Motor);
+  else motor_pairs_ = PairSet{};
+}
+
+ChemistryState Mechanochemistry::state() const {
+  return {diffusion_.all_copies(), linker_tension_, motor_tension_, end_load_, linker_slot_, motor_slot_};
+}
+
+std::array<std::int64_t, kNumReactionKinds> Mechanochemistry::take_counts() {
+  auto c = counts_;
+  counts_.fill(0);
+  return c;
+}
+
+}  // namespace cytoquake::sim

@@ -1,0 +1,175 @@
+#pragma once
+// The reactions of the mechanochemical model as one ReactionSystem for the Next Reaction
+// Method (docs/model.md, "Chemistry"; docs/simulator-design.md):
+//
+//   diffusion of G-actin, free alpha-actinin and free NMIIA between compartments;
+//   (de)polymerisation at both ends of every filament (Brownian ratchet on polymerisation);
+//   binding of alpha-actinin and of NMIIA to free site pairs in the binding windows, one
+//   reaction per compartment and species whose propensity is k / N_c * n_free(c) * P(c),
+//   P(c) the number of free site pairs whose midpoint lies in compartment c (a sum of
+//   identical pair reactions; the pair that binds is drawn uniformly);
+//   unbinding of every bound linker (slip bond) and motor (catch bond), and walking of each
+//   motor end towards the plus end of its filament.
+//
+// The network is changed event by event. Force-sensitive rates use the tensions and end
+// loads of the last minimisation (`update_mechanics`), which also rebuilds the free site
+// pairs; every first-order rate is therefore constant during one chemistry step.
+#include <array>
+#include <cstdint>
+#include <random>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "sim/chemistry/chemistry_params.hpp"
+#include "sim/chemistry/compartments.hpp"
+#include "sim/chemistry/next_reaction.hpp"
+#include "sim/chemistry/rates.hpp"
+#include "sim/filament_dynamics.hpp"
+#include "sim/force_field.hpp"
+#include "sim/network.hpp"
+#include "sim/params.hpp"
+
+namespace cytoquake::sim {
+
+enum class Species : std::uint8_t { Actin = 0, Linker = 1, Motor = 2 };
+inline constexpr std::size_t kNumSpecies = 3;
+
+enum class ReactionKind : std::uint8_t {
+  Diffusion,
+  PolymerizationPlus,
+  PolymerizationMinus,
+  DepolymerizationPlus,
+  DepolymerizationMinus,
+  LinkerBinding,
+  LinkerUnbinding,
+  MotorBinding,
+  MotorUnbinding,
+  MotorWalking,
+  Count
+};
+inline constexpr std::size_t kNumReactionKinds = static_cast<std::size_t>(ReactionKind::Count);
+/// snake_case names, used as trajectory column names ("n_" + name).
+std::string_view to_string(ReactionKind k);
+
+/// Uniform integer in [0, n) from the raw engine output by rejection: platform-independent
+/// (std::uniform_int_distribution is not specified exactly).
+std::uint64_t uniform_index(std::mt19937_64& rng, std::uint64_t n);
+
+/// The persistent part of the chemistry: what, with the network and the NRM state, makes up
+/// a checkpoint. Everything else is rebuilt from it.
+struct ChemistryState {
+  std::vector<std::vector<std::int64_t>> copies;  ///< [species][compartment]
+  std::vector<double> linker_tension;             ///< pN, per network linker
+  std::vector<double> motor_tension;              ///< pN, per network motor
+  std::vector<double> end_load;                   ///< pN, compressive load, [2 f + (0 minus, 1 plus)]
+  std::vector<std::int64_t> linker_slot;          ///< per network linker: its reaction slot
+  std::vector<std::int64_t> motor_slot;           ///< per network motor
+};
+
+class Mechanochemistry : public ReactionSystem {
+ public:
+  /// The network must outlive this object; it is changed by fire(). Initial copy numbers:
+  /// the total for each species from its concentration over the box volume, spread evenly
+  /// (the first compartments get one more when it does not divide).
+  Mechanochemistry(Network& net, const MechanicsParams& mech, const ChemistryParams& chem, std::mt19937_64& rng);
+  /// Restores a checkpointed state (for the network it was taken with).
+  Mechanochemistry(Network& net, const MechanicsParams& mech, const ChemistryParams& chem, std::mt19937_64& rng,
+                   const ChemistryState& state);
+
+  std::size_t num_reactions() const override { return num_reactions_; }
+  double propensity(std::size_t r) const override;
+  void fire(std::size_t r) override;
+  /// The reactions the last fire() may have changed (the NRM asks right after firing).
+  std::span<const std::uint32_t> dependents(std::size_t r) const override;
+
+  ReactionKind kind(std::size_t r) const;
+
+  /// After a minimisation at the network's current positions: tensions of linkers and
+  /// motors (and the motors' N_bound(F)), compressive loads on the filament ends from the
+  /// excluded-volume and boundary forces, compartments of the ends, and the free site pairs.
+  /// The caller then refreshes every non-diffusion propensity (refresh_range()).
+  void update_mechanics(ForceField& ff);
+  /// Reactions whose propensities update_mechanics() may have changed: [first, last).
+  std::pair<std::size_t, std::size_t> refresh_range() const { return {diffusion_reactions_, num_reactions_}; }
+
+  ChemistryState state() const;
+  /// Events that changed the state, by kind, since the last call (a walking step blocked at
+  /// the plus end or by another motor is not counted; elements lost with their monomer count
+  /// as unbinding).
+  std::array<std::int64_t, kNumReactionKinds> take_counts();
+  std::int64_t copies(Species s, std::size_t c) const { return diffusion_.copies(static_cast<std::size_t>(s), c); }
+  std::int64_t free_total(Species s) const { return diffusion_.total(static_cast<std::size_t>(s)); }
+  const CompartmentGrid& grid() const { return grid_; }
+  std::size_t free_pairs(Species s) const;
+  const std::vector<double>& linker_tensions() const { return linker_tension_; }
+  const std::vector<double>& motor_tensions() const { return motor_tension_; }
+
+ private:
+  struct Site {
+    std::uint32_t filament, cylinder;  ///< cylinder index when the pairs were built
+    double distance;                   ///< nm from the anchor bead, along the cylinder's rest length
+    bool anchor_plus;                  ///< measured from bead cylinder + 1 (the minus-end cylinder)
+  };
+  struct PairSet {
+    std::vector<Site> sites;
+    std::vector<bool> site_valid;
+    std::vector<std::array<std::uint32_t, 2>> pairs;
+    std::vector<std::uint32_t> pair_comp;
+    std::vector<bool> pair_valid;
+    std::vector<std::vector<std::uint32_t>> comp_pairs;  ///< pair indices per compartment
+    std::vector<std::int64_t> comp_valid;                ///< valid pairs per compartment
+    std::vector<std::uint32_t> site_pair_start, site_pair_list;  ///< CSR: pairs of each site
+    std::vector<std::uint32_t> filament_site_start;              ///< CSR: sites of each filament
+    bool built = false;
+  };
+  void build_pairs(PairSet& ps, Species s);
+  void invalidate_site(PairSet& ps, Species s, std::uint32_t site);
+  void invalidate_filament_sites(std::uint32_t f);
+  void invalidate_sites_near(PairSet& ps, Species s, const BindingSite& b);
+  BindingSite site_now(const Site& s) const;
+  double site_spacing(Species s) const;
+  void note_binding_change(Species s, std::size_t comp);
+  void note_species_change(Species s, std::size_t comp);
+  void add_slot_dependents(std::size_t slot_reaction_first, std::size_t count);
+  void update_end_compartment(std::size_t f, int end);
+  std::size_t compartment_of_element(const BindingSite& a, const BindingSite& b) const;
+  void remove_linker(std::size_t i);
+  void remove_motor(std::size_t i);
+  bool walk_target(const Motor& m, int end, BindingSite& target) const;
+  void fire_end(std::size_t f, int k);
+  void fire_binding(Species s, std::size_t comp);
+
+  Network& net_;
+  MechanicsParams mech_;
+  ChemistryParams chem_;
+  std::mt19937_64& rng_;
+  CompartmentGrid grid_;
+  DiffusionSystem diffusion_;
+  double copies_per_uM_;
+  double full_cylinder_length_;
+  double motor_binding_constant_;  ///< uM^-1 s^-1: E[N_total] k_head,bind
+
+  std::size_t diffusion_reactions_ = 0, end_base_ = 0, binding_base_ = 0, linker_slot_base_ = 0,
+              motor_slot_base_ = 0, num_reactions_ = 0;
+  std::size_t linker_slots_ = 0, motor_slots_ = 0;
+
+  // Per network element (parallel to net_.linkers / net_.motors).
+  std::vector<double> linker_tension_, motor_tension_;
+  std::vector<std::int64_t> linker_slot_, motor_slot_;
+  // Per slot: the element index it holds, or -1.
+  std::vector<std::int64_t> linker_of_slot_, motor_of_slot_;
+  std::vector<MotorRates> motor_rates_;  ///< per motor slot
+  std::vector<double> linker_slot_rate_, motor_unbind_rate_, motor_walk_rate_;  ///< per slot, 1/s
+
+  std::vector<double> end_load_;             ///< [2 f + end]
+  std::vector<std::uint32_t> end_comp_;      ///< [2 f + end]
+  std::vector<std::vector<std::uint32_t>> ends_in_comp_;  ///< poly reactions per compartment
+  std::vector<std::int32_t> cylinder_shift_;  ///< per filament: minus-end cylinders added since the pairs were built
+
+  PairSet linker_pairs_, motor_pairs_;
+  std::array<std::int64_t, kNumReactionKinds> counts_{};
+  mutable std::vector<std::uint32_t> deps_;
+};
+
+}  // namespace cytoquake::sim

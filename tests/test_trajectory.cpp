@@ -1,0 +1,169 @@
+// Trajectory files: round trip over several flushes and segment merges, the empty
+// trajectory, checkpoints, reopening, and the errors of writer and reader.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "io/format_error.hpp"
+#include "io/trajectory.hpp"
+
+using namespace cytoquake::io;
+namespace fs = std::filesystem;
+
+namespace {
+
+TrajectorySchema schema() {
+  TableSchema cycles{"cycles",
+                     {{"t", ColumnType::Float64, "s"}, {"U", ColumnType::Float64, "pN nm"}, {"beads", ColumnType::Int64, ""}},
+                     {}};
+  TableSchema snaps{"snapshots",
+                    {{"cycle", ColumnType::Int64, ""}},
+                    {{"positions", ColumnType::Float64, "nm"}, {"bead_ids", ColumnType::Int64, ""}}};
+  return {{cycles, snaps}};
+}
+
+std::string temp_dir() {
+  const auto d = fs::temp_directory_path() / ("cq_traj_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d.string();
+}
+
+Record cycle_record(int c) { return {{0.05 * c, std::sin(c) * 1e3}, {500 + c}, {}, {}}; }
+
+Record snapshot_record(int c) {
+  std::vector<double> pos(3 * (10 + c / 40));
+  for (std::size_t k = 0; k < pos.size(); ++k) pos[k] = c + 0.001 * static_cast<double>(k);
+  std::vector<std::int64_t> ids(pos.size() / 3);
+  for (std::size_t k = 0; k < ids.size(); ++k) ids[k] = 1000 * c + static_cast<std::int64_t>(k);
+  return {{}, {c}, {pos}, {ids}};
+}
+
+// Writes cycles [from, to) with a snapshot every 40 cycles and a flush every `flush_every`.
+void write_cycles(TrajectoryWriter& w, int from, int to, int flush_every) {
+  for (int c = from; c < to; ++c) {
+    w.append(0, cycle_record(c));
+    if (c % 40 == 0) w.append(1, snapshot_record(c));
+    if (c % flush_every == flush_every - 1) w.flush("checkpoint after cycle " + std::to_string(c));
+  }
+}
+
+void expect_cycles(const TrajectoryReader& r, int n) {
+  ASSERT_EQ(r.rows("cycles"), n);
+  const auto t = r.column("cycles", "t"), U = r.column("cycles", "U");
+  const auto beads = r.int_column("cycles", "beads");
+  ASSERT_EQ(t.size(), static_cast<std::size_t>(n));
+  for (int c = 0; c < n; ++c) {
+    ASSERT_EQ(t[c], 0.05 * c);
+    ASSERT_EQ(U[c], std::sin(c) * 1e3);
+    ASSERT_EQ(beads[c], 500 + c);
+  }
+  const int ns = (n + 39) / 40;
+  ASSERT_EQ(r.rows("snapshots"), ns);
+  for (int s = 0; s < ns; ++s) {
+    const Record want = snapshot_record(40 * s);
+    ASSERT_EQ(r.int_column("snapshots", "cycle")[s], 40 * s);
+    ASSERT_EQ(r.array("snapshots", "positions", s), want.af[0]);
+    ASSERT_EQ(r.int_array("snapshots", "bead_ids", s), want.ai[0]);
+  }
+}
+
+}  // namespace
+
+TEST(Trajectory, RoundTripOverSeveralFlushes) {
+  const std::string dir = temp_dir(), path = dir + "/run.h5";
+  {
+    TrajectoryWriter w(path, schema(), {{"condition", "C33"}, {"seed", "7"}});
+    write_cycles(w, 0, 250, 60);
+  }  // the destructor flushes the rest
+  TrajectoryReader r(path);
+  expect_cycles(r, 250);
+  EXPECT_EQ(r.attribute("condition"), "C33");
+  EXPECT_EQ(r.attribute("format"), "cytoquake-trajectory");
+  EXPECT_EQ(r.checkpoint().value(), "checkpoint after cycle 239");
+  EXPECT_THROW(r.array("snapshots", "positions", 7), FormatError);
+  EXPECT_THROW(r.column("cycles", "nope"), FormatError);
+  EXPECT_THROW(r.attribute("nope"), FormatError);
+  fs::remove_all(dir);
+}
+
+TEST(Trajectory, MergesSegmentsAndKeepsEveryRecord) {
+  const std::string dir = temp_dir(), path = dir + "/run.h5";
+  TrajectoryWriter w(path, schema(), {});
+  write_cycles(w, 0, 2000, 3);  // 666 flushes
+  w.flush();
+  // Level sizes in base kMergeFanIn: at most kMergeFanIn - 1 segments per level.
+  EXPECT_LE(w.segments(), 4 * (kMergeFanIn - 1));
+  TrajectoryReader r(path);
+  expect_cycles(r, 2000);
+  fs::remove_all(dir);
+}
+
+TEST(Trajectory, ReopenContinuesFromTheLastFlush) {
+  const std::string dir = temp_dir(), path = dir + "/run.h5";
+  // A child process writes 100 cycles in flushes of 10, appends 5 more without flushing and
+  // dies without running any destructor, as after a kill.
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    TrajectoryWriter w(path, schema(), {{"seed", "3"}});
+    write_cycles(w, 0, 105, 10);
+    ::_exit(0);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  {
+    TrajectoryReader r(path);
+    expect_cycles(r, 100);
+    EXPECT_EQ(r.checkpoint().value(), "checkpoint after cycle 99");
+  }
+  {
+    TrajectoryWriter w = TrajectoryWriter::reopen(path, schema());
+    EXPECT_EQ(w.rows_written(0), 100);
+    EXPECT_EQ(w.attributes().at("seed"), "3");
+    write_cycles(w, 100, 300, 10);
+  }
+  TrajectoryReader r(path);
+  expect_cycles(r, 300);
+  EXPECT_EQ(r.attribute("seed"), "3");
+  fs::remove_all(dir);
+}
+
+TEST(Trajectory, EmptyTrajectoryIsReadable) {
+  const std::string dir = temp_dir(), path = dir + "/empty.h5";
+  TrajectoryWriter w(path, schema(), {});
+  TrajectoryReader r(path);  // readable while the writer is open
+  EXPECT_EQ(r.rows("cycles"), 0);
+  EXPECT_TRUE(r.column("cycles", "t").empty());
+  EXPECT_FALSE(r.checkpoint().has_value());
+  fs::remove_all(dir);
+}
+
+TEST(Trajectory, RefusesToOverwriteAndRejectsBadFiles) {
+  const std::string dir = temp_dir(), path = dir + "/run.h5";
+  { TrajectoryWriter w(path, schema(), {}); }
+  EXPECT_THROW(TrajectoryWriter(path, schema(), {}), std::runtime_error);
+  EXPECT_NO_THROW(TrajectoryWriter(path, schema(), {}, true));
+  EXPECT_THROW(TrajectoryReader(dir + "/missing.h5"), FormatError);
+  {
+    std::FILE* f = std::fopen((dir + "/junk.h5").c_str(), "w");
+    std::fputs("not hdf5", f);
+    std::fclose(f);
+  }
+  EXPECT_THROW(TrajectoryReader(dir + "/junk.h5"), FormatError);
+  EXPECT_THROW(TrajectoryWriter::reopen(dir + "/junk.h5", schema()), FormatError);
+  EXPECT_THROW(TrajectoryWriter(dir + "/no/such/dir/run.h5", schema(), {}), std::runtime_error);
+  EXPECT_THROW(TrajectoryWriter(dir + "/y.h5", schema(), {{"format", "x"}}), std::invalid_argument);
+  TrajectoryWriter w(dir + "/x.h5", schema(), {});
+  EXPECT_THROW(w.append(0, {{1.0}, {}, {}, {}}), std::invalid_argument);
+  // A schema with another table layout cannot continue the file.
+  TrajectorySchema other = schema();
+  other.tables.push_back({"stability", {{"n", ColumnType::Int64, ""}}, {}});
+  { TrajectoryWriter v(dir + "/z.h5", schema(), {}); write_cycles(v, 0, 10, 5); }
+  EXPECT_THROW(TrajectoryWriter::reopen(dir + "/z.h5", other), FormatError);
+  fs::remove_all(dir);
+}
