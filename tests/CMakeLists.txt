@@ -48,3 +48,8 @@ find_program(DEBIAN_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 add_test(NAME trajectory_crash COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/trajectory_crash_test.py
          $<TARGET_FILE:trajectory_crash_driver>)
 set_tests_properties(trajectory_crash PROPERTIES TIMEOUT 300)
+cytoquake_test(test_mechanochemistry cytoquake_sim)
+cytoquake_test(test_simulation cytoquake_sim cytoquake_io)
+add_test(NAME simulate COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/simulate_test.py
+         $<TARGET_FILE:cytoquake> ${PROJECT_SOURCE_DIR}/data)
+set_tests_properties(simulate PROPERTIES TIMEOUT 600)

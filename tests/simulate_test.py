@@ -1,0 +1,195 @@
+#!/usr/bin/env python3
+"""`cytoquake simulate` end to end, read with h5py as users read it: the trajectory layout,
+bad input before any output, no overwrite without --force, kill -9 of a real run at random
+moments (the file opens with no repair, holds every flushed cycle, and --resume reproduces an
+uninterrupted run cycle for cycle), readers during a run, export and modes on the trajectory,
+and streaming stability results equal to the offline analysis of the same snapshots."""
+import json
+import os
+import random
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+
+import h5py
+import numpy as np
+
+BIN = sys.argv[1]
+DATA = sys.argv[2]
+C33 = os.path.join(DATA, "conditions", "C33.toml")
+WALL_COLUMNS = {"wall_seconds", "chemistry_seconds", "minimization_seconds", "bookkeeping_seconds",
+                "hessian_seconds", "eigen_seconds"}
+
+
+def run(*args, check=True):
+    p = subprocess.run([BIN, *args], capture_output=True, text=True)
+    if check and p.returncode != 0:
+        raise AssertionError(f"{args} failed ({p.returncode}): {p.stderr}")
+    return p
+
+
+def assert_same_tables(test, a_path, b_path, tables=("cycles", "snapshots")):
+    with h5py.File(a_path, "r") as a, h5py.File(b_path, "r") as b:
+        for t in tables:
+            test.assertEqual(int(a.attrs["num_" + t]), int(b.attrs["num_" + t]), t)
+            for k in a[t]:
+                if k in WALL_COLUMNS:
+                    continue
+                np.testing.assert_array_equal(a[t][k][:], b[t][k][:], err_msg=f"{t}/{k}")
+
+
+class Simulate(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.d = cls.tmp.name
+        # The reference: 1.5 s of C33, uninterrupted.
+        cls.ref = os.path.join(cls.d, "ref.h5")
+        run("simulate", C33, "--out", cls.ref, "--duration", "1.5", "--snapshot-every", "3", "--seed", "4",
+            "--quiet")
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def test_layout(self):
+        with h5py.File(self.ref, "r") as f:
+            self.assertEqual(f.attrs["format"].decode() if isinstance(f.attrs["format"], bytes) else f.attrs["format"],
+                             "cytoquake-trajectory")
+            n = int(f.attrs["num_cycles"])
+            self.assertEqual(n, 30)
+            np.testing.assert_allclose(f["/cycles/t"][:], 0.05 * np.arange(1, n + 1), rtol=0, atol=1e-12)
+            self.assertEqual(len(f["/cycles/U"]), n)
+            self.assertEqual(f["/cycles/t"].attrs["unit"].decode(), "s")
+            self.assertEqual(int(f.attrs["num_snapshots"]), 10)
+            np.testing.assert_array_equal(f["/snapshots/cycle"][:], np.arange(0, 30, 3))
+            # A snapshot's arrays are consistent with each other.
+            i = 9
+            s, c = f["/snapshots/bead_positions_start"][i], f["/snapshots/bead_positions_count"][i]
+            nb = f["/snapshots/filament_beads"][f["/snapshots/filament_beads_start"][i]:][
+                 :f["/snapshots/filament_beads_count"][i]].sum()
+            self.assertEqual(c, 3 * nb)
+            self.assertEqual(f["/snapshots/bead_ids_count"][i], nb)
+            self.assertIn("config_toml", f.attrs)
+            self.assertEqual(f.attrs["seed"].decode(), "4")
+            # Energies are finite and the per-term columns add up.
+            terms = sum(f["/cycles/" + k][:] for k in f["cycles"] if k.startswith("U_"))
+            np.testing.assert_allclose(terms, f["/cycles/U"][:], rtol=1e-12, atol=1e-9)
+
+    def test_same_seed_same_trajectory(self):
+        again = os.path.join(self.d, "again.h5")
+        run("simulate", C33, "--out", again, "--duration", "1.5", "--snapshot-every", "3", "--seed", "4", "--quiet")
+        assert_same_tables(self, self.ref, again)
+
+    def test_bad_input_fails_before_any_output(self):
+        bad = os.path.join(self.d, "bad.toml")
+        with open(bad, "w") as fh:
+            fh.write("[run]\nbox_size = 1200.0\n")
+        out = os.path.join(self.d, "never.h5")
+        p = run("simulate", bad, "--out", out, check=False)
+        self.assertEqual(p.returncode, 1)
+        self.assertIn("bad.toml", p.stderr)
+        self.assertIn("box_size", p.stderr)
+        self.assertFalse(os.path.exists(out))
+        with open(bad, "w") as fh:
+            fh.write("[chemistry]\nlinker_binding = -1.0\n")
+        p = run("simulate", bad, "--out", out, check=False)
+        self.assertEqual(p.returncode, 1)
+        self.assertIn("linker_binding", p.stderr)
+        self.assertFalse(os.path.exists(out))
+        p = run("simulate", C33, "--out", out, "--stability", "every=0", check=False)
+        self.assertNotEqual(p.returncode, 0)
+        self.assertFalse(os.path.exists(out))
+
+    def test_never_overwrites_without_force(self):
+        before = os.stat(self.ref)
+        p = run("simulate", C33, "--out", self.ref, "--duration", "0.1", check=False)
+        self.assertEqual(p.returncode, 1)
+        self.assertIn("--force", p.stderr)
+        after = os.stat(self.ref)
+        self.assertEqual((before.st_size, before.st_mtime_ns), (after.st_size, after.st_mtime_ns))
+
+    def test_kill_minus_nine_then_resume(self):
+        rng = random.Random(2026)
+        for trial in range(2):
+            path = os.path.join(self.d, f"killed{trial}.h5")
+            p = subprocess.Popen([BIN, "simulate", C33, "--out", path, "--duration", "1.5", "--snapshot-every", "3",
+                                  "--seed", "4", "--flush-interval", "0.05", "--quiet"],
+                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            while not os.path.exists(path):
+                time.sleep(0.01)
+            time.sleep(rng.uniform(0.3, 1.5))
+            p.send_signal(signal.SIGKILL)
+            p.wait()
+            with h5py.File(path, "r") as f:  # no repair step
+                n = int(f.attrs["num_cycles"])
+                np.testing.assert_allclose(f["/cycles/t"][:], 0.05 * np.arange(1, n + 1), atol=1e-12)
+                self.assertFalse(np.isnan(f["/cycles/U"][:]).any())
+            r = run("simulate", "--resume", path, "--quiet")
+            self.assertIn("finished", r.stdout)
+            assert_same_tables(self, self.ref, path)
+
+    def test_readers_while_the_run_writes(self):
+        path = os.path.join(self.d, "live.h5")
+        p = subprocess.Popen([BIN, "simulate", C33, "--out", path, "--duration", "1.0", "--flush-interval", "0.05",
+                              "--quiet"], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        seen = 0
+        while p.poll() is None:
+            if os.path.exists(path):
+                with h5py.File(path, "r") as f:
+                    n = int(f.attrs["num_cycles"])
+                    self.assertEqual(len(f["/cycles/t"][:]), n)
+                    seen = max(seen, n)
+            time.sleep(0.02)
+        self.assertEqual(p.returncode, 0, p.stderr.read())
+        self.assertGreater(seen, 0)
+
+    def test_export_and_modes_on_the_trajectory(self):
+        js = os.path.join(self.d, "snap.json")
+        run("export", self.ref, "--snapshot", "9", "--format", "json", "--out", js)
+        e = json.loads(run("energy", js, "--json").stdout)
+        with h5py.File(self.ref, "r") as f:
+            u9 = f["/snapshots/U"][9]
+        self.assertAlmostEqual(e["total_pN_nm"], u9, delta=1e-9 * abs(u9))
+        vtk = os.path.join(self.d, "series.vtk")
+        out = run("export", self.ref, "--snapshot", "0:3", "--format", "vtk", "--out", vtk).stdout
+        self.assertIn("3 frames", out)
+        for i in range(3):
+            self.assertTrue(os.path.exists(os.path.join(self.d, f"series_{i:04d}.vtk")))
+        m = json.loads(run("modes", self.ref, "--snapshot", "2", "--json").stdout)
+        self.assertEqual(len(m["eigenvalues"]), m["dofs"])
+        p = run("modes", self.ref, "--snapshot", "10", check=False)
+        self.assertEqual(p.returncode, 1)
+        self.assertIn("out of range", p.stderr)
+        p = run("modes", self.ref, "--config", C33, check=False)
+        self.assertEqual(p.returncode, 1)
+        self.assertIn("--config", p.stderr)
+
+    def test_streaming_equals_offline(self):
+        path = os.path.join(self.d, "stream.h5")
+        run("simulate", C33, "--out", path, "--duration", "0.3", "--snapshot-every", "1", "--stability", "every=2",
+            "--quiet")
+        off = os.path.join(self.d, "offline.h5")
+        run("modes", path, "--snapshot", "all", "--out", off)
+        with h5py.File(path, "r") as a, h5py.File(off, "r") as b:
+            sa, sb = a["stability"], b["stability"]
+            self.assertEqual(list(sa["cycle"][:]), [0, 2, 4])
+            where = {c: j for j, c in enumerate(sb["cycle"][:])}
+            for i, c in enumerate(sa["cycle"][:]):
+                j = where[c]
+                for arr in ("eigenvalues", "ipr", "residuals"):
+                    x = sa[arr][sa[arr + "_start"][i]:][:sa[arr + "_count"][i]]
+                    y = sb[arr][sb[arr + "_start"][j]:][:sb[arr + "_count"][j]]
+                    np.testing.assert_array_equal(x, y)
+                for k in sa:
+                    if k in WALL_COLUMNS or k.endswith(("_start", "_count")) or k in ("eigenvalues", "ipr", "residuals"):
+                        continue
+                    np.testing.assert_array_equal(sa[k][i], sb[k][j], err_msg=k)
+                self.assertEqual(sa["has_projection"][i], 1)
+
+
+if __name__ == "__main__":
+    unittest.main(argv=[sys.argv[0], "-v"])

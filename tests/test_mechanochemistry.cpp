@@ -1,0 +1,209 @@
+// The mechanochemical reactions: binding windows and site occupancy, conservation of every
+// species, the slip-bond unbinding law (statistically), motor walking steps, and determinism.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <random>
+
+#include "sim/chemistry/next_reaction.hpp"
+#include "sim/force_field.hpp"
+#include "sim/mechanochemistry.hpp"
+#include "sim/network_builder.hpp"
+
+using namespace cytoquake::sim;
+
+namespace {
+
+constexpr double kFull = 54.0;  // nm, full cylinder at the default monomer length
+
+// A straight filament of `cylinders` full cylinders from `start` along +x.
+Filament straight(Vec3 start, std::size_t cylinders) {
+  Filament f;
+  for (std::size_t b = 0; b <= cylinders; ++b) f.beads.push_back(start + Vec3{kFull * static_cast<double>(b), 0.0, 0.0});
+  f.cylinder_monomers.assign(cylinders, 20);
+  return f;
+}
+
+// Two parallel filaments 35 nm apart (inside the linker window) in a 1 um box.
+Network parallel_pair(double separation = 35.0) {
+  Network n;
+  n.box = {1000.0, 1000.0, 1000.0};
+  n.filaments.push_back(straight({300.0, 500.0, 500.0}, 3));
+  n.filaments.push_back(straight({300.0, 500.0 + separation, 500.0}, 3));
+  n.assign_bead_ids();
+  return n;
+}
+
+// Chemistry with only linkers (no actin turnover, no motors).
+ChemistryParams linkers_only(double concentration) {
+  ChemistryParams c;
+  c.actin_concentration = 0.0;
+  c.depolymerization_plus = 0.0;
+  c.depolymerization_minus = 0.0;
+  c.motor_concentration = 0.0;
+  c.linker_concentration = concentration;
+  return c;
+}
+
+void run_for(Mechanochemistry& chem, std::mt19937_64& rng, double t_end) {
+  NextReactionMethod nrm(chem, rng, 0.0);
+  nrm.run_until(t_end);
+}
+
+std::int64_t polymer_monomers(const Network& n) {
+  std::int64_t m = 0;
+  for (const auto& f : n.filaments)
+    for (auto k : f.cylinder_monomers) m += k;
+  return m;
+}
+
+}  // namespace
+
+TEST(Mechanochemistry, LinkersBindOnlyInTheWindowAndOnePerSite) {
+  MechanicsParams mech;
+  Network net = parallel_pair();
+  ChemistryParams chem = linkers_only(5.0);
+  chem.linker_unbinding = 0.0;  // bindings are permanent: the pairs saturate
+  std::mt19937_64 rng(11);
+  Mechanochemistry mc(net, mech, chem, rng);
+  const std::size_t pairs0 = mc.free_pairs(Species::Linker);
+  EXPECT_GT(pairs0, 0u);
+  run_for(mc, rng, 20.0);
+  ASSERT_GT(net.linkers.size(), 0u);
+  // 12 linker sites per filament: at most 12 linkers, each site used once.
+  EXPECT_LE(net.linkers.size(), 12u);
+  EXPECT_EQ(mc.free_pairs(Species::Linker), 0u);
+  std::map<std::pair<std::size_t, std::size_t>, std::vector<double>> used;
+  for (const auto& l : net.linkers) {
+    EXPECT_NE(l.a.filament, l.b.filament);
+    EXPECT_GE(l.rest_length, chem.linker_min_distance);
+    EXPECT_LE(l.rest_length, chem.linker_max_distance);
+    for (const auto* s : {&l.a, &l.b}) {
+      for (double p : used[{s->filament, s->cylinder}]) EXPECT_GT(std::abs(p - s->position) * kFull, 1.0);
+      used[{s->filament, s->cylinder}].push_back(s->position);
+      // Sites sit at (k + 1/2) of the spacing of 4 per cylinder.
+      const double k = s->position * 4.0 - 0.5;
+      EXPECT_NEAR(k, std::round(k), 1e-9);
+    }
+  }
+  EXPECT_EQ(mc.free_total(Species::Linker) + static_cast<std::int64_t>(net.linkers.size()),
+            std::llround(5.0 * copies_per_micromolar(500.0) * 8));
+}
+
+TEST(Mechanochemistry, NoBindingOutsideTheWindow) {
+  MechanicsParams mech;
+  Network net = parallel_pair(60.0);  // farther apart than 40 nm everywhere
+  std::mt19937_64 rng(3);
+  Mechanochemistry mc(net, mech, linkers_only(5.0), rng);
+  EXPECT_EQ(mc.free_pairs(Species::Linker), 0u);
+  run_for(mc, rng, 10.0);
+  EXPECT_TRUE(net.linkers.empty());
+}
+
+TEST(Mechanochemistry, SlipBondUnbindingFollowsItsRate) {
+  // 12 bound linkers at zero tension, no rebinding: each survives to t with e^{-k0 t}.
+  MechanicsParams mech;
+  ChemistryParams chem = linkers_only(1.0);
+  chem.linker_binding = 0.0;
+  chem.linker_unbinding = 0.3;
+  const double t = 2.0;
+  std::int64_t survivors = 0, total = 0;
+  for (std::uint64_t seed = 0; seed < 200; ++seed) {
+    Network net = parallel_pair();
+    for (int k = 0; k < 12; ++k)
+      net.linkers.push_back({{0, static_cast<std::size_t>(k / 4), (k % 4 + 0.5) / 4.0},
+                             {1, static_cast<std::size_t>(k / 4), (k % 4 + 0.5) / 4.0},
+                             35.0});
+    std::mt19937_64 rng(seed);
+    Mechanochemistry mc(net, mech, chem, rng);
+    run_for(mc, rng, t);
+    survivors += static_cast<std::int64_t>(net.linkers.size());
+    total += 12;
+  }
+  const double p = std::exp(-chem.linker_unbinding * t);
+  const double mean = p * static_cast<double>(total), sd = std::sqrt(static_cast<double>(total) * p * (1 - p));
+  EXPECT_NEAR(static_cast<double>(survivors), mean, 4.0 * sd);
+}
+
+TEST(Mechanochemistry, EverySpeciesIsConservedAndDeterministic) {
+  MechanicsParams mech;
+  ChemistryParams chem;  // C33 defaults: actin, linkers and motors
+  auto run = [&](std::uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    RandomNetworkSpec spec;
+    spec.cylinders_per_filament = 1;
+    spec.linkers = 0;
+    spec.motors = 0;
+    Network net = random_network(spec, mech, rng);
+    Mechanochemistry mc(net, mech, chem, rng);
+    const std::int64_t actin0 = mc.free_total(Species::Actin) + polymer_monomers(net);
+    const std::int64_t linkers0 = mc.free_total(Species::Linker), motors0 = mc.free_total(Species::Motor);
+    NextReactionMethod nrm(mc, rng, 0.0);
+    for (int cycle = 0; cycle < 4; ++cycle) {
+      nrm.run_until(0.05 * (cycle + 1));
+      ForceField ff(net, mech);
+      mc.update_mechanics(ff);
+      const auto [a, b] = mc.refresh_range();
+      for (std::size_t r = a; r < b; ++r) nrm.refresh(r);
+      EXPECT_EQ(mc.free_total(Species::Actin) + polymer_monomers(net), actin0);
+      EXPECT_EQ(mc.free_total(Species::Linker) + static_cast<std::int64_t>(net.linkers.size()), linkers0);
+      EXPECT_EQ(mc.free_total(Species::Motor) + static_cast<std::int64_t>(net.motors.size()), motors0);
+      net.validate(mech);
+    }
+    for (const auto& m : net.motors) {
+      EXPECT_GE(m.heads_total, chem.motor_heads_min);
+      EXPECT_LE(m.heads_total, chem.motor_heads_max);
+      EXPECT_GE(m.rest_length, chem.motor_min_distance - 2 * mech.monomer_length);
+      EXPECT_LE(m.rest_length, chem.motor_max_distance + 2 * mech.monomer_length);
+    }
+    return net;
+  };
+  const Network a = run(5), b = run(5), c = run(6);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+  EXPECT_GT(polymer_monomers(a), 50 * 20);  // it polymerised
+}
+
+TEST(Mechanochemistry, MotorsWalkOneSiteTowardsThePlusEnd) {
+  MechanicsParams mech;
+  ChemistryParams chem;
+  chem.actin_concentration = 0.0;
+  chem.depolymerization_plus = chem.depolymerization_minus = 0.0;
+  chem.linker_concentration = 0.0;
+  chem.motor_concentration = 0.002;  // one minifilament in the box
+  chem.motor_min_distance = 30.0;    // a window that fits the pair of filaments
+  chem.motor_max_distance = 40.0;
+  Network net = parallel_pair();
+  std::mt19937_64 rng(21);
+  Mechanochemistry mc(net, mech, chem, rng);
+  ASSERT_EQ(mc.free_total(Species::Motor), 1);
+  NextReactionMethod nrm(mc, rng, 0.0);
+  const double spacing = kFull / static_cast<double>(chem.motor_sites_per_cylinder);
+  int walks = 0;
+  for (int step = 0; step < 2000 && walks < 20; ++step) {
+    const std::vector<Motor> before = net.motors;
+    const std::size_t r = nrm.step();
+    if (r >= mc.num_reactions()) break;
+    const auto counts = mc.take_counts();
+    if (counts[static_cast<std::size_t>(ReactionKind::MotorWalking)] == 0) continue;
+    ASSERT_EQ(before.size(), 1u);
+    ASSERT_EQ(net.motors.size(), 1u);
+    ++walks;
+    // Exactly one end moved, by one site spacing along +x (the plus direction).
+    const double da = site_position(net, net.motors[0].a)[0] - site_position(net, before[0].a)[0];
+    const double db = site_position(net, net.motors[0].b)[0] - site_position(net, before[0].b)[0];
+    EXPECT_NEAR(std::max(da, db), spacing, 1e-9);
+    EXPECT_NEAR(std::min(da, db), 0.0, 1e-9);
+  }
+  EXPECT_GT(walks, 0);
+}
+
+TEST(Mechanochemistry, UniformIndexIsUnbiased) {
+  std::mt19937_64 rng(1);
+  std::vector<int> hist(7, 0);
+  const int n = 70000;
+  for (int k = 0; k < n; ++k) ++hist[uniform_index(rng, 7)];
+  for (int h : hist) EXPECT_NEAR(h, n / 7.0, 5.0 * std::sqrt(n / 7.0));
+  EXPECT_THROW(uniform_index(rng, 0), std::invalid_argument);
+}
