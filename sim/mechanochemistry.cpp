@@ -455,7 +455,7 @@ void Mechanochemistry::fire(std::size_t r) {
     const std::size_t slot = r - linker_slot_base_;
     const auto i = static_cast<std::size_t>(linker_of_slot_.at(slot));
     const std::size_t comp = compartment_of_element(net_.linkers[i].a, net_.linkers[i].b);
-    remove_linker(i);
+    remove_linker(i, true);
     diffusion_.add_copies(sp(Species::Linker), comp, 1);
     note_species_change(Species::Linker, comp);
     ++counts_[static_cast<std::size_t>(ReactionKind::LinkerUnbinding)];
@@ -465,7 +465,7 @@ void Mechanochemistry::fire(std::size_t r) {
   const auto i = static_cast<std::size_t>(motor_of_slot_.at(slot));
   if (q % 3 == 0) {
     const std::size_t comp = compartment_of_element(net_.motors[i].a, net_.motors[i].b);
-    remove_motor(i);
+    remove_motor(i, true);
     diffusion_.add_copies(sp(Species::Motor), comp, 1);
     note_species_change(Species::Motor, comp);
     add_slot_dependents(motor_slot_base_ + 3 * slot, 3);
@@ -525,17 +525,18 @@ void Mechanochemistry::fire_end(std::size_t f, int k) {
     UnboundElements u = depolymerize(net_, f, fe, mech_);
     diffusion_.add_copies(sp(Species::Actin), comp, 1);
     note_species_change(Species::Actin, comp);
-    // Lost elements go back to the compartment of the end that lost their site.
+    // Lost elements (already removed from the network by depolymerize) go back to the
+    // compartment of the end that lost their site.
     for (auto it = u.linker_indices.rbegin(); it != u.linker_indices.rend(); ++it) {
       const auto slot = static_cast<std::size_t>(linker_slot_[*it]);
-      remove_linker(*it);
+      remove_linker(*it, false);
       deps_.push_back(static_cast<std::uint32_t>(linker_slot_base_ + slot));
       diffusion_.add_copies(sp(Species::Linker), comp, 1);
       ++counts_[static_cast<std::size_t>(ReactionKind::LinkerUnbinding)];
     }
     for (auto it = u.motor_indices.rbegin(); it != u.motor_indices.rend(); ++it) {
       const auto slot = static_cast<std::size_t>(motor_slot_[*it]);
-      remove_motor(*it);
+      remove_motor(*it, false);
       add_slot_dependents(motor_slot_base_ + 3 * slot, 3);
       diffusion_.add_copies(sp(Species::Motor), comp, 1);
       ++counts_[static_cast<std::size_t>(ReactionKind::MotorUnbinding)];
@@ -604,20 +605,20 @@ void Mechanochemistry::fire_binding(Species s, std::size_t comp) {
   ++counts_[static_cast<std::size_t>(ReactionKind::MotorBinding)];
 }
 
-void Mechanochemistry::remove_linker(std::size_t i) {
+void Mechanochemistry::remove_linker(std::size_t i, bool from_network) {
   const auto slot = static_cast<std::size_t>(linker_slot_[i]);
   linker_of_slot_[slot] = -1;
-  net_.linkers.erase(net_.linkers.begin() + static_cast<std::ptrdiff_t>(i));
+  if (from_network) net_.linkers.erase(net_.linkers.begin() + static_cast<std::ptrdiff_t>(i));
   linker_tension_.erase(linker_tension_.begin() + static_cast<std::ptrdiff_t>(i));
   linker_slot_.erase(linker_slot_.begin() + static_cast<std::ptrdiff_t>(i));
   for (auto& e : linker_of_slot_)
     if (e > static_cast<std::int64_t>(i)) --e;
 }
 
-void Mechanochemistry::remove_motor(std::size_t i) {
+void Mechanochemistry::remove_motor(std::size_t i, bool from_network) {
   const auto slot = static_cast<std::size_t>(motor_slot_[i]);
   motor_of_slot_[slot] = -1;
-  net_.motors.erase(net_.motors.begin() + static_cast<std::ptrdiff_t>(i));
+  if (from_network) net_.motors.erase(net_.motors.begin() + static_cast<std::ptrdiff_t>(i));
   motor_tension_.erase(motor_tension_.begin() + static_cast<std::ptrdiff_t>(i));
   motor_slot_.erase(motor_slot_.begin() + static_cast<std::ptrdiff_t>(i));
   for (auto& e : motor_of_slot_)

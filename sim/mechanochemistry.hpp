@@ -134,8 +134,10 @@ class Mechanochemistry : public ReactionSystem {
   void add_slot_dependents(std::size_t slot_reaction_first, std::size_t count);
   void update_end_compartment(std::size_t f, int end);
   std::size_t compartment_of_element(const BindingSite& a, const BindingSite& b) const;
-  void remove_linker(std::size_t i);
-  void remove_motor(std::size_t i);
+  /// Drops element i from the slot bookkeeping, and from the network unless depolymerize
+  /// already removed it.
+  void remove_linker(std::size_t i, bool from_network);
+  void remove_motor(std::size_t i, bool from_network);
   bool walk_target(const Motor& m, int end, BindingSite& target) const;
   void fire_end(std::size_t f, int k);
   void fire_binding(Species s, std::size_t comp);

@@ -207,3 +207,37 @@ TEST(Mechanochemistry, UniformIndexIsUnbiased) {
   for (int h : hist) EXPECT_NEAR(h, n / 7.0, 5.0 * std::sqrt(n / 7.0));
   EXPECT_THROW(uniform_index(rng, 0), std::invalid_argument);
 }
+
+TEST(Mechanochemistry, DepolymerisationReturnsOnlyTheElementsItUnbinds) {
+  MechanicsParams mech;
+  Network net = parallel_pair();
+  // One linker on the plus-end cylinder's last site, one on the first cylinder, one motor
+  // whose end sits near the plus tip of filament 0.
+  net.linkers.push_back({{0, 2, 0.875}, {1, 2, 0.875}, 35.0});
+  net.linkers.push_back({{0, 0, 0.125}, {1, 0, 0.125}, 35.0});
+  ChemistryParams chem = linkers_only(1.0);
+  std::mt19937_64 rng(2);
+  Mechanochemistry mc(net, mech, chem, rng);
+  const std::int64_t free0 = mc.free_total(Species::Linker);
+  std::size_t depoly_plus_0 = mc.num_reactions();
+  for (std::size_t r = 0; r < mc.num_reactions(); ++r)
+    if (mc.kind(r) == ReactionKind::DepolymerizationPlus) {
+      depoly_plus_0 = r;  // the first one belongs to filament 0
+      break;
+    }
+  ASSERT_LT(depoly_plus_0, mc.num_reactions());
+  // The site at 17.5 monomers is lost when the cylinder goes from 18 to 17 monomers.
+  for (int k = 0; k < 2; ++k) mc.fire(depoly_plus_0);
+  EXPECT_EQ(net.linkers.size(), 2u);
+  mc.fire(depoly_plus_0);
+  ASSERT_EQ(net.linkers.size(), 1u);
+  EXPECT_EQ(net.linkers[0].a.cylinder, 0u);
+  EXPECT_EQ(mc.free_total(Species::Linker), free0 + 1);
+  EXPECT_EQ(mc.take_counts()[static_cast<std::size_t>(ReactionKind::LinkerUnbinding)], 1);
+  // The remaining linker's unbinding reaction is still live, the lost one's is not.
+  std::size_t live = 0;
+  for (std::size_t r = 0; r < mc.num_reactions(); ++r)
+    if (mc.kind(r) == ReactionKind::LinkerUnbinding && mc.propensity(r) > 0.0) ++live;
+  EXPECT_EQ(live, 1u);
+  net.validate(mech);
+}
