@@ -20,9 +20,14 @@ build: deps $(BUILD)/CMakeCache.txt
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
+# The main job on the bundled default: 10 s of condition C33 (alpha-actinin 2.82 uM, NMIIA
+# 0.04 uM) with the streaming stability analysis every 20 cycles, then its mode summary.
+DEMO_DURATION ?= 10
 demo: build
 	@mkdir -p $(BUILD)/demo
 	$(CYTOQUAKE) minimize data/networks/network50.json --out $(BUILD)/demo/network50.min.json --force
+	$(CYTOQUAKE) simulate data/conditions/C33.toml --out $(BUILD)/demo/C33.h5 --duration $(DEMO_DURATION) \
+	  --snapshot-every 20 --stability every=20 --force
 
 # AddressSanitizer + UndefinedBehaviorSanitizer build of everything, then the full suite.
 # LeakSanitizer is off: OpenMPI and PETSc keep allocations alive until exit by design.

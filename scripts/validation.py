@@ -1,0 +1,123 @@
+#!/usr/bin/env python3
+"""Validation figures of a simulator run (docs/validation.md), read from the HDF5 trajectory
+with h5py + numpy only (Debian: python3-h5py).
+
+  scripts/validation.py RUN.h5 [--steady-from S] [--kT 4.1]
+
+Prints: filament length distribution at the steady state, radius of gyration and largest
+cross-linked cluster over time, U(t) in windows, and the statistics of the energy increments
+dU over the steady state (counts beyond +-100 kT, non-Gaussian parameter of each tail)."""
+import argparse
+import sys
+
+import h5py
+import numpy as np
+
+
+def ragged(f, name, i):
+    s = int(f[f"/snapshots/{name}_start"][i])
+    n = int(f[f"/snapshots/{name}_count"][i])
+    return f[f"/snapshots/{name}"][s:s + n]
+
+
+def largest_cluster(nfil, pairs):
+    parent = list(range(nfil))
+
+    def find(a):
+        while parent[a] != a:
+            parent[a] = parent[parent[a]]
+            a = parent[a]
+        return a
+
+    for a, b in pairs:
+        ra, rb = find(a), find(b)
+        if ra != rb:
+            parent[ra] = rb
+    roots = [find(a) for a in range(nfil)]
+    counts = np.bincount(roots, minlength=nfil)
+    big = int(np.argmax(counts))
+    return counts[big], [k for k in range(nfil) if roots[k] == big]
+
+
+def eta(x):
+    """Non-Gaussian parameter <x^4> / (3 <x^2>^2) - 1 (0 for a Gaussian)."""
+    x = np.asarray(x, dtype=float)
+    if len(x) < 2:
+        return float("nan")
+    m2 = np.mean(x ** 2)
+    return float(np.mean(x ** 4) / (3.0 * m2 ** 2) - 1.0)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("run")
+    ap.add_argument("--steady-from", type=float, default=None,
+                    help="start of the steady state, s (default: the later half of the run)")
+    ap.add_argument("--kT", type=float, default=4.1, help="pN nm")
+    ap.add_argument("--threshold-kT", type=float, default=100.0)
+    a = ap.parse_args()
+    with h5py.File(a.run, "r") as f:
+        t = f["/cycles/t"][:]
+        U = f["/cycles/U"][:]
+        dU = f["/cycles/dU"][:]
+        n = len(t)
+        if n == 0:
+            sys.exit(f"{a.run}: no cycles")
+        t_ss = a.steady_from if a.steady_from is not None else 0.5 * t[-1]
+        print(f"run {a.run}: {n} cycles, t = {t[-1]:.2f} s, condition {f.attrs['condition']}, seed {f.attrs['seed']}")
+        wall = f["/cycles/wall_seconds"][:]
+        print(f"wall time {wall.sum():.0f} s ({1e3 * wall.mean():.1f} ms/cycle; last 10%: "
+              f"{1e3 * wall[-max(1, n // 10):].mean():.1f} ms/cycle, minimisation "
+              f"{1e3 * f['/cycles/minimization_seconds'][-max(1, n // 10):].mean():.1f} ms, chemistry "
+              f"{1e3 * f['/cycles/chemistry_seconds'][-max(1, n // 10):].mean():.1f} ms)")
+        # Snapshots: lengths, Rg, clusters.
+        ns = int(f.attrs["num_snapshots"])
+        st = f["/snapshots/t"][:]
+        box = ragged(f, "box", 0) if ns else None
+        print("\n   t (s)   U (kT)  Rg (nm)  mean L (um)  linkers  motors  largest cluster  spans box")
+        lengths_ss = []
+        step = max(1, ns // 25)
+        for i in range(ns):
+            mono = ragged(f, "cylinder_monomers", i)
+            fb = ragged(f, "filament_beads", i)
+            ncyl = fb - 1
+            per_fil = np.add.reduceat(mono, np.concatenate([[0], np.cumsum(ncyl)[:-1]])) * 2.7e-3
+            if st[i] >= t_ss:
+                lengths_ss.extend(per_fil)
+            if i % step and i != ns - 1:
+                continue
+            x = ragged(f, "bead_positions", i).reshape(-1, 3)
+            rg = np.sqrt(np.mean(np.sum((x - x.mean(axis=0)) ** 2, axis=1)))
+            ls = ragged(f, "linker_sites", i).reshape(-1, 4)
+            ms = ragged(f, "motor_sites", i).reshape(-1, 4)
+            pairs = [(p[0], p[2]) for p in ls] + [(p[0], p[2]) for p in ms]
+            size, members = largest_cluster(len(fb), pairs)
+            # Does the largest cluster reach across the box (beads within 10% of opposite walls)?
+            starts = np.concatenate([[0], np.cumsum(fb)[:-1]])
+            pts = np.concatenate([x[starts[k]:starts[k] + fb[k]] for k in members])
+            spans = all(pts[:, d].min() < 0.1 * box[d] and pts[:, d].max() > 0.9 * box[d] for d in range(3))
+            k = min(int(f["/snapshots/cycle"][i]), n - 1)
+            print(f"{st[i]:8.1f} {U[k] / a.kT:8.1f} {rg:8.1f} {per_fil.mean():12.3f} {len(ls):8d} {len(ms):7d}"
+                  f" {size:8d}/{len(fb):<4d} {str(spans):>10}")
+        if lengths_ss:
+            L = np.array(lengths_ss)
+            print(f"\nfilament length at the steady state (t >= {t_ss:.0f} s, {len(L)} filament samples): "
+                  f"{L.mean():.3f} +- {L.std():.3f} um")
+        # Energy statistics over the steady state.
+        sel = t > t_ss
+        x = dU[sel] / a.kT
+        print(f"\nU over the steady state: mean {U[sel].mean() / a.kT:.1f} kT, sd {U[sel].std() / a.kT:.1f} kT")
+        win = max(1, sel.sum() // 10)
+        means = [U[sel][k:k + win].mean() / a.kT for k in range(0, sel.sum(), win)]
+        print("U(t) in 10 windows of the steady state (kT): " + " ".join(f"{m:.0f}" for m in means))
+        neg, pos = -x[x < 0], x[x > 0]
+        print(f"dU over {sel.sum()} steady-state cycles ({t[sel][-1] - t[sel][0]:.0f} s): "
+              f"{(x < -a.threshold_kT).sum()} cycles with dU < -{a.threshold_kT:.0f} kT, "
+              f"{(x > a.threshold_kT).sum()} with dU > +{a.threshold_kT:.0f} kT; "
+              f"largest release {x.min():.1f} kT, largest gain {x.max():.1f} kT")
+        print(f"non-Gaussian parameter eta: |dU-| {eta(neg):.2f} ({len(neg)} cycles), dU+ {eta(pos):.2f} "
+              f"({len(pos)} cycles)")
+
+
+if __name__ == "__main__":
+    main()
