@@ -49,7 +49,7 @@ TrajectorySchema run_schema() {
     cycles.scalars.push_back(f64(w, "s"));
   for (std::size_t k = 0; k < sim::kNumReactionKinds; ++k)
     cycles.scalars.push_back(i64("n_" + std::string(sim::to_string(static_cast<sim::ReactionKind>(k)))));
-  for (const char* n : {"minimizer_iterations", "stop_reason", "beads", "cylinders", "filaments", "linkers", "motors",
+  for (const char* n : {"minimizer_iterations", "minimizer_evaluations", "stop_reason", "beads", "cylinders", "filaments", "linkers", "motors",
                         "free_actin"})
     cycles.scalars.push_back(i64(n));
 
@@ -98,7 +98,7 @@ Record cycle_to_record(const sim::CycleRecord& r) {
   rec.f.push_back(r.max_force);
   rec.f.insert(rec.f.end(), {r.wall_seconds, r.chemistry_seconds, r.minimization_seconds, r.bookkeeping_seconds});
   rec.i.assign(r.events.begin(), r.events.end());
-  rec.i.insert(rec.i.end(), {r.minimizer_iterations, static_cast<std::int64_t>(r.stop_reason), r.beads, r.cylinders,
+  rec.i.insert(rec.i.end(), {r.minimizer_iterations, r.minimizer_evaluations, static_cast<std::int64_t>(r.stop_reason), r.beads, r.cylinders,
                              r.filaments, r.linkers, r.motors, r.free_actin});
   return rec;
 }

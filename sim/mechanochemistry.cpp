@@ -302,7 +302,9 @@ void Mechanochemistry::build_pairs(PairSet& ps, Species s) {
         bool taken = false;
         for (double h : held[f][c]) taken = taken || std::abs(h - from_c) < 0.5 * spacing;
         if (taken) continue;
-        Site site{static_cast<std::uint32_t>(f), static_cast<std::uint32_t>(c), d, anchor_plus};
+        // Pairs may be built in the middle of a chemistry step (the NMIIA pairs, when the
+        // first minifilament is freed), after minus-end cylinders were added or removed.
+        Site site{static_cast<std::uint32_t>(f), static_cast<std::int32_t>(c) - cylinder_shift_[f], d, anchor_plus};
         ps.sites.push_back(site);
         points.push_back(site_position(net_, {f, c, from_c / l0}));
       }

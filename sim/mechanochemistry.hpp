@@ -107,7 +107,10 @@ class Mechanochemistry : public ReactionSystem {
 
  private:
   struct Site {
-    std::uint32_t filament, cylinder;  ///< cylinder index when the pairs were built
+    std::uint32_t filament;
+    /// Cylinder index minus the filament's cylinder_shift_ when the pairs were built, so that
+    /// cylinder + cylinder_shift_ is always the current index (may be negative).
+    std::int32_t cylinder;
     double distance;                   ///< nm from the anchor bead, along the cylinder's rest length
     bool anchor_plus;                  ///< measured from bead cylinder + 1 (the minus-end cylinder)
   };

@@ -22,6 +22,7 @@ struct CycleRecord {
   double energy_change = 0.0;      ///< dU: U of this cycle minus U of the previous one
   std::array<std::int64_t, kNumReactionKinds> events{};  ///< state-changing events by kind
   std::int64_t minimizer_iterations = 0;
+  std::int64_t minimizer_evaluations = 0;  ///< energy + force evaluations of the minimisation
   StopReason stop_reason = StopReason::ForceTolerance;
   double max_force = 0.0;          ///< pN, largest bead force after minimisation
   std::int64_t beads = 0, cylinders = 0, filaments = 0, linkers = 0, motors = 0;

@@ -122,6 +122,7 @@ CycleRecord Simulation::run_cycle() {
   for (const auto& te : rec.terms) rec.energy += te.energy;
   rec.energy_change = rec.energy - energy_;
   rec.minimizer_iterations = m.iterations;
+  rec.minimizer_evaluations = m.evaluations;
   rec.stop_reason = m.reason;
   rec.max_force = m.max_force;
   rec.beads = static_cast<std::int64_t>(net_->num_beads());

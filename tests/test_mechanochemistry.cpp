@@ -241,3 +241,40 @@ TEST(Mechanochemistry, DepolymerisationReturnsOnlyTheElementsItUnbinds) {
   EXPECT_EQ(live, 1u);
   net.validate(mech);
 }
+
+TEST(Mechanochemistry, PairsBuiltAfterAMinusEndCylinderChangeUseCurrentIndices) {
+  MechanicsParams mech;
+  ChemistryParams chem;
+  chem.linker_concentration = 0.0;
+  chem.motor_concentration = 0.002;  // one minifilament, bound below: no free one, no pairs
+  chem.motor_min_distance = 30.0;
+  chem.motor_max_distance = 40.0;
+  Network net = parallel_pair();
+  net.motors.push_back({{0, 1, 0.5}, {1, 1, 0.5}, 35.0, 20, 2.0});
+  std::mt19937_64 rng(4);
+  Mechanochemistry mc(net, mech, chem, rng);
+  ASSERT_EQ(mc.free_total(Species::Motor), 0);
+  auto first = [&](ReactionKind k) {
+    for (std::size_t r = 0; r < mc.num_reactions(); ++r)
+      if (mc.kind(r) == k) return r;
+    return mc.num_reactions();
+  };
+  // A new minus-end cylinder on filament 0 shifts its cylinder indices by one.
+  mc.fire(first(ReactionKind::PolymerizationMinus));
+  ASSERT_EQ(net.filaments[0].num_cylinders(), 4u);
+  // Freeing the minifilament builds the NMIIA pairs now, then it binds again.
+  mc.fire(first(ReactionKind::MotorUnbinding));
+  ASSERT_GT(mc.free_pairs(Species::Motor), 0u);
+  std::size_t bind = mc.num_reactions();
+  for (std::size_t r = 0; r < mc.num_reactions(); ++r)
+    if (mc.kind(r) == ReactionKind::MotorBinding && mc.propensity(r) > 0.0) bind = r;
+  ASSERT_LT(bind, mc.num_reactions());
+  mc.fire(bind);
+  ASSERT_EQ(net.motors.size(), 1u);
+  const Motor& m = net.motors[0];
+  net.validate(mech);
+  EXPECT_GE(m.rest_length, chem.motor_min_distance);
+  EXPECT_LE(m.rest_length, chem.motor_max_distance);
+  // The new cylinder 0 of filament 0 has one monomer: no NMIIA site exists on it.
+  EXPECT_TRUE(m.a.filament != 0 || m.a.cylinder != 0);
+}

@@ -1,0 +1,66 @@
+// One simulation cycle of condition C33 near its quasi-steady state, split into chemistry,
+// minimisation and bookkeeping. The state is a checkpoint of a C33 run (seed 1) saved in
+// data/benchmarks/; every benchmark iteration restores it and runs the same cycles, so the
+// figures are reproducible.
+#include <benchmark/benchmark.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "io/config_toml.hpp"
+#include "io/run_file.hpp"
+#include "sim/simulation.hpp"
+
+namespace {
+
+using namespace cytoquake;
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  if (!in) throw std::runtime_error(path + ": cannot read");
+  return ss.str();
+}
+
+const std::string kDir = std::string(CYTOQUAKE_DATA_DIR) + "/benchmarks/";
+constexpr int kCycles = 10;  // consecutive cycles per iteration
+
+void BM_C33Cycle(benchmark::State& state) {
+  const io::Config cfg = io::read_config(kDir + "C33_seed1_config.toml");
+  const sim::SimulationParams p{cfg.mechanics, cfg.minimizer, cfg.chemistry, cfg.run};
+  const sim::SimulationState s0 = io::parse_checkpoint(slurp(kDir + "C33_seed1_checkpoint.json"), p.mechanics, "bench");
+  double chem = 0, mini = 0, book = 0, iters = 0, evals = 0, beads = 0, pairs = 0;
+  std::int64_t cycles = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    sim::Simulation sim(p, s0);
+    state.ResumeTiming();
+    for (int k = 0; k < kCycles; ++k) {
+      const sim::CycleRecord r = sim.run_cycle();
+      chem += r.chemistry_seconds;
+      mini += r.minimization_seconds;
+      book += r.bookkeeping_seconds;
+      iters += static_cast<double>(r.minimizer_iterations);
+      evals += static_cast<double>(r.minimizer_evaluations);
+      beads += static_cast<double>(r.beads);
+      pairs += static_cast<double>(r.linkers);
+      ++cycles;
+    }
+  }
+  const double n = static_cast<double>(cycles);
+  state.counters["ms_per_cycle"] = benchmark::Counter(1e3 * (chem + mini + book) / n);
+  state.counters["chemistry_ms"] = benchmark::Counter(1e3 * chem / n);
+  state.counters["minimization_ms"] = benchmark::Counter(1e3 * mini / n);
+  state.counters["bookkeeping_ms"] = benchmark::Counter(1e3 * book / n);
+  state.counters["cg_iterations"] = benchmark::Counter(iters / n);
+  state.counters["evaluations"] = benchmark::Counter(evals / n);
+  state.counters["beads"] = benchmark::Counter(beads / n);
+  state.counters["linkers"] = benchmark::Counter(pairs / n);
+  state.SetItemsProcessed(cycles);
+}
+BENCHMARK(BM_C33Cycle)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+}  // namespace
+
+BENCHMARK_MAIN();
