@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <numeric>
+#include <optional>
 
 namespace cytoquake::stability {
 
@@ -30,11 +31,12 @@ ModeSet solve_modes(const BlockHessian& h, const SpectrumRequest& req) {
   std::vector<Mode> modes;
   std::vector<double> vecs;
   std::int64_t shortfall = 0;
-  for (std::size_t c = 0; c < out.num_components; ++c) {
+  // The block of component c with local indices, and its Frobenius norm squared.
+  auto component_entries = [&](std::size_t c, double& norm2) {
     const auto& members = beads[c];
     for (std::size_t k = 0; k < members.size(); ++k) local[members[k]] = static_cast<std::uint32_t>(k);
     std::vector<MatrixEntry> entries;
-    double norm2 = 0.0;
+    norm2 = 0.0;
     for (auto i : members)
       for (std::size_t k = h.row_start[i]; k < h.row_start[i + 1]; ++k) {
         const auto j = h.col[k];
@@ -47,31 +49,75 @@ ModeSet solve_modes(const BlockHessian& h, const SpectrumRequest& req) {
             norm2 += v * v;
           }
       }
-    const std::int64_t n = 3 * static_cast<std::int64_t>(members.size());
-    const bool dense = req.kind == SpectrumRequest::Kind::Full || n <= kDenseComponentDofs ||
-                       (req.kind != SpectrumRequest::Kind::Interval && req.nev >= n);
-    SpectrumRequest creq = dense ? SpectrumRequest::full() : req;
-    creq.vectors = keep_vectors;
-    // Small components are solved by every process on its own (same result everywhere);
-    // only large ones are distributed.
-    creq.local = n <= kDenseComponentDofs;
-    Spectrum s = solve_spectrum(n, entries, creq);
+    return entries;
+  };
+  auto keep = [&](std::size_t c, const Spectrum& s, double norm2) {
     // Pairs a component owed but did not deliver make the merged selection incomplete.
     shortfall += std::max<std::int64_t>(0, s.requested - s.converged);
     if (out.solver.find(s.solver) == std::string::npos) out.solver += (out.solver.empty() ? "" : ",") + s.solver;
     // Residuals relative to the whole matrix, not the block.
     const double scale = h.frobenius > 0.0 ? std::sqrt(norm2) / h.frobenius : 1.0;
+    const auto n = 3 * beads[c].size();
     for (std::size_t k = 0; k < s.eigenvalues.size(); ++k) {
       modes.push_back({s.eigenvalues[k], s.ipr[k], s.residuals[k] * scale, static_cast<std::uint32_t>(c), vecs.size()});
       if (keep_vectors) {
-        const double* v = &s.vectors[k * static_cast<std::size_t>(n)];
+        const double* v = &s.vectors[k * n];
         vecs.insert(vecs.end(), v, v + n);
       }
     }
+  };
+  auto is_dense = [&](std::int64_t n) {
+    return req.kind == SpectrumRequest::Kind::Full || n <= kDenseComponentDofs ||
+           (req.kind != SpectrumRequest::Kind::Interval && req.nev >= n);
+  };
+  // Dense components first: every eigenpair, each process on its own (same result everywhere).
+  std::vector<std::size_t> large;
+  for (std::size_t c = 0; c < out.num_components; ++c) {
+    const std::int64_t n = 3 * static_cast<std::int64_t>(beads[c].size());
+    if (!is_dense(n)) {
+      large.push_back(c);
+      continue;
+    }
+    double norm2 = 0.0;
+    const auto entries = component_entries(c, norm2);
+    SpectrumRequest creq = SpectrumRequest::full();
+    creq.vectors = keep_vectors;
+    creq.local = n <= kDenseComponentDofs;
+    keep(c, solve_spectrum(n, entries, creq), norm2);
+  }
+  // The K smallest overall lie below sigma = the K-th smallest dense eigenvalue (nudged up):
+  // a large component then needs only its eigenpairs below sigma, an interval that inertia
+  // counts bound and spectrum slicing fills. With many components this is most of them:
+  // the K smallest are spread over many blocks, each holding a few.
+  const auto K = static_cast<std::size_t>(std::max<std::int64_t>(req.nev, 0));
+  std::optional<double> sigma;
+  // (Not when a solver is forced, e.g. by crosscheck: then that solver must do the work.)
+  if (req.kind == SpectrumRequest::Kind::Smallest && req.eps_type.empty() && !large.empty() && modes.size() >= K &&
+      K > 0) {
+    std::vector<double> dense_values;
+    for (const auto& m : modes) dense_values.push_back(m.value);
+    std::nth_element(dense_values.begin(), dense_values.begin() + static_cast<std::ptrdiff_t>(K - 1), dense_values.end());
+    sigma = std::nextafter(dense_values[K - 1], INFINITY);
+  }
+  for (const std::size_t c : large) {
+    const std::int64_t n = 3 * static_cast<std::int64_t>(beads[c].size());
+    double norm2 = 0.0;
+    const auto entries = component_entries(c, norm2);
+    if (sigma) {
+      const InertiaProbe probe = probe_inertia(n, entries, {*sigma}, false);
+      if (probe.counts[0] == 0) continue;
+      SpectrumRequest creq = SpectrumRequest::interval(probe.below_spectrum, *sigma);
+      creq.vectors = keep_vectors;
+      keep(c, solve_spectrum(n, entries, creq), norm2);
+      continue;
+    }
+    SpectrumRequest creq = req;
+    creq.vectors = keep_vectors;
+    creq.local = false;
+    keep(c, solve_spectrum(n, entries, creq), norm2);
   }
   std::stable_sort(modes.begin(), modes.end(), [](const Mode& a, const Mode& b) { return a.value < b.value; });
   // Select the request's part of the merged spectrum.
-  const auto K = static_cast<std::size_t>(std::max<std::int64_t>(req.nev, 0));
   switch (req.kind) {
     case SpectrumRequest::Kind::Full:
       break;

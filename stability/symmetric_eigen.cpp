@@ -418,6 +418,34 @@ Spectrum solve_spectrum(std::int64_t n, const std::vector<MatrixEntry>& entries,
   return s;
 }
 
+namespace {
+PetscErrorCode probe(Mat A, const std::vector<double>& shifts, InertiaProbe* out) {
+  PetscFunctionBeginUser;
+  InertiaCounter counter;
+  PetscCall(counter.init(A));
+  PetscCall(shift_below_spectrum(A, counter, &out->below_spectrum));
+  for (const double s : shifts) {
+    PetscInt nneg = 0;
+    PetscCall(counter.count(s, &nneg));
+    out->counts.push_back(nneg);
+  }
+  PetscFunctionReturn(0);
+}
+}  // namespace
+
+InertiaProbe probe_inertia(std::int64_t n, const std::vector<MatrixEntry>& entries, const std::vector<double>& shifts,
+                           bool local) {
+  if (!SlepcSession::active()) throw SolverError("probe_inertia: no active SlepcSession");
+  if (n <= 0) throw SolverError("probe_inertia: empty matrix");
+  Mat A = nullptr;
+  throw_on_error(assemble(local ? PETSC_COMM_SELF : PETSC_COMM_WORLD, n, entries, &A), "assembling the matrix");
+  InertiaProbe p;
+  const PetscErrorCode ierr = probe(A, shifts, &p);
+  MatDestroy(&A);
+  throw_on_error(ierr, "inertia count");
+  return p;
+}
+
 Spectrum full_spectrum(std::int64_t n, const std::vector<MatrixEntry>& entries, bool keep_vectors) {
   SpectrumRequest r = SpectrumRequest::full();
   r.vectors = keep_vectors;

@@ -70,6 +70,16 @@ struct Spectrum {
 /// (both triangles; duplicates are summed). Requires an active SlepcSession; throws SolverError.
 Spectrum solve_spectrum(std::int64_t n, const std::vector<MatrixEntry>& entries, const SpectrumRequest& req);
 
+/// Inertia of the matrix at several shifts (LDL^T of A - sigma I by MUMPS; one symbolic
+/// factorisation serves every shift): how many eigenvalues lie below each shift, and a shift
+/// below the whole spectrum. Requires an active SlepcSession; throws SolverError.
+struct InertiaProbe {
+  double below_spectrum = 0.0;        ///< pN/nm, no eigenvalue below it
+  std::vector<std::int64_t> counts;   ///< eigenvalues below shifts[k]
+};
+InertiaProbe probe_inertia(std::int64_t n, const std::vector<MatrixEntry>& entries, const std::vector<double>& shifts,
+                           bool local);
+
 /// All n eigenpairs (SpectrumRequest::full()).
 Spectrum full_spectrum(std::int64_t n, const std::vector<MatrixEntry>& entries, bool keep_vectors = false);
 
