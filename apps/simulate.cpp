@@ -12,6 +12,7 @@
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <iomanip>
 #include <sstream>
 
 #include "apps/commands.hpp"
@@ -454,8 +455,8 @@ int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc
                 << static_cast<std::int64_t>(record_value(*r, "n_unstable")) << ", soft "
                 << static_cast<std::int64_t>(record_value(*r, "n_soft")) << ", stiff "
                 << static_cast<std::int64_t>(record_value(*r, "n_stiff")) << ", mean IPR of stable modes "
-                << record_value(*r, "mean_ipr_stable") << ", noise floor " << record_value(*r, "noise_floor")
-                << " pN/nm";
+                << record_value(*r, "mean_ipr_stable") << ", noise floor " << std::scientific << std::setprecision(2)
+                << record_value(*r, "noise_floor") << " pN/nm" << std::fixed << std::setprecision(4);
     }
     if (const auto& r = stab_obs->last_projected())
       std::cout << "\n  lambda_P of the last projected cycle (" << static_cast<std::int64_t>(record_value(*r, "cycle"))

@@ -104,6 +104,36 @@ class Simulate(unittest.TestCase):
         self.assertNotEqual(p.returncode, 0)
         self.assertFalse(os.path.exists(out))
 
+    def test_more_bad_input(self):
+        out = os.path.join(self.d, "never2.h5")
+        bad = os.path.join(self.d, "unknown.toml")
+        with open(bad, "w") as fh:
+            fh.write("[run]\ndt = 0.05\nno_such_key = 3\n")
+        p = run("simulate", bad, "--out", out, check=False)
+        self.assertEqual(p.returncode, 1)
+        self.assertIn("no_such_key", p.stderr)
+        self.assertIn(":3", p.stderr)  # the line
+        self.assertFalse(os.path.exists(out))
+        p = run("simulate", C33, check=False)
+        self.assertEqual(p.returncode, 1)
+        self.assertIn("--out", p.stderr)
+        p = run("simulate", "--resume", os.path.join(self.d, "missing.h5"), check=False)
+        self.assertEqual(p.returncode, 1)
+        self.assertIn("missing.h5", p.stderr)
+        p = run("simulate", "--resume", C33, check=False)
+        self.assertEqual(p.returncode, 1)
+        self.assertIn("C33.toml", p.stderr)
+        p = run("simulate", "--resume", self.ref, "--seed", "3", check=False)
+        self.assertEqual(p.returncode, 1)
+        self.assertIn("--resume", p.stderr)
+        p = run("simulate", "--resume", self.ref, "--duration", "1.0", check=False)
+        self.assertEqual(p.returncode, 0)
+        self.assertIn("already holds", p.stdout)
+        p = run("export", self.ref, "--snapshot", "0:3", "--format", "json", "--out", os.path.join(self.d, "x.json"),
+                check=False)
+        self.assertEqual(p.returncode, 1)
+        self.assertIn("vtk", p.stderr)
+
     def test_never_overwrites_without_force(self):
         before = os.stat(self.ref)
         p = run("simulate", C33, "--out", self.ref, "--duration", "0.1", check=False)
