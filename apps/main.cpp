@@ -271,6 +271,21 @@ void print_analysis(const std::string& label, const stability::ConfigurationAnal
               << ", captured weight " << p->captured_weight << ", n_soft/n_stiff = " << p->soft_stiff_ratio << "\n";
 }
 
+// Records travel between processes as JSON; NaN (no projection) as null.
+json record_json(const io::Record& r) {
+  json f = json::array();
+  for (double v : r.f) f.push_back(std::isnan(v) ? json(nullptr) : json(v));
+  return {{"f", f}, {"i", r.i}, {"af", r.af}, {"ai", r.ai}};
+}
+io::Record record_from_json(const json& j) {
+  io::Record r;
+  for (const auto& v : j["f"]) r.f.push_back(v.is_null() ? std::numeric_limits<double>::quiet_NaN() : v.get<double>());
+  r.i = j["i"].get<std::vector<std::int64_t>>();
+  r.af = j["af"].get<std::vector<std::vector<double>>>();
+  r.ai = j["ai"].get<std::vector<std::vector<std::int64_t>>>();
+  return r;
+}
+
 std::vector<std::uint64_t> ids_of(const sim::Network& net) {
   std::vector<std::uint64_t> ids;
   for (const auto& f : net.filaments) ids.insert(ids.end(), f.bead_ids.begin(), f.bead_ids.end());
@@ -308,8 +323,15 @@ int cmd_modes(const ModesOptions& o, const std::vector<std::string>& petsc_args)
                    std::map<std::string, std::string>{{"source", o.input},
                                                       {"program_version", std::string("cytoquake ") + kVersion}},
                    o.force);
-  bool all_converged = true;
+  // Several snapshots under mpirun: each process analyses every P-th one on its own (local
+  // solves), and process 0 collects, prints and writes them in order. One configuration:
+  // every process works on it together (distributed matrix and solvers).
+  const int nproc = session.size();
+  const bool spread = nproc > 1 && inputs.size() > 1;
+  ao.local = spread;
+  std::vector<std::string> mine;  // per analysed input: JSON {k, converged, record, text}
   for (std::size_t k = 0; k < inputs.size(); ++k) {
+    if (spread && static_cast<int>(k % static_cast<std::size_t>(nproc)) != session.rank()) continue;
     const auto& in = inputs[k];
     sim::ForceField ff(in.network, in.mechanics);
     const auto x = in.network.positions();
@@ -324,10 +346,31 @@ int cmd_modes(const ModesOptions& o, const std::vector<std::string>& petsc_args)
       has_proj = stability::project_to_next(a, ids_of(in.network), x, ids_of(next), next.positions(), ao, proj);
     }
     const stability::MotionProjection* p = has_proj ? &proj : nullptr;
-    if (writer) writer->append(0, app::stability_record(a, in.cycle, in.t, p));
-    if (o.as_json) std::cout << analysis_json(a, o, p).dump() << "\n";
-    else print_analysis(in.label, a, o, p);
-    all_converged = all_converged && a.modes.converged == a.modes.requested;
+    std::ostringstream text;
+    if (o.as_json) text << analysis_json(a, o, p).dump() << "\n";
+    else {
+      std::streambuf* old = std::cout.rdbuf(text.rdbuf());
+      const auto state = std::cout.rdstate();
+      std::cout.clear();
+      print_analysis(in.label, a, o, p);
+      std::cout.rdbuf(old);
+      std::cout.setstate(state);
+    }
+    mine.push_back(json{{"k", k},
+                        {"converged", a.modes.converged == a.modes.requested},
+                        {"record", record_json(app::stability_record(a, in.cycle, in.t, p))},
+                        {"text", text.str()}}
+                       .dump());
+  }
+  std::vector<std::string> results = spread ? session.gather(mine) : mine;
+  bool all_converged = true;
+  std::vector<json> ordered;
+  for (const auto& r : results) ordered.push_back(json::parse(r));
+  std::sort(ordered.begin(), ordered.end(), [](const json& a, const json& b) { return a["k"] < b["k"]; });
+  for (const auto& r : ordered) {
+    std::cout << r["text"].get<std::string>();
+    if (writer) writer->append(0, record_from_json(r["record"]));
+    all_converged = all_converged && r["converged"].get<bool>();
   }
   if (writer) {
     writer->flush();

@@ -51,6 +51,7 @@ ConfigurationAnalysis analyse_configuration(sim::ForceField& ff, std::span<const
   a.hessian = assemble_hessian(ff, x, opt.hessian);
   a.request = opt.spectrum.resolve(a.hessian.dofs());
   a.request.vectors = opt.keep_vectors;
+  a.request.local = opt.local;
   a.modes = solve_modes(a.hessian, a.request);
   a.noise_floor = kNoiseFloorFactor * a.hessian.antisymmetric_norm;
   a.counts = classify_modes(a.modes.eigenvalues, a.modes.ipr, a.noise_floor, opt.lambda_t);

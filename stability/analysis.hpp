@@ -45,6 +45,9 @@ struct AnalysisOptions {
   SpacingSelection spacing;                  ///< lambda_min is raised to the noise floor
   std::size_t dos_bins = kDosBins;
   bool keep_vectors = false;  ///< needed for projections
+  /// Solve on this process alone, whatever the session's size (snapshots spread over
+  /// processes); otherwise large components are distributed over all processes.
+  bool local = false;
 };
 
 struct ConfigurationAnalysis {

@@ -82,7 +82,7 @@ ModeSet solve_modes(const BlockHessian& h, const SpectrumRequest& req) {
     const auto entries = component_entries(c, norm2);
     SpectrumRequest creq = SpectrumRequest::full();
     creq.vectors = keep_vectors;
-    creq.local = n <= kDenseComponentDofs;
+    creq.local = req.local || n <= kDenseComponentDofs;
     keep(c, solve_spectrum(n, entries, creq), norm2);
   }
   // The K smallest overall lie below sigma = the K-th smallest dense eigenvalue (nudged up):
@@ -104,16 +104,16 @@ ModeSet solve_modes(const BlockHessian& h, const SpectrumRequest& req) {
     double norm2 = 0.0;
     const auto entries = component_entries(c, norm2);
     if (sigma) {
-      const InertiaProbe probe = probe_inertia(n, entries, {*sigma}, false);
+      const InertiaProbe probe = probe_inertia(n, entries, {*sigma}, req.local);
       if (probe.counts[0] == 0) continue;
       SpectrumRequest creq = SpectrumRequest::interval(probe.below_spectrum, *sigma);
       creq.vectors = keep_vectors;
+      creq.local = req.local;
       keep(c, solve_spectrum(n, entries, creq), norm2);
       continue;
     }
     SpectrumRequest creq = req;
     creq.vectors = keep_vectors;
-    creq.local = false;
     keep(c, solve_spectrum(n, entries, creq), norm2);
   }
   std::stable_sort(modes.begin(), modes.end(), [](const Mode& a, const Mode& b) { return a.value < b.value; });

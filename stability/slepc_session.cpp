@@ -1,5 +1,8 @@
 #include "stability/slepc_session.hpp"
 
+#include <cstdint>
+#include <cstring>
+
 #include <slepcsys.h>
 
 #include <stdexcept>
@@ -47,6 +50,35 @@ int SlepcSession::rank() const {
   PetscMPIInt r = 0;
   MPI_Comm_rank(PETSC_COMM_WORLD, &r);
   return r;
+}
+
+std::vector<std::string> SlepcSession::gather(const std::vector<std::string>& mine) const {
+  // One message per process: the strings joined, each preceded by its length.
+  std::string packed;
+  for (const auto& m : mine) {
+    const std::uint64_t n = m.size();
+    packed.append(reinterpret_cast<const char*>(&n), sizeof n);
+    packed += m;
+  }
+  const int p = size(), me = rank();
+  const int len = static_cast<int>(packed.size());
+  std::vector<int> lens(static_cast<std::size_t>(p)), offsets(static_cast<std::size_t>(p), 0);
+  MPI_Gather(&len, 1, MPI_INT, lens.data(), 1, MPI_INT, 0, PETSC_COMM_WORLD);
+  std::string all;
+  if (me == 0) {
+    for (int r = 1; r < p; ++r) offsets[r] = offsets[r - 1] + lens[r - 1];
+    all.resize(static_cast<std::size_t>(offsets[p - 1] + lens[p - 1]));
+  }
+  MPI_Gatherv(packed.data(), len, MPI_CHAR, all.data(), lens.data(), offsets.data(), MPI_CHAR, 0, PETSC_COMM_WORLD);
+  std::vector<std::string> out;
+  for (std::size_t pos = 0; me == 0 && pos < all.size();) {
+    std::uint64_t n = 0;
+    std::memcpy(&n, all.data() + pos, sizeof n);
+    pos += sizeof n;
+    out.push_back(all.substr(pos, n));
+    pos += n;
+  }
+  return out;
 }
 
 int SlepcSession::size() const {

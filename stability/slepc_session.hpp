@@ -20,6 +20,9 @@ class SlepcSession {
   static bool active();
   int rank() const;
   int size() const;
+  /// Collective: every process passes its strings; process 0 receives all of them, ordered
+  /// by rank (others get an empty vector). For results computed on different processes.
+  std::vector<std::string> gather(const std::vector<std::string>& mine) const;
 };
 
 }  // namespace cytoquake::stability

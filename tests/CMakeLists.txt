@@ -31,20 +31,20 @@ target_link_libraries(test_spectrum PRIVATE ${CMAKE_DL_LIBS} PkgConfig::LAPACK)
 
 # The command line end to end: exit codes, messages and outputs of the real binary.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
+# Debian's python3 with python3-h5py (scripts/install-deps.sh): the way users read the files.
+find_program(DEBIAN_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 add_test(NAME cli COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py
          $<TARGET_FILE:cytoquake> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(cli PROPERTIES TIMEOUT 300)
 
 # Serial against `mpirun -n 2` (OMPI_ALLOW_RUN_AS_ROOT is set inside: CI runs as root).
-add_test(NAME mpi COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.py ${MPIEXEC_EXECUTABLE}
+add_test(NAME mpi COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.py ${MPIEXEC_EXECUTABLE}
          $<TARGET_FILE:cytoquake> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(mpi PROPERTIES TIMEOUT 600 PROCESSORS 2)
 
 cytoquake_test(test_trajectory cytoquake_io)
 add_executable(trajectory_crash_driver trajectory_crash_driver.cpp)
 target_link_libraries(trajectory_crash_driver PRIVATE cytoquake_io)
-# Debian's python3 with python3-h5py (scripts/install-deps.sh): the way users read the files.
-find_program(DEBIAN_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 add_test(NAME trajectory_crash COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/trajectory_crash_test.py
          $<TARGET_FILE:trajectory_crash_driver>)
 set_tests_properties(trajectory_crash PROPERTIES TIMEOUT 300)

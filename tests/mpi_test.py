@@ -46,5 +46,40 @@ class Mpi(unittest.TestCase):
         self.compare("--interval", "0.5:0.9")
 
 
+class MpiTrajectory(unittest.TestCase):
+    """`mpirun -n 2 cytoquake modes RUN.h5 --snapshot all` spreads the snapshots over the
+    processes; the results equal the serial ones."""
+
+    def test_snapshots_spread_over_processes(self):
+        import tempfile
+
+        import h5py  # Debian's python3-h5py: the suite runs this file with /usr/bin/python3
+        import numpy as np
+        with tempfile.TemporaryDirectory() as d:
+            run = os.path.join(d, "run.h5")
+            subprocess.run([BIN, "simulate", os.path.join(DATA, "conditions", "C33.toml"), "--out", run,
+                            "--duration", "0.25", "--snapshot-every", "1", "--quiet"], check=True, env=ENV,
+                           capture_output=True)
+            ser, par = os.path.join(d, "ser.h5"), os.path.join(d, "par.h5")
+            subprocess.run([BIN, "modes", run, "--snapshot", "all", "--out", ser], check=True, env=ENV,
+                           capture_output=True)
+            r = subprocess.run([MPIEXEC, "-n", "2", BIN, "modes", run, "--snapshot", "all", "--out", par], env=ENV,
+                               capture_output=True, text=True, timeout=600)
+            self.assertEqual(r.returncode, 0, r.stderr[-3000:])
+            with h5py.File(ser, "r") as fa, h5py.File(par, "r") as fb:
+                a, b = fa["stability"], fb["stability"]
+                self.assertEqual(int(fa.attrs["num_stability"]), 5)
+                self.assertEqual(int(fb.attrs["num_stability"]), 5)
+                for key in ("cycle", "dofs", "components", "n_requested", "n_converged", "n_unstable", "n_soft",
+                            "n_stiff", "has_projection"):
+                    np.testing.assert_array_equal(a[key][:], b[key][:], err_msg=key)
+                np.testing.assert_array_equal(a["noise_floor"][:], b["noise_floor"][:])
+                ea, eb = a["eigenvalues"][:], b["eigenvalues"][:]
+                self.assertEqual(len(ea), len(eb))
+                self.assertLess(np.max(np.abs(ea - eb)), 1e-8 * np.max(np.abs(ea)))
+                la, lb = a["lambda_p"][:], b["lambda_p"][:]
+                np.testing.assert_allclose(la, lb, rtol=1e-8, equal_nan=True)
+
+
 if __name__ == "__main__":
     unittest.main(argv=[sys.argv[0], "-v"])
