@@ -286,12 +286,6 @@ io::Record record_from_json(const json& j) {
   return r;
 }
 
-std::vector<std::uint64_t> ids_of(const sim::Network& net) {
-  std::vector<std::uint64_t> ids;
-  for (const auto& f : net.filaments) ids.insert(ids.end(), f.bead_ids.begin(), f.bead_ids.end());
-  return ids;
-}
-
 int cmd_modes(const ModesOptions& o, const std::vector<std::string>& petsc_args) {
   stability::AnalysisOptions ao;
   ao.hessian = {stability::hessian_method_from_string(o.hessian), o.step};
@@ -343,7 +337,8 @@ int cmd_modes(const ModesOptions& o, const std::vector<std::string>& petsc_args)
     bool has_proj = false;
     if (successor(k)) {
       const auto& next = inputs[k + 1].network;
-      has_proj = stability::project_to_next(a, ids_of(in.network), x, ids_of(next), next.positions(), ao, proj);
+      has_proj = stability::project_to_next(a, in.network.bead_id_list(), x, next.bead_id_list(), next.positions(), ao,
+                                             proj);
     }
     const stability::MotionProjection* p = has_proj ? &proj : nullptr;
     std::ostringstream text;

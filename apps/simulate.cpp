@@ -54,12 +54,6 @@ std::string utc_now() {
   return buf;
 }
 
-std::vector<std::uint64_t> bead_ids(const sim::Network& net) {
-  std::vector<std::uint64_t> ids;
-  for (const auto& f : net.filaments) ids.insert(ids.end(), f.bead_ids.begin(), f.bead_ids.end());
-  return ids;
-}
-
 // Snapshots and per-cycle rows into the trajectory.
 class TrajectoryObserver : public sim::Observer {
  public:
@@ -88,7 +82,7 @@ class StabilityObserver : public sim::Observer {
     spec_.options.keep_vectors = true;
   }
   void on_configuration(const sim::CycleRecord& r, const sim::Network& net, sim::ForceField& ff) override {
-    const auto ids = bead_ids(net);
+    const auto ids = net.bead_id_list();
     const auto x = net.positions();
     if (pending_) {
       stability::MotionProjection p;
@@ -122,7 +116,7 @@ class StabilityObserver : public sim::Observer {
     // A fresh force field, exactly as an offline analysis of the same snapshot builds it.
     sim::ForceField ff(net, p);
     const auto x = net.positions();
-    pending_ = Pending{cycle, t, bead_ids(net), x, stability::analyse_configuration(ff, x, spec_.options)};
+    pending_ = Pending{cycle, t, net.bead_id_list(), x, stability::analyse_configuration(ff, x, spec_.options)};
     ++analysed_;
   }
   void emit(const stability::MotionProjection* p) {

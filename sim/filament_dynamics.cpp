@@ -36,32 +36,28 @@ void for_sites_of(Network& net, std::size_t f, Fn fn) {
       if (s->filament == f) fn(*s);
 }
 
+// Moves the elements of `all` with a site for which `gone` is true to `lost` (their former
+// indices to `lost_index`), keeping the order of the rest.
+template <class Element, class Pred>
+void split_lost(std::vector<Element>& all, Pred gone, std::vector<Element>& lost, std::vector<std::size_t>& lost_index) {
+  std::vector<Element> keep;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    if (gone(all[i].a) || gone(all[i].b)) {
+      lost.push_back(all[i]);
+      lost_index.push_back(i);
+    } else {
+      keep.push_back(all[i]);
+    }
+  }
+  all = std::move(keep);
+}
+
 // Removes every element with a site for which `gone` is true; returns them.
 template <class Pred>
 UnboundElements unbind_if(Network& net, Pred gone) {
   UnboundElements out;
-  std::vector<Linker> keep_l;
-  for (std::size_t i = 0; i < net.linkers.size(); ++i) {
-    const Linker& l = net.linkers[i];
-    if (gone(l.a) || gone(l.b)) {
-      out.linkers.push_back(l);
-      out.linker_indices.push_back(i);
-    } else {
-      keep_l.push_back(l);
-    }
-  }
-  net.linkers = std::move(keep_l);
-  std::vector<Motor> keep_m;
-  for (std::size_t i = 0; i < net.motors.size(); ++i) {
-    const Motor& m = net.motors[i];
-    if (gone(m.a) || gone(m.b)) {
-      out.motors.push_back(m);
-      out.motor_indices.push_back(i);
-    } else {
-      keep_m.push_back(m);
-    }
-  }
-  net.motors = std::move(keep_m);
+  split_lost(net.linkers, gone, out.linkers, out.linker_indices);
+  split_lost(net.motors, gone, out.motors, out.motor_indices);
   return out;
 }
 

@@ -607,24 +607,28 @@ void Mechanochemistry::fire_binding(Species s, std::size_t comp) {
   ++counts_[static_cast<std::size_t>(ReactionKind::MotorBinding)];
 }
 
-void Mechanochemistry::remove_linker(std::size_t i, bool from_network) {
-  const auto slot = static_cast<std::size_t>(linker_slot_[i]);
-  linker_of_slot_[slot] = -1;
-  if (from_network) net_.linkers.erase(net_.linkers.begin() + static_cast<std::ptrdiff_t>(i));
-  linker_tension_.erase(linker_tension_.begin() + static_cast<std::ptrdiff_t>(i));
-  linker_slot_.erase(linker_slot_.begin() + static_cast<std::ptrdiff_t>(i));
-  for (auto& e : linker_of_slot_)
+namespace {
+// Drops element i of an element vector and of its parallel bookkeeping arrays; slot indices
+// of later elements move down by one.
+template <class Element>
+void remove_element(std::size_t i, bool from_network, std::vector<Element>& elements, std::vector<double>& tension,
+                    std::vector<std::int64_t>& slot_of_element, std::vector<std::int64_t>& element_of_slot) {
+  const auto at = static_cast<std::ptrdiff_t>(i);
+  element_of_slot[static_cast<std::size_t>(slot_of_element[i])] = -1;
+  if (from_network) elements.erase(elements.begin() + at);
+  tension.erase(tension.begin() + at);
+  slot_of_element.erase(slot_of_element.begin() + at);
+  for (auto& e : element_of_slot)
     if (e > static_cast<std::int64_t>(i)) --e;
+}
+}  // namespace
+
+void Mechanochemistry::remove_linker(std::size_t i, bool from_network) {
+  remove_element(i, from_network, net_.linkers, linker_tension_, linker_slot_, linker_of_slot_);
 }
 
 void Mechanochemistry::remove_motor(std::size_t i, bool from_network) {
-  const auto slot = static_cast<std::size_t>(motor_slot_[i]);
-  motor_of_slot_[slot] = -1;
-  if (from_network) net_.motors.erase(net_.motors.begin() + static_cast<std::ptrdiff_t>(i));
-  motor_tension_.erase(motor_tension_.begin() + static_cast<std::ptrdiff_t>(i));
-  motor_slot_.erase(motor_slot_.begin() + static_cast<std::ptrdiff_t>(i));
-  for (auto& e : motor_of_slot_)
-    if (e > static_cast<std::int64_t>(i)) --e;
+  remove_element(i, from_network, net_.motors, motor_tension_, motor_slot_, motor_of_slot_);
 }
 
 // ---------------------------------------------------------------------------------------

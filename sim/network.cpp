@@ -32,6 +32,12 @@ std::vector<std::size_t> Network::bead_offsets() const {
   return off;
 }
 
+std::vector<std::uint64_t> Network::bead_id_list() const {
+  std::vector<std::uint64_t> ids;
+  for (const auto& f : filaments) ids.insert(ids.end(), f.bead_ids.begin(), f.bead_ids.end());
+  return ids;
+}
+
 std::vector<double> Network::positions() const {
   std::vector<double> x;
   x.reserve(3 * num_beads());

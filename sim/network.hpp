@@ -76,6 +76,9 @@ struct Network {
   /// Index of filament f's first bead in the flat coordinate array (beads of filament 0 first).
   std::vector<std::size_t> bead_offsets() const;
 
+  /// Every bead's id, in the order of positions().
+  std::vector<std::uint64_t> bead_id_list() const;
+
   /// Flat coordinates x0 y0 z0 x1 ... in filament order.
   std::vector<double> positions() const;
   void set_positions(std::span<const double> x);
