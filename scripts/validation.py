@@ -64,7 +64,10 @@ def main():
         if n == 0:
             sys.exit(f"{a.run}: no cycles")
         t_ss = a.steady_from if a.steady_from is not None else 0.5 * t[-1]
-        print(f"run {a.run}: {n} cycles, t = {t[-1]:.2f} s, condition {f.attrs['condition']}, seed {f.attrs['seed']}")
+        def attr(k):
+            v = f.attrs[k]
+            return v.decode() if isinstance(v, bytes) else v
+        print(f"run {a.run}: {n} cycles, t = {t[-1]:.2f} s, condition {attr('condition')}, seed {attr('seed')}")
         wall = f["/cycles/wall_seconds"][:]
         print(f"wall time {wall.sum():.0f} s ({1e3 * wall.mean():.1f} ms/cycle; last 10%: "
               f"{1e3 * wall[-max(1, n // 10):].mean():.1f} ms/cycle, minimisation "
