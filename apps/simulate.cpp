@@ -404,15 +404,23 @@ int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc
   std::array<std::int64_t, sim::kNumReactionKinds> events{};
   std::int64_t not_converged = 0;
   sim::CycleRecord last;
-  while (simulation->cycles() < total_cycles && !g_stop) {
-    last = simulation->run_cycle();
-    for (std::size_t k = 0; k < events.size(); ++k) events[k] += last.events[k];
-    if (last.stop_reason != sim::StopReason::ForceTolerance) ++not_converged;
-    progress.update(last);
-    if (since(last_flush) >= cfg.run.flush_interval) {
-      writer->flush(checkpoint());
-      last_flush = Clock::now();
+  try {
+    while (simulation->cycles() < total_cycles && !g_stop) {
+      last = simulation->run_cycle();
+      for (std::size_t k = 0; k < events.size(); ++k) events[k] += last.events[k];
+      if (last.stop_reason != sim::StopReason::ForceTolerance) ++not_converged;
+      progress.update(last);
+      if (since(last_flush) >= cfg.run.flush_interval) {
+        writer->flush(checkpoint());
+        last_flush = Clock::now();
+      }
     }
+  } catch (...) {
+    // The file keeps what the last checkpoint covers: records after it would not match the
+    // state a --resume starts from.
+    writer->discard_pending();
+    progress.end_line();
+    throw;
   }
   const bool interrupted = g_stop && simulation->cycles() < total_cycles;
   if (stab_obs && !interrupted) stab_obs->finish();

@@ -452,6 +452,10 @@ void TrajectoryWriter::append(std::size_t table, const Record& r) {
   pending_[table].push_back(r);
 }
 
+void TrajectoryWriter::discard_pending() {
+  for (auto& p : pending_) p.clear();
+}
+
 std::int64_t TrajectoryWriter::rows_pending(std::size_t table) const {
   return static_cast<std::int64_t>(pending_.at(table).size());
 }

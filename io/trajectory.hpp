@@ -83,6 +83,10 @@ class TrajectoryWriter {
   /// nor a checkpoint is a no-op.
   void flush(const std::optional<std::string>& checkpoint = std::nullopt);
 
+  /// Drops the records appended since the last flush (they will not be written, not even by
+  /// the destructor): for a writer whose records must match the checkpoint of their flush.
+  void discard_pending();
+
   std::int64_t rows_written(std::size_t table) const { return rows_flushed_.at(table); }
   std::int64_t rows_pending(std::size_t table) const;
   std::size_t segments() const { return segments_.size(); }

@@ -167,3 +167,17 @@ TEST(Trajectory, RefusesToOverwriteAndRejectsBadFiles) {
   EXPECT_THROW(TrajectoryWriter::reopen(dir + "/z.h5", other), FormatError);
   fs::remove_all(dir);
 }
+
+TEST(Trajectory, DiscardedRecordsAreNeverWritten) {
+  const std::string dir = temp_dir(), path = dir + "/run.h5";
+  {
+    TrajectoryWriter w(path, schema(), {});
+    write_cycles(w, 0, 20, 10);
+    w.append(0, cycle_record(20));
+    w.discard_pending();
+    EXPECT_EQ(w.rows_pending(0), 0);
+  }  // the destructor has nothing left to flush
+  TrajectoryReader r(path);
+  expect_cycles(r, 20);
+  fs::remove_all(dir);
+}
