@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <hdf5.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -309,6 +310,17 @@ void write_segment_file(const std::string& dir, const std::string& name, const T
   fsync_path(dir, true);
 }
 
+// An exclusive, non-blocking flock on the segment directory, or an error naming the file.
+int lock_directory(const std::string& dir, const std::string& path) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) throw std::runtime_error(dir + ": cannot open: " + std::strerror(errno));
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd);
+    throw std::runtime_error(path + ": another process is writing this trajectory");
+  }
+  return fd;
+}
+
 std::string segment_name(std::int64_t k) {
   char name[32];
   std::snprintf(name, sizeof name, "%08lld.h5", static_cast<long long>(k));
@@ -344,10 +356,12 @@ TrajectoryWriter::TrajectoryWriter(std::string path, TrajectorySchema schema,
     throw std::runtime_error(path_ + ": directory " + p.parent_path().string() + " does not exist");
   for (const char* reserved : {"format", "format_version", "num_segments", "next_segment"})
     if (attrs_.count(reserved)) throw std::invalid_argument(std::string("attribute name '") + reserved + "' is reserved");
+  if (fs::is_directory(seg)) ::close(lock_directory(seg.string(), path_));  // not in use: may go
   fs::remove(p);
   fs::remove_all(seg);
   fs::create_directory(seg);
   seg_dir_ = seg.string();
+  lock_fd_ = lock_directory(seg_dir_, path_);
   pending_.resize(schema_.tables.size());
   rows_flushed_.assign(schema_.tables.size(), 0);
   values_flushed_.assign(num_arrays(), 0);
@@ -366,8 +380,10 @@ TrajectoryWriter::TrajectoryWriter(TrajectoryWriter&& o) noexcept
       values_flushed_(std::move(o.values_flushed_)),
       next_segment_(o.next_segment_),
       checkpoint_(std::move(o.checkpoint_)),
-      retired_(std::move(o.retired_)) {
+      retired_(std::move(o.retired_)),
+      lock_fd_(o.lock_fd_) {
   o.moved_from_ = true;
+  o.lock_fd_ = -1;
 }
 
 TrajectoryWriter TrajectoryWriter::reopen(std::string path, TrajectorySchema schema) {
@@ -376,6 +392,8 @@ TrajectoryWriter TrajectoryWriter::reopen(std::string path, TrajectorySchema sch
   TrajectoryWriter w;
   w.path_ = path;
   w.seg_dir_ = path + ".seg";
+  if (!fs::is_directory(w.seg_dir_)) throw FormatError(path + ": segment directory " + w.seg_dir_ + " is missing");
+  w.lock_fd_ = lock_directory(w.seg_dir_, path);
   w.schema_ = std::move(schema);
   const std::size_t nt = w.schema_.tables.size(), na = w.num_arrays();
   {
@@ -435,13 +453,15 @@ TrajectoryWriter TrajectoryWriter::reopen(std::string path, TrajectorySchema sch
 }
 
 TrajectoryWriter::~TrajectoryWriter() {
-  if (moved_from_) return;
-  try {
-    flush();
-    delete_retired(true);
-  } catch (...) {
-    // A destructor must not throw; the last flushed state stays valid on disk.
+  if (!moved_from_) {
+    try {
+      flush();
+      delete_retired(true);
+    } catch (...) {
+      // A destructor must not throw; the last flushed state stays valid on disk.
+    }
   }
+  if (lock_fd_ >= 0) ::close(lock_fd_);
 }
 
 void TrajectoryWriter::append(std::size_t table, const Record& r) {

@@ -64,7 +64,9 @@ inline constexpr double kRetireSeconds = 120.0;
 class TrajectoryWriter {
  public:
   /// Creates RUN.h5 (an empty master) and RUN.h5.seg/. Refuses an existing path unless
-  /// `overwrite`. `attributes` become root attributes (string values).
+  /// `overwrite`, and always a trajectory another process is writing (an exclusive flock on
+  /// RUN.h5.seg/, released by the kernel when the writer dies). `attributes` become root
+  /// attributes (string values).
   TrajectoryWriter(std::string path, TrajectorySchema schema, std::map<std::string, std::string> attributes,
                    bool overwrite = false);
   /// Continues the trajectory at `path` as of its last complete flush (after a crash or a
@@ -121,6 +123,7 @@ class TrajectoryWriter {
   };
   std::vector<Retired> retired_;
   bool moved_from_ = false;
+  int lock_fd_ = -1;  ///< flock on the segment directory: one writer per trajectory
 };
 
 /// Reads a trajectory (any file with the documented layout).

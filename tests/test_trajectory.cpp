@@ -160,6 +160,14 @@ TEST(Trajectory, RefusesToOverwriteAndRejectsBadFiles) {
   EXPECT_THROW(TrajectoryWriter(dir + "/y.h5", schema(), {{"format", "x"}}), std::invalid_argument);
   TrajectoryWriter w(dir + "/x.h5", schema(), {});
   EXPECT_THROW(w.append(0, {{1.0}, {}, {}, {}}), std::invalid_argument);
+  // One writer per trajectory, even with overwrite.
+  try {
+    TrajectoryWriter second(dir + "/x.h5", schema(), {}, true);
+    ADD_FAILURE() << "a second writer was allowed";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("another process"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(TrajectoryWriter::reopen(dir + "/x.h5", schema()), std::runtime_error);
   // A schema with another table layout cannot continue the file.
   TrajectorySchema other = schema();
   other.tables.push_back({"stability", {{"n", ColumnType::Int64, ""}}, {}});
