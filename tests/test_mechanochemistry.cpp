@@ -278,3 +278,38 @@ TEST(Mechanochemistry, PairsBuiltAfterAMinusEndCylinderChangeUseCurrentIndices) 
   // The new cylinder 0 of filament 0 has one monomer: no NMIIA site exists on it.
   EXPECT_TRUE(m.a.filament != 0 || m.a.cylinder != 0);
 }
+
+TEST(Mechanochemistry, RatesFollowTheMinimisedTensionsAndLoads) {
+  MechanicsParams mech;
+  ChemistryParams chem;
+  chem.motor_concentration = 0.0;
+  // A filament whose plus end sits 1 nm from the wall x = 1000 nm, pointing into it; a
+  // second one 60 nm away (beyond the excluded-volume cut-off), and a linker stretched by
+  // 5 nm between them.
+  Network net;
+  net.box = {1000.0, 1000.0, 1000.0};
+  net.filaments.push_back(straight({1000.0 - 1.0 - 2 * kFull, 500.0, 500.0}, 2));
+  net.filaments.push_back(straight({1000.0 - 1.0 - 2 * kFull, 560.0, 500.0}, 2));
+  net.assign_bead_ids();
+  net.linkers.push_back({{0, 0, 0.125}, {1, 0, 0.125}, 55.0});  // sites 60 nm apart
+  std::mt19937_64 rng(8);
+  Mechanochemistry mc(net, mech, chem, rng);
+  ForceField ff(net, mech);
+  mc.update_mechanics(ff);
+  // Reference rates: the unloaded polymerisation rate from the compartment's G-actin.
+  const std::size_t comp = mc.grid().index_of(net.filaments[0].beads.back());
+  const double unloaded = chem.polymerization_plus / copies_per_micromolar(chem.compartment_size) *
+                          static_cast<double>(mc.copies(Species::Actin, comp));
+  // The wall's force on the tip bead: eps_b / lambda exp(-d / lambda), straight against growth.
+  const double load = mech.boundary_eps / mech.boundary_screening_length * std::exp(-1.0 / mech.boundary_screening_length);
+  double poly_plus0 = -1.0, linker_unbind = -1.0;
+  for (std::size_t r = 0; r < mc.num_reactions(); ++r) {
+    if (mc.kind(r) == ReactionKind::PolymerizationPlus && poly_plus0 < 0.0) poly_plus0 = mc.propensity(r);
+    if (mc.kind(r) == ReactionKind::LinkerUnbinding && mc.propensity(r) > 0.0) linker_unbind = mc.propensity(r);
+  }
+  EXPECT_NEAR(poly_plus0, unloaded * std::exp(-load / chem.ratchet_force), 1e-9 * unloaded);
+  EXPECT_LT(poly_plus0, 0.01 * unloaded);
+  // Linker: T = K (l - l0) = 8 pN/nm x 5 nm = 40 pN, slip bond k0 exp(T / F0).
+  EXPECT_NEAR(linker_unbind, chem.linker_unbinding * std::exp(40.0 / chem.linker_slip_force), 1e-9);
+  EXPECT_NEAR(mc.linker_tensions()[0], 40.0, 1e-9);
+}
