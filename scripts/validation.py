@@ -77,7 +77,7 @@ def main():
         ns = int(f.attrs["num_snapshots"])
         st = f["/snapshots/t"][:]
         box = ragged(f, "box", 0) if ns else None
-        print("\n   t (s)   U (kT)  Rg (nm)  mean L (um)  linkers  motors  largest cluster  spans box")
+        print("\n   t (s)   U (kT)  Rg (nm)  L mean+-sd (um)  linkers  motors  largest cluster  spans box")
         lengths_ss = []
         step = max(1, ns // 25)
         for i in range(ns):
@@ -100,7 +100,7 @@ def main():
             pts = np.concatenate([x[starts[k]:starts[k] + fb[k]] for k in members])
             spans = all(pts[:, d].min() < 0.1 * box[d] and pts[:, d].max() > 0.9 * box[d] for d in range(3))
             k = min(int(f["/snapshots/cycle"][i]), n - 1)
-            print(f"{st[i]:8.1f} {U[k] / a.kT:8.1f} {rg:8.1f} {per_fil.mean():12.3f} {len(ls):8d} {len(ms):7d}"
+            print(f"{st[i]:8.1f} {U[k] / a.kT:8.1f} {rg:8.1f} {per_fil.mean():9.3f}+-{per_fil.std():.3f} {len(ls):8d} {len(ms):7d}"
                   f" {size:8d}/{len(fb):<4d} {str(spans):>10}")
         if lengths_ss:
             L = np.array(lengths_ss)
