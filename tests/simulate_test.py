@@ -162,6 +162,24 @@ class Simulate(unittest.TestCase):
             self.assertIn("finished", r.stdout)
             assert_same_tables(self, self.ref, path)
 
+    def test_sigint_stops_cleanly_and_resumes(self):
+        path = os.path.join(self.d, "interrupted.h5")
+        p = subprocess.Popen([BIN, "simulate", C33, "--out", path, "--duration", "1.5", "--snapshot-every", "3",
+                              "--seed", "4", "--quiet"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        while not os.path.exists(path):
+            time.sleep(0.01)
+        time.sleep(0.5)
+        p.send_signal(signal.SIGINT)
+        out, err = p.communicate(timeout=120)
+        if p.returncode == 0:
+            self.skipTest("the run finished before the signal arrived")  # a very fast machine
+        self.assertEqual(p.returncode, 130, err)
+        self.assertIn("interrupted", out)
+        with h5py.File(path, "r") as f:
+            self.assertLess(int(f.attrs["num_cycles"]), 30)
+        run("simulate", "--resume", path, "--quiet")
+        assert_same_tables(self, self.ref, path)
+
     def test_readers_while_the_run_writes(self):
         path = os.path.join(self.d, "live.h5")
         p = subprocess.Popen([BIN, "simulate", C33, "--out", path, "--duration", "1.0", "--flush-interval", "0.05",
