@@ -17,6 +17,13 @@ namespace {
 constexpr PetscInt kDsDivideAndConquer = 2;
 // Relative spacing of the shift below the lowest eigenvalue for the K smallest (see below).
 constexpr double kShiftMargin = 1e-3;
+// Spectrum slicing: eigenpairs sought per shift, and the Krylov subspace for them. SLEPc's
+// default (nev 40) spends most of the 100-smallest solve at 165,000 dofs on long restarts
+// around each shift; 12 per shift with a subspace of 24 cut that solve from 17 s to 7 s
+// (docs/performance.md). SLEPc needs nev >= 10 for slicing. `-eps_krylovschur_nev` etc.
+// still override.
+constexpr PetscInt kSliceNev = 12;
+constexpr PetscInt kSliceNcv = 24;
 constexpr int kMaxShiftSearch = 60;
 constexpr int kMaxBisections = 12;
 constexpr PetscInt kForcedSolverMaxIterations = 1000;
@@ -265,6 +272,7 @@ PetscErrorCode configure(EPS eps, Mat A, std::int64_t n, const SpectrumRequest& 
       PetscCall(EPSSetType(eps, EPSKRYLOVSCHUR));
       PetscCall(EPSSetWhichEigenpairs(eps, EPS_ALL));
       PetscCall(EPSSetInterval(eps, a, b));
+      PetscCall(EPSKrylovSchurSetDimensions(eps, kSliceNev, kSliceNcv, PETSC_DEFAULT));
       PetscCall(use_shift_invert(eps, 0.5 * (a + b)));
       break;
     }
@@ -280,6 +288,7 @@ PetscErrorCode configure(EPS eps, Mat A, std::int64_t n, const SpectrumRequest& 
       PetscCall(EPSSetType(eps, EPSKRYLOVSCHUR));
       PetscCall(EPSSetWhichEigenpairs(eps, EPS_ALL));
       PetscCall(EPSSetInterval(eps, req.lo, req.hi));
+      PetscCall(EPSKrylovSchurSetDimensions(eps, kSliceNev, kSliceNcv, PETSC_DEFAULT));
       PetscCall(use_shift_invert(eps, 0.5 * (req.lo + req.hi)));
       break;
   }
