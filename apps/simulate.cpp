@@ -295,7 +295,10 @@ io::Record stability_record(const stability::ConfigurationAnalysis& a, std::int6
          a.spacing.mean_ratio,
          a.hessian.seconds,
          a.modes.seconds,
-         a.max_residual};
+         a.max_residual,
+         a.dos_lo,
+         a.dos_hi,
+         a.spacing.histogram_max};
   r.i = {cycle,
          static_cast<std::int64_t>(a.hessian.dofs()),
          static_cast<std::int64_t>(a.modes.num_components),
@@ -306,7 +309,7 @@ io::Record stability_record(const stability::ConfigurationAnalysis& a, std::int6
          static_cast<std::int64_t>(a.counts.stiff),
          static_cast<std::int64_t>(a.spacing.levels),
          p ? 1 : 0};
-  r.af = {a.modes.eigenvalues, a.modes.ipr, a.modes.residuals};
+  r.af = {a.modes.eigenvalues, a.modes.ipr, a.modes.residuals, a.dos, a.spacing.histogram};
   return r;
 }
 

@@ -32,13 +32,16 @@ std::vector<std::string> stability_float_scalars() {
   return {"t",           "noise_floor",    "asymmetry",         "antisymmetric_norm", "max_abs_eigenvalue",
           "mean_ipr_stable", "geometric_mean_stable", "lambda_p", "dHd",              "captured_weight",
           "n_soft_projection", "n_stiff_projection", "soft_stiff_ratio", "ks_poisson", "ks_wigner",
-          "mean_spacing_ratio", "hessian_seconds", "eigen_seconds", "max_residual"};
+          "mean_spacing_ratio", "hessian_seconds", "eigen_seconds", "max_residual", "dos_lo", "dos_hi",
+          "spacing_histogram_max"};
 }
 std::vector<std::string> stability_int_scalars() {
   return {"cycle", "dofs", "components", "n_requested", "n_converged", "n_unstable", "n_soft", "n_stiff", "n_spacings",
           "has_projection"};
 }
-std::vector<std::string> stability_float_arrays() { return {"eigenvalues", "ipr", "residuals"}; }
+std::vector<std::string> stability_float_arrays() {
+  return {"eigenvalues", "ipr", "residuals", "dos", "spacing_histogram"};
+}
 
 TrajectorySchema run_schema() {
   TableSchema cycles{kCyclesTable, {}, {}};
@@ -79,7 +82,7 @@ TrajectorySchema run_schema() {
   for (auto& c : stab.scalars) {
     if (c.name == "t" || c.name.ends_with("_seconds")) c.unit = "s";
     if (c.name == "noise_floor" || c.name == "max_abs_eigenvalue" || c.name == "geometric_mean_stable" ||
-        c.name == "lambda_p" || c.name == "dHd")
+        c.name == "lambda_p" || c.name == "dHd" || c.name == "dos_lo" || c.name == "dos_hi")
       c.unit = "pN/nm";
   }
   stab.arrays[0].unit = "pN/nm";

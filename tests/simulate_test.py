@@ -228,12 +228,14 @@ class Simulate(unittest.TestCase):
             where = {c: j for j, c in enumerate(sb["cycle"][:])}
             for i, c in enumerate(sa["cycle"][:]):
                 j = where[c]
-                for arr in ("eigenvalues", "ipr", "residuals"):
+                ragged = [k[:-len("_start")] for k in sa if k.endswith("_start")]
+                self.assertTrue({"eigenvalues", "ipr", "residuals", "dos", "spacing_histogram"} <= set(ragged))
+                for arr in ragged:
                     x = sa[arr][sa[arr + "_start"][i]:][:sa[arr + "_count"][i]]
                     y = sb[arr][sb[arr + "_start"][j]:][:sb[arr + "_count"][j]]
-                    np.testing.assert_array_equal(x, y)
+                    np.testing.assert_array_equal(x, y, err_msg=arr)
                 for k in sa:
-                    if k in WALL_COLUMNS or k.endswith(("_start", "_count")) or k in ("eigenvalues", "ipr", "residuals"):
+                    if k in WALL_COLUMNS or k.endswith(("_start", "_count")) or k in ragged:
                         continue
                     np.testing.assert_array_equal(sa[k][i], sb[k][j], err_msg=k)
                 self.assertEqual(sa["has_projection"][i], 1)
