@@ -245,13 +245,13 @@ json analysis_json(const stability::ConfigurationAnalysis& a, const ModesOptions
   return j;
 }
 
-void print_analysis(const std::string& label, const stability::ConfigurationAnalysis& a, const ModesOptions& o,
-                    const stability::MotionProjection* p) {
+void print_analysis(std::ostream& os, const std::string& label, const stability::ConfigurationAnalysis& a,
+                    const ModesOptions& o, const stability::MotionProjection* p) {
   const auto& m = a.modes;
   const auto& c = a.counts;
   const auto& sp = a.spacing;
   const auto& h = a.hessian;
-  std::cout << label << ": " << h.dofs() << " dofs, " << m.num_components << " connected components\n"
+  os << label << ": " << h.dofs() << " dofs, " << m.num_components << " connected components\n"
             << "  Hessian (" << stability::to_string(o_method(o)) << ", h = " << o.step << " nm): " << h.nonzeros()
             << " nonzeros, asymmetry " << h.asymmetry << ", " << fixed(h.seconds, 3) << " s\n"
             << "  spectrum (" << a.request.describe() << ", " << m.solver << "): " << m.converged << " of "
@@ -265,9 +265,9 @@ void print_analysis(const std::string& label, const stability::ConfigurationAnal
             << " (Poisson " << stability::kPoissonMeanRatio << ", GOE " << stability::kGoeMeanRatio
             << "), KS distance to Poisson " << sp.ks_poisson << ", to Wigner-Dyson " << sp.ks_wigner << "\n";
   if (!m.eigenvalues.empty())
-    std::cout << "  lowest eigenvalue " << m.eigenvalues.front() << ", highest " << m.eigenvalues.back() << " pN/nm\n";
+    os << "  lowest eigenvalue " << m.eigenvalues.front() << ", highest " << m.eigenvalues.back() << " pN/nm\n";
   if (p)
-    std::cout << "  motion to the next cycle: lambda_P = " << p->lambda_p << " pN/nm, d^T H d = " << p->dHd
+    os << "  motion to the next cycle: lambda_P = " << p->lambda_p << " pN/nm, d^T H d = " << p->dHd
               << ", captured weight " << p->captured_weight << ", n_soft/n_stiff = " << p->soft_stiff_ratio << "\n";
 }
 
@@ -343,14 +343,7 @@ int cmd_modes(const ModesOptions& o, const std::vector<std::string>& petsc_args)
     const stability::MotionProjection* p = has_proj ? &proj : nullptr;
     std::ostringstream text;
     if (o.as_json) text << analysis_json(a, o, p).dump() << "\n";
-    else {
-      std::streambuf* old = std::cout.rdbuf(text.rdbuf());
-      const auto state = std::cout.rdstate();
-      std::cout.clear();
-      print_analysis(in.label, a, o, p);
-      std::cout.rdbuf(old);
-      std::cout.setstate(state);
-    }
+    else print_analysis(text, in.label, a, o, p);
     mine.push_back(json{{"k", k},
                         {"converged", a.modes.converged == a.modes.requested},
                         {"record", record_json(app::stability_record(a, in.cycle, in.t, p))},

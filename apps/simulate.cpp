@@ -82,9 +82,9 @@ class StabilityObserver : public sim::Observer {
     spec_.options.keep_vectors = true;
   }
   void on_configuration(const sim::CycleRecord& r, const sim::Network& net, sim::ForceField& ff) override {
-    const auto ids = net.bead_id_list();
-    const auto x = net.positions();
     if (pending_) {
+      const auto ids = net.bead_id_list();
+      const auto x = net.positions();
       stability::MotionProjection p;
       const bool moved = pending_->cycle + 1 == r.cycle &&
                          stability::project_to_next(pending_->a, pending_->ids, pending_->x, ids, x, spec_.options, p);
@@ -216,10 +216,9 @@ std::vector<InputConfiguration> load_inputs(const std::string& input, const std:
   const io::Config cfg = io::read_run_config(r);
   const std::int64_t n = r.rows(io::kSnapshotsTable);
   const std::string spec = snapshot_spec.empty() ? std::to_string(n - 1) : snapshot_spec;
-  const auto times = n > 0 ? r.column(io::kSnapshotsTable, "t") : std::vector<double>{};
   for (const std::int64_t i : io::parse_snapshot_spec(spec, n, input))
-    out.push_back({input + "#snapshot " + std::to_string(i), io::read_snapshot(r, i), cfg.mechanics, i,
-                   io::snapshot_cycle(r, i), times[static_cast<std::size_t>(i)]});
+    out.push_back({input + "#snapshot " + std::to_string(i), io::read_snapshot(r, i, cfg.mechanics), cfg.mechanics, i,
+                   io::snapshot_cycle(r, i), r.value(io::kSnapshotsTable, "t", i)});
   return out;
 }
 

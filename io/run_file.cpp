@@ -145,10 +145,14 @@ std::int64_t snapshot_cycle(const TrajectoryReader& r, std::int64_t i) {
   const auto n = r.rows(kSnapshotsTable);
   if (i < 0 || i >= n)
     throw FormatError(r.path() + ": snapshot " + std::to_string(i) + " is out of range [0, " + std::to_string(n) + ")");
-  return r.int_column(kSnapshotsTable, "cycle").at(static_cast<std::size_t>(i));
+  return r.int_value(kSnapshotsTable, "cycle", i);
 }
 
 sim::Network read_snapshot(const TrajectoryReader& r, std::int64_t i) {
+  return read_snapshot(r, i, read_run_config(r).mechanics);
+}
+
+sim::Network read_snapshot(const TrajectoryReader& r, std::int64_t i, const sim::MechanicsParams& mechanics) {
   const auto n = r.rows(kSnapshotsTable);
   const std::string where = r.path() + ": snapshot " + std::to_string(i);
   if (i < 0 || i >= n) throw FormatError(where + " is out of range [0, " + std::to_string(n) + ")");
@@ -196,10 +200,9 @@ sim::Network read_snapshot(const TrajectoryReader& r, std::int64_t i) {
     throw FormatError(where + ": motor arrays disagree");
   for (std::size_t k = 0; k < mr.size(); ++k)
     net.motors.push_back({sites(ms, mp, 2 * k), sites(ms, mp, 2 * k + 1), mr[k], mh[k], mb[k]});
-  net.next_bead_id = static_cast<std::uint64_t>(r.int_column(kSnapshotsTable, "next_bead_id").at(static_cast<std::size_t>(i)));
-  const Config cfg = read_run_config(r);
+  net.next_bead_id = static_cast<std::uint64_t>(r.int_value(kSnapshotsTable, "next_bead_id", i));
   try {
-    net.validate(cfg.mechanics);
+    net.validate(mechanics);
   } catch (const std::exception& e) {
     throw FormatError(where + ": " + e.what());
   }

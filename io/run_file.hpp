@@ -33,6 +33,8 @@ Record snapshot_to_record(const sim::CycleRecord& r, const sim::Network& net, co
 
 /// Network of snapshot i of a run file; throws FormatError naming the file and the index.
 sim::Network read_snapshot(const TrajectoryReader& r, std::int64_t i);
+/// The same with the run's mechanics already read (read_run_config), for many snapshots.
+sim::Network read_snapshot(const TrajectoryReader& r, std::int64_t i, const sim::MechanicsParams& mechanics);
 /// The cycle index of snapshot i.
 std::int64_t snapshot_cycle(const TrajectoryReader& r, std::int64_t i);
 /// The configuration a run file was written with (its "config_toml" attribute).

@@ -669,6 +669,16 @@ std::vector<std::int64_t> TrajectoryReader::int_column(const std::string& table,
   return read_range<std::int64_t>(file_, path_, "/" + table + "/" + name, 0, std::nullopt);
 }
 
+double TrajectoryReader::value(const std::string& table, const std::string& name, std::int64_t record) const {
+  if (record < 0) throw FormatError(path_ + ": negative record index " + std::to_string(record));
+  return read_range<double>(file_, path_, "/" + table + "/" + name, static_cast<hsize_t>(record), 1)[0];
+}
+std::int64_t TrajectoryReader::int_value(const std::string& table, const std::string& name,
+                                         std::int64_t record) const {
+  if (record < 0) throw FormatError(path_ + ": negative record index " + std::to_string(record));
+  return read_range<std::int64_t>(file_, path_, "/" + table + "/" + name, static_cast<hsize_t>(record), 1)[0];
+}
+
 namespace {
 std::pair<hsize_t, hsize_t> record_slice(hid_t file, const std::string& path, const std::string& base, std::int64_t i,
                                          std::int64_t n) {

@@ -140,6 +140,9 @@ class TrajectoryReader {
   std::int64_t rows(const std::string& table) const;
   std::vector<double> column(const std::string& table, const std::string& name) const;
   std::vector<std::int64_t> int_column(const std::string& table, const std::string& name) const;
+  /// One value of a scalar column (reads only that value).
+  double value(const std::string& table, const std::string& name, std::int64_t record) const;
+  std::int64_t int_value(const std::string& table, const std::string& name, std::int64_t record) const;
   std::vector<double> array(const std::string& table, const std::string& name, std::int64_t record) const;
   std::vector<std::int64_t> int_array(const std::string& table, const std::string& name, std::int64_t record) const;
   bool has_attribute(const std::string& name) const;

@@ -416,6 +416,14 @@ void Mechanochemistry::invalidate_sites_near(PairSet& ps, Species s, const Bindi
   }
 }
 
+void Mechanochemistry::ensure_motor_pairs() {
+  if (motor_pairs_.built) return;
+  // The first free motor of this chemistry step: its binding partners are the free site
+  // pairs of the configuration now (a stopping time, so the method stays exact).
+  build_pairs(motor_pairs_, Species::Motor);
+  for (std::size_t c = 0; c < grid_.size(); ++c) note_binding_change(Species::Motor, c);
+}
+
 std::size_t Mechanochemistry::free_pairs(Species s) const {
   const PairSet& ps = s == Species::Motor ? motor_pairs_ : linker_pairs_;
   if (!ps.built) return 0;
@@ -472,12 +480,7 @@ void Mechanochemistry::fire(std::size_t r) {
     note_species_change(Species::Motor, comp);
     add_slot_dependents(motor_slot_base_ + 3 * slot, 3);
     ++counts_[static_cast<std::size_t>(ReactionKind::MotorUnbinding)];
-    if (!motor_pairs_.built) {
-      // The first free motor of this chemistry step: its binding partners are the free site
-      // pairs of the configuration now (a stopping time, so the method stays exact).
-      build_pairs(motor_pairs_, Species::Motor);
-      for (std::size_t c = 0; c < grid_.size(); ++c) note_binding_change(Species::Motor, c);
-    }
+    ensure_motor_pairs();
     return;
   }
   const int end = q % 3 == 1 ? 0 : 1;
@@ -546,10 +549,7 @@ void Mechanochemistry::fire_end(std::size_t f, int k) {
     if (!u.linker_indices.empty()) note_species_change(Species::Linker, comp);
     if (!u.motor_indices.empty()) {
       note_species_change(Species::Motor, comp);
-      if (!motor_pairs_.built) {
-        build_pairs(motor_pairs_, Species::Motor);
-        for (std::size_t c = 0; c < grid_.size(); ++c) note_binding_change(Species::Motor, c);
-      }
+      ensure_motor_pairs();
     }
     ++counts_[static_cast<std::size_t>(end == kPlus ? ReactionKind::DepolymerizationPlus
                                                      : ReactionKind::DepolymerizationMinus)];

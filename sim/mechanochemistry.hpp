@@ -128,6 +128,7 @@ class Mechanochemistry : public ReactionSystem {
   };
   void build_pairs(PairSet& ps, Species s);
   void invalidate_site(PairSet& ps, Species s, std::uint32_t site);
+  void ensure_motor_pairs();
   void invalidate_filament_sites(std::uint32_t f);
   void invalidate_sites_near(PairSet& ps, Species s, const BindingSite& b);
   BindingSite site_now(const Site& s) const;
