@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <set>
 #include <string>
@@ -198,4 +199,58 @@ TEST(ExcludedVolume, NeighbourListGivesAFunctionOfPositionsAlone) {
   fresh.update(x);
   ASSERT_EQ(walker.num_elements(), fresh.num_elements());
   EXPECT_EQ(walker.energy(x), fresh.energy(x));
+}
+
+TEST(CylinderPairIntegral, ClosedFormAgreesWithQuadrature) {
+  // Random pairs of the kinds the excluded volume meets (lengths 1 to 20 monomers, minimum
+  // distances up to past the 50 nm cut-off, any orientation): wherever the closed form is
+  // accepted, I and all six moments agree with the certified quadrature. The closed form
+  // must also be the method for most of them (it is what makes the term fast).
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> u(-80.0, 80.0), len(2.7, 54.0);
+  int accepted = 0, tried = 0;
+  double worst = 0.0;
+  while (tried < 4000) {
+    const Vec3 P{u(rng), u(rng), u(rng)};
+    const Vec3 a = len(rng) * cqtest::random_unit(rng), b = len(rng) * cqtest::random_unit(rng);
+    const double dmin = segment_distance(P, a, Vec3{0, 0, 0}, b);
+    if (dmin < 0.3 || dmin > 60.0) continue;
+    ++tried;
+    const CylinderPairIntegral c = cylinder_pair_integral(P, a, b, true);
+    const CylinderPairIntegral e = cylinder_pair_integral(P, a, b, false);
+    const CylinderPairIntegral q = cylinder_pair_integral_quadrature(P, a, b, true);
+    EXPECT_EQ(c.closed_form, e.closed_form);
+    if (!c.closed_form) continue;
+    ++accepted;
+    const double got[] = {c.I, e.I, c.m00, c.m10, c.m01, c.m20, c.m11, c.m02};
+    const double ref[] = {q.I, q.I, q.m00, q.m10, q.m01, q.m20, q.m11, q.m02};
+    for (int k = 0; k < 8; ++k) {
+      const double rel = std::abs(got[k] - ref[k]) / std::abs(ref[k]);
+      worst = std::max(worst, rel);
+      EXPECT_LT(rel, 1e-10) << "pair " << tried << " quantity " << k << " P " << P.x << " " << P.y << " " << P.z;
+    }
+  }
+  EXPECT_GT(accepted, 0.75 * tried) << accepted << " of " << tried;
+  RecordProperty("accepted", std::to_string(accepted));
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3e", worst);
+  RecordProperty("worst_relative_difference", buf);
+}
+
+TEST(CylinderPairIntegral, IllConditionedPairsUseTheQuadrature) {
+  const double L = 54.0;
+  // parallel (no closest points of the lines), collinear, and lines that cross far outside
+  // the cylinders (Q0 = 0 with the segments 10 nm apart)
+  for (const auto& [P, a, b] : {std::tuple{Vec3{0, -10, 0}, L * X, L * X}, std::tuple{Vec3{-L - 5, 0, 0}, L * X, L * X},
+                                std::tuple{Vec3{-L - 10, 0, 0}, L * X, L * Y}}) {
+    const CylinderPairIntegral c = cylinder_pair_integral(P, a, b, true);
+    EXPECT_FALSE(c.closed_form);
+    EXPECT_GT(c.panels, 0);
+  }
+  // crossing at the midpoints, 10 nm apart: u* = (1/2, 1/2), no cancellation at all
+  const CylinderPairIntegral crossing = cylinder_pair_integral(Vec3{-27, 27, 10}, L * X, L * Y, true);
+  EXPECT_TRUE(crossing.closed_form);
+  const CylinderPairIntegral reference = cylinder_pair_integral_quadrature(Vec3{-27, 27, 10}, L * X, L * Y, true);
+  EXPECT_NEAR(crossing.I, reference.I, 1e-12 * reference.I);
+  EXPECT_NEAR(crossing.m11, reference.m11, 1e-12 * reference.m11);
 }

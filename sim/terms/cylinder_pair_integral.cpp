@@ -361,9 +361,191 @@ std::array<double, N> adaptive(const Vec3& P, const Vec3& a, const Vec3& b, int&
   return total;
 }
 
+// ---- Closed form over the whole parameter square -------------------------------------
+//
+// With u = (s, t) and Q(u) = |P + s a - t b|^2 = (u - u*)^T M (u - u*) + Q0, where
+// M = [[A, -C], [-C, B]] (A = a.a, B = b.b, C = a.b), u* the parameter pair of the closest
+// points of the two infinite lines and Q0 = (P.n)^2 / n.n (n = a x b) their squared distance,
+// v = u - u* satisfies v . grad Q = 2 (Q - Q0). The divergence theorem on [0,1]^2 then turns
+// every double integral into integrals along the four edges (n_e the outward normal):
+//   div(v Q^-1) = 2 Q0 Q^-2                   ->  I   = (1 / (2 Q0)) sum_e (v.n_e) int_e Q^-1
+//   div(v Q^-2) = -2 Q^-2 + 4 Q0 Q^-3         ->  M00 = (sum_e (v.n_e) int_e Q^-2 + 2 I) / (4 Q0)
+//   grad Q^-2 = -4 Q^-3 M v                   ->  int v Q^-3 = -(1/4) M^-1 sum_e n_e int_e Q^-2
+//   d_j(v_i Q^-2) = delta_ij Q^-2 - 4 v_i (M v)_j Q^-3
+//                                             ->  int v v^T Q^-3 = (1/4) (I Id - W) M^-1,
+//                                                 W_ij = sum_e n_e,j int_e v_i Q^-2
+// and each edge integral is a point-to-segment integral in closed form. The formulas divide
+// by Q0 and by det M = n.n, and the edge sums can cancel: they are used only when the
+// cancellation they suffer, measured at run time, is small (see kMaxAmplification), and the
+// adaptive quadrature is used otherwise (near-parallel, nearly intersecting lines, ...).
+
+// Acceptance is decided by a running error bound: next to every quantity the closed form
+// computes, the same expression with every term replaced by its magnitude (the "shadow",
+// sh). The rounding error of a quantity is a small multiple of the unit round-off times its
+// shadow, so a result is accepted only when shadow <= kMaxAmplification * |value| for I
+// and for each of the six moments, and for P.n, whose square over n.n is Q0. With 1e5 the
+// closed form's relative error, about 1e5 * 1.1e-16 ~ 1e-11, is that of the quadrature
+// (kCylinderPairRelTol); measured against the quadrature on random pairs it stays below
+// 1e-10 (tests/test_excluded_volume.cpp). On the pairs of a C33 network near steady state
+// the closed form takes about 88% of the evaluations (docs/performance.md).
+constexpr double kMaxAmplification = 1e5;
+// Smallest sin^2 of the angle between the cylinders: the entries of M^-1 = adj(M) / n.n
+// carry a relative error of about u / sin^2 from n.n, which the shadows do not see.
+constexpr double kMinSin2 = 1e-2;
+
+// Integrals along a segment of the point-to-segment kind, w in [0, 1]:
+//   k1 = int q^-1, k2 = int q^-2, w2 = int w q^-2,  q = |d + w e|^2,
+// in the variable x = d.e / L + w L (nm along the segment's line) and the distance h of
+// the point from that line, with the same angle-variable antiderivatives as the inner
+// integrals above (accurate as the point approaches the line outside the segment).
+// k1 and k2 are positive and accurate to a few units of round-off; w2 comes with its shadow.
+struct Edge {
+  double k1 = 0.0, k2 = 0.0, w2 = 0.0, w2_sh = 0.0;
+};
+template <bool kMoments>
+Edge edge_integrals(const Vec3& d, const Vec3& e, double L, const Vec3& dxe) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const double x0 = dot(d, e) / L, h = norm(dxe) / L, x1 = x0 + L;
+  double j10 = 0.0, j20 = 0.0, j21 = 0.0;
+  if (x0 >= 0.0 || x1 <= 0.0) {
+    const bool mirror = x1 <= 0.0;
+    const double u0 = mirror ? -x1 : x0, u1 = mirror ? -x0 : x1;
+    if (u0 == 0.0 && h == 0.0) return {inf, inf, inf, inf};
+    if (h <= kCollinearRatio * u0) {
+      const double i0 = 1.0 / u0, i1 = 1.0 / u1;
+      j10 = L * i0 * i1;
+      j20 = (i0 * i0 * i0 - i1 * i1 * i1) / 3.0;
+      if constexpr (kMoments) j21 = 0.5 * (i0 * i0 - i1 * i1);
+    } else {
+      const double rho0 = u0 * u0 + h * h, rho1 = u1 * u1 + h * h;
+      // phi0 - phi1 (the angle the segment subtends) as one atan2: exact even when the
+      // two angles are close (a short segment seen from far away).
+      j10 = std::atan2(h * L, u0 * u1 + h * h) / h;
+      if constexpr (kMoments) {
+        const Angle f0 = make_angle(h, u0, rho0), f1 = make_angle(h, u1, rho1);
+        const double ih = 1.0 / h;
+        j20 = (G2(f0) - G2(f1)) * ih * ih * ih;
+        j21 = 0.5 * (1.0 / rho0 - 1.0 / rho1);
+      }
+    }
+    if (mirror) j21 = -j21;
+  } else {
+    if (h == 0.0) return {inf, inf, inf, inf};
+    const double rho0 = x0 * x0 + h * h, rho1 = x1 * x1 + h * h;
+    const Angle t0 = make_angle(x0, h, rho0), t1 = make_angle(x1, h, rho1);
+    const double ih = 1.0 / h;
+    j10 = (t1.t - t0.t) * ih;
+    if constexpr (kMoments) {
+      // int cos^2 theta = theta / 2 + sin(2 theta) / 4 (odd and increasing: no cancellation)
+      j20 = (0.5 * (t1.t - t0.t) + 0.25 * (t1.s2 - t0.s2)) * ih * ih * ih;
+      j21 = 0.5 * (1.0 / rho0 - 1.0 / rho1);
+    }
+  }
+  const double iL = 1.0 / L;
+  Edge r;
+  r.k1 = j10 * iL;
+  if constexpr (kMoments) {
+    r.k2 = j20 * iL;
+    r.w2 = (j21 - x0 * j20) * iL * iL;
+    r.w2_sh = (std::abs(j21) + std::abs(x0) * j20) * iL * iL;
+  }
+  return r;
+}
+
+// value and shadow
+struct Sh {
+  double v, s;
+};
+inline bool accurate(const Sh& q) { return std::abs(q.v) > 0.0 && q.s <= kMaxAmplification * std::abs(q.v); }
+
+template <bool kMoments>
+bool closed_form(const Vec3& P, const Vec3& a, const Vec3& b, CylinderPairIntegral& out) {
+  const double A = dot(a, a), B = dot(b, b);
+  if (!(A > 0.0 && B > 0.0)) return false;
+  const Vec3 n = cross(a, b);
+  const double nn = dot(n, n);
+  if (!(nn >= kMinSin2 * A * B)) return false;
+  const double La = std::sqrt(A), Lb = std::sqrt(B);
+  const double pn = dot(P, n);
+  if (!accurate({pn, std::abs(P.x * n.x) + std::abs(P.y * n.y) + std::abs(P.z * n.z)})) return false;
+  const double Q0 = pn * pn / nn;
+  const Vec3 Pxa = cross(P, a), Pxb = cross(P, b);
+  const double sc = -dot(Pxb, n) / nn, tc = -dot(Pxa, n) / nn;  // u* = (s*, t*)
+  // Edges: s = 1 and s = 0 run along -b in t; t = 1 and t = 0 run along a in s.
+  const Vec3 mb = -b;
+  const Edge e1 = edge_integrals<kMoments>(P + a, mb, Lb, -(Pxb + n));
+  const Edge e2 = edge_integrals<kMoments>(P, mb, Lb, -Pxb);
+  const Edge e3 = edge_integrals<kMoments>(P - b, a, La, Pxa + n);
+  const Edge e4 = edge_integrals<kMoments>(P, a, La, Pxa);
+  // v . n_e on the four edges
+  const double c1 = 1.0 - sc, c2 = sc, c3 = 1.0 - tc, c4 = tc;
+  const double iq = 1.0 / (2.0 * Q0);
+  const Sh I{(c1 * e1.k1 + c2 * e2.k1 + c3 * e3.k1 + c4 * e4.k1) * iq,
+             (std::abs(c1) * e1.k1 + std::abs(c2) * e2.k1 + std::abs(c3) * e3.k1 + std::abs(c4) * e4.k1) * iq};
+  if (!(I.v > 0.0 && accurate(I))) return false;  // also rejects inf and NaN
+  if constexpr (kMoments) {
+    const double iq4 = 0.5 * iq;  // 1 / (4 Q0)
+    const Sh M00{(c1 * e1.k2 + c2 * e2.k2 + c3 * e3.k2 + c4 * e4.k2 + 2.0 * I.v) * iq4,
+                 (std::abs(c1) * e1.k2 + std::abs(c2) * e2.k2 + std::abs(c3) * e3.k2 + std::abs(c4) * e4.k2 + 2.0 * I.s) *
+                     iq4};
+    // M^-1 = [[B, C], [C, A]] / nn
+    const double C = dot(a, b);
+    const double iss = B / nn, ist = C / nn, itt = A / nn, aist = std::abs(ist);
+    // first moments about u*: V1 = -(1/4) M^-1 N2, N2 = (k2(s=1) - k2(s=0), k2(t=1) - k2(t=0))
+    const Sh N2s{e1.k2 - e2.k2, e1.k2 + e2.k2}, N2t{e3.k2 - e4.k2, e3.k2 + e4.k2};
+    const Sh V1s{-0.25 * (iss * N2s.v + ist * N2t.v), 0.25 * (iss * N2s.s + aist * N2t.s)};
+    const Sh V1t{-0.25 * (ist * N2s.v + itt * N2t.v), 0.25 * (aist * N2s.s + itt * N2t.s)};
+    // second moments about u*: X = (I Id - W) / 4, V2 = X M^-1
+    const double ac1 = std::abs(c1), ac2 = std::abs(c2), ac3 = std::abs(c3), ac4 = std::abs(c4);
+    const double atc = std::abs(tc), asc = std::abs(sc);
+    const Sh Wss{c1 * e1.k2 + c2 * e2.k2, ac1 * e1.k2 + ac2 * e2.k2};
+    const Sh Wtt{c3 * e3.k2 + c4 * e4.k2, ac3 * e3.k2 + ac4 * e4.k2};
+    const Sh Wts{(e1.w2 - tc * e1.k2) - (e2.w2 - tc * e2.k2), e1.w2_sh + atc * e1.k2 + e2.w2_sh + atc * e2.k2};
+    const Sh Wst{(e3.w2 - sc * e3.k2) - (e4.w2 - sc * e4.k2), e3.w2_sh + asc * e3.k2 + e4.w2_sh + asc * e4.k2};
+    const Sh Xss{0.25 * (I.v - Wss.v), 0.25 * (I.s + Wss.s)}, Xtt{0.25 * (I.v - Wtt.v), 0.25 * (I.s + Wtt.s)};
+    const Sh Xst{-0.25 * Wst.v, 0.25 * Wst.s}, Xts{-0.25 * Wts.v, 0.25 * Wts.s};
+    const Sh V2ss{Xss.v * iss + Xst.v * ist, Xss.s * iss + Xst.s * aist};
+    const Sh V2tt{Xts.v * ist + Xtt.v * itt, Xts.s * aist + Xtt.s * itt};
+    // (X M^-1 is symmetric in exact arithmetic; average its two off-diagonal entries)
+    const Sh V2st{0.5 * ((Xss.v * ist + Xst.v * itt) + (Xts.v * iss + Xtt.v * ist)),
+                  0.5 * ((Xss.s * aist + Xst.s * itt) + (Xts.s * iss + Xtt.s * aist))};
+    // shift to moments about u = 0
+    const Sh m10{V1s.v + sc * M00.v, V1s.s + asc * M00.s};
+    const Sh m01{V1t.v + tc * M00.v, V1t.s + atc * M00.s};
+    const Sh m20{V2ss.v + 2.0 * sc * V1s.v + sc * sc * M00.v, V2ss.s + 2.0 * asc * V1s.s + sc * sc * M00.s};
+    const Sh m11{V2st.v + sc * V1t.v + tc * V1s.v + sc * tc * M00.v,
+                 V2st.s + asc * V1t.s + atc * V1s.s + asc * atc * M00.s};
+    const Sh m02{V2tt.v + 2.0 * tc * V1t.v + tc * tc * M00.v, V2tt.s + 2.0 * atc * V1t.s + tc * tc * M00.s};
+    for (const Sh* m : {&M00, &m10, &m01, &m20, &m11, &m02})
+      if (!accurate(*m)) return false;
+    out.m00 = M00.v;
+    out.m10 = m10.v;
+    out.m01 = m01.v;
+    out.m20 = m20.v;
+    out.m11 = m11.v;
+    out.m02 = m02.v;
+  }
+  out.I = I.v;
+  out.panels = 0;
+  out.closed_form = true;
+  return true;
+}
+
 }  // namespace
 
 CylinderPairIntegral cylinder_pair_integral(const Vec3& P, const Vec3& a, const Vec3& b, bool with_moments) {
+  CylinderPairIntegral out;
+  // The choice of method must not depend on whether moments are wanted (the energy alone
+  // and the energy with its gradient have to be the same function), so the acceptance test
+  // always covers the moments.
+  if (closed_form<true>(P, a, b, out)) {
+    if (!with_moments) out.m00 = out.m10 = out.m01 = out.m20 = out.m11 = out.m02 = 0.0;
+    return out;
+  }
+  return cylinder_pair_integral_quadrature(P, a, b, with_moments);
+}
+
+CylinderPairIntegral cylinder_pair_integral_quadrature(const Vec3& P, const Vec3& a, const Vec3& b, bool with_moments) {
   CylinderPairIntegral out;
   if (with_moments) {
     const auto v = adaptive<7>(P, a, b, out.panels);

@@ -4,7 +4,14 @@
 //   I = int_0^1 int_0^1 ds dt / |P + s a - t b|^4
 //
 // with cylinder i from r_i to r_i + a, cylinder j from r_j to r_j + b, P = r_i - r_j.
-// The inner integral over s is done in closed form, written in an angle variable so
+//
+// Two methods. (1) Closed form: the divergence theorem on the parameter square reduces I
+// and the moments below to point-to-segment integrals along its four edges (derivation in
+// cylinder_pair_integral.cpp and docs/model.md). It divides by the squared distance of the
+// two infinite lines and by |a x b|^2, so it is used only when the cancellation it suffers,
+// measured for each pair, keeps its relative error near 1e-13. (2) Otherwise (near-parallel,
+// collinear, lines that nearly meet outside the cylinders) the certified quadrature:
+// the inner integral over s is done in closed form, written in an angle variable so
 // that it stays accurate for parallel, collinear and near-collinear geometries (no 1/Delta
 // cancellation), or by 16-point Gauss-Legendre when the point r_j(t) is at least one
 // cylinder lengths from cylinder i (then that rule is accurate to round-off). The outer
@@ -21,7 +28,8 @@ struct CylinderPairIntegral {
   double I = 0.0;  ///< int int Q^-2, nm^-4
   // Moments of Q^-3 (nm^-6); filled only when requested.
   double m00 = 0.0, m10 = 0.0, m01 = 0.0, m20 = 0.0, m11 = 0.0, m02 = 0.0;
-  int panels = 0;  ///< t-subintervals used by the adaptive rule (diagnostic)
+  int panels = 0;             ///< t-subintervals used by the adaptive rule (diagnostic)
+  bool closed_form = false;   ///< true when the closed form was used (diagnostic)
 };
 
 /// Relative accuracy the adaptive outer rule is driven to, for I and for every moment.
@@ -30,6 +38,11 @@ inline constexpr double kCylinderPairRelTol = 1e-11;
 /// I alone (with_moments = false) or I and the six Q^-3 moments. Returns +inf in I when
 /// the cylinders intersect.
 CylinderPairIntegral cylinder_pair_integral(const Vec3& P, const Vec3& a, const Vec3& b, bool with_moments);
+
+/// The same by the certified adaptive quadrature alone (the fallback of the closed form;
+/// exposed so that tests can compare the two methods).
+CylinderPairIntegral cylinder_pair_integral_quadrature(const Vec3& P, const Vec3& a, const Vec3& b,
+                                                       bool with_moments);
 
 /// Minimum distance between the segments [p0, p0 + a] and [q0, q0 + b] (handles parallel
 /// and degenerate segments).
