@@ -418,11 +418,12 @@ Edge edge_integrals(const Vec3& d, const Vec3& e, double L, const Vec3& dxe) {
       if constexpr (kMoments) j21 = 0.5 * (i0 * i0 - i1 * i1);
     } else {
       const double rho0 = u0 * u0 + h * h, rho1 = u1 * u1 + h * h;
-      // phi0 - phi1 (the angle the segment subtends) as one atan2: exact even when the
-      // two angles are close (a short segment seen from far away).
-      j10 = std::atan2(h * L, u0 * u1 + h * h) / h;
+      const Angle f0 = make_angle(h, u0, rho0), f1 = make_angle(h, u1, rho1);
+      // phi0 - phi1 is the angle the segment subtends. When phi1 > phi0 / 2 the difference
+      // loses more than a bit (a short segment seen from far away): then one atan2 of the
+      // difference, exact however close the two angles are.
+      j10 = (f1.t > 0.5 * f0.t ? std::atan2(h * L, u0 * u1 + h * h) : f0.t - f1.t) / h;
       if constexpr (kMoments) {
-        const Angle f0 = make_angle(h, u0, rho0), f1 = make_angle(h, u1, rho1);
         const double ih = 1.0 / h;
         j20 = (G2(f0) - G2(f1)) * ih * ih * ih;
         j21 = 0.5 * (1.0 / rho0 - 1.0 / rho1);
