@@ -9,6 +9,10 @@
 // (Powell: |g1.g0| >= 0.1 |g1|^2), and after a failed line search. Every accepted step
 // satisfies the sufficient-decrease (Armijo) condition, so the objective never increases.
 //
+// First trial step of each line search: alpha0 = alpha_prev (g_prev.d_prev) / (g.d) (N&W
+// eq. 3.60, the previous first-order change), capped so that no bead moves more than
+// max_initial_displacement; the cap alone on the first iteration.
+//
 // Coordinates are grouped in consecutive triples (beads). The run stops when the largest
 // triple norm of the gradient (the largest bead force) is at most the force tolerance,
 // when the iteration cap is reached, or when no step along steepest descent gives a
@@ -118,7 +122,7 @@ MinimizeResult minimize_cg(F&& f, std::span<double> x, const MinimizerParams& pa
     const double slope0 = dotp(g, d);
     const double dmax = detail::max_triple_norm(d);
     double alpha = params.max_initial_displacement / dmax;
-    if (!steepest && prev_slope < 0.0 && prev_alpha > 0.0) alpha = std::max(alpha, prev_alpha * prev_slope / slope0);
+    if (prev_slope < 0.0 && prev_alpha > 0.0) alpha = std::min(alpha, prev_alpha * prev_slope / slope0);
     // The smallest step that still changes x in floating point.
     double xmax = 0.0;
     for (double v : x) xmax = std::max(xmax, std::abs(v));
