@@ -204,7 +204,7 @@ TEST(ExcludedVolume, NeighbourListGivesAFunctionOfPositionsAlone) {
 TEST(CylinderPairIntegral, ClosedFormAgreesWithQuadrature) {
   // Random pairs of the kinds the excluded volume meets (lengths 1 to 20 monomers, minimum
   // distances up to past the 50 nm cut-off, any orientation): wherever the closed form is
-  // accepted, I and all six moments agree with the certified quadrature. The closed form
+  // accepted, I and its gradient agree with the certified quadrature. The closed form
   // must also be the method for most of them (it is what makes the term fast).
   std::mt19937_64 rng(77);
   std::uniform_real_distribution<double> u(-80.0, 80.0), len(2.7, 54.0);
@@ -222,12 +222,17 @@ TEST(CylinderPairIntegral, ClosedFormAgreesWithQuadrature) {
     EXPECT_EQ(c.closed_form, e.closed_form);
     if (!c.closed_form) continue;
     ++accepted;
-    const double got[] = {c.I, e.I, c.m00, c.m10, c.m01, c.m20, c.m11, c.m02};
-    const double ref[] = {q.I, q.I, q.m00, q.m10, q.m01, q.m20, q.m11, q.m02};
-    for (int k = 0; k < 8; ++k) {
+    const double got[] = {c.I, e.I}, ref[] = {q.I, q.I};
+    for (int k = 0; k < 2; ++k) {
       const double rel = std::abs(got[k] - ref[k]) / std::abs(ref[k]);
       worst = std::max(worst, rel);
-      EXPECT_LT(rel, 1e-10) << "pair " << tried << " quantity " << k << " P " << P.x << " " << P.y << " " << P.z;
+      EXPECT_LT(rel, 1e-10) << "pair " << tried << " I";
+    }
+    const std::pair<Vec3, Vec3> grads[] = {{c.dP, q.dP}, {c.da, q.da}, {c.db, q.db}};
+    for (const auto& [g, r] : grads) {
+      const double rel = norm(g - r) / norm(r);
+      worst = std::max(worst, rel);
+      EXPECT_LT(rel, 1e-10) << "pair " << tried << " gradient, P " << P.x << " " << P.y << " " << P.z;
     }
   }
   EXPECT_GT(accepted, 0.75 * tried) << accepted << " of " << tried;
@@ -252,5 +257,30 @@ TEST(CylinderPairIntegral, IllConditionedPairsUseTheQuadrature) {
   EXPECT_TRUE(crossing.closed_form);
   const CylinderPairIntegral reference = cylinder_pair_integral_quadrature(Vec3{-27, 27, 10}, L * X, L * Y, true);
   EXPECT_NEAR(crossing.I, reference.I, 1e-12 * reference.I);
-  EXPECT_NEAR(crossing.m11, reference.m11, 1e-12 * reference.m11);
+  EXPECT_LT(norm(crossing.da - reference.da), 1e-12 * norm(reference.da));
+}
+
+TEST(CylinderPairIntegral, NearParallelClosedFormAgreesWithQuadrature) {
+  // Bundled filaments: angles from 0.05 to 6 degrees, side by side or staggered. Where the
+  // closed form is accepted (its error bound scaled by the conditioning of a x b), it agrees
+  // with the quadrature.
+  std::mt19937_64 rng(91);
+  std::uniform_real_distribution<double> ang(0.05 * M_PI / 180, 6.0 * M_PI / 180), off(-60.0, 60.0), gap(1.0, 45.0);
+  int accepted = 0;
+  const double L = 54.0;
+  for (int k = 0; k < 2000; ++k) {
+    const double th = ang(rng);
+    const Vec3 a = L * X, b = L * Vec3{std::cos(th), std::sin(th) * 0.6, std::sin(th) * 0.8};
+    const Vec3 P{off(rng), gap(rng), 0.3 * gap(rng)};
+    if (segment_distance(P, a, Vec3{0, 0, 0}, b) < 0.5) continue;
+    const CylinderPairIntegral c = cylinder_pair_integral(P, a, b, true);
+    if (!c.closed_form) continue;
+    ++accepted;
+    const CylinderPairIntegral q = cylinder_pair_integral_quadrature(P, a, b, true);
+    EXPECT_LT(std::abs(c.I - q.I), 1e-10 * q.I) << k;
+    EXPECT_LT(norm(c.dP - q.dP), 1e-10 * norm(q.dP)) << k;
+    EXPECT_LT(norm(c.da - q.da), 1e-10 * norm(q.da)) << k;
+    EXPECT_LT(norm(c.db - q.db), 1e-10 * norm(q.db)) << k;
+  }
+  RecordProperty("accepted", std::to_string(accepted));
 }

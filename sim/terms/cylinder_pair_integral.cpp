@@ -391,7 +391,7 @@ std::array<double, N> adaptive(const Vec3& P, const Vec3& a, const Vec3& b, int&
 constexpr double kMaxAmplification = 1e5;
 // Smallest sin^2 of the angle between the cylinders: the entries of M^-1 = adj(M) / n.n
 // carry a relative error of about u / sin^2 from n.n, which the shadows do not see.
-constexpr double kMinSin2 = 1e-2;
+constexpr double kMinSin2 = 1e-6;
 
 // Integrals along a segment of the point-to-segment kind, w in [0, 1]:
 //   k1 = int q^-1, k2 = int q^-2, w2 = int w q^-2,  q = |d + w e|^2,
@@ -457,7 +457,8 @@ Edge edge_integrals(const Vec3& d, const Vec3& e, double L, const Vec3& dxe) {
 struct Sh {
   double v, s;
 };
-inline bool accurate(const Sh& q) { return std::abs(q.v) > 0.0 && q.s <= kMaxAmplification * std::abs(q.v); }
+// limit: the largest tolerated shadow / |value|
+inline bool accurate(const Sh& q, double limit) { return std::abs(q.v) > 0.0 && q.s <= limit * std::abs(q.v); }
 
 template <bool kMoments>
 bool closed_form(const Vec3& P, const Vec3& a, const Vec3& b, CylinderPairIntegral& out) {
@@ -467,8 +468,12 @@ bool closed_form(const Vec3& P, const Vec3& a, const Vec3& b, CylinderPairIntegr
   const double nn = dot(n, n);
   if (!(nn >= kMinSin2 * A * B)) return false;
   const double La = std::sqrt(A), Lb = std::sqrt(B);
+  // n = a x b carries a relative error of about 2 sqrt(3) u / sin(angle) (cancellation in
+  // its components), inherited by everything derived from it (Q0, u*, M^-1): the shadows
+  // measure amplification of unit round-off, so their limit shrinks by sin(angle).
+  const double limit = kMaxAmplification * std::sqrt(nn / (A * B));
   const double pn = dot(P, n);
-  if (!accurate({pn, std::abs(P.x * n.x) + std::abs(P.y * n.y) + std::abs(P.z * n.z)})) return false;
+  if (!accurate({pn, std::abs(P.x * n.x) + std::abs(P.y * n.y) + std::abs(P.z * n.z)}, limit)) return false;
   const double Q0 = pn * pn / nn;
   const Vec3 Pxa = cross(P, a), Pxb = cross(P, b);
   const double sc = -dot(Pxb, n) / nn, tc = -dot(Pxa, n) / nn;  // u* = (s*, t*)
@@ -483,7 +488,7 @@ bool closed_form(const Vec3& P, const Vec3& a, const Vec3& b, CylinderPairIntegr
   const double iq = 1.0 / (2.0 * Q0);
   const Sh I{(c1 * e1.k1 + c2 * e2.k1 + c3 * e3.k1 + c4 * e4.k1) * iq,
              (std::abs(c1) * e1.k1 + std::abs(c2) * e2.k1 + std::abs(c3) * e3.k1 + std::abs(c4) * e4.k1) * iq};
-  if (!(I.v > 0.0 && accurate(I))) return false;  // also rejects inf and NaN
+  if (!(I.v > 0.0 && accurate(I, limit))) return false;  // also rejects inf and NaN
   if constexpr (kMoments) {
     const double iq4 = 0.5 * iq;  // 1 / (4 Q0)
     const Sh M00{(c1 * e1.k2 + c2 * e2.k2 + c3 * e3.k2 + c4 * e4.k2 + 2.0 * I.v) * iq4,
@@ -510,21 +515,29 @@ bool closed_form(const Vec3& P, const Vec3& a, const Vec3& b, CylinderPairIntegr
     // (X M^-1 is symmetric in exact arithmetic; average its two off-diagonal entries)
     const Sh V2st{0.5 * ((Xss.v * ist + Xst.v * itt) + (Xts.v * iss + Xtt.v * ist)),
                   0.5 * ((Xss.s * aist + Xst.s * itt) + (Xts.s * iss + Xtt.s * aist))};
-    // shift to moments about u = 0
-    const Sh m10{V1s.v + sc * M00.v, V1s.s + asc * M00.s};
-    const Sh m01{V1t.v + tc * M00.v, V1t.s + atc * M00.s};
-    const Sh m20{V2ss.v + 2.0 * sc * V1s.v + sc * sc * M00.v, V2ss.s + 2.0 * asc * V1s.s + sc * sc * M00.s};
-    const Sh m11{V2st.v + sc * V1t.v + tc * V1s.v + sc * tc * M00.v,
-                 V2st.s + asc * V1t.s + atc * V1s.s + asc * atc * M00.s};
-    const Sh m02{V2tt.v + 2.0 * tc * V1t.v + tc * tc * M00.v, V2tt.s + 2.0 * atc * V1t.s + tc * tc * M00.s};
-    for (const Sh* m : {&M00, &m10, &m01, &m20, &m11, &m02})
-      if (!accurate(*m)) return false;
-    out.m00 = M00.v;
-    out.m10 = m10.v;
-    out.m01 = m01.v;
-    out.m20 = m20.v;
-    out.m11 = m11.v;
-    out.m02 = m02.v;
+    // The gradient of I, from the moments about u* without shifting them to u = 0: with
+    // r = P + s a - t b = r* + v_s a - v_t b, r* = (P.n / n.n) n the vector between the
+    // closest points of the lines (|r*|^2 = Q0),
+    //   dI/dP = -4 int r Q^-3 = -4 G,       G = r* M00 + a V1s - b V1t,
+    //   dI/da = -4 int s r Q^-3 = -4 (s* G + r* V1s + a V2ss - b V2st),
+    //   dI/db = +4 int t r Q^-3 = +4 (t* G + r* V1t + a V2st - b V2tt).
+    // M00 is the ill-conditioned quantity when the lines nearly meet (it divides by Q0) but
+    // enters only through r*, of length sqrt(Q0). Shadows are bounds on the vector norms.
+    const double lr = std::sqrt(Q0);
+    const Vec3 rs = (pn / nn) * n;
+    const Vec3 G = M00.v * rs + V1s.v * a - V1t.v * b;
+    const double G_sh = lr * M00.s + La * V1s.s + Lb * V1t.s;
+    const Vec3 dP = -4.0 * G;
+    const Vec3 da = -4.0 * (sc * G + V1s.v * rs + V2ss.v * a - V2st.v * b);
+    const Vec3 db = 4.0 * (tc * G + V1t.v * rs + V2st.v * a - V2tt.v * b);
+    const double da_sh = 4.0 * (asc * G_sh + lr * V1s.s + La * V2ss.s + Lb * V2st.s);
+    const double db_sh = 4.0 * (atc * G_sh + lr * V1t.s + La * V2st.s + Lb * V2tt.s);
+    if (!accurate({norm(dP), 4.0 * G_sh}, limit) || !accurate({norm(da), da_sh}, limit) ||
+        !accurate({norm(db), db_sh}, limit))
+      return false;
+    out.dP = dP;
+    out.da = da;
+    out.db = db;
   }
   out.I = I.v;
   out.panels = 0;
@@ -540,7 +553,7 @@ CylinderPairIntegral cylinder_pair_integral(const Vec3& P, const Vec3& a, const 
   // and the energy with its gradient have to be the same function), so the acceptance test
   // always covers the moments.
   if (closed_form<true>(P, a, b, out)) {
-    if (!with_moments) out.m00 = out.m10 = out.m01 = out.m20 = out.m11 = out.m02 = 0.0;
+    if (!with_moments) out.dP = out.da = out.db = Vec3{};
     return out;
   }
   return cylinder_pair_integral_quadrature(P, a, b, with_moments);
@@ -557,6 +570,10 @@ CylinderPairIntegral cylinder_pair_integral_quadrature(const Vec3& P, const Vec3
     out.m01 = v[4];
     out.m11 = v[5];
     out.m02 = v[6];
+    // dI/d(P, a, b) by the chain rule through Q = |P + s a - t b|^2 (dQ^-2 = -2 Q^-3 dQ)
+    out.dP = -4.0 * (out.m00 * P + out.m10 * a - out.m01 * b);
+    out.da = -4.0 * (out.m10 * P + out.m20 * a - out.m11 * b);
+    out.db = 4.0 * (out.m01 * P + out.m11 * a - out.m02 * b);
   } else {
     out.I = adaptive<1>(P, a, b, out.panels)[0];
   }

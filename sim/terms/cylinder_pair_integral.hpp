@@ -18,15 +18,18 @@
 // integral over t is globally adaptive Gauss-Kronrod 10-21, bisecting until the
 // |K21 - G10| estimate of every integral is below kRelTol of its value.
 //
-// For forces the same quadrature gives the moments M_mn = int int s^m t^n Q^-3, Q = |...|^2,
-// m + n <= 2, from which the gradient follows by the chain rule (see excluded_volume.cpp).
+// For forces both methods give the gradient of I with respect to P, a and b through the
+// moments M_mn = int int s^m t^n Q^-3, Q = |...|^2, m + n <= 2 (dQ^-2 = -2 Q^-3 dQ).
 #include "sim/vec3.hpp"
 
 namespace cytoquake::sim {
 
 struct CylinderPairIntegral {
   double I = 0.0;  ///< int int Q^-2, nm^-4
-  // Moments of Q^-3 (nm^-6); filled only when requested.
+  /// Gradient of I with respect to P, a and b (nm^-5); filled only when requested.
+  Vec3 dP, da, db;
+  /// Moments M_mn of Q^-3 (nm^-6): filled by the quadrature only (the closed form computes
+  /// them about the lines' closest points, see cylinder_pair_integral.cpp).
   double m00 = 0.0, m10 = 0.0, m01 = 0.0, m20 = 0.0, m11 = 0.0, m02 = 0.0;
   int panels = 0;             ///< t-subintervals used by the adaptive rule (diagnostic)
   bool closed_form = false;   ///< true when the closed form was used (diagnostic)
@@ -35,8 +38,8 @@ struct CylinderPairIntegral {
 /// Relative accuracy the adaptive outer rule is driven to, for I and for every moment.
 inline constexpr double kCylinderPairRelTol = 1e-11;
 
-/// I alone (with_moments = false) or I and the six Q^-3 moments. Returns +inf in I when
-/// the cylinders intersect.
+/// I alone (with_moments = false) or I and its gradient. Returns +inf in I when the
+/// cylinders intersect.
 CylinderPairIntegral cylinder_pair_integral(const Vec3& P, const Vec3& a, const Vec3& b, bool with_moments);
 
 /// The same by the certified adaptive quadrature alone (the fallback of the closed form;

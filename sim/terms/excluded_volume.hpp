@@ -52,13 +52,7 @@ class ExcludedVolume final : public ElementwiseTerm<ExcludedVolume> {
     const CylinderPairIntegral q = cylinder_pair_integral(P, a, b, kForces);
     if constexpr (kForces) {
       if (std::isfinite(q.I)) {
-        // I depends on the bead positions through A=a.a, B=b.b, C=a.b, D=a.P, E=b.P, F=P.P
-        // of Q = A s^2 + B t^2 - 2C st + 2D s - 2E t + F; dI/d(coef) are the Q^-3 moments.
-        const double iA = -2.0 * q.m20, iB = -2.0 * q.m02, iC = 4.0 * q.m11;
-        const double iD = -4.0 * q.m10, iE = 4.0 * q.m01, iF = -2.0 * q.m00;
-        const Vec3 ga = k_ * (2.0 * iA * a + iC * b + iD * P);  // dU/da
-        const Vec3 gb = k_ * (2.0 * iB * b + iC * a + iE * P);  // dU/db
-        const Vec3 gp = k_ * (2.0 * iF * P + iD * a + iE * b);  // dU/dP
+        const Vec3 ga = k_ * q.da, gb = k_ * q.db, gp = k_ * q.dP;  // dU/da, dU/db, dU/dP
         add_to_bead(f, bi, ga - gp);
         add_to_bead(f, bi + 1, -ga);
         add_to_bead(f, bj, gb + gp);
