@@ -374,23 +374,26 @@ std::array<double, N> adaptive(const Vec3& P, const Vec3& a, const Vec3& b, int&
 //   d_j(v_i Q^-2) = delta_ij Q^-2 - 4 v_i (M v)_j Q^-3
 //                                             ->  int v v^T Q^-3 = (1/4) (I Id - W) M^-1,
 //                                                 W_ij = sum_e n_e,j int_e v_i Q^-2
-// and each edge integral is a point-to-segment integral in closed form. The formulas divide
-// by Q0 and by det M = n.n, and the edge sums can cancel: they are used only when the
-// cancellation they suffer, measured at run time, is small (see kMaxAmplification), and the
-// adaptive quadrature is used otherwise (near-parallel, nearly intersecting lines, ...).
+// and each edge integral is a point-to-segment integral in closed form. The gradient of I
+// is assembled from the moments about u* (closed_form()). The formulas divide by Q0 and by
+// det M = n.n, and the edge sums can cancel: they are used only when the cancellation they
+// suffer, measured at run time, is small (see kMaxAmplification), and the adaptive
+// quadrature is used otherwise (near-parallel, lines that nearly meet outside, ...).
 
 // Acceptance is decided by a running error bound: next to every quantity the closed form
 // computes, the same expression with every term replaced by its magnitude (the "shadow",
 // sh). The rounding error of a quantity is a small multiple of the unit round-off times its
-// shadow, so a result is accepted only when shadow <= kMaxAmplification * |value| for I
-// and for each of the six moments, and for P.n, whose square over n.n is Q0. With 1e5 the
-// closed form's relative error, about 1e5 * 1.1e-16 ~ 1e-11, is that of the quadrature
-// (kCylinderPairRelTol); measured against the quadrature on random pairs it stays below
-// 1e-10 (tests/test_excluded_volume.cpp). On the pairs of a C33 network near steady state
-// the closed form takes about 88% of the evaluations (docs/performance.md).
+// shadow, so a result is accepted only when shadow <= kMaxAmplification * sin(angle) *
+// |value| for I, for the norms of the three gradient vectors, and for P.n, whose square
+// over n.n is Q0. The factor sin(angle) covers n = a x b itself: its components cancel for
+// near-parallel cylinders, giving it (and Q0, u*, M^-1) a relative error of about
+// 3.5 u / sin(angle) that the shadows, which measure amplification of u, do not see.
+// With 1e5 the closed form's relative error, about 1e5 * 1.1e-16 ~ 1e-11, is that of the
+// quadrature (kCylinderPairRelTol); measured against the quadrature on random and on
+// near-parallel pairs it stays below 1e-10 (tests/test_excluded_volume.cpp). On the pairs of
+// a C33 network near steady state the closed form takes 92% (docs/model.md).
 constexpr double kMaxAmplification = 1e5;
-// Smallest sin^2 of the angle between the cylinders: the entries of M^-1 = adj(M) / n.n
-// carry a relative error of about u / sin^2 from n.n, which the shadows do not see.
+// Below this sin^2 of the angle (0.06 degrees) the quadrature is used outright.
 constexpr double kMinSin2 = 1e-6;
 
 // Integrals along a segment of the point-to-segment kind, w in [0, 1]:
