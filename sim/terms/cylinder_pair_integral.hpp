@@ -9,7 +9,8 @@
 // and the moments below to point-to-segment integrals along its four edges (derivation in
 // cylinder_pair_integral.cpp and docs/model.md). It divides by the squared distance of the
 // two infinite lines and by |a x b|^2, so it is used only when the cancellation it suffers,
-// measured for each pair, keeps its relative error near 1e-13. (2) Otherwise (near-parallel,
+// bounded for each pair by a running error bound, keeps its relative error near 1e-11 (the
+// tolerance of the quadrature). (2) Otherwise (near-parallel,
 // collinear, lines that nearly meet outside the cylinders) the certified quadrature:
 // the inner integral over s is done in closed form, written in an angle variable so
 // that it stays accurate for parallel, collinear and near-collinear geometries (no 1/Delta
