@@ -2,7 +2,9 @@
 // Nonlinear conjugate-gradient minimisation, generic over an objective (value + gradient).
 //
 // Method: Polak-Ribiere+ conjugate gradient, beta = max(0, g1.(g1 - g0) / g0.g0), with a
-// line search satisfying the strong Wolfe conditions (c1 = 1e-4, c2 = 0.1): bracketing
+// line search satisfying the strong Wolfe conditions (c1 = 1e-4, c2 = 0.4; below the 1/2
+// under which N&W Lemma 5.6 guarantees descent directions for Fletcher-Reeves, the
+// restarts below guard PR+, and measured in docs/performance.md): bracketing
 // and zoom with safeguarded cubic interpolation, Nocedal & Wright, Numerical Optimization,
 // 2nd ed., Algorithms 3.5/3.6 and eq. (5.44). Restarts along steepest descent when the new
 // direction is not a descent direction, when consecutive gradients are far from orthogonal
@@ -84,7 +86,7 @@ MinimizeResult minimize_cg(F&& f, std::span<double> x, const MinimizerParams& pa
                            const MinimizerHooks& hooks = {}) {
   params.validate();
   using detail::dotp;
-  constexpr double c1 = 1e-4, c2 = 0.1;
+  constexpr double c1 = 1e-4, c2 = 0.4;
   constexpr double kPowell = 0.1;
   constexpr double kExpand = 2.0;  // bracketing growth factor
   constexpr int kMaxBracket = 60;
