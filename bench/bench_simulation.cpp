@@ -1,6 +1,6 @@
-// One simulation cycle of condition C33 near its quasi-steady state, split into chemistry,
-// minimisation and bookkeeping. The state is a checkpoint of a C33 run (seed 1) saved in
-// data/benchmarks/; every benchmark iteration restores it and runs the same cycles, so the
+// One simulation cycle of condition C33 on its way to the quasi-steady state, split into
+// chemistry, minimisation and bookkeeping. The states are checkpoints of C33 runs saved in
+// data/benchmarks/; every benchmark iteration restores one and runs the same cycles, so the
 // figures are reproducible.
 #include <benchmark/benchmark.h>
 
@@ -26,10 +26,10 @@ std::string slurp(const std::string& path) {
 const std::string kDir = std::string(CYTOQUAKE_DATA_DIR) + "/benchmarks/";
 constexpr int kCycles = 10;  // consecutive cycles per iteration
 
-void BM_C33Cycle(benchmark::State& state) {
+void BM_C33Cycle(benchmark::State& state, const char* checkpoint) {
   const io::Config cfg = io::read_config(kDir + "C33_seed1_config.toml");
   const sim::SimulationParams p{cfg.mechanics, cfg.minimizer, cfg.chemistry, cfg.run};
-  const sim::SimulationState s0 = io::parse_checkpoint(slurp(kDir + "C33_seed1_checkpoint.json"), p.mechanics, "bench");
+  const sim::SimulationState s0 = io::parse_checkpoint(slurp(kDir + checkpoint), p.mechanics, "bench");
   double chem = 0, mini = 0, book = 0, iters = 0, evals = 0, beads = 0, pairs = 0;
   std::int64_t cycles = 0;
   for (auto _ : state) {
@@ -59,7 +59,11 @@ void BM_C33Cycle(benchmark::State& state) {
   state.counters["linkers"] = benchmark::Counter(pairs / n);
   state.SetItemsProcessed(cycles);
 }
-BENCHMARK(BM_C33Cycle)->Unit(benchmark::kMillisecond)->Iterations(3);
+// seed 1 at t = 214.8 s (contracting), seed 3 at t = 426.9 s (contracted, about 2,400
+// excluded-volume pairs against 1,500); both runs have the parameters of C33_seed1_config.toml
+// (the seed is not used: the engine's state comes from the checkpoint).
+BENCHMARK_CAPTURE(BM_C33Cycle, seed1_t214, "C33_seed1_checkpoint.json")->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_C33Cycle, seed3_t427, "C33_seed3_checkpoint.json")->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace
 
