@@ -371,11 +371,8 @@ std::array<double, N> adaptive(const Vec3& P, const Vec3& a, const Vec3& b, int&
 //   div(v Q^-1) = 2 Q0 Q^-2                   ->  I   = (1 / (2 Q0)) sum_e (v.n_e) int_e Q^-1
 //   div(v Q^-2) = -2 Q^-2 + 4 Q0 Q^-3         ->  M00 = (sum_e (v.n_e) int_e Q^-2 + 2 I) / (4 Q0)
 //   grad Q^-2 = -4 Q^-3 M v                   ->  int v Q^-3 = -(1/4) M^-1 sum_e n_e int_e Q^-2
-//   d_j(v_i Q^-2) = delta_ij Q^-2 - 4 v_i (M v)_j Q^-3
-//                                             ->  int v v^T Q^-3 = (1/4) (I Id - W) M^-1,
-//                                                 W_ij = sum_e n_e,j int_e v_i Q^-2
 // and each edge integral is a point-to-segment integral in closed form. The gradient of I
-// is assembled from the moments about u* (closed_form()). The formulas divide by Q0 and by
+// is assembled from the same edge integrals (closed_form()). The formulas divide by Q0 and by
 // det M = n.n, and the edge sums can cancel: they are used only when the cancellation they
 // suffer, measured at run time, is small (see kMaxAmplification), and the adaptive
 // quadrature is used otherwise (near-parallel, lines that nearly meet outside, ...).
@@ -504,43 +501,46 @@ bool closed_form(const Vec3& P, const Vec3& a, const Vec3& b, CylinderPairIntegr
     const Sh N2s{e1.k2 - e2.k2, e1.k2 + e2.k2}, N2t{e3.k2 - e4.k2, e3.k2 + e4.k2};
     const Sh V1s{-0.25 * (iss * N2s.v + ist * N2t.v), 0.25 * (iss * N2s.s + aist * N2t.s)};
     const Sh V1t{-0.25 * (ist * N2s.v + itt * N2t.v), 0.25 * (aist * N2s.s + itt * N2t.s)};
-    // second moments about u*: X = (I Id - W) / 4, V2 = X M^-1
-    const double ac1 = std::abs(c1), ac2 = std::abs(c2), ac3 = std::abs(c3), ac4 = std::abs(c4);
-    const double atc = std::abs(tc), asc = std::abs(sc);
-    const Sh Wss{c1 * e1.k2 + c2 * e2.k2, ac1 * e1.k2 + ac2 * e2.k2};
-    const Sh Wtt{c3 * e3.k2 + c4 * e4.k2, ac3 * e3.k2 + ac4 * e4.k2};
-    const Sh Wts{(e1.w2 - tc * e1.k2) - (e2.w2 - tc * e2.k2), e1.w2_sh + atc * e1.k2 + e2.w2_sh + atc * e2.k2};
-    const Sh Wst{(e3.w2 - sc * e3.k2) - (e4.w2 - sc * e4.k2), e3.w2_sh + asc * e3.k2 + e4.w2_sh + asc * e4.k2};
-    const Sh Xss{0.25 * (I.v - Wss.v), 0.25 * (I.s + Wss.s)}, Xtt{0.25 * (I.v - Wtt.v), 0.25 * (I.s + Wtt.s)};
-    const Sh Xst{-0.25 * Wst.v, 0.25 * Wst.s}, Xts{-0.25 * Wts.v, 0.25 * Wts.s};
-    const Sh V2ss{Xss.v * iss + Xst.v * ist, Xss.s * iss + Xst.s * aist};
-    const Sh V2tt{Xts.v * ist + Xtt.v * itt, Xts.s * aist + Xtt.s * itt};
-    // (X M^-1 is symmetric in exact arithmetic; average its two off-diagonal entries)
-    const Sh V2st{0.5 * ((Xss.v * ist + Xst.v * itt) + (Xts.v * iss + Xtt.v * ist)),
-                  0.5 * ((Xss.s * aist + Xst.s * itt) + (Xts.s * iss + Xtt.s * aist))};
-    // The gradient of I, from the moments about u* without shifting them to u = 0: with
-    // r = P + s a - t b = r* + v_s a - v_t b, r* = (P.n / n.n) n the vector between the
-    // closest points of the lines (|r*|^2 = Q0),
-    //   dI/dP = -4 int r Q^-3 = -4 G,       G = r* M00 + a V1s - b V1t,
-    //   dI/da = -4 int s r Q^-3 = -4 (s* G + r* V1s + a V2ss - b V2st),
-    //   dI/db = +4 int t r Q^-3 = +4 (t* G + r* V1t + a V2st - b V2tt).
-    // M00 is the ill-conditioned quantity when the lines nearly meet (it divides by Q0) but
-    // enters only through r*, of length sqrt(Q0). Shadows are bounds on the vector norms.
-    const double lr = std::sqrt(Q0);
-    const Vec3 rs = (pn / nn) * n;
-    const Vec3 G = M00.v * rs + V1s.v * a - V1t.v * b;
-    const double G_sh = lr * M00.s + La * V1s.s + Lb * V1t.s;
-    const Vec3 dP = -4.0 * G;
-    const Vec3 da = -4.0 * (sc * G + V1s.v * rs + V2ss.v * a - V2st.v * b);
-    const Vec3 db = 4.0 * (tc * G + V1t.v * rs + V2st.v * a - V2tt.v * b);
-    const double da_sh = 4.0 * (asc * G_sh + lr * V1s.s + La * V2ss.s + Lb * V2st.s);
-    const double db_sh = 4.0 * (atc * G_sh + lr * V1t.s + La * V2st.s + Lb * V2tt.s);
-    if (!accurate({norm(dP), 4.0 * G_sh}, limit) || !accurate({norm(da), da_sh}, limit) ||
-        !accurate({norm(db), db_sh}, limit))
+    const double asc = std::abs(sc), atc = std::abs(tc);
+    const Sh m00 = M00;
+    const Sh m10{V1s.v + sc * M00.v, V1s.s + asc * M00.s};
+    const Sh m01{V1t.v + tc * M00.v, V1t.s + atc * M00.s};
+    // The gradient: dI/dP = -4 R0, dI/da = -4 Rs, dI/db = +4 Rt with R0 = int r Q^-3,
+    // Rs = int s r Q^-3, Rt = int t r Q^-3 (r = P + s a - t b). Their components along a and
+    // b follow from d_j(phi Q^-2) = (d_j phi) Q^-2 - 4 phi (M v)_j Q^-3 with (M v)_s = a.r,
+    // (M v)_t = -b.r and phi = 1, s, t, i.e. from I and edge integrals alone (no M00, no
+    // shift by u*):
+    //   a.R0 = -(k2(s=1) - k2(s=0)) / 4          b.R0 = (k2(t=1) - k2(t=0)) / 4
+    //   a.Rs = (I - k2(s=1)) / 4                 b.Rs = (w2(t=1) - w2(t=0)) / 4
+    //   a.Rt = -(w2(s=1) - w2(s=0)) / 4          b.Rt = -(I - k2(t=1)) / 4
+    // and along n from the moments, n.R = (P.n) m, whose error is thereby scaled by |P.n|,
+    // small exactly when the moments are ill-conditioned (the lines nearly meet). Then
+    // R = alpha a + beta b + gamma n with the Gram matrix [[A, C], [C, B]] (det = n.n).
+    struct Comp {
+      Sh ar, br, nr;
+    };
+    const Comp c0{{-0.25 * N2s.v, 0.25 * N2s.s}, {0.25 * N2t.v, 0.25 * N2t.s}, m00};
+    const Comp cs{{0.25 * (I.v - e1.k2), 0.25 * (I.s + e1.k2)},
+                  {0.25 * (e3.w2 - e4.w2), 0.25 * (e3.w2_sh + e4.w2_sh)},
+                  m10};
+    const Comp ct{{-0.25 * (e1.w2 - e2.w2), 0.25 * (e1.w2_sh + e2.w2_sh)},
+                  {-0.25 * (I.v - e3.k2), 0.25 * (I.s + e3.k2)},
+                  m01};
+    const double apn = std::abs(pn), ln = std::sqrt(nn);
+    auto vec = [&](const Comp& c, double& sh) {
+      const double al = (B * c.ar.v - C * c.br.v) / nn, be = (A * c.br.v - C * c.ar.v) / nn;
+      const double ga = pn * c.nr.v / nn;
+      sh = (B * c.ar.s + std::abs(C) * c.br.s) / nn * La + (A * c.br.s + std::abs(C) * c.ar.s) / nn * Lb +
+           apn * c.nr.s / nn * ln;
+      return al * a + be * b + ga * n;
+    };
+    double sh0 = 0.0, shs = 0.0, sht = 0.0;
+    const Vec3 R0 = vec(c0, sh0), Rs = vec(cs, shs), Rt = vec(ct, sht);
+    if (!accurate({norm(R0), sh0}, limit) || !accurate({norm(Rs), shs}, limit) || !accurate({norm(Rt), sht}, limit))
       return false;
-    out.dP = dP;
-    out.da = da;
-    out.db = db;
+    out.dP = -4.0 * R0;
+    out.da = -4.0 * Rs;
+    out.db = 4.0 * Rt;
   }
   out.I = I.v;
   out.panels = 0;
