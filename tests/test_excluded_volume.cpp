@@ -221,6 +221,9 @@ TEST(CylinderPairIntegral, ClosedFormAgreesWithQuadrature) {
     const CylinderPairIntegral q = cylinder_pair_integral_quadrature(P, a, b, true);
     EXPECT_EQ(c.closed_form, e.closed_form);
     if (!c.closed_form) continue;
+    // In closed form the energy alone and with its gradient are the same function, bit for
+    // bit (the quadrature refines its panels for different integrands: equal to 1e-11).
+    EXPECT_EQ(c.I, e.I);
     ++accepted;
     const double got[] = {c.I, e.I}, ref[] = {q.I, q.I};
     for (int k = 0; k < 2; ++k) {

@@ -140,3 +140,48 @@ TEST(Minimizer, StopReasonNames) {
   EXPECT_EQ(to_string(StopReason::MaxIterations), "max_iterations");
   EXPECT_EQ(to_string(StopReason::LineSearchFailed), "line_search_failed");
 }
+
+TEST(Minimizer, FirstTrialOfEveryLineSearchRespectsTheDisplacementCap) {
+  // max_initial_displacement is the largest bead move of a line search's first trial step.
+  // Record every evaluated point; after each accepted step (hook), the next evaluation is the
+  // next line search's first trial, and it may move no bead further than the cap from the
+  // accepted point (the last evaluated point with the accepted value).
+  const Network net = perturbed_network50(7, 2.0);
+  ForceField ff(net, {});
+  auto x = net.positions();
+  MinimizerParams p;
+  p.max_initial_displacement = 0.05;  // nm: well below the steps the network would take
+  std::vector<std::vector<double>> points;
+  std::vector<double> values;
+  const EnergyObjective energy(ff);
+  auto f = [&](std::span<const double> y, std::span<double> g) {
+    const double u = energy(y, g);
+    points.emplace_back(y.begin(), y.end());
+    values.push_back(u);
+    return u;
+  };
+  std::vector<std::size_t> accepted_at;  // index of the first evaluation after each acceptance
+  MinimizerHooks hooks;
+  hooks.on_iteration = [&](std::int64_t, double u, double) {
+    for (std::size_t k = values.size(); k-- > 0;)
+      if (values[k] == u) {
+        accepted_at.push_back(k);
+        break;
+      }
+  };
+  const auto r = minimize_cg(f, std::span<double>(x), p, hooks);
+  ASSERT_EQ(r.reason, StopReason::ForceTolerance);
+  ASSERT_GT(accepted_at.size(), 5u);
+  std::size_t checked = 0;
+  for (std::size_t k : accepted_at) {
+    if (k + 1 >= points.size()) continue;
+    const auto& a = points[k];
+    const auto& t = points[k + 1];
+    double dmax = 0.0;
+    for (std::size_t i = 0; i < a.size(); i += 3)
+      dmax = std::max(dmax, std::hypot(t[i] - a[i], t[i + 1] - a[i + 1], t[i + 2] - a[i + 2]));
+    EXPECT_LE(dmax, p.max_initial_displacement * (1.0 + 1e-9)) << "line search after evaluation " << k;
+    ++checked;
+  }
+  EXPECT_GT(checked, 5u);
+}
