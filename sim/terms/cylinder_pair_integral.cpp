@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "sim/terms/fast_atan2.hpp"
+
 namespace cytoquake::sim {
 
 namespace {
@@ -106,7 +108,7 @@ struct Angle {
 };
 // t = atan2(y, x) with y, x the legs of a triangle of hypotenuse^2 = rho2.
 Angle make_angle(double y, double x, double rho2) {
-  return {std::atan2(y, x), 2.0 * x * y / rho2, (x * x - y * y) / rho2};
+  return {fast_atan2(y, x), 2.0 * x * y / rho2, (x * x - y * y) / rho2};
 }
 // y - sin y at y = 2t and y = 4t.
 double p3_2(const Angle& a) {
@@ -422,7 +424,7 @@ Edge edge_integrals(const Vec3& d, const Vec3& e, double L, const Vec3& dxe) {
       // phi0 - phi1 is the angle the segment subtends. When phi1 > phi0 / 2 the difference
       // loses more than a bit (a short segment seen from far away): then one atan2 of the
       // difference, exact however close the two angles are.
-      j10 = (f1.t > 0.5 * f0.t ? std::atan2(h * L, u0 * u1 + h * h) : f0.t - f1.t) / h;
+      j10 = (f1.t > 0.5 * f0.t ? fast_atan2(h * L, u0 * u1 + h * h) : f0.t - f1.t) / h;
       if constexpr (kMoments) {
         const double ih = 1.0 / h;
         j20 = (G2(f0) - G2(f1)) * ih * ih * ih;
