@@ -110,9 +110,9 @@ def main():
         sel = t > t_ss
         x = dU[sel] / a.kT
         print(f"\nU over the steady state: mean {U[sel].mean() / a.kT:.1f} kT, sd {U[sel].std() / a.kT:.1f} kT")
-        win = max(1, sel.sum() // 10)
-        means = [U[sel][k:k + win].mean() / a.kT for k in range(0, sel.sum(), win)]
-        print("U(t) in 10 windows of the steady state (kT): " + " ".join(f"{m:.0f}" for m in means))
+        # ten windows of (nearly) equal length; the remainder cycles go to the first ones
+        means = [w.mean() / a.kT for w in np.array_split(U[sel], 10) if w.size]
+        print(f"U(t) in {len(means)} windows of the steady state (kT): " + " ".join(f"{m:.0f}" for m in means))
         neg, pos = -x[x < 0], x[x > 0]
         print(f"dU over {sel.sum()} steady-state cycles ({t[sel][-1] - t[sel][0]:.0f} s): "
               f"{(x < -a.threshold_kT).sum()} cycles with dU < -{a.threshold_kT:.0f} kT, "
