@@ -404,7 +404,6 @@ constexpr double kMinSin2 = 1e-6;
 struct Edge {
   double k1 = 0.0, k2 = 0.0, w2 = 0.0, w2_sh = 0.0;
 };
-template <bool kMoments>
 Edge edge_integrals(const Vec3& d, const Vec3& e, double L, const Vec3& dxe) {
   const double inf = std::numeric_limits<double>::infinity();
   const double x0 = dot(d, e) / L, h = norm(dxe) / L, x1 = x0 + L;
@@ -417,7 +416,7 @@ Edge edge_integrals(const Vec3& d, const Vec3& e, double L, const Vec3& dxe) {
       const double i0 = 1.0 / u0, i1 = 1.0 / u1;
       j10 = L * i0 * i1;
       j20 = (i0 * i0 * i0 - i1 * i1 * i1) / 3.0;
-      if constexpr (kMoments) j21 = 0.5 * (i0 * i0 - i1 * i1);
+      j21 = 0.5 * (i0 * i0 - i1 * i1);
     } else {
       const double rho0 = u0 * u0 + h * h, rho1 = u1 * u1 + h * h;
       const Angle f0 = make_angle(h, u0, rho0), f1 = make_angle(h, u1, rho1);
@@ -425,11 +424,9 @@ Edge edge_integrals(const Vec3& d, const Vec3& e, double L, const Vec3& dxe) {
       // loses more than a bit (a short segment seen from far away): then one atan2 of the
       // difference, exact however close the two angles are.
       j10 = (f1.t > 0.5 * f0.t ? fast_atan2(h * L, u0 * u1 + h * h) : f0.t - f1.t) / h;
-      if constexpr (kMoments) {
-        const double ih = 1.0 / h;
-        j20 = (G2(f0) - G2(f1)) * ih * ih * ih;
-        j21 = 0.5 * (1.0 / rho0 - 1.0 / rho1);
-      }
+      const double ih = 1.0 / h;
+      j20 = (G2(f0) - G2(f1)) * ih * ih * ih;
+      j21 = 0.5 * (1.0 / rho0 - 1.0 / rho1);
     }
     if (mirror) j21 = -j21;
   } else {
@@ -438,20 +435,16 @@ Edge edge_integrals(const Vec3& d, const Vec3& e, double L, const Vec3& dxe) {
     const Angle t0 = make_angle(x0, h, rho0), t1 = make_angle(x1, h, rho1);
     const double ih = 1.0 / h;
     j10 = (t1.t - t0.t) * ih;
-    if constexpr (kMoments) {
-      // int cos^2 theta = theta / 2 + sin(2 theta) / 4 (odd and increasing: no cancellation)
-      j20 = (0.5 * (t1.t - t0.t) + 0.25 * (t1.s2 - t0.s2)) * ih * ih * ih;
-      j21 = 0.5 * (1.0 / rho0 - 1.0 / rho1);
-    }
+    // int cos^2 theta = theta / 2 + sin(2 theta) / 4 (odd and increasing: no cancellation)
+    j20 = (0.5 * (t1.t - t0.t) + 0.25 * (t1.s2 - t0.s2)) * ih * ih * ih;
+    j21 = 0.5 * (1.0 / rho0 - 1.0 / rho1);
   }
   const double iL = 1.0 / L;
   Edge r;
   r.k1 = j10 * iL;
-  if constexpr (kMoments) {
-    r.k2 = j20 * iL;
-    r.w2 = (j21 - x0 * j20) * iL * iL;
-    r.w2_sh = (std::abs(j21) + std::abs(x0) * j20) * iL * iL;
-  }
+  r.k2 = j20 * iL;
+  r.w2 = (j21 - x0 * j20) * iL * iL;
+  r.w2_sh = (std::abs(j21) + std::abs(x0) * j20) * iL * iL;
   return r;
 }
 
@@ -462,7 +455,7 @@ struct Sh {
 // limit: the largest tolerated shadow / |value|
 inline bool accurate(const Sh& q, double limit) { return std::abs(q.v) > 0.0 && q.s <= limit * std::abs(q.v); }
 
-template <bool kMoments>
+// I and its gradient in closed form, or false when the error bounds reject them.
 bool closed_form(const Vec3& P, const Vec3& a, const Vec3& b, CylinderPairIntegral& out) {
   const double A = dot(a, a), B = dot(b, b);
   if (!(A > 0.0 && B > 0.0)) return false;
@@ -481,17 +474,17 @@ bool closed_form(const Vec3& P, const Vec3& a, const Vec3& b, CylinderPairIntegr
   const double sc = -dot(Pxb, n) / nn, tc = -dot(Pxa, n) / nn;  // u* = (s*, t*)
   // Edges: s = 1 and s = 0 run along -b in t; t = 1 and t = 0 run along a in s.
   const Vec3 mb = -b;
-  const Edge e1 = edge_integrals<kMoments>(P + a, mb, Lb, -(Pxb + n));
-  const Edge e2 = edge_integrals<kMoments>(P, mb, Lb, -Pxb);
-  const Edge e3 = edge_integrals<kMoments>(P - b, a, La, Pxa + n);
-  const Edge e4 = edge_integrals<kMoments>(P, a, La, Pxa);
+  const Edge e1 = edge_integrals(P + a, mb, Lb, -(Pxb + n));
+  const Edge e2 = edge_integrals(P, mb, Lb, -Pxb);
+  const Edge e3 = edge_integrals(P - b, a, La, Pxa + n);
+  const Edge e4 = edge_integrals(P, a, La, Pxa);
   // v . n_e on the four edges
   const double c1 = 1.0 - sc, c2 = sc, c3 = 1.0 - tc, c4 = tc;
   const double iq = 1.0 / (2.0 * Q0);
   const Sh I{(c1 * e1.k1 + c2 * e2.k1 + c3 * e3.k1 + c4 * e4.k1) * iq,
              (std::abs(c1) * e1.k1 + std::abs(c2) * e2.k1 + std::abs(c3) * e3.k1 + std::abs(c4) * e4.k1) * iq};
   if (!(I.v > 0.0 && accurate(I, limit))) return false;  // also rejects inf and NaN
-  if constexpr (kMoments) {
+  {
     const double iq4 = 0.5 * iq;  // 1 / (4 Q0)
     const Sh M00{(c1 * e1.k2 + c2 * e2.k2 + c3 * e3.k2 + c4 * e4.k2 + 2.0 * I.v) * iq4,
                  (std::abs(c1) * e1.k2 + std::abs(c2) * e2.k2 + std::abs(c3) * e3.k2 + std::abs(c4) * e4.k2 + 2.0 * I.s) *
@@ -504,7 +497,6 @@ bool closed_form(const Vec3& P, const Vec3& a, const Vec3& b, CylinderPairIntegr
     const Sh V1s{-0.25 * (iss * N2s.v + ist * N2t.v), 0.25 * (iss * N2s.s + aist * N2t.s)};
     const Sh V1t{-0.25 * (ist * N2s.v + itt * N2t.v), 0.25 * (aist * N2s.s + itt * N2t.s)};
     const double asc = std::abs(sc), atc = std::abs(tc);
-    const Sh m00 = M00;
     const Sh m10{V1s.v + sc * M00.v, V1s.s + asc * M00.s};
     const Sh m01{V1t.v + tc * M00.v, V1t.s + atc * M00.s};
     // The gradient: dI/dP = -4 R0, dI/da = -4 Rs, dI/db = +4 Rt with R0 = int r Q^-3,
@@ -521,7 +513,7 @@ bool closed_form(const Vec3& P, const Vec3& a, const Vec3& b, CylinderPairIntegr
     struct Comp {
       Sh ar, br, nr;
     };
-    const Comp c0{{-0.25 * N2s.v, 0.25 * N2s.s}, {0.25 * N2t.v, 0.25 * N2t.s}, m00};
+    const Comp c0{{-0.25 * N2s.v, 0.25 * N2s.s}, {0.25 * N2t.v, 0.25 * N2t.s}, M00};
     const Comp cs{{0.25 * (I.v - e1.k2), 0.25 * (I.s + e1.k2)},
                   {0.25 * (e3.w2 - e4.w2), 0.25 * (e3.w2_sh + e4.w2_sh)},
                   m10};
@@ -557,7 +549,7 @@ CylinderPairIntegral cylinder_pair_integral(const Vec3& P, const Vec3& a, const 
   // The choice of method must not depend on whether moments are wanted (the energy alone
   // and the energy with its gradient have to be the same function), so the acceptance test
   // always covers the moments.
-  if (closed_form<true>(P, a, b, out)) {
+  if (closed_form(P, a, b, out)) {
     if (!with_moments) out.dP = out.da = out.db = Vec3{};
     return out;
   }
