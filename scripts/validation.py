@@ -2,16 +2,24 @@
 """Validation figures of a simulator run (docs/validation.md), read from the HDF5 trajectory
 with h5py + numpy only (Debian: python3-h5py).
 
-  scripts/validation.py RUN.h5 [--steady-from S] [--kT 4.1]
+  scripts/validation.py RUN.h5 [RUN2.h5 ...] [--steady-from S] [--kT 4.1]
 
-Prints: filament length distribution at the steady state, radius of gyration and largest
-cross-linked cluster over time, U(t) in windows, and the statistics of the energy increments
-dU over the steady state (counts beyond +-100 kT, non-Gaussian parameter of each tail)."""
+Prints, for each run: filament length distribution at the steady state, radius of gyration
+and largest cross-linked cluster over time, U(t) in windows, and the statistics of the energy
+increments dU over the steady state (counts beyond +-100 kT, non-Gaussian parameter of each
+tail). With several runs, also the mean and standard deviation over the runs of each tail's
+parameter (the study's five-run summary). The monomer length and k_B T default to the run's
+own parameters (its config_toml attribute)."""
 import argparse
 import sys
+import tomllib
 
 import h5py
 import numpy as np
+
+# cytoquake's defaults (sim/params.hpp), used only if a run's config_toml lacks the key
+DEFAULT_KT_PN_NM = 4.1
+DEFAULT_MONOMER_NM = 2.7
 
 
 def ragged(f, name, i):
@@ -48,15 +56,8 @@ def eta(x):
     return float(np.mean(x ** 4) / (3.0 * m2 ** 2) - 1.0)
 
 
-def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("run")
-    ap.add_argument("--steady-from", type=float, default=None,
-                    help="start of the steady state, s (default: the later half of the run)")
-    ap.add_argument("--kT", type=float, default=4.1, help="pN nm")
-    ap.add_argument("--threshold-kT", type=float, default=100.0)
-    a = ap.parse_args()
-    with h5py.File(a.run, "r") as f:
+def analyse(path, a):
+    with h5py.File(path, "r") as f:
         t = f["/cycles/t"][:]
         U = f["/cycles/U"][:]
         dU = f["/cycles/dU"][:]
@@ -67,7 +68,10 @@ def main():
         def attr(k):
             v = f.attrs[k]
             return v.decode() if isinstance(v, bytes) else v
-        print(f"run {a.run}: {n} cycles, t = {t[-1]:.2f} s, condition {attr('condition')}, seed {attr('seed')}")
+        mech = tomllib.loads(attr("config_toml")).get("mechanics", {})
+        kT = a.kT if a.kT is not None else float(mech.get("kT", DEFAULT_KT_PN_NM))
+        monomer_um = 1e-3 * float(mech.get("monomer_length", DEFAULT_MONOMER_NM))  # nm -> um
+        print(f"run {path}: {n} cycles, t = {t[-1]:.2f} s, condition {attr('condition')}, seed {attr('seed')}")
         wall = f["/cycles/wall_seconds"][:]
         print(f"wall time {wall.sum():.0f} s ({1e3 * wall.mean():.1f} ms/cycle; last 10%: "
               f"{1e3 * wall[-max(1, n // 10):].mean():.1f} ms/cycle, minimisation "
@@ -84,7 +88,7 @@ def main():
             mono = ragged(f, "cylinder_monomers", i)
             fb = ragged(f, "filament_beads", i)
             ncyl = fb - 1
-            per_fil = np.add.reduceat(mono, np.concatenate([[0], np.cumsum(ncyl)[:-1]])) * 2.7e-3
+            per_fil = np.add.reduceat(mono, np.concatenate([[0], np.cumsum(ncyl)[:-1]])) * monomer_um
             if st[i] >= t_ss:
                 lengths_ss.extend(per_fil)
             if i % step and i != ns - 1:
@@ -100,7 +104,7 @@ def main():
             pts = np.concatenate([x[starts[k]:starts[k] + fb[k]] for k in members])
             spans = all(pts[:, d].min() < 0.1 * box[d] and pts[:, d].max() > 0.9 * box[d] for d in range(3))
             k = min(int(f["/snapshots/cycle"][i]), n - 1)
-            print(f"{st[i]:8.1f} {U[k] / a.kT:8.1f} {rg:8.1f} {per_fil.mean():9.3f}+-{per_fil.std():.3f} {len(ls):8d} {len(ms):7d}"
+            print(f"{st[i]:8.1f} {U[k] / kT:8.1f} {rg:8.1f} {per_fil.mean():9.3f}+-{per_fil.std():.3f} {len(ls):8d} {len(ms):7d}"
                   f" {size:8d}/{len(fb):<4d} {str(spans):>10}")
         if lengths_ss:
             L = np.array(lengths_ss)
@@ -108,10 +112,10 @@ def main():
                   f"{L.mean():.3f} +- {L.std():.3f} um")
         # Energy statistics over the steady state.
         sel = t > t_ss
-        x = dU[sel] / a.kT
-        print(f"\nU over the steady state: mean {U[sel].mean() / a.kT:.1f} kT, sd {U[sel].std() / a.kT:.1f} kT")
+        x = dU[sel] / kT
+        print(f"\nU over the steady state: mean {U[sel].mean() / kT:.1f} kT, sd {U[sel].std() / kT:.1f} kT")
         # ten windows of (nearly) equal length; the remainder cycles go to the first ones
-        means = [w.mean() / a.kT for w in np.array_split(U[sel], 10) if w.size]
+        means = [w.mean() / kT for w in np.array_split(U[sel], 10) if w.size]
         print(f"U(t) in {len(means)} windows of the steady state (kT): " + " ".join(f"{m:.0f}" for m in means))
         neg, pos = -x[x < 0], x[x > 0]
         print(f"dU over {sel.sum()} steady-state cycles ({t[sel][-1] - t[sel][0]:.0f} s): "
@@ -120,6 +124,33 @@ def main():
               f"largest release {x.min():.1f} kT, largest gain {x.max():.1f} kT")
         print(f"non-Gaussian parameter eta: |dU-| {eta(neg):.2f} ({len(neg)} cycles), dU+ {eta(pos):.2f} "
               f"({len(pos)} cycles)")
+        return {"run": path, "seconds": float(t[sel][-1] - t[sel][0]) if sel.any() else 0.0,
+                "releases": int((x < -a.threshold_kT).sum()), "gains": int((x > a.threshold_kT).sum()),
+                "eta_release": eta(neg), "eta_gain": eta(pos)}
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("runs", nargs="+", metavar="RUN.h5")
+    ap.add_argument("--steady-from", type=float, default=None,
+                    help="start of the steady state, s (default: the later half of each run)")
+    ap.add_argument("--kT", type=float, default=None, help="pN nm (default: the run's kT)")
+    ap.add_argument("--threshold-kT", type=float, default=100.0)
+    a = ap.parse_args()
+    stats = []
+    for k, path in enumerate(a.runs):
+        if k:
+            print("\n" + "-" * 72 + "\n")
+        stats.append(analyse(path, a))
+    if len(stats) > 1:
+        print("\nover the runs (steady-state windows):")
+        for s in stats:
+            print(f"  {s['run']}: {s['seconds']:.0f} s, {s['releases']} releases and {s['gains']} gains beyond "
+                  f"{a.threshold_kT:.0f} kT, eta |dU-| {s['eta_release']:.2f}, dU+ {s['eta_gain']:.2f}")
+        r = np.array([s["eta_release"] for s in stats])
+        g = np.array([s["eta_gain"] for s in stats])
+        print(f"  eta |dU-| {r.mean():.2f} +- {r.std(ddof=1):.2f}, eta dU+ {g.mean():.2f} +- {g.std(ddof=1):.2f} "
+              f"(mean +- sd over {len(stats)} runs)")
 
 
 if __name__ == "__main__":
