@@ -252,23 +252,22 @@ void print_analysis(std::ostream& os, const std::string& label, const stability:
   const auto& sp = a.spacing;
   const auto& h = a.hessian;
   os << label << ": " << h.dofs() << " dofs, " << m.num_components << " connected components\n"
-            << "  Hessian (" << stability::to_string(o_method(o)) << ", h = " << o.step << " nm): " << h.nonzeros()
-            << " nonzeros, asymmetry " << h.asymmetry << ", " << fixed(h.seconds, 3) << " s\n"
-            << "  spectrum (" << a.request.describe() << ", " << m.solver << "): " << m.converged << " of "
-            << m.requested << " eigenpairs converged, worst residual " << a.max_residual << ", "
-            << fixed(m.seconds, 3) << " s\n"
-            << "  noise floor tau = " << a.noise_floor << " pN/nm, lambda_T = " << o.lambda_t << " pN/nm\n"
-            << "  unstable " << c.unstable << ", soft " << c.soft << ", stiff " << c.stiff << "\n"
-            << "  mean IPR of stable modes " << fixed(c.mean_ipr_stable, 3) << ", geometric mean of stable eigenvalues "
-            << c.geometric_mean_stable << " pN/nm\n"
-            << "  level spacings of " << sp.levels << " soft delocalised modes: mean ratio " << sp.mean_ratio
-            << " (Poisson " << stability::kPoissonMeanRatio << ", GOE " << stability::kGoeMeanRatio
-            << "), KS distance to Poisson " << sp.ks_poisson << ", to Wigner-Dyson " << sp.ks_wigner << "\n";
+     << "  Hessian (" << stability::to_string(o_method(o)) << ", h = " << o.step << " nm): " << h.nonzeros()
+     << " nonzeros, asymmetry " << h.asymmetry << ", " << fixed(h.seconds, 3) << " s\n"
+     << "  spectrum (" << a.request.describe() << ", " << m.solver << "): " << m.converged << " of " << m.requested
+     << " eigenpairs converged, worst residual " << a.max_residual << ", " << fixed(m.seconds, 3) << " s\n"
+     << "  noise floor tau = " << a.noise_floor << " pN/nm, lambda_T = " << o.lambda_t << " pN/nm\n"
+     << "  unstable " << c.unstable << ", soft " << c.soft << ", stiff " << c.stiff << "\n"
+     << "  mean IPR of stable modes " << fixed(c.mean_ipr_stable, 3) << ", geometric mean of stable eigenvalues "
+     << c.geometric_mean_stable << " pN/nm\n"
+     << "  level spacings of " << sp.levels << " soft delocalised modes: mean ratio " << sp.mean_ratio << " (Poisson "
+     << stability::kPoissonMeanRatio << ", GOE " << stability::kGoeMeanRatio << "), KS distance to Poisson "
+     << sp.ks_poisson << ", to Wigner-Dyson " << sp.ks_wigner << "\n";
   if (!m.eigenvalues.empty())
     os << "  lowest eigenvalue " << m.eigenvalues.front() << ", highest " << m.eigenvalues.back() << " pN/nm\n";
   if (p)
     os << "  motion to the next cycle: lambda_P = " << p->lambda_p << " pN/nm, d^T H d = " << p->dHd
-              << ", captured weight " << p->captured_weight << ", n_soft/n_stiff = " << p->soft_stiff_ratio << "\n";
+       << ", captured weight " << p->captured_weight << ", n_soft/n_stiff = " << p->soft_stiff_ratio << "\n";
 }
 
 // Records travel between processes as JSON; NaN (no projection) as null.

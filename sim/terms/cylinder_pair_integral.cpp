@@ -389,8 +389,8 @@ std::array<double, N> adaptive(const Vec3& P, const Vec3& a, const Vec3& b, int&
 // 3.5 u / sin(angle) that the shadows, which measure amplification of u, do not see.
 // With 1e5 the closed form's relative error, about 1e5 * 1.1e-16 ~ 1e-11, is that of the
 // quadrature (kCylinderPairRelTol); measured against the quadrature on random and on
-// near-parallel pairs it stays below 1e-10 (tests/test_excluded_volume.cpp). On the pairs of
-// a C33 network near steady state the closed form takes 92% (docs/model.md).
+// near-parallel pairs it stays below 1e-10 (tests/test_excluded_volume.cpp). Of the pairs of
+// C33 networks the closed form takes 88-93% of them (docs/model.md).
 constexpr double kMaxAmplification = 1e5;
 // Below this sin^2 of the angle (0.06 degrees) the quadrature is used outright.
 constexpr double kMinSin2 = 1e-6;
@@ -484,58 +484,54 @@ bool closed_form(const Vec3& P, const Vec3& a, const Vec3& b, CylinderPairIntegr
   const Sh I{(c1 * e1.k1 + c2 * e2.k1 + c3 * e3.k1 + c4 * e4.k1) * iq,
              (std::abs(c1) * e1.k1 + std::abs(c2) * e2.k1 + std::abs(c3) * e3.k1 + std::abs(c4) * e4.k1) * iq};
   if (!(I.v > 0.0 && accurate(I, limit))) return false;  // also rejects inf and NaN
-  {
-    const double iq4 = 0.5 * iq;  // 1 / (4 Q0)
-    const Sh M00{(c1 * e1.k2 + c2 * e2.k2 + c3 * e3.k2 + c4 * e4.k2 + 2.0 * I.v) * iq4,
-                 (std::abs(c1) * e1.k2 + std::abs(c2) * e2.k2 + std::abs(c3) * e3.k2 + std::abs(c4) * e4.k2 + 2.0 * I.s) *
-                     iq4};
-    // M^-1 = [[B, C], [C, A]] / nn
-    const double C = dot(a, b);
-    const double iss = B / nn, ist = C / nn, itt = A / nn, aist = std::abs(ist);
-    // first moments about u*: V1 = -(1/4) M^-1 N2, N2 = (k2(s=1) - k2(s=0), k2(t=1) - k2(t=0))
-    const Sh N2s{e1.k2 - e2.k2, e1.k2 + e2.k2}, N2t{e3.k2 - e4.k2, e3.k2 + e4.k2};
-    const Sh V1s{-0.25 * (iss * N2s.v + ist * N2t.v), 0.25 * (iss * N2s.s + aist * N2t.s)};
-    const Sh V1t{-0.25 * (ist * N2s.v + itt * N2t.v), 0.25 * (aist * N2s.s + itt * N2t.s)};
-    const double asc = std::abs(sc), atc = std::abs(tc);
-    const Sh m10{V1s.v + sc * M00.v, V1s.s + asc * M00.s};
-    const Sh m01{V1t.v + tc * M00.v, V1t.s + atc * M00.s};
-    // The gradient: dI/dP = -4 R0, dI/da = -4 Rs, dI/db = +4 Rt with R0 = int r Q^-3,
-    // Rs = int s r Q^-3, Rt = int t r Q^-3 (r = P + s a - t b). Their components along a and
-    // b follow from d_j(phi Q^-2) = (d_j phi) Q^-2 - 4 phi (M v)_j Q^-3 with (M v)_s = a.r,
-    // (M v)_t = -b.r and phi = 1, s, t, i.e. from I and edge integrals alone (no M00, no
-    // shift by u*):
-    //   a.R0 = -(k2(s=1) - k2(s=0)) / 4          b.R0 = (k2(t=1) - k2(t=0)) / 4
-    //   a.Rs = (I - k2(s=1)) / 4                 b.Rs = (w2(t=1) - w2(t=0)) / 4
-    //   a.Rt = -(w2(s=1) - w2(s=0)) / 4          b.Rt = -(I - k2(t=1)) / 4
-    // and along n from the moments, n.R = (P.n) m, whose error is thereby scaled by |P.n|,
-    // small exactly when the moments are ill-conditioned (the lines nearly meet). Then
-    // R = alpha a + beta b + gamma n with the Gram matrix [[A, C], [C, B]] (det = n.n).
-    struct Comp {
-      Sh ar, br, nr;
-    };
-    const Comp c0{{-0.25 * N2s.v, 0.25 * N2s.s}, {0.25 * N2t.v, 0.25 * N2t.s}, M00};
-    const Comp cs{{0.25 * (I.v - e1.k2), 0.25 * (I.s + e1.k2)},
-                  {0.25 * (e3.w2 - e4.w2), 0.25 * (e3.w2_sh + e4.w2_sh)},
-                  m10};
-    const Comp ct{{-0.25 * (e1.w2 - e2.w2), 0.25 * (e1.w2_sh + e2.w2_sh)},
-                  {-0.25 * (I.v - e3.k2), 0.25 * (I.s + e3.k2)},
-                  m01};
-    const double apn = std::abs(pn), ln = std::sqrt(nn);
-    auto vec = [&](const Comp& c, double& sh) {
-      const double al = (B * c.ar.v - C * c.br.v) / nn, be = (A * c.br.v - C * c.ar.v) / nn;
-      const double ga = pn * c.nr.v / nn;
-      sh = (B * c.ar.s + std::abs(C) * c.br.s) / nn * La + (A * c.br.s + std::abs(C) * c.ar.s) / nn * Lb +
-           apn * c.nr.s / nn * ln;
-      return al * a + be * b + ga * n;
-    };
-    double sh0 = 0.0, shs = 0.0, sht = 0.0;
-    const Vec3 R0 = vec(c0, sh0), Rs = vec(cs, shs), Rt = vec(ct, sht);
-    if (!accurate({norm(R0), sh0}, limit) || !accurate({norm(Rs), shs}, limit) || !accurate({norm(Rt), sht}, limit))
-      return false;
-    out.dP = -4.0 * R0;
-    out.da = -4.0 * Rs;
-    out.db = 4.0 * Rt;
-  }
+  const double iq4 = 0.5 * iq;                           // 1 / (4 Q0)
+  const Sh M00{
+      (c1 * e1.k2 + c2 * e2.k2 + c3 * e3.k2 + c4 * e4.k2 + 2.0 * I.v) * iq4,
+      (std::abs(c1) * e1.k2 + std::abs(c2) * e2.k2 + std::abs(c3) * e3.k2 + std::abs(c4) * e4.k2 + 2.0 * I.s) * iq4};
+  // M^-1 = [[B, C], [C, A]] / nn
+  const double C = dot(a, b);
+  const double iss = B / nn, ist = C / nn, itt = A / nn, aist = std::abs(ist);
+  // first moments about u*: V1 = -(1/4) M^-1 N2, N2 = (k2(s=1) - k2(s=0), k2(t=1) - k2(t=0))
+  const Sh N2s{e1.k2 - e2.k2, e1.k2 + e2.k2}, N2t{e3.k2 - e4.k2, e3.k2 + e4.k2};
+  const Sh V1s{-0.25 * (iss * N2s.v + ist * N2t.v), 0.25 * (iss * N2s.s + aist * N2t.s)};
+  const Sh V1t{-0.25 * (ist * N2s.v + itt * N2t.v), 0.25 * (aist * N2s.s + itt * N2t.s)};
+  const double asc = std::abs(sc), atc = std::abs(tc);
+  const Sh m10{V1s.v + sc * M00.v, V1s.s + asc * M00.s};
+  const Sh m01{V1t.v + tc * M00.v, V1t.s + atc * M00.s};
+  // The gradient: dI/dP = -4 R0, dI/da = -4 Rs, dI/db = +4 Rt with R0 = int r Q^-3,
+  // Rs = int s r Q^-3, Rt = int t r Q^-3 (r = P + s a - t b). Their components along a and
+  // b follow from d_j(phi Q^-2) = (d_j phi) Q^-2 - 4 phi (M v)_j Q^-3 with (M v)_s = a.r,
+  // (M v)_t = -b.r and phi = 1, s, t, i.e. from I and edge integrals alone (no M00, no
+  // shift by u*):
+  //   a.R0 = -(k2(s=1) - k2(s=0)) / 4          b.R0 = (k2(t=1) - k2(t=0)) / 4
+  //   a.Rs = (I - k2(s=1)) / 4                 b.Rs = (w2(t=1) - w2(t=0)) / 4
+  //   a.Rt = -(w2(s=1) - w2(s=0)) / 4          b.Rt = -(I - k2(t=1)) / 4
+  // and along n from the moments, n.R = (P.n) m, whose error is thereby scaled by |P.n|,
+  // small exactly when the moments are ill-conditioned (the lines nearly meet). Then
+  // R = alpha a + beta b + gamma n with the Gram matrix [[A, C], [C, B]] (det = n.n).
+  struct Comp {
+    Sh ar, br, nr;
+  };
+  const Comp c0{{-0.25 * N2s.v, 0.25 * N2s.s}, {0.25 * N2t.v, 0.25 * N2t.s}, M00};
+  const Comp cs{
+      {0.25 * (I.v - e1.k2), 0.25 * (I.s + e1.k2)}, {0.25 * (e3.w2 - e4.w2), 0.25 * (e3.w2_sh + e4.w2_sh)}, m10};
+  const Comp ct{
+      {-0.25 * (e1.w2 - e2.w2), 0.25 * (e1.w2_sh + e2.w2_sh)}, {-0.25 * (I.v - e3.k2), 0.25 * (I.s + e3.k2)}, m01};
+  const double apn = std::abs(pn), ln = std::sqrt(nn);
+  auto vec = [&](const Comp& c, double& sh) {
+    const double al = (B * c.ar.v - C * c.br.v) / nn, be = (A * c.br.v - C * c.ar.v) / nn;
+    const double ga = pn * c.nr.v / nn;
+    sh = (B * c.ar.s + std::abs(C) * c.br.s) / nn * La + (A * c.br.s + std::abs(C) * c.ar.s) / nn * Lb +
+         apn * c.nr.s / nn * ln;
+    return al * a + be * b + ga * n;
+  };
+  double sh0 = 0.0, shs = 0.0, sht = 0.0;
+  const Vec3 R0 = vec(c0, sh0), Rs = vec(cs, shs), Rt = vec(ct, sht);
+  if (!accurate({norm(R0), sh0}, limit) || !accurate({norm(Rs), shs}, limit) || !accurate({norm(Rt), sht}, limit))
+    return false;
+  out.dP = -4.0 * R0;
+  out.da = -4.0 * Rs;
+  out.db = 4.0 * Rt;
   out.I = I.v;
   out.panels = 0;
   out.closed_form = true;
@@ -548,7 +544,7 @@ CylinderPairIntegral cylinder_pair_integral(const Vec3& P, const Vec3& a, const 
   CylinderPairIntegral out;
   // The choice of method must not depend on whether moments are wanted (the energy alone
   // and the energy with its gradient have to be the same function), so the acceptance test
-  // always covers the moments.
+  // always covers the gradient.
   if (closed_form(P, a, b, out)) {
     if (!with_moments) out.dP = out.da = out.db = Vec3{};
     return out;

@@ -32,8 +32,8 @@ struct CylinderPairIntegral {
   /// Moments M_mn of Q^-3 (nm^-6): filled by the quadrature only (the closed form computes
   /// them about the lines' closest points, see cylinder_pair_integral.cpp).
   double m00 = 0.0, m10 = 0.0, m01 = 0.0, m20 = 0.0, m11 = 0.0, m02 = 0.0;
-  int panels = 0;             ///< t-subintervals used by the adaptive rule (diagnostic)
-  bool closed_form = false;   ///< true when the closed form was used (diagnostic)
+  int panels = 0;            ///< t-subintervals used by the adaptive rule (diagnostic)
+  bool closed_form = false;  ///< true when the closed form was used (diagnostic)
 };
 
 /// Relative accuracy the adaptive outer rule is driven to, for I and for every moment.
@@ -45,8 +45,7 @@ CylinderPairIntegral cylinder_pair_integral(const Vec3& P, const Vec3& a, const 
 
 /// The same by the certified adaptive quadrature alone (the fallback of the closed form;
 /// exposed so that tests can compare the two methods).
-CylinderPairIntegral cylinder_pair_integral_quadrature(const Vec3& P, const Vec3& a, const Vec3& b,
-                                                       bool with_moments);
+CylinderPairIntegral cylinder_pair_integral_quadrature(const Vec3& P, const Vec3& a, const Vec3& b, bool with_moments);
 
 /// Minimum distance between the segments [p0, p0 + a] and [q0, q0 + b] (handles parallel
 /// and degenerate segments).

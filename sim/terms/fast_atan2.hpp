@@ -1,15 +1,15 @@
 #pragma once
-// atan2 for the excluded-volume kernels, about 5x cheaper than libm's and within 2 ulp of
+// atan2 for the excluded-volume kernels, about twice as fast as libm's and within 2 ulp of
 // the exact value (tested against long double in tests/test_excluded_volume.cpp).
 //
 // Method: reduce to z = min(|x|,|y|) / max(|x|,|y|) in [0, 1]; take the node c = k/16 at or
 // below z (k = 0..16) and use atan(z) = atan(c) + atan(w), w = (z - c) / (1 + c z) >= 0
 // (no cancellation between the two terms), where z - c is exact (Sterbenz), so the only
 // error carried into w is z's rounding; 0 <= w < 1/16, where the odd Taylor series to w^17
-// is exact to 1e-23 relative. (No fused multiply-add:
-// the Debian build targets baseline x86-64, where std::fma is a slow library call.) atan(c) comes from
-// a table filled once (long double std::atan, kept as two doubles). Octant and sign are restored with pi/2 and pi split in
-// two doubles. Non-finite operands and zeros go to std::atan2.
+// is exact to 1e-23 relative. atan(c) comes from a table filled once (long double std::atan,
+// kept as two doubles). Octant and sign are restored with pi/2 and pi split in two doubles.
+// Non-finite operands and zeros go to std::atan2. (No fused multiply-add: the Debian build
+// targets baseline x86-64, where std::fma is a slow library call.)
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -46,11 +46,11 @@ inline double fast_atan2(double y, double x) {
   const double w2 = w * w;
   // atan(w) = w - w^3/3 + ... - w^15/15 + w^17/17 + O(w^19), 0 <= w < 1/16
   const double poly =
-      w2 * (-1.0 / 3.0 +
-            w2 * (1.0 / 5.0 +
-                  w2 * (-1.0 / 7.0 +
-                        w2 * (1.0 / 9.0 +
-                              w2 * (-1.0 / 11.0 + w2 * (1.0 / 13.0 + w2 * (-1.0 / 15.0 + w2 * (1.0 / 17.0))))))));
+      w2 *
+      (-1.0 / 3.0 +
+       w2 * (1.0 / 5.0 +
+             w2 * (-1.0 / 7.0 + w2 * (1.0 / 9.0 + w2 * (-1.0 / 11.0 +
+                                                        w2 * (1.0 / 13.0 + w2 * (-1.0 / 15.0 + w2 * (1.0 / 17.0))))))));
   const double r0 = detail::kAtanTable.hi[k] + (w + (w * poly + detail::kAtanTable.lo[k]));
   constexpr double kPio2Hi = 1.5707963267948966192, kPio2Lo = 6.123233995736766036e-17;
   constexpr double kPiHi = 3.1415926535897932385, kPiLo = 1.2246467991473532072e-16;
