@@ -60,10 +60,14 @@ void BM_C33Cycle(benchmark::State& state, const char* checkpoint) {
   state.SetItemsProcessed(cycles);
 }
 // seed 1 at t = 214.8 s (contracting), seed 3 at t = 426.9 s (contracted, about 2,400
-// excluded-volume pairs against 1,500); both runs have the parameters of C33_seed1_config.toml
-// (the seed is not used: the engine's state comes from the checkpoint).
+// excluded-volume pairs against 1,500) and at t = 1208.4 s (filaments near their final
+// length, about 3,700 pairs); all runs have the parameters of C33_seed1_config.toml (the seed
+// is not used: the engine's state comes from the checkpoint).
 BENCHMARK_CAPTURE(BM_C33Cycle, seed1_t214, "C33_seed1_checkpoint.json")->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_CAPTURE(BM_C33Cycle, seed3_t427, "C33_seed3_checkpoint.json")->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK_CAPTURE(BM_C33Cycle, seed3_t1208, "C33_seed3_t1208_checkpoint.json")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 
 }  // namespace
 

@@ -266,11 +266,12 @@ TEST(CylinderPairIntegral, IllConditionedPairsUseTheQuadrature) {
 
 TEST(CylinderPairIntegral, NearParallelClosedFormAgreesWithQuadrature) {
   // Bundled filaments: angles from 0.05 to 6 degrees, side by side or staggered. Where the
-  // closed form is accepted (its error bound scaled by the conditioning of a x b), it agrees
-  // with the quadrature.
+  // closed form is accepted (its error bound covers the cancellation in s* and t*, a x b
+  // being formed with compensated products), it agrees with the quadrature.
   std::mt19937_64 rng(91);
   std::uniform_real_distribution<double> ang(0.05 * M_PI / 180, 6.0 * M_PI / 180), off(-60.0, 60.0), gap(1.0, 45.0);
   int accepted = 0;
+  double worst = 0.0;
   const double L = 54.0;
   for (int k = 0; k < 2000; ++k) {
     const double th = ang(rng);
@@ -281,12 +282,19 @@ TEST(CylinderPairIntegral, NearParallelClosedFormAgreesWithQuadrature) {
     if (!c.closed_form) continue;
     ++accepted;
     const CylinderPairIntegral q = cylinder_pair_integral_quadrature(P, a, b, true);
-    EXPECT_LT(std::abs(c.I - q.I), 1e-10 * q.I) << k;
-    EXPECT_LT(norm(c.dP - q.dP), 1e-10 * norm(q.dP)) << k;
-    EXPECT_LT(norm(c.da - q.da), 1e-10 * norm(q.da)) << k;
-    EXPECT_LT(norm(c.db - q.db), 1e-10 * norm(q.db)) << k;
+    const double rel[] = {std::abs(c.I - q.I) / q.I, norm(c.dP - q.dP) / norm(q.dP), norm(c.da - q.da) / norm(q.da),
+                          norm(c.db - q.db) / norm(q.db)};
+    for (double r : rel) {
+      EXPECT_LT(r, 1e-10) << k;
+      worst = std::max(worst, r);
+    }
   }
+  // Bundles are where the closed form matters most in contracted networks.
+  EXPECT_GT(accepted, 1000);
   RecordProperty("accepted", std::to_string(accepted));
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3e", worst);
+  RecordProperty("worst_relative_difference", buf);
 }
 
 TEST(FastAtan2, WithinTwoUlpOfTheExactValue) {

@@ -382,15 +382,15 @@ std::array<double, N> adaptive(const Vec3& P, const Vec3& a, const Vec3& b, int&
 // Acceptance is decided by a running error bound: next to every quantity the closed form
 // computes, the same expression with every term replaced by its magnitude (the "shadow",
 // sh). The rounding error of a quantity is a small multiple of the unit round-off times its
-// shadow, so a result is accepted only when shadow <= kMaxAmplification * sin(angle) *
-// |value| for I, for the norms of the three gradient vectors, and for P.n, whose square
-// over n.n is Q0. The factor sin(angle) covers n = a x b itself: its components cancel for
-// near-parallel cylinders, giving it (and Q0, u*, M^-1) a relative error of about
-// 3.5 u / sin(angle) that the shadows, which measure amplification of u, do not see.
+// shadow, so a result is accepted only when shadow <= kMaxAmplification * |value| for I,
+// for the norms of the three gradient vectors, and for P.n, whose square over n.n is Q0.
+// n = a x b is formed with fma-compensated differences of products (accurate_cross), so it
+// keeps its relative accuracy however parallel the cylinders are; the parameters of the
+// closest points, s* and t*, carry the cancellation of P x b and P x a into their own
+// shadows, and those enter the shadows of every edge weight (1 - s*, s*, 1 - t*, t*).
 // With 1e5 the closed form's relative error, about 1e5 * 1.1e-16 ~ 1e-11, is that of the
 // quadrature (kCylinderPairRelTol); measured against the quadrature on random and on
-// near-parallel pairs it stays below 1e-10 (tests/test_excluded_volume.cpp). Of the pairs of
-// C33 networks the closed form takes 88-93% of them (docs/model.md).
+// near-parallel pairs it stays below 1e-10 (tests/test_excluded_volume.cpp).
 constexpr double kMaxAmplification = 1e5;
 // Below this sin^2 of the angle (0.06 degrees) the quadrature is used outright.
 constexpr double kMinSin2 = 1e-6;
@@ -452,6 +452,26 @@ Edge edge_integrals(const Vec3& d, const Vec3& e, double L, const Vec3& dxe) {
 struct Sh {
   double v, s;
 };
+
+// x y - z w within 1.5 ulp of the result (Kahan's algorithm: the fma recovers the rounding
+// error of z w exactly). std::fma is correctly rounded wherever it runs, so results do not
+// depend on whether the CPU has an fma instruction.
+inline double diff_of_products(double x, double y, double z, double w) {
+  const double zw = z * w;
+  return std::fma(x, y, -zw) + std::fma(-z, w, zw);
+}
+// a x b with every component accurate to 1.5 ulp, also for nearly parallel a and b, where
+// the plain formula loses about log2(1 / sin(angle)) bits.
+Vec3 accurate_cross(const Vec3& a, const Vec3& b) {
+  return {diff_of_products(a.y, b.z, a.z, b.y), diff_of_products(a.z, b.x, a.x, b.z),
+          diff_of_products(a.x, b.y, a.y, b.x)};
+}
+// The error bound of the plain cross product, componentwise, in units of round-off.
+Vec3 cross_shadow(const Vec3& a, const Vec3& b) {
+  return {std::abs(a.y * b.z) + std::abs(a.z * b.y), std::abs(a.z * b.x) + std::abs(a.x * b.z),
+          std::abs(a.x * b.y) + std::abs(a.y * b.x)};
+}
+Vec3 abs(const Vec3& v) { return {std::abs(v.x), std::abs(v.y), std::abs(v.z)}; }
 // limit: the largest tolerated shadow / |value|
 inline bool accurate(const Sh& q, double limit) { return std::abs(q.v) > 0.0 && q.s <= limit * std::abs(q.v); }
 
@@ -459,19 +479,19 @@ inline bool accurate(const Sh& q, double limit) { return std::abs(q.v) > 0.0 && 
 bool closed_form(const Vec3& P, const Vec3& a, const Vec3& b, CylinderPairIntegral& out) {
   const double A = dot(a, a), B = dot(b, b);
   if (!(A > 0.0 && B > 0.0)) return false;
-  const Vec3 n = cross(a, b);
+  const Vec3 n = accurate_cross(a, b);
   const double nn = dot(n, n);
   if (!(nn >= kMinSin2 * A * B)) return false;
   const double La = std::sqrt(A), Lb = std::sqrt(B);
-  // n = a x b carries a relative error of about 2 sqrt(3) u / sin(angle) (cancellation in
-  // its components), inherited by everything derived from it (Q0, u*, M^-1): the shadows
-  // measure amplification of unit round-off, so their limit shrinks by sin(angle).
-  const double limit = kMaxAmplification * std::sqrt(nn / (A * B));
+  const double limit = kMaxAmplification;
+  const Vec3 an = abs(n);
   const double pn = dot(P, n);
-  if (!accurate({pn, std::abs(P.x * n.x) + std::abs(P.y * n.y) + std::abs(P.z * n.z)}, limit)) return false;
+  if (!accurate({pn, dot(abs(P), an)}, limit)) return false;
   const double Q0 = pn * pn / nn;
-  const Vec3 Pxa = cross(P, a), Pxb = cross(P, b);
-  const double sc = -dot(Pxb, n) / nn, tc = -dot(Pxa, n) / nn;  // u* = (s*, t*)
+  const Vec3 Pxa = accurate_cross(P, a), Pxb = accurate_cross(P, b);
+  // u* = (s*, t*), whose shadows hold the cancellation in the dot products
+  const Sh sc{-dot(Pxb, n) / nn, dot(abs(Pxb), an) / nn};
+  const Sh tc{-dot(Pxa, n) / nn, dot(abs(Pxa), an) / nn};
   // Edges: s = 1 and s = 0 run along -b in t; t = 1 and t = 0 run along a in s.
   const Vec3 mb = -b;
   const Edge e1 = edge_integrals(P + a, mb, Lb, -(Pxb + n));
@@ -479,15 +499,15 @@ bool closed_form(const Vec3& P, const Vec3& a, const Vec3& b, CylinderPairIntegr
   const Edge e3 = edge_integrals(P - b, a, La, Pxa + n);
   const Edge e4 = edge_integrals(P, a, La, Pxa);
   // v . n_e on the four edges
-  const double c1 = 1.0 - sc, c2 = sc, c3 = 1.0 - tc, c4 = tc;
+  const Sh c1{1.0 - sc.v, std::abs(1.0 - sc.v) + sc.s}, c2 = sc;
+  const Sh c3{1.0 - tc.v, std::abs(1.0 - tc.v) + tc.s}, c4 = tc;
   const double iq = 1.0 / (2.0 * Q0);
-  const Sh I{(c1 * e1.k1 + c2 * e2.k1 + c3 * e3.k1 + c4 * e4.k1) * iq,
-             (std::abs(c1) * e1.k1 + std::abs(c2) * e2.k1 + std::abs(c3) * e3.k1 + std::abs(c4) * e4.k1) * iq};
+  const Sh I{(c1.v * e1.k1 + c2.v * e2.k1 + c3.v * e3.k1 + c4.v * e4.k1) * iq,
+             (c1.s * e1.k1 + c2.s * e2.k1 + c3.s * e3.k1 + c4.s * e4.k1) * iq};
   if (!(I.v > 0.0 && accurate(I, limit))) return false;  // also rejects inf and NaN
   const double iq4 = 0.5 * iq;                           // 1 / (4 Q0)
-  const Sh M00{
-      (c1 * e1.k2 + c2 * e2.k2 + c3 * e3.k2 + c4 * e4.k2 + 2.0 * I.v) * iq4,
-      (std::abs(c1) * e1.k2 + std::abs(c2) * e2.k2 + std::abs(c3) * e3.k2 + std::abs(c4) * e4.k2 + 2.0 * I.s) * iq4};
+  const Sh M00{(c1.v * e1.k2 + c2.v * e2.k2 + c3.v * e3.k2 + c4.v * e4.k2 + 2.0 * I.v) * iq4,
+               (c1.s * e1.k2 + c2.s * e2.k2 + c3.s * e3.k2 + c4.s * e4.k2 + 2.0 * I.s) * iq4};
   // M^-1 = [[B, C], [C, A]] / nn
   const double C = dot(a, b);
   const double iss = B / nn, ist = C / nn, itt = A / nn, aist = std::abs(ist);
@@ -495,9 +515,8 @@ bool closed_form(const Vec3& P, const Vec3& a, const Vec3& b, CylinderPairIntegr
   const Sh N2s{e1.k2 - e2.k2, e1.k2 + e2.k2}, N2t{e3.k2 - e4.k2, e3.k2 + e4.k2};
   const Sh V1s{-0.25 * (iss * N2s.v + ist * N2t.v), 0.25 * (iss * N2s.s + aist * N2t.s)};
   const Sh V1t{-0.25 * (ist * N2s.v + itt * N2t.v), 0.25 * (aist * N2s.s + itt * N2t.s)};
-  const double asc = std::abs(sc), atc = std::abs(tc);
-  const Sh m10{V1s.v + sc * M00.v, V1s.s + asc * M00.s};
-  const Sh m01{V1t.v + tc * M00.v, V1t.s + atc * M00.s};
+  const Sh m10{V1s.v + sc.v * M00.v, V1s.s + std::abs(sc.v) * M00.s + sc.s * M00.v};
+  const Sh m01{V1t.v + tc.v * M00.v, V1t.s + std::abs(tc.v) * M00.s + tc.s * M00.v};
   // The gradient: dI/dP = -4 R0, dI/da = -4 Rs, dI/db = +4 Rt with R0 = int r Q^-3,
   // Rs = int s r Q^-3, Rt = int t r Q^-3 (r = P + s a - t b). Their components along a and
   // b follow from d_j(phi Q^-2) = (d_j phi) Q^-2 - 4 phi (M v)_j Q^-3 with (M v)_s = a.r,
