@@ -297,6 +297,43 @@ TEST(CylinderPairIntegral, NearParallelClosedFormAgreesWithQuadrature) {
   RecordProperty("worst_relative_difference", buf);
 }
 
+TEST(CylinderPairIntegral, LinesMeetingOutsideTheCylinders) {
+  // The lines of the two cylinders pass within h = 0.05-3 nm of each other at a point u*
+  // outside the parameter square, the cylinders themselves 2-50 nm apart (a tenth of the
+  // pairs of a contracted C33 network). The formulas in Q0 cancel here; the forms in
+  // q = Q - Q0 take over (edge_q_integrals) and must agree with the quadrature.
+  std::mt19937_64 rng(2027);
+  std::uniform_real_distribution<double> ang(20.0 * M_PI / 180, 160.0 * M_PI / 180), star(-1.5, 2.5), hd(0.05, 3.0),
+      len(10.0, 54.0);
+  int accepted = 0, tried = 0;
+  double worst = 0.0;
+  while (tried < 2000) {
+    const double th = ang(rng);
+    const Vec3 a = len(rng) * X, b = len(rng) * Vec3{std::cos(th), std::sin(th), 0.0};
+    const double s = star(rng), t = star(rng);
+    if (s >= 0.0 && s <= 1.0 && t >= 0.0 && t <= 1.0) continue;
+    const Vec3 P = t * b - s * a + hd(rng) * Z;  // r_i(s*) - r_j(t*) = h z
+    const double dmin = segment_distance(P, a, Vec3{0, 0, 0}, b);
+    if (dmin < 2.0 || dmin > 50.0) continue;
+    ++tried;
+    const CylinderPairIntegral c = cylinder_pair_integral(P, a, b, true);
+    if (!c.closed_form) continue;
+    ++accepted;
+    const CylinderPairIntegral q = cylinder_pair_integral_quadrature(P, a, b, true);
+    const double rel[] = {std::abs(c.I - q.I) / q.I, norm(c.dP - q.dP) / norm(q.dP), norm(c.da - q.da) / norm(q.da),
+                          norm(c.db - q.db) / norm(q.db)};
+    for (double r : rel) {
+      EXPECT_LT(r, 1e-10) << tried;
+      worst = std::max(worst, r);
+    }
+  }
+  EXPECT_GT(accepted, 0.9 * tried) << accepted << " of " << tried;
+  RecordProperty("accepted", std::to_string(accepted));
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3e", worst);
+  RecordProperty("worst_relative_difference", buf);
+}
+
 TEST(FastAtan2, WithinTwoUlpOfTheExactValue) {
   // Against long double atan2 on random operands: both signs, magnitudes over 60 decades,
   // ratios near the table nodes and near 1; and the special values libm handles.

@@ -466,14 +466,72 @@ Vec3 accurate_cross(const Vec3& a, const Vec3& b) {
   return {diff_of_products(a.y, b.z, a.z, b.y), diff_of_products(a.z, b.x, a.x, b.z),
           diff_of_products(a.x, b.y, a.y, b.x)};
 }
-// The error bound of the plain cross product, componentwise, in units of round-off.
-Vec3 cross_shadow(const Vec3& a, const Vec3& b) {
-  return {std::abs(a.y * b.z) + std::abs(a.z * b.y), std::abs(a.z * b.x) + std::abs(a.x * b.z),
-          std::abs(a.x * b.y) + std::abs(a.y * b.x)};
-}
 Vec3 abs(const Vec3& v) { return {std::abs(v.x), std::abs(v.y), std::abs(v.z)}; }
 // limit: the largest tolerated shadow / |value|
 inline bool accurate(const Sh& q, double limit) { return std::abs(q.v) > 0.0 && q.s <= limit * std::abs(q.v); }
+
+// The same integrals written with the in-plane part q = Q - Q0 = v^T M v of Q, for u*
+// outside the square. With f = Q^-k q^-1, v . grad q = 2 q and v . grad Q = 2 q give
+// div(v f) = -2 k Q^-(k+1), so
+//   I   = -(1/2) sum_e (v.n_e) int_e dw / (Q q),   M00 = -(1/4) sum_e (v.n_e) int_e dw / (Q^2 q),
+// which do not divide by Q0 (the divergence theorem needs u*, where q = 0, outside the
+// square). On an edge q = L2 (w - tau)^2 + H1 in its parameter w in [0, 1] (L2 the squared
+// edge length, tau the foot of u* on the edge's line, H1 = s'^2 n.n / B on s = const, with
+// s' = s - s*, and t'^2 n.n / A on t = const). The integrands are rational and smooth on
+// the edge, so composite 16-point Gauss-Legendre on panels that keep the poles of 1/q,
+// w = tau +- i sqrt(H1 / L2), at least a panel length away is exact to round-off (as for
+// kGaussDistanceRatio); when u* is so close to the edge that this takes more than
+// kMaxEdgePanels panels, the pair goes to the quadrature.
+constexpr int kMaxEdgePanels = 16;
+struct EdgeQ {
+  double k1 = 0.0;   ///< int dw / (Q q)
+  double k2 = 0.0;   ///< int dw / (Q^2 q)
+  double rel = 0.0;  ///< relative error bound of both, in units of round-off
+};
+// L2: the squared length of the cylinder the edge runs along; tau: the foot, with its
+// shadow; H1: the squared in-plane distance of u* from the edge's line (nm^2), with its
+// relative error bound in units of round-off.
+bool edge_q_integrals(double L2, const Sh& tau, double H1, double H1_rel, double Q0, EdgeQ& out) {
+  if (!(H1 >= 0.0) || !(L2 > 0.0)) return false;
+  const double eta2 = H1 / L2;  // squared imaginary part of the poles of 1/q, in w
+  std::array<std::pair<double, double>, kMaxEdgePanels> stack;
+  int top = 0, panels = 0;
+  stack[top++] = {0.0, 1.0};
+  double k1 = 0.0, k2 = 0.0, qmin = std::numeric_limits<double>::infinity();
+  while (top > 0) {
+    const auto [lo, hi] = stack[--top];
+    const double w = hi - lo, dx = std::max({0.0, lo - tau.v, tau.v - hi});
+    if (dx * dx + eta2 < kGaussDistanceRatio * kGaussDistanceRatio * w * w) {
+      if (panels + top + 2 > kMaxEdgePanels) return false;
+      const double mid = 0.5 * (lo + hi);
+      stack[top++] = {mid, hi};
+      stack[top++] = {lo, mid};
+      continue;
+    }
+    ++panels;
+    qmin = std::min(qmin, L2 * dx * dx + H1);
+    double p1 = 0.0, p2 = 0.0;
+    for (int k = 0; k < 16; ++k) {
+      const double x = lo + w * kGl16.s[k] - tau.v;
+      const double q = L2 * x * x + H1, iQ = 1.0 / (q + Q0), f = iQ / q;
+      p1 += kGl16.w[k] * f;
+      p2 += kGl16.w[k] * f * iQ;
+    }
+    k1 += w * p1;
+    k2 += w * p2;
+  }
+  if (!(qmin > 0.0) || !std::isfinite(k2)) return false;
+  out.k1 = k1;
+  out.k2 = k2;
+  // Sums of positive terms (a few units of round-off per node), plus the sensitivity to the
+  // rounding of tau and H1: |d log f| <= 3 |dq| / q with |dq| <= 2 sqrt(L2 q) |dtau| + |dH1|.
+  out.rel = 8.0 + 3.0 * (2.0 * std::sqrt(L2 / qmin) * tau.s + H1_rel);
+  return true;
+}
+
+bool gradient_from(const Vec3& a, const Vec3& b, double A, double B, double C, const Vec3& n, double nn, double pn,
+                   const Sh& sc, const Sh& tc, const Edge& e1, const Edge& e2, const Edge& e3, const Edge& e4,
+                   const Sh& I, const Sh& M00, double limit, CylinderPairIntegral& out);
 
 // I and its gradient in closed form, or false when the error bounds reject them.
 bool closed_form(const Vec3& P, const Vec3& a, const Vec3& b, CylinderPairIntegral& out) {
@@ -502,14 +560,51 @@ bool closed_form(const Vec3& P, const Vec3& a, const Vec3& b, CylinderPairIntegr
   const Sh c1{1.0 - sc.v, std::abs(1.0 - sc.v) + sc.s}, c2 = sc;
   const Sh c3{1.0 - tc.v, std::abs(1.0 - tc.v) + tc.s}, c4 = tc;
   const double iq = 1.0 / (2.0 * Q0);
-  const Sh I{(c1.v * e1.k1 + c2.v * e2.k1 + c3.v * e3.k1 + c4.v * e4.k1) * iq,
-             (c1.s * e1.k1 + c2.s * e2.k1 + c3.s * e3.k1 + c4.s * e4.k1) * iq};
-  if (!(I.v > 0.0 && accurate(I, limit))) return false;  // also rejects inf and NaN
-  const double iq4 = 0.5 * iq;                           // 1 / (4 Q0)
-  const Sh M00{(c1.v * e1.k2 + c2.v * e2.k2 + c3.v * e3.k2 + c4.v * e4.k2 + 2.0 * I.v) * iq4,
-               (c1.s * e1.k2 + c2.s * e2.k2 + c3.s * e3.k2 + c4.s * e4.k2 + 2.0 * I.s) * iq4};
-  // M^-1 = [[B, C], [C, A]] / nn
+  const Sh I_std{(c1.v * e1.k1 + c2.v * e2.k1 + c3.v * e3.k1 + c4.v * e4.k1) * iq,
+                 (c1.s * e1.k1 + c2.s * e2.k1 + c3.s * e3.k1 + c4.s * e4.k1) * iq};
+  const double iq4 = 0.5 * iq;  // 1 / (4 Q0)
+  const Sh M00_std{(c1.v * e1.k2 + c2.v * e2.k2 + c3.v * e3.k2 + c4.v * e4.k2 + 2.0 * I_std.v) * iq4,
+                   (c1.s * e1.k2 + c2.s * e2.k2 + c3.s * e3.k2 + c4.s * e4.k2 + 2.0 * I_std.s) * iq4};
   const double C = dot(a, b);
+  // The gradient from I and M00 (below); false when an error bound rejects it.
+  auto gradient = [&](const Sh& I, const Sh& M00) {
+    return I.v > 0.0 && accurate(I, limit) &&  // also rejects inf and NaN
+           gradient_from(a, b, A, B, C, n, nn, pn, sc, tc, e1, e2, e3, e4, I, M00, limit, out);
+  };
+  if (gradient(I_std, M00_std)) return true;
+  // u* outside the square: the forms in q (edge_q_integrals), which do not divide by Q0.
+  if (sc.v >= 0.0 && sc.v <= 1.0 && tc.v >= 0.0 && tc.v <= 1.0) return false;
+  const Sh cs_[4] = {c1, c2, c3, c4};
+  // s' = 1 - s*, -s* on s = 1, 0 and t' = 1 - t*, -t* on t = 1, 0; feet tau = t* + C s' / B
+  // (resp. s* + C t' / A)
+  const Sh sp[4] = {c1, {-c2.v, c2.s}, c3, {-c4.v, c4.s}};
+  EdgeQ eq[4];
+  for (int e = 0; e < 4; ++e) {
+    const bool along_t = e < 2;  // edges s = const run in t
+    const double L2 = along_t ? B : A;
+    const Sh& base = along_t ? tc : sc;
+    const Sh tau{base.v + C * sp[e].v / L2, base.s + std::abs(C / L2) * sp[e].s + std::abs(base.v + C * sp[e].v / L2)};
+    const double H1 = sp[e].v * sp[e].v * nn / L2;
+    const double H1_rel = sp[e].v != 0.0 ? 2.0 * sp[e].s / std::abs(sp[e].v) + 3.0 : 0.0;
+    if (!edge_q_integrals(L2, tau, H1, H1_rel, Q0, eq[e])) return false;
+  }
+  Sh I_q{0.0, 0.0}, M00_q{0.0, 0.0};
+  for (int e = 0; e < 4; ++e) {
+    I_q.v -= 0.5 * cs_[e].v * eq[e].k1;
+    I_q.s += 0.5 * (cs_[e].s + std::abs(cs_[e].v) * eq[e].rel) * eq[e].k1;
+    M00_q.v -= 0.25 * cs_[e].v * eq[e].k2;
+    M00_q.s += 0.25 * (cs_[e].s + std::abs(cs_[e].v) * eq[e].rel) * eq[e].k2;
+  }
+  auto better = [](const Sh& x, const Sh& y) { return x.s * std::abs(y.v) <= y.s * std::abs(x.v) ? x : y; };
+  return gradient(better(I_q, I_std), better(M00_q, M00_std));
+}
+
+// The rest of closed_form(): the gradient of I from I, M00 and the edge integrals.
+bool gradient_from(const Vec3& a, const Vec3& b, double A, double B, double C, const Vec3& n, double nn, double pn,
+                   const Sh& sc, const Sh& tc, const Edge& e1, const Edge& e2, const Edge& e3, const Edge& e4,
+                   const Sh& I, const Sh& M00, double limit, CylinderPairIntegral& out) {
+  const double La = std::sqrt(A), Lb = std::sqrt(B);
+  // M^-1 = [[B, C], [C, A]] / nn
   const double iss = B / nn, ist = C / nn, itt = A / nn, aist = std::abs(ist);
   // first moments about u*: V1 = -(1/4) M^-1 N2, N2 = (k2(s=1) - k2(s=0), k2(t=1) - k2(t=0))
   const Sh N2s{e1.k2 - e2.k2, e1.k2 + e2.k2}, N2t{e3.k2 - e4.k2, e3.k2 + e4.k2};

@@ -8,10 +8,11 @@
 // Two methods. (1) Closed form: the divergence theorem on the parameter square reduces I
 // and the moments below to point-to-segment integrals along its four edges (derivation in
 // cylinder_pair_integral.cpp and docs/model.md). It divides by the squared distance of the
-// two infinite lines and by |a x b|^2, so it is used only when the cancellation it suffers,
-// bounded for each pair by a running error bound, keeps its relative error near 1e-11 (the
-// tolerance of the quadrature). (2) Otherwise (near-parallel,
-// collinear, lines that nearly meet outside the cylinders) the certified quadrature:
+// two infinite lines and by |a x b|^2; where the lines nearly meet outside the cylinders,
+// the same integrals written with the in-plane part of the distance take over. Either is
+// used only when the cancellation it suffers, bounded for each pair by a running error
+// bound, keeps its relative error near 1e-11 (the tolerance of the quadrature).
+// (2) Otherwise (near-parallel, collinear, ...) the certified quadrature:
 // the inner integral over s is done in closed form, written in an angle variable so
 // that it stays accurate for parallel, collinear and near-collinear geometries (no 1/Delta
 // cancellation), or by 16-point Gauss-Legendre when the point r_j(t) is at least one
