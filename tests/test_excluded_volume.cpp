@@ -202,6 +202,29 @@ TEST(ExcludedVolume, NeighbourListGivesAFunctionOfPositionsAlone) {
   EXPECT_EQ(walker.energy(x), fresh.energy(x));
 }
 
+// Compares the accepted closed-form results with the certified quadrature: I and the three
+// gradient vectors to 1e-10 relative; keeps the count and the worst difference.
+struct QuadratureAgreement {
+  int accepted = 0;
+  double worst = 0.0;
+  void check(const Vec3& P, const Vec3& a, const Vec3& b, const CylinderPairIntegral& c, int which) {
+    ++accepted;
+    const CylinderPairIntegral q = cylinder_pair_integral_quadrature(P, a, b, true);
+    const double rel[] = {std::abs(c.I - q.I) / q.I, norm(c.dP - q.dP) / norm(q.dP), norm(c.da - q.da) / norm(q.da),
+                          norm(c.db - q.db) / norm(q.db)};
+    for (double r : rel) {
+      EXPECT_LT(r, 1e-10) << "pair " << which << ", P " << P.x << " " << P.y << " " << P.z;
+      worst = std::max(worst, r);
+    }
+  }
+  void record() const {
+    ::testing::Test::RecordProperty("accepted", std::to_string(accepted));
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3e", worst);
+    ::testing::Test::RecordProperty("worst_relative_difference", buf);
+  }
+};
+
 TEST(CylinderPairIntegral, ClosedFormAgreesWithQuadrature) {
   // Random pairs of the kinds the excluded volume meets (lengths 1 to 20 monomers, minimum
   // distances up to past the 50 nm cut-off, any orientation): wherever the closed form is
@@ -209,8 +232,8 @@ TEST(CylinderPairIntegral, ClosedFormAgreesWithQuadrature) {
   // must also be the method for most of them (it is what makes the term fast).
   std::mt19937_64 rng(77);
   std::uniform_real_distribution<double> u(-80.0, 80.0), len(2.7, 54.0);
-  int accepted = 0, tried = 0;
-  double worst = 0.0;
+  QuadratureAgreement agree;
+  int tried = 0;
   while (tried < 4000) {
     const Vec3 P{u(rng), u(rng), u(rng)};
     const Vec3 a = len(rng) * cqtest::random_unit(rng), b = len(rng) * cqtest::random_unit(rng);
@@ -219,31 +242,15 @@ TEST(CylinderPairIntegral, ClosedFormAgreesWithQuadrature) {
     ++tried;
     const CylinderPairIntegral c = cylinder_pair_integral(P, a, b, true);
     const CylinderPairIntegral e = cylinder_pair_integral(P, a, b, false);
-    const CylinderPairIntegral q = cylinder_pair_integral_quadrature(P, a, b, true);
     EXPECT_EQ(c.closed_form, e.closed_form);
     if (!c.closed_form) continue;
     // In closed form the energy alone and with its gradient are the same function, bit for
     // bit (the quadrature refines its panels for different integrands: equal to 1e-11).
     EXPECT_EQ(c.I, e.I);
-    ++accepted;
-    const double got[] = {c.I, e.I}, ref[] = {q.I, q.I};
-    for (int k = 0; k < 2; ++k) {
-      const double rel = std::abs(got[k] - ref[k]) / std::abs(ref[k]);
-      worst = std::max(worst, rel);
-      EXPECT_LT(rel, 1e-10) << "pair " << tried << " I";
-    }
-    const std::pair<Vec3, Vec3> grads[] = {{c.dP, q.dP}, {c.da, q.da}, {c.db, q.db}};
-    for (const auto& [g, r] : grads) {
-      const double rel = norm(g - r) / norm(r);
-      worst = std::max(worst, rel);
-      EXPECT_LT(rel, 1e-10) << "pair " << tried << " gradient, P " << P.x << " " << P.y << " " << P.z;
-    }
+    agree.check(P, a, b, c, tried);
   }
-  EXPECT_GT(accepted, 0.75 * tried) << accepted << " of " << tried;
-  RecordProperty("accepted", std::to_string(accepted));
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3e", worst);
-  RecordProperty("worst_relative_difference", buf);
+  EXPECT_GT(agree.accepted, 0.75 * tried) << agree.accepted << " of " << tried;
+  agree.record();
 }
 
 TEST(CylinderPairIntegral, IllConditionedPairsUseTheQuadrature) {
@@ -270,8 +277,7 @@ TEST(CylinderPairIntegral, NearParallelClosedFormAgreesWithQuadrature) {
   // being formed with compensated products), it agrees with the quadrature.
   std::mt19937_64 rng(91);
   std::uniform_real_distribution<double> ang(0.05 * M_PI / 180, 6.0 * M_PI / 180), off(-60.0, 60.0), gap(1.0, 45.0);
-  int accepted = 0;
-  double worst = 0.0;
+  QuadratureAgreement agree;
   const double L = 54.0;
   for (int k = 0; k < 2000; ++k) {
     const double th = ang(rng);
@@ -279,22 +285,11 @@ TEST(CylinderPairIntegral, NearParallelClosedFormAgreesWithQuadrature) {
     const Vec3 P{off(rng), gap(rng), 0.3 * gap(rng)};
     if (segment_distance(P, a, Vec3{0, 0, 0}, b) < 0.5) continue;
     const CylinderPairIntegral c = cylinder_pair_integral(P, a, b, true);
-    if (!c.closed_form) continue;
-    ++accepted;
-    const CylinderPairIntegral q = cylinder_pair_integral_quadrature(P, a, b, true);
-    const double rel[] = {std::abs(c.I - q.I) / q.I, norm(c.dP - q.dP) / norm(q.dP), norm(c.da - q.da) / norm(q.da),
-                          norm(c.db - q.db) / norm(q.db)};
-    for (double r : rel) {
-      EXPECT_LT(r, 1e-10) << k;
-      worst = std::max(worst, r);
-    }
+    if (c.closed_form) agree.check(P, a, b, c, k);
   }
   // Bundles are where the closed form matters most in contracted networks.
-  EXPECT_GT(accepted, 1000);
-  RecordProperty("accepted", std::to_string(accepted));
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3e", worst);
-  RecordProperty("worst_relative_difference", buf);
+  EXPECT_GT(agree.accepted, 1000);
+  agree.record();
 }
 
 TEST(CylinderPairIntegral, LinesMeetingOutsideTheCylinders) {
@@ -305,8 +300,8 @@ TEST(CylinderPairIntegral, LinesMeetingOutsideTheCylinders) {
   std::mt19937_64 rng(2027);
   std::uniform_real_distribution<double> ang(20.0 * M_PI / 180, 160.0 * M_PI / 180), star(-1.5, 2.5), hd(0.05, 3.0),
       len(10.0, 54.0);
-  int accepted = 0, tried = 0;
-  double worst = 0.0;
+  QuadratureAgreement agree;
+  int tried = 0;
   while (tried < 2000) {
     const double th = ang(rng);
     const Vec3 a = len(rng) * X, b = len(rng) * Vec3{std::cos(th), std::sin(th), 0.0};
@@ -317,21 +312,10 @@ TEST(CylinderPairIntegral, LinesMeetingOutsideTheCylinders) {
     if (dmin < 2.0 || dmin > 50.0) continue;
     ++tried;
     const CylinderPairIntegral c = cylinder_pair_integral(P, a, b, true);
-    if (!c.closed_form) continue;
-    ++accepted;
-    const CylinderPairIntegral q = cylinder_pair_integral_quadrature(P, a, b, true);
-    const double rel[] = {std::abs(c.I - q.I) / q.I, norm(c.dP - q.dP) / norm(q.dP), norm(c.da - q.da) / norm(q.da),
-                          norm(c.db - q.db) / norm(q.db)};
-    for (double r : rel) {
-      EXPECT_LT(r, 1e-10) << tried;
-      worst = std::max(worst, r);
-    }
+    if (c.closed_form) agree.check(P, a, b, c, tried);
   }
-  EXPECT_GT(accepted, 0.9 * tried) << accepted << " of " << tried;
-  RecordProperty("accepted", std::to_string(accepted));
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3e", worst);
-  RecordProperty("worst_relative_difference", buf);
+  EXPECT_GT(agree.accepted, 0.9 * tried) << agree.accepted << " of " << tried;
+  agree.record();
 }
 
 TEST(FastAtan2, WithinTwoUlpOfTheExactValue) {
