@@ -377,7 +377,7 @@ std::array<double, N> adaptive(const Vec3& P, const Vec3& a, const Vec3& b, int&
 // is assembled from the same edge integrals (closed_form()). The formulas divide by Q0 and by
 // det M = n.n, and the edge sums can cancel: they are used only when the cancellation they
 // suffer, measured at run time, is small (see kMaxAmplification), and the adaptive
-// quadrature is used otherwise (near-parallel, lines that nearly meet outside, ...).
+// quadrature is used otherwise (near-parallel with u* far outside, u* near the square, ...
 
 // Acceptance is decided by a running error bound: next to every quantity the closed form
 // computes, the same expression with every term replaced by its magnitude (the "shadow",
