@@ -117,6 +117,16 @@ def analyse(path, a):
         # ten windows of (nearly) equal length; the remainder cycles go to the first ones
         means = [w.mean() / kT for w in np.array_split(U[sel], 10) if w.size]
         print(f"U(t) in {len(means)} windows of the steady state (kT): " + " ".join(f"{m:.0f}" for m in means))
+        if len(means) >= 3:
+            # Drift: least-squares line through the window means (treated as independent,
+            # which holds when U decorrelates within a window), with its standard error.
+            mids = np.array([w.mean() for w in np.array_split(t[sel], 10) if w.size])
+            A = np.vstack([mids - mids.mean(), np.ones_like(mids)]).T
+            coef, res, *_ = np.linalg.lstsq(A, np.array(means), rcond=None)
+            resid = np.array(means) - A @ coef
+            se = np.sqrt(resid @ resid / (len(means) - 2) / ((mids - mids.mean()) ** 2).sum())
+            print(f"drift of U over the steady state: {1e3 * coef[0]:+.0f} +- {1e3 * se:.0f} kT per 1000 s "
+                  f"(mean {coef[1]:.0f} kT; least squares over the window means)")
         neg, pos = -x[x < 0], x[x > 0]
         print(f"dU over {sel.sum()} steady-state cycles ({t[sel][-1] - t[sel][0]:.0f} s): "
               f"{(x < -a.threshold_kT).sum()} cycles with dU < -{a.threshold_kT:.0f} kT, "
