@@ -59,11 +59,13 @@ def eta(x):
 def analyse(path, a):
     with h5py.File(path, "r") as f:
         t = f["/cycles/t"][:]
-        U = f["/cycles/U"][:]
-        dU = f["/cycles/dU"][:]
-        n = len(t)
+        # --until: the run as it was at that simulated time (a run that went on past it)
+        n = len(t) if a.until is None else int(np.searchsorted(t, a.until, side="right"))
+        t = t[:n]
+        U = f["/cycles/U"][:n]
+        dU = f["/cycles/dU"][:n]
         if n == 0:
-            sys.exit(f"{a.run}: no cycles")
+            sys.exit(f"{path}: no cycles")
         t_ss = a.steady_from if a.steady_from is not None else 0.5 * t[-1]
         def attr(k):
             v = f.attrs[k]
@@ -72,14 +74,17 @@ def analyse(path, a):
         kT = a.kT if a.kT is not None else float(mech.get("kT", DEFAULT_KT_PN_NM))
         monomer_um = 1e-3 * float(mech.get("monomer_length", DEFAULT_MONOMER_NM))  # nm -> um
         print(f"run {path}: {n} cycles, t = {t[-1]:.2f} s, condition {attr('condition')}, seed {attr('seed')}")
-        wall = f["/cycles/wall_seconds"][:]
+        wall = f["/cycles/wall_seconds"][:n]
         print(f"wall time {wall.sum():.0f} s ({1e3 * wall.mean():.1f} ms/cycle; last 10%: "
               f"{1e3 * wall[-max(1, n // 10):].mean():.1f} ms/cycle, minimisation "
-              f"{1e3 * f['/cycles/minimization_seconds'][-max(1, n // 10):].mean():.1f} ms, chemistry "
-              f"{1e3 * f['/cycles/chemistry_seconds'][-max(1, n // 10):].mean():.1f} ms)")
+              f"{1e3 * f['/cycles/minimization_seconds'][n - max(1, n // 10):n].mean():.1f} ms, chemistry "
+              f"{1e3 * f['/cycles/chemistry_seconds'][n - max(1, n // 10):n].mean():.1f} ms)")
         # Snapshots: lengths, Rg, clusters.
         ns = int(f.attrs["num_snapshots"])
-        st = f["/snapshots/t"][:]
+        st = f["/snapshots/t"][:ns]
+        if a.until is not None:
+            ns = int(np.searchsorted(st, a.until, side="right"))
+            st = st[:ns]
         box = ragged(f, "box", 0) if ns else None
         print("\n   t (s)   U (kT)  Rg (nm)  L mean+-sd (um)  linkers  motors  largest cluster  spans box")
         lengths_ss = []
@@ -144,6 +149,8 @@ def main():
     ap.add_argument("runs", nargs="+", metavar="RUN.h5")
     ap.add_argument("--steady-from", type=float, default=None,
                     help="start of the steady state, s (default: the later half of each run)")
+    ap.add_argument("--until", type=float, default=None,
+                    help="end of the analysed part, s (default: the whole run)")
     ap.add_argument("--kT", type=float, default=None, help="pN nm (default: the run's kT)")
     ap.add_argument("--threshold-kT", type=float, default=100.0)
     a = ap.parse_args()
