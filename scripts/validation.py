@@ -127,7 +127,7 @@ def analyse(path, a):
             # which holds when U decorrelates within a window), with its standard error.
             mids = np.array([w.mean() for w in np.array_split(t[sel], 10) if w.size])
             A = np.vstack([mids - mids.mean(), np.ones_like(mids)]).T
-            coef, res, *_ = np.linalg.lstsq(A, np.array(means), rcond=None)
+            coef = np.linalg.lstsq(A, np.array(means), rcond=None)[0]
             resid = np.array(means) - A @ coef
             se = np.sqrt(resid @ resid / (len(means) - 2) / ((mids - mids.mean()) ** 2).sum())
             print(f"drift of U over the steady state: {1e3 * coef[0]:+.0f} +- {1e3 * se:.0f} kT per 1000 s "
