@@ -115,7 +115,7 @@ int cmd_minimize(const std::string& net_path, const std::string& out, const std:
   sim::ForceField ff(doc.network, cfg.mechanics);
   auto x = doc.network.positions();
   const EnergyReport before = evaluate(ff, x);
-  const sim::MinimizeResult res = sim::minimize_cg(sim::EnergyObjective(ff), x, cfg.minimizer);
+  const sim::MinimizeResult res = sim::minimize(ff, x, cfg.minimizer);
   const EnergyReport after = evaluate(ff, x);
   doc.network.set_positions(x);
   doc.meta["minimize"] = {{"stop_reason", std::string(sim::to_string(res.reason))},

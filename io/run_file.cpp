@@ -1,6 +1,7 @@
 #include "io/run_file.hpp"
 
 #include <nlohmann/json.hpp>
+#include <toml++/toml.h>
 
 #include <cmath>
 #include <limits>
@@ -211,7 +212,13 @@ sim::Network read_snapshot(const TrajectoryReader& r, std::int64_t i, const sim:
 
 Config read_run_config(const TrajectoryReader& r) {
   if (!r.has_attribute("config_toml")) throw FormatError(r.path() + ": missing root attribute 'config_toml'");
-  return parse_config(r.attribute("config_toml"), r.path() + " (attribute config_toml)");
+  const std::string text = r.attribute("config_toml");
+  Config c = parse_config(text, r.path() + " (attribute config_toml)");
+  // format_config stores every key, so a config without minimizer.preconditioner_refresh
+  // comes from a run written before the key existed, which minimised with plain CG: a
+  // resumed run must go on with the method it started with.
+  if (!toml::parse(text)["minimizer"]["preconditioner_refresh"]) c.minimizer.preconditioner_refresh = 0;
+  return c;
 }
 
 // ---------------------------------------------------------------------------------------

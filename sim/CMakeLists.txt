@@ -11,6 +11,7 @@ add_library(cytoquake_sim
   tensions.cpp
   mechanochemistry.cpp
   simulation.cpp
+  curvature_preconditioner.cpp
   terms/filament_stretching.cpp
   terms/filament_bending.cpp
   terms/linker_stretching.cpp
@@ -26,3 +27,4 @@ add_library(cytoquake_sim
 )
 target_include_directories(cytoquake_sim PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_compile_features(cytoquake_sim PUBLIC cxx_std_20)
+target_link_libraries(cytoquake_sim PRIVATE Eigen3::Eigen)

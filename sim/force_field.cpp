@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "sim/curvature_preconditioner.hpp"
 #include "sim/terms/boundary_repulsion.hpp"
 #include "sim/terms/excluded_volume.hpp"
 #include "sim/terms/filament_bending.hpp"
@@ -112,6 +113,15 @@ double EnergyObjective::operator()(std::span<const double> x, std::span<double> 
   } catch (const NonFiniteEnergy&) {
     return std::numeric_limits<double>::infinity();
   }
+}
+
+MinimizeResult minimize(ForceField& ff, std::span<double> x, const MinimizerParams& params,
+                        const MinimizerHooks& hooks) {
+  params.validate();
+  if (params.preconditioner_refresh == 0) return minimize_cg(EnergyObjective(ff), x, params, hooks);
+  // The curvature terms have fixed element lists, so one preconditioner serves the whole run.
+  CurvaturePreconditioner m(ff, x, params.preconditioner_refresh);
+  return minimize_pcg(EnergyObjective(ff), x, params, m, hooks);
 }
 
 double max_bead_norm(std::span<const double> f) {

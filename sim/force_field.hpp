@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "sim/force_term.hpp"
+#include "sim/minimizer.hpp"
 #include "sim/network.hpp"
 #include "sim/params.hpp"
 
@@ -69,6 +70,13 @@ class EnergyObjective {
  private:
   ForceField* ff_;
 };
+
+/// Minimises the energy from x (overwritten with the result) with the method params select:
+/// preconditioner_refresh = 0 plain CG (minimize_cg), otherwise CG preconditioned by the
+/// terms' curvatures (CurvaturePreconditioner, rebuilt every preconditioner_refresh
+/// iterations). The starting point must have a finite energy.
+MinimizeResult minimize(ForceField& ff, std::span<double> x, const MinimizerParams& params,
+                        const MinimizerHooks& hooks = {});
 
 /// Largest Euclidean norm of a bead's 3-vector in f (pN for forces).
 double max_bead_norm(std::span<const double> f);

@@ -50,6 +50,17 @@ class ForceTerm {
   /// f += forces of element e; returns its energy.
   virtual double add_element_forces(std::span<const double> x, std::size_t e, std::span<double> f) const = 0;
 
+  /// A positive semi-definite approximation of element e's Hessian (pN/nm), for the
+  /// minimiser's preconditioner: written into h (overwritten), (3k)^2 entries row-major,
+  /// k = element_beads(e).count, coordinates in element_beads order. Returns false when the
+  /// term provides none (the default); such a term is left out of the preconditioner.
+  virtual bool element_curvature(std::span<const double> x, std::size_t e, std::span<double> h) const {
+    (void)x;
+    (void)e;
+    (void)h;
+    return false;
+  }
+
   /// Energy summed over all current elements.
   virtual double energy(std::span<const double> x) const = 0;
   /// f += forces of all current elements; returns the term's energy.

@@ -1,5 +1,6 @@
 #pragma once
-// Nonlinear conjugate-gradient minimisation, generic over an objective (value + gradient).
+// Nonlinear conjugate-gradient minimisation, generic over an objective (value + gradient)
+// and a preconditioner.
 //
 // Method: Polak-Ribiere+ conjugate gradient, beta = max(0, g1.(g1 - g0) / g0.g0), with a
 // line search satisfying the strong Wolfe conditions (c1 = 1e-4, c2 = 0.4; below the 1/2
@@ -10,6 +11,14 @@
 // direction is not a descent direction, when consecutive gradients are far from orthogonal
 // (Powell: |g1.g0| >= 0.1 |g1|^2), and after a failed line search. Every accepted step
 // satisfies the sufficient-decrease (Armijo) condition, so the objective never increases.
+//
+// Preconditioned (minimize_pcg): the same with z = M^-1 g in place of g, as in N&W Sec. 5.2
+// (preconditioning of nonlinear CG): d = -z1 + beta d, beta = max(0, g1.(z1 - z0) /
+// g0.z0), Powell's test on g1.z0 against g1.z1, restarts along -z. M may be rebuilt at the
+// current point after an accepted step (refresh); the next direction is then -z1 (beta = 0,
+// the old z0 belongs to another M). With a Hessian-like M the directions are Newton-like
+// and c2 = 0.9 is used, the value N&W (Sec. 3.1) give for Newton and quasi-Newton methods
+// (measured against 0.4 and 0.7 in docs/performance.md).
 //
 // First trial step of each line search: alpha0 = alpha_prev (g_prev.d_prev) / (g.d) (N&W
 // eq. 3.60, the previous first-order change), capped so that no bead moves more than
@@ -29,6 +38,8 @@
 #include <span>
 #include <stdexcept>
 #include <string_view>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "sim/params.hpp"
@@ -81,12 +92,27 @@ struct MinimizerHooks {
   std::function<void(std::int64_t, double, double)> on_iteration;
 };
 
-template <Objective F>
-MinimizeResult minimize_cg(F&& f, std::span<double> x, const MinimizerParams& params,
-                           const MinimizerHooks& hooks = {}) {
+/// M = I: plain conjugate gradients.
+struct IdentityPreconditioner {
+  void apply(std::span<const double> g, std::span<double> z) const { std::copy(g.begin(), g.end(), z.begin()); }
+  bool refresh(std::span<const double>, std::int64_t) { return false; }
+};
+
+/// apply: z = M^-1 g (M symmetric positive definite). refresh(x, iteration): called after
+/// every accepted step; may rebuild M at x and then returns true.
+template <class P>
+concept Preconditioner = requires(P p, const P cp, std::span<const double> x, std::span<double> z, std::int64_t it) {
+  cp.apply(x, z);
+  { p.refresh(x, it) } -> std::convertible_to<bool>;
+};
+
+template <Objective F, Preconditioner P>
+MinimizeResult minimize_pcg(F&& f, std::span<double> x, const MinimizerParams& params, P& precond,
+                            const MinimizerHooks& hooks = {}) {
   params.validate();
   using detail::dotp;
-  constexpr double c1 = 1e-4, c2 = 0.4;
+  constexpr double c1 = 1e-4;
+  constexpr double c2 = std::is_same_v<P, IdentityPreconditioner> ? 0.4 : 0.9;
   constexpr double kPowell = 0.1;
   constexpr double kExpand = 2.0;  // bracketing growth factor
   constexpr int kMaxBracket = 60;
@@ -94,14 +120,15 @@ MinimizeResult minimize_cg(F&& f, std::span<double> x, const MinimizerParams& pa
   constexpr double kEps = std::numeric_limits<double>::epsilon();
 
   const std::size_t n = x.size();
-  std::vector<double> g(n), gnew(n), d(n), xt(n), gt(n);
+  std::vector<double> g(n), gnew(n), d(n), xt(n), gt(n), z(n), znew(n);
   MinimizeResult res;
   double fx = f(std::span<const double>(x), std::span<double>(g));
   ++res.evaluations;
   if (!std::isfinite(fx)) throw std::invalid_argument("minimize_cg: the objective is not finite at the start");
   res.initial_value = fx;
   double fmax = detail::max_triple_norm(g);
-  for (std::size_t i = 0; i < n; ++i) d[i] = -g[i];
+  precond.apply(g, z);
+  for (std::size_t i = 0; i < n; ++i) d[i] = -z[i];
   bool steepest = true;
   double prev_slope = 0.0, prev_alpha = 0.0;
 
@@ -208,8 +235,8 @@ MinimizeResult minimize_cg(F&& f, std::span<double> x, const MinimizerParams& pa
         res.max_force = fmax;
         return res;
       }
-      // Retry along steepest descent before giving up.
-      for (std::size_t i = 0; i < n; ++i) d[i] = -g[i];
+      // Retry along (preconditioned) steepest descent before giving up.
+      for (std::size_t i = 0; i < n; ++i) d[i] = -z[i];
       steepest = true;
       continue;
     }
@@ -222,25 +249,35 @@ MinimizeResult minimize_cg(F&& f, std::span<double> x, const MinimizerParams& pa
     if (hooks.on_iteration) hooks.on_iteration(res.iterations, fx, fmax);
 
     // Polak-Ribiere+ update with restarts.
-    const double gg = dotp(g, g);
-    const double g1g1 = dotp(gnew, gnew);
-    const double g1g0 = dotp(gnew, g);
+    const bool rebuilt = precond.refresh(std::span<const double>(x), res.iterations);
+    precond.apply(gnew, znew);
+    const double gg = dotp(g, z);
+    const double g1g1 = dotp(gnew, znew);
+    const double g1g0 = dotp(gnew, z);
     double beta = gg > 0.0 ? std::max(0.0, (g1g1 - g1g0) / gg) : 0.0;
-    if (std::abs(g1g0) >= kPowell * g1g1) beta = 0.0;
-    for (std::size_t i = 0; i < n; ++i) d[i] = -gnew[i] + beta * d[i];
+    if (std::abs(g1g0) >= kPowell * g1g1 || rebuilt) beta = 0.0;
+    for (std::size_t i = 0; i < n; ++i) d[i] = -znew[i] + beta * d[i];
     if (dotp(gnew, d) >= 0.0) {
-      for (std::size_t i = 0; i < n; ++i) d[i] = -gnew[i];
+      for (std::size_t i = 0; i < n; ++i) d[i] = -znew[i];
       beta = 0.0;
     }
     steepest = beta == 0.0;
     prev_slope = slope0;
     prev_alpha = best_alpha;
     std::swap(g, gnew);
+    std::swap(z, znew);
   }
   res.reason = StopReason::ForceTolerance;
   res.final_value = fx;
   res.max_force = fmax;
   return res;
+}
+
+template <Objective F>
+MinimizeResult minimize_cg(F&& f, std::span<double> x, const MinimizerParams& params,
+                           const MinimizerHooks& hooks = {}) {
+  IdentityPreconditioner identity;
+  return minimize_pcg(std::forward<F>(f), x, params, identity, hooks);
 }
 
 }  // namespace cytoquake::sim

@@ -31,10 +31,11 @@ std::span<const ParamField<MechanicsParams>> MechanicsParams::fields() {
 
 std::span<const ParamField<MinimizerParams>> MinimizerParams::fields() {
   using P = MinimizerParams;
-  static const std::array<ParamField<P>, 3> table{{
+  static const std::array<ParamField<P>, 4> table{{
       {"force_tolerance", &P::force_tolerance, Range::above(0.0), "pN"},
       {"max_iterations", &P::max_iterations, Range::closed(1.0, kMaxIterations), ""},
       {"max_initial_displacement", &P::max_initial_displacement, Range::above(0.0), "nm"},
+      {"preconditioner_refresh", &P::preconditioner_refresh, Range::closed(0.0, kMaxIterations), ""},
   }};
   return table;
 }

@@ -43,6 +43,9 @@ struct MinimizerParams {
   double force_tolerance = 1.0;           ///< pN; stop when max bead |F| <= this
   std::int64_t max_iterations = 100000;   ///< conjugate-gradient iterations (line searches)
   double max_initial_displacement = 1.0;  ///< nm; largest bead move of a line search's first trial step
+  /// CG iterations between rebuilds of the curvature preconditioner at the current point;
+  /// 0 = no preconditioner (plain Polak-Ribiere+ CG)
+  std::int64_t preconditioner_refresh = 3;
 
   static std::span<const ParamField<MinimizerParams>> fields();
   void validate() const { validate_fields<MinimizerParams>(*this, "minimizer", fields()); }

@@ -55,7 +55,7 @@ Simulation::Simulation(const SimulationParams& p, std::uint64_t seed) : p_(p), r
   // so that the first cycle starts from a mechanical equilibrium.
   ForceField ff(*net_, p_.mechanics);
   std::vector<double> x = net_->positions();
-  minimize_cg(EnergyObjective(ff), std::span<double>(x), p_.minimizer);
+  minimize(ff, std::span<double>(x), p_.minimizer);
   net_->set_positions(x);
   energy_ = ff.energy(x);
   for (const auto& m : net_->motors) configuration_heads_bound_.push_back(m.heads_bound);
@@ -112,7 +112,7 @@ CycleRecord Simulation::run_cycle() {
   ForceField ff(*net_, p_.mechanics);
   std::vector<double> x = net_->positions();
   ff.energy(x);  // a named error if the chemistry produced a non-finite state
-  const MinimizeResult m = minimize_cg(EnergyObjective(ff), std::span<double>(x), p_.minimizer);
+  const MinimizeResult m = minimize(ff, std::span<double>(x), p_.minimizer);
   net_->set_positions(x);
   rec.minimization_seconds = seconds_since(t1);
   const auto t2 = clock::now();

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "io/network_json.hpp"
+#include "sim/curvature_preconditioner.hpp"
 #include "sim/force_field.hpp"
 #include "sim/minimizer.hpp"
 #include "test_support.hpp"
@@ -184,4 +185,125 @@ TEST(Minimizer, FirstTrialOfEveryLineSearchRespectsTheDisplacementCap) {
     ++checked;
   }
   EXPECT_GT(checked, 5u);
+}
+
+namespace {
+
+// U = sum_i c_i x_i^2 / 2 with condition number 1e4, and M = diag(c) (the exact Hessian).
+struct DiagonalQuadratic {
+  std::size_t n = 30;
+  double c(std::size_t i) const { return std::pow(10.0, 4.0 * static_cast<double>(i) / static_cast<double>(n - 1)); }
+  double operator()(std::span<const double> x, std::span<double> g) const {
+    double u = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      u += 0.5 * c(i) * x[i] * x[i];
+      g[i] = c(i) * x[i];
+    }
+    return u;
+  }
+};
+
+struct DiagonalPreconditioner {
+  const DiagonalQuadratic* q;
+  std::int64_t refresh_calls = 0, rebuild_every = 0;
+  void apply(std::span<const double> g, std::span<double> z) const {
+    for (std::size_t i = 0; i < g.size(); ++i) z[i] = g[i] / q->c(i);
+  }
+  bool refresh(std::span<const double>, std::int64_t iteration) {
+    ++refresh_calls;
+    return rebuild_every > 0 && iteration % rebuild_every == 0;
+  }
+};
+
+}  // namespace
+
+TEST(Minimizer, ExactPreconditionerSolvesAQuadraticInOneStep) {
+  const DiagonalQuadratic q;
+  std::vector<double> x(q.n, 1.0), y(q.n, 1.0);
+  MinimizerParams p;
+  p.force_tolerance = 1e-8;
+  p.max_initial_displacement = 10.0;  // the Newton step moves no coordinate more than 1
+  DiagonalPreconditioner m{&q};
+  const auto r = minimize_pcg(q, std::span<double>(x), p, m);
+  EXPECT_EQ(r.reason, StopReason::ForceTolerance);
+  EXPECT_EQ(r.iterations, 1);
+  EXPECT_EQ(m.refresh_calls, r.iterations);
+  for (double v : x) EXPECT_NEAR(v, 0.0, 1e-9);
+  // Plain CG needs many more on the same problem.
+  const auto plain = minimize_cg(q, std::span<double>(y), p);
+  EXPECT_EQ(plain.reason, StopReason::ForceTolerance);
+  EXPECT_GT(plain.iterations, 5);
+}
+
+TEST(Minimizer, PreconditionerRebuildsAreCalledAfterEveryStep) {
+  // An M that reports a rebuild every second step: the restarts must not stop convergence,
+  // and refresh is offered after every accepted step.
+  const DiagonalQuadratic q;
+  std::vector<double> x(q.n, 1.0);
+  MinimizerParams p;
+  p.force_tolerance = 1e-6;
+  DiagonalPreconditioner m{&q, 0, 2};
+  const auto r = minimize_pcg(q, std::span<double>(x), p, m);
+  EXPECT_EQ(r.reason, StopReason::ForceTolerance);
+  EXPECT_EQ(m.refresh_calls, r.iterations);
+  EXPECT_LE(r.max_force, 1e-6);
+}
+
+TEST(Minimizer, CurvaturePreconditionedNetworkReachesToleranceMonotonically) {
+  const Network net = perturbed_network50(42, 2.0);
+  ForceField ff(net, {});
+  auto x = net.positions();
+  auto y = x;
+  MinimizerParams p;
+  p.preconditioner_refresh = 3;
+  std::vector<double> energies;
+  MinimizerHooks hooks;
+  hooks.on_iteration = [&](std::int64_t, double u, double) { energies.push_back(u); };
+  const auto r = minimize(ff, std::span<double>(x), p, hooks);
+  EXPECT_EQ(r.reason, StopReason::ForceTolerance);
+  for (std::size_t i = 1; i < energies.size(); ++i) ASSERT_LE(energies[i], energies[i - 1]) << "iteration " << i;
+  std::vector<double> f(x.size());
+  const double u = ff.energy_and_forces(x, f);
+  EXPECT_DOUBLE_EQ(u, r.final_value);
+  EXPECT_LE(max_bead_norm(f), p.force_tolerance);
+  // The point of the preconditioner: far fewer evaluations than plain CG from the same start.
+  p.preconditioner_refresh = 0;
+  const auto plain = minimize(ff, std::span<double>(y), p);
+  EXPECT_EQ(plain.reason, StopReason::ForceTolerance);
+  EXPECT_LT(2 * r.evaluations, plain.evaluations);
+  // And it relaxes the soft modes that plain CG leaves strained under the same force
+  // tolerance (here 66 against 754 pN nm; docs/performance.md).
+  EXPECT_LT(r.final_value, plain.final_value);
+}
+
+TEST(Minimizer, CurvaturePreconditionedIterationCapNeverReportsTolerance) {
+  const Network net = perturbed_network50(7, 2.0);
+  ForceField ff(net, {});
+  auto x = net.positions();
+  MinimizerParams p;
+  p.max_iterations = 2;
+  const auto r = minimize(ff, std::span<double>(x), p);
+  EXPECT_EQ(r.reason, StopReason::MaxIterations);
+  EXPECT_GT(r.max_force, p.force_tolerance);
+  EXPECT_LT(r.final_value, r.initial_value);
+}
+
+TEST(Minimizer, CurvaturePreconditionerRebuildsOnSchedule) {
+  const Network net = perturbed_network50(3, 1.0);
+  const ForceField ff(net, {});
+  const auto x = net.positions();
+  EXPECT_THROW(CurvaturePreconditioner(ff, x, 0), std::invalid_argument);
+  CurvaturePreconditioner m(ff, x, 4);
+  EXPECT_EQ(m.builds(), 1);
+  for (std::int64_t it = 1; it <= 12; ++it) EXPECT_EQ(m.refresh(x, it), it % 4 == 0) << it;
+  EXPECT_EQ(m.builds(), 4);
+  // M is symmetric positive definite: g.M^-1 g > 0 for a random g.
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::vector<double> g(x.size()), z(x.size());
+  for (double& v : g) v = n(rng);
+  m.apply(g, z);
+  double gz = 0.0;
+  for (std::size_t i = 0; i < g.size(); ++i) gz += g[i] * z[i];
+  EXPECT_GT(gz, 0.0);
 }

@@ -104,6 +104,26 @@ TEST(Simulation, ResumeFromACheckpointContinuesExactly) {
   EXPECT_THROW(io::parse_checkpoint("{}", p.mechanics, "cp"), io::FormatError);
 }
 
+// A run file written before minimizer.preconditioner_refresh existed minimised with plain
+// CG; read back, its config must say so (a resume goes on with the same method), while a
+// file that stores the key keeps its value.
+TEST(Simulation, RunConfigWithoutPreconditionerKeyMeansPlainCG) {
+  const auto dir = fs::temp_directory_path() / ("cq_cfg_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  io::Config cfg;
+  cfg.minimizer.preconditioner_refresh = 7;
+  std::string text = io::format_config(cfg);
+  const std::string with = (dir / "with.h5").string(), without = (dir / "without.h5").string();
+  { io::TrajectoryWriter w(with, io::run_schema(), {{"config_toml", text}}); }
+  const auto at = text.find("preconditioner_refresh");
+  ASSERT_NE(at, std::string::npos);
+  text.erase(at, text.find('\n', at) - at + 1);
+  { io::TrajectoryWriter w(without, io::run_schema(), {{"config_toml", text}}); }
+  EXPECT_EQ(io::read_run_config(io::TrajectoryReader(with)).minimizer.preconditioner_refresh, 7);
+  EXPECT_EQ(io::read_run_config(io::TrajectoryReader(without)).minimizer.preconditioner_refresh, 0);
+  fs::remove_all(dir);
+}
+
 TEST(Simulation, SnapshotRoundTripRebuildsTheEnergy) {
   const auto dir = fs::temp_directory_path() / ("cq_sim_" + std::to_string(::getpid()));
   fs::create_directories(dir);

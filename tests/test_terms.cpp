@@ -3,7 +3,10 @@
 // translation invariance, and one-element versus bulk evaluation.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
+#include <limits>
+#include <stdexcept>
 #include <memory>
 #include <numbers>
 #include <random>
@@ -249,5 +252,148 @@ TEST(AllTerms, ZeroConstantDisablesTerm) {
     t->update(x);
     EXPECT_EQ(t->num_elements(), 0u) << t->name();
     EXPECT_EQ(t->energy(x), 0.0) << t->name();
+  }
+}
+
+namespace {
+
+// Central finite-difference Hessian of element e over its bead coordinates (row-major),
+// from the element's own forces.
+std::vector<double> fd_element_hessian(const ForceTerm& t, std::vector<double> x, std::size_t e, double h) {
+  const ElementBeads eb = t.element_beads(e);
+  std::vector<std::size_t> dof;
+  for (auto b : eb.beads())
+    for (std::size_t c = 0; c < 3; ++c) dof.push_back(3 * b + c);
+  const std::size_t k = dof.size();
+  std::vector<double> hess(k * k), f(x.size());
+  for (std::size_t j = 0; j < k; ++j) {
+    const double xj = x[dof[j]];
+    for (int side = 0; side < 2; ++side) {
+      std::fill(f.begin(), f.end(), 0.0);
+      x[dof[j]] = xj + (side == 0 ? h : -h);
+      t.add_element_forces(x, e, f);
+      for (std::size_t i = 0; i < k; ++i) hess[i * k + j] += (side == 0 ? -1.0 : 1.0) * f[dof[i]] / (2.0 * h);
+    }
+    x[dof[j]] = xj;
+  }
+  return hess;
+}
+
+std::vector<double> curvature(const ForceTerm& t, std::span<const double> x, std::size_t e) {
+  const std::size_t k = 3 * t.element_beads(e).count;
+  std::vector<double> h(k * k, std::numeric_limits<double>::quiet_NaN());
+  EXPECT_TRUE(t.element_curvature(x, e, h)) << t.name();
+  return h;
+}
+
+Eigen::MatrixXd as_matrix(const std::vector<double>& h) {
+  const auto k = static_cast<Eigen::Index>(std::lround(std::sqrt(static_cast<double>(h.size()))));
+  return Eigen::Map<const Eigen::MatrixXd>(h.data(), k, k);
+}
+
+// Of the symmetric part.
+double smallest_eigenvalue(const std::vector<double>& h) {
+  const Eigen::MatrixXd m = as_matrix(h);
+  return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (m + m.transpose())).eigenvalues().minCoeff();
+}
+
+const ForceTerm& term_named(const ForceField& ff, std::string_view name) {
+  for (const auto& t : ff.terms())
+    if (t->name() == name) return *t;
+  throw std::runtime_error("no term " + std::string(name));
+}
+
+}  // namespace
+
+// The preconditioner needs every element curvature positive semi-definite (and symmetric).
+TEST(AllTerms, CurvatureIsSymmetricPositiveSemiDefinite) {
+  MechanicsParams p;
+  std::mt19937_64 rng(99);
+  for (int trial = 0; trial < 5; ++trial) {
+    Network net = random_small_network(rng);
+    net.filaments[0].beads[0] = {6.0 + trial, 420.0, 500.0};
+    const ForceField ff(net, p);
+    const auto x = net.positions();
+    int with = 0;
+    for (const auto& t : ff.terms()) {
+      if (t->name() == "excluded_volume") {
+        std::vector<double> h(144);
+        EXPECT_FALSE(t->element_curvature(x, 0, h));
+        continue;
+      }
+      ++with;
+      for (std::size_t e = 0; e < t->num_elements(); ++e) {
+        const auto h = curvature(*t, x, e);
+        const Eigen::MatrixXd m = as_matrix(h);
+        EXPECT_LE((m - m.transpose()).cwiseAbs().maxCoeff(), 1e-14 * m.cwiseAbs().maxCoeff()) << t->name();
+        EXPECT_GE(smallest_eigenvalue(h), -1e-10 * max_abs(h)) << t->name() << " element " << e;
+      }
+    }
+    EXPECT_EQ(with, 5);
+  }
+}
+
+// Where the element's energy is convex the curvature is its Hessian: stretched springs
+// (filament, linker, motor), the walls, and a straight filament's bending.
+TEST(AllTerms, CurvatureIsTheHessianWhereTheEnergyIsConvex) {
+  MechanicsParams p;
+  Network net;
+  net.box = {kBox, kBox, kBox};
+  // Straight filaments (theta = 0, where the bending energy is convex) of cylinders 56 nm
+  // long against l0 = 54 nm (stretched); filament 0 starts near a wall.
+  const Vec3 d0 = (1.0 / norm(Vec3{1, 0.3, 0.2})) * Vec3{1, 0.3, 0.2};
+  net.filaments.push_back(straight({8, 420, 500}, d0, 3, 56.0));
+  net.filaments.push_back(straight({400, 300, 480}, (1.0 / norm(Vec3{0.2, 1, 0.1})) * Vec3{0.2, 1, 0.1}, 3, 56.0));
+  // Rest lengths below the site distances (about 30 and 200 nm apart): stretched.
+  net.linkers.push_back({{0, 1, 0.25}, {1, 0, 0.75}, 1.0});
+  net.motors.push_back({{0, 2, 0.5}, {1, 2, 0.5}, 1.0, 20, 6.3});
+  const ForceField ff(net, p);
+  const auto x = net.positions();
+  for (const char* name : {"stretching", "bending", "linker", "motor", "boundary"}) {
+    const ForceTerm& t = term_named(ff, name);
+    ASSERT_GT(t.num_elements(), 0u) << name;
+    for (std::size_t e = 0; e < t.num_elements(); ++e) {
+      const auto h = curvature(t, x, e);
+      const auto fd = fd_element_hessian(t, x, e, 1e-4);
+      EXPECT_LT(max_abs_diff(h, fd), 1e-6 * max_abs(fd)) << name << " element " << e;
+    }
+  }
+}
+
+// Under compression the spring keeps its axial stiffness k n n^T and loses the negative
+// transverse part; a bent filament's Gauss-Newton curvature differs from the Hessian by O(theta).
+TEST(AllTerms, CurvatureUnderCompressionAndBending) {
+  MechanicsParams p;
+  const Vec3 a{500, 500, 500}, n = (1.0 / norm(Vec3{1, 2, 2})) * Vec3{1, 2, 2};
+  {
+    const Network net = single_cylinder(a, a + 50.0 * n, 20);  // l0 = 54 nm: compressed
+    const ForceField ff(net, p);
+    const ForceTerm& t = term_named(ff, "stretching");
+    const auto x = net.positions();
+    const auto h = curvature(t, x, 0);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        EXPECT_NEAR(h[i * 6 + j], p.filament_stretching_k * n[i] * n[j], 1e-12 * p.filament_stretching_k);
+    // The exact Hessian has a negative transverse eigenvalue k (1 - l0/l) there.
+    EXPECT_LT(smallest_eigenvalue(fd_element_hessian(t, x, 0, 1e-4)), -0.05 * p.filament_stretching_k);
+  }
+  double previous = 0.0;
+  for (double theta : {0.01, 0.02, 0.04}) {
+    Network net;
+    net.box = {kBox, kBox, kBox};
+    Filament f;
+    f.beads = {{400, 500, 500}, {454, 500, 500}, {454 + 54 * std::cos(theta), 500 + 54 * std::sin(theta), 500}};
+    f.cylinder_monomers = {20, 20};
+    net.filaments.push_back(f);
+    const ForceField ff(net, p);
+    const ForceTerm& t = term_named(ff, "bending");
+    const auto x = net.positions();
+    const auto fd = fd_element_hessian(t, x, 0, 1e-5);
+    const double rel = max_abs_diff(curvature(t, x, 0), fd) / max_abs(fd);
+    EXPECT_LT(rel, 2.0 * theta) << theta;
+    if (previous > 0.0) {
+      EXPECT_NEAR(rel / previous, 2.0, 0.2) << theta;  // first order in theta
+    }
+    previous = rel;
   }
 }

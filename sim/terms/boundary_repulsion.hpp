@@ -2,6 +2,7 @@
 // Boundary repulsion of a hard-walled box [0, L]^3, one element per bead:
 //   U = eps_b sum over the six walls of exp(-d / lambda),
 // d the bead's (signed) distance to that wall: x, L_x - x, y, L_y - y, z, L_z - z.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -20,6 +21,16 @@ class BoundaryRepulsion final : public ElementwiseTerm<BoundaryRepulsion> {
   std::size_t num_elements() const override { return eps_ == 0.0 ? 0 : nbeads_; }
   ElementBeads element_beads(std::size_t e) const override { return {{static_cast<std::uint32_t>(e)}, 1}; }
   std::string describe_element(std::size_t e) const override;
+
+  /// The exact Hessian (diagonal, positive: each wall's energy is convex).
+  bool element_curvature(std::span<const double> x, std::size_t e, std::span<double> h) const override {
+    std::fill(h.begin(), h.begin() + 9, 0.0);
+    for (int d = 0; d < 3; ++d) {
+      const double xd = x[3 * e + d];
+      h[4 * d] = eps_ * inv_lambda_ * inv_lambda_ * (std::exp(-xd * inv_lambda_) + std::exp(-(box_[d] - xd) * inv_lambda_));
+    }
+    return true;
+  }
 
   template <bool kForces>
   double eval(std::span<const double> x, std::size_t e, std::span<double> f) const {

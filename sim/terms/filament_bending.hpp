@@ -8,6 +8,7 @@
 
 #include "sim/force_term.hpp"
 #include "sim/network.hpp"
+#include "sim/terms/curvature.hpp"
 #include "sim/vec3.hpp"
 
 namespace cytoquake::sim {
@@ -23,6 +24,30 @@ class FilamentBending final : public ElementwiseTerm<FilamentBending> {
     return {{b, b + 1, b + 2}, 3};
   }
   std::string describe_element(std::size_t e) const override;
+
+  /// Gauss-Newton: U = eps/2 |v|^2 exactly, v = b/|b| - a/|a| (|v|^2 = 2 - 2 cos theta), so
+  /// eps J^T J, J = dv/d(r0, r1, r2) = (P_a, -P_a - P_b, P_b), P the unit-vector Jacobians:
+  /// PSD, and the exact Hessian up to the eps v . d2v term, O(theta).
+  bool element_curvature(std::span<const double> x, std::size_t e, std::span<double> h) const override {
+    const std::uint32_t b0 = hinge_[e].b0;
+    const Vec3 r0 = bead(x, b0), r1 = bead(x, b0 + 1), r2 = bead(x, b0 + 2);
+    const Mat3 pa = unit_vector_jacobian(r1 - r0), pb = unit_vector_jacobian(r2 - r1);
+    std::array<Mat3, 3> j{};
+    for (int k = 0; k < 9; ++k) {
+      j[0][k] = pa[k];
+      j[1][k] = -pa[k] - pb[k];
+      j[2][k] = pb[k];
+    }
+    for (int p = 0; p < 3; ++p)
+      for (int q = 0; q < 3; ++q)
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 3; ++c) {
+            double s = 0.0;  // (J_p^T J_q)_rc; the blocks are symmetric
+            for (int m = 0; m < 3; ++m) s += j[p][3 * m + r] * j[q][3 * m + c];
+            h[(3 * p + r) * 9 + 3 * q + c] = eps_ * s;
+          }
+    return true;
+  }
 
   template <bool kForces>
   double eval(std::span<const double> x, std::size_t e, std::span<double> f) const {

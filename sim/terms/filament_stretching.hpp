@@ -7,6 +7,7 @@
 
 #include "sim/force_term.hpp"
 #include "sim/network.hpp"
+#include "sim/terms/curvature.hpp"
 #include "sim/vec3.hpp"
 
 namespace cytoquake::sim {
@@ -19,6 +20,14 @@ class FilamentStretching final : public ElementwiseTerm<FilamentStretching> {
   std::size_t num_elements() const override { return k_ == 0.0 ? 0 : cyl_.size(); }
   ElementBeads element_beads(std::size_t e) const override { return {{cyl_[e].b0, cyl_[e].b0 + 1}, 2}; }
   std::string describe_element(std::size_t e) const override;
+
+  /// curvature.hpp's spring_curvature, the tension's transverse stiffness dropped under compression.
+  bool element_curvature(std::span<const double> x, std::size_t e, std::span<double> h) const override {
+    const Cyl& c = cyl_[e];
+    static constexpr std::array<double, 2> w{-1.0, 1.0};
+    weighted_outer(w, spring_curvature(bead(x, c.b0 + 1) - bead(x, c.b0), k_, c.l0), h);
+    return true;
+  }
 
   /// Tension of cylinder e (pN, > 0 stretched): K (l - l0).
   double tension(std::span<const double> x, std::size_t e) const;

@@ -2,12 +2,14 @@
 // A harmonic spring between two binding sites, the common element of the linker and motor
 // terms:  U = 1/2 k (l - l0)^2,  l = |p_a - p_b|,  p = (1 - s) r_c + s r_{c+1}.
 // The force on a site is shared by its cylinder's two beads in the ratio (1 - s) : s.
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "sim/force_term.hpp"
 #include "sim/network.hpp"
+#include "sim/terms/curvature.hpp"
 #include "sim/vec3.hpp"
 
 namespace cytoquake::sim {
@@ -27,6 +29,15 @@ class SiteSpringTerm : public ElementwiseTerm<SiteSpringTerm> {
     return {{s.a0, s.a0 + 1, s.b0, s.b0 + 1}, 4};
   }
   std::string describe_element(std::size_t e) const override { return label_ + " " + std::to_string(index_[e]); }
+
+  /// curvature.hpp's spring_curvature of the site separation, shared by the beads with the
+  /// interpolation weights (exact where the spring is stretched: the sites are linear in x).
+  bool element_curvature(std::span<const double> x, std::size_t e, std::span<double> h) const override {
+    const Spring& s = springs_[e];
+    const std::array<double, 4> w{1.0 - s.sa, s.sa, s.sb - 1.0, -s.sb};
+    weighted_outer(w, spring_curvature(site(x, s.a0, s.sa) - site(x, s.b0, s.sb), s.k, s.l0), h);
+    return true;
+  }
 
   /// Tension (pN, > 0 stretched) of element e: k (l - l0).
   double tension(std::span<const double> x, std::size_t e) const {
