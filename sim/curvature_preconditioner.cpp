@@ -1,6 +1,7 @@
 #include "sim/curvature_preconditioner.hpp"
 
 #include <Eigen/SparseCholesky>
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -11,7 +12,8 @@ namespace cytoquake::sim {
 
 struct CurvaturePreconditioner::Impl {
   const ForceField* ff;
-  std::vector<Eigen::Triplet<double>> triplets;  // lower triangle
+  std::vector<Eigen::Triplet<double>> triplets;  // lower triangle, in assembly order
+  std::vector<int> slot;                         // triplet k -> its entry in m.valuePtr()
   std::vector<double> h;
   Eigen::SparseMatrix<double> m;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt;
@@ -39,6 +41,7 @@ CurvaturePreconditioner& CurvaturePreconditioner::operator=(CurvaturePreconditio
 
 void CurvaturePreconditioner::assemble(std::span<const double> x) {
   Impl& d = *impl_;
+  const bool first = d.slot.empty();
   d.triplets.clear();
   const std::size_t n = d.ff->num_dofs();
   std::uint32_t dof[12];
@@ -60,7 +63,25 @@ void CurvaturePreconditioner::assemble(std::span<const double> x) {
     }
   }
   for (std::size_t i = 0; i < n; ++i) d.triplets.emplace_back(static_cast<int>(i), static_cast<int>(i), kShift);
-  d.m.setFromTriplets(d.triplets.begin(), d.triplets.end());
+  if (first) {
+    // The pattern once; later assemblies add into the stored entries in the same order
+    // (the order setFromTriplets sums duplicates in, so the values are the same).
+    d.m.setFromTriplets(d.triplets.begin(), d.triplets.end());
+    d.slot.reserve(d.triplets.size());
+    const int* outer = d.m.outerIndexPtr();
+    const int* inner = d.m.innerIndexPtr();
+    for (const auto& t : d.triplets) {
+      const int* lo = inner + outer[t.col()];
+      const int* hi = inner + outer[t.col() + 1];
+      d.slot.push_back(static_cast<int>(std::lower_bound(lo, hi, t.row()) - inner));
+    }
+    return;
+  }
+  if (d.triplets.size() != d.slot.size())
+    throw std::logic_error("CurvaturePreconditioner: the element lists changed between builds");
+  double* v = d.m.valuePtr();
+  std::fill(v, v + d.m.nonZeros(), 0.0);
+  for (std::size_t t = 0; t < d.triplets.size(); ++t) v[d.slot[t]] += d.triplets[t].value();
 }
 
 bool CurvaturePreconditioner::refresh(std::span<const double> x, std::int64_t iteration) {
