@@ -9,6 +9,7 @@
 
 #include "io/config_toml.hpp"
 #include "io/run_file.hpp"
+#include "sim/allocator.hpp"
 #include "sim/simulation.hpp"
 
 namespace {
@@ -71,4 +72,12 @@ BENCHMARK_CAPTURE(BM_C33Cycle, seed3_t1208, "C33_seed3_t1208_checkpoint.json")
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// As in the cytoquake program (sim/allocator.hpp).
+int main(int argc, char** argv) {
+  sim::configure_allocator();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
