@@ -12,6 +12,7 @@ add_library(cytoquake_sim
   mechanochemistry.cpp
   simulation.cpp
   curvature_preconditioner.cpp
+  block_cholesky.cpp
   allocator.cpp
   terms/filament_stretching.cpp
   terms/filament_bending.cpp

@@ -1,23 +1,56 @@
 #include "sim/curvature_preconditioner.hpp"
 
-#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "sim/block_cholesky.hpp"
 #include "sim/force_field.hpp"
 
 namespace cytoquake::sim {
 
 struct CurvaturePreconditioner::Impl {
   const ForceField* ff;
-  std::vector<Eigen::Triplet<double>> triplets;  // lower triangle, in assembly order
-  std::vector<int> slot;                         // triplet k -> its entry in m.valuePtr()
+  BlockCholesky chol;
+  // The 3 x 3 blocks each element adds, in assembly order: where they go in the factor's
+  // storage, and which block of the element's matrix they are.
+  struct Add {
+    BlockCholesky::Slot slot;
+    std::uint8_t p, q;  // element-local beads
+  };
+  std::vector<Add> adds;
   std::vector<double> h;
-  Eigen::SparseMatrix<double> m;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt;
 };
+
+namespace {
+
+// Calls visit(term, e, eb) for every element of every term that has a curvature.
+template <class Visit>
+void for_each_curvature_element(const ForceField& ff, std::span<const double> x, std::vector<double>& h,
+                                Visit&& visit) {
+  for (const auto& term : ff.terms()) {
+    const std::size_t ne = term->num_elements();
+    for (std::size_t e = 0; e < ne; ++e) {
+      const ElementBeads eb = term->element_beads(e);
+      h.resize(9 * eb.count * eb.count);
+      if (!term->element_curvature(x, e, h)) break;  // the term has none
+      visit(eb);
+    }
+  }
+}
+
+// The element blocks (p, q) that go into A: each unordered pair of distinct beads once (its
+// transpose is implied), and every block landing on the diagonal.
+template <class Block>
+void for_each_block(const ElementBeads& eb, Block&& block) {
+  for (std::uint8_t p = 0; p < eb.count; ++p)
+    for (std::uint8_t q = 0; q < eb.count; ++q)
+      if (eb.index[p] == eb.index[q] || p < q) block(p, q);
+}
+
+}  // namespace
 
 CurvaturePreconditioner::CurvaturePreconditioner(const ForceField& ff, std::span<const double> x,
                                                  std::int64_t refresh_every)
@@ -25,13 +58,22 @@ CurvaturePreconditioner::CurvaturePreconditioner(const ForceField& ff, std::span
   if (refresh_every < 1)
     throw std::invalid_argument("CurvaturePreconditioner: refresh_every = " + std::to_string(refresh_every) +
                                 " must be >= 1");
-  impl_->ff = &ff;
-  const auto n = static_cast<Eigen::Index>(ff.num_dofs());
-  impl_->m.resize(n, n);
+  Impl& d = *impl_;
+  d.ff = &ff;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+  for_each_curvature_element(ff, x, d.h, [&](const ElementBeads& eb) {
+    for_each_block(eb, [&](std::uint8_t p, std::uint8_t q) {
+      if (eb.index[p] != eb.index[q]) pairs.emplace_back(eb.index[p], eb.index[q]);
+    });
+  });
+  d.chol.analyze(ff.num_beads(), pairs);
+  for_each_curvature_element(ff, x, d.h, [&](const ElementBeads& eb) {
+    for_each_block(eb, [&](std::uint8_t p, std::uint8_t q) {
+      d.adds.push_back({d.chol.slot(eb.index[p], eb.index[q]), p, q});
+    });
+  });
   assemble(x);
-  impl_->ldlt.analyzePattern(impl_->m);
-  impl_->ldlt.factorize(impl_->m);
-  if (impl_->ldlt.info() != Eigen::Success) throw std::runtime_error("CurvaturePreconditioner: factorisation failed");
+  d.chol.factorize();
   ++builds_;
 }
 
@@ -41,62 +83,38 @@ CurvaturePreconditioner& CurvaturePreconditioner::operator=(CurvaturePreconditio
 
 void CurvaturePreconditioner::assemble(std::span<const double> x) {
   Impl& d = *impl_;
-  const bool first = d.slot.empty();
-  d.triplets.clear();
-  const std::size_t n = d.ff->num_dofs();
-  std::uint32_t dof[12];
-  for (const auto& term : d.ff->terms()) {
-    const std::size_t ne = term->num_elements();
-    for (std::size_t e = 0; e < ne; ++e) {
-      const ElementBeads eb = term->element_beads(e);
-      const std::size_t k = 3 * eb.count;
-      d.h.resize(k * k);
-      if (!term->element_curvature(x, e, d.h)) break;  // the term has none
-      for (std::uint32_t b = 0; b < eb.count; ++b)
-        for (std::uint32_t c = 0; c < 3; ++c) dof[3 * b + c] = 3 * eb.index[b] + c;
-      // Entries of the lower triangle only (the factorisation reads no other); explicit
-      // zeros are kept so that the pattern, and the symbolic factorisation, stay the same.
-      for (std::size_t i = 0; i < k; ++i)
-        for (std::size_t j = 0; j < k; ++j)
-          if (dof[i] >= dof[j])
-            d.triplets.emplace_back(static_cast<int>(dof[i]), static_cast<int>(dof[j]), d.h[i * k + j]);
-    }
+  d.chol.clear_values();
+  std::span<double> v = d.chol.values();
+  std::size_t next = 0;
+  for_each_curvature_element(*d.ff, x, d.h, [&](const ElementBeads& eb) {
+    const std::size_t dim = 3 * eb.count;
+    for_each_block(eb, [&](std::uint8_t p, std::uint8_t q) {
+      if (next >= d.adds.size() || d.adds[next].p != p || d.adds[next].q != q)
+        throw std::logic_error("CurvaturePreconditioner: the element lists changed between builds");
+      const BlockCholesky::Slot s = d.adds[next++].slot;
+      double* out = &v[9 * s.index];
+      for (std::size_t r = 0; r < 3; ++r)
+        for (std::size_t c = 0; c < 3; ++c)
+          out[s.transposed ? 3 * c + r : 3 * r + c] += d.h[(3 * p + r) * dim + 3 * q + c];
+    });
+  });
+  if (next != d.adds.size()) throw std::logic_error("CurvaturePreconditioner: the element lists changed between builds");
+  for (std::uint32_t b = 0; b < d.ff->num_beads(); ++b) {
+    double* out = &v[9 * d.chol.slot(b, b).index];
+    out[0] += kShift;
+    out[4] += kShift;
+    out[8] += kShift;
   }
-  for (std::size_t i = 0; i < n; ++i) d.triplets.emplace_back(static_cast<int>(i), static_cast<int>(i), kShift);
-  if (first) {
-    // The pattern once; later assemblies add into the stored entries in the same order
-    // (the order setFromTriplets sums duplicates in, so the values are the same).
-    d.m.setFromTriplets(d.triplets.begin(), d.triplets.end());
-    d.slot.reserve(d.triplets.size());
-    const int* outer = d.m.outerIndexPtr();
-    const int* inner = d.m.innerIndexPtr();
-    for (const auto& t : d.triplets) {
-      const int* lo = inner + outer[t.col()];
-      const int* hi = inner + outer[t.col() + 1];
-      d.slot.push_back(static_cast<int>(std::lower_bound(lo, hi, t.row()) - inner));
-    }
-    return;
-  }
-  if (d.triplets.size() != d.slot.size())
-    throw std::logic_error("CurvaturePreconditioner: the element lists changed between builds");
-  double* v = d.m.valuePtr();
-  std::fill(v, v + d.m.nonZeros(), 0.0);
-  for (std::size_t t = 0; t < d.triplets.size(); ++t) v[d.slot[t]] += d.triplets[t].value();
 }
 
 bool CurvaturePreconditioner::refresh(std::span<const double> x, std::int64_t iteration) {
   if (iteration % refresh_every_ != 0) return false;
   assemble(x);
-  impl_->ldlt.factorize(impl_->m);
-  if (impl_->ldlt.info() != Eigen::Success) throw std::runtime_error("CurvaturePreconditioner: factorisation failed");
+  impl_->chol.factorize();
   ++builds_;
   return true;
 }
 
-void CurvaturePreconditioner::apply(std::span<const double> g, std::span<double> z) const {
-  const Eigen::Map<const Eigen::VectorXd> gv(g.data(), static_cast<Eigen::Index>(g.size()));
-  Eigen::Map<Eigen::VectorXd> zv(z.data(), static_cast<Eigen::Index>(z.size()));
-  zv = impl_->ldlt.solve(gv);
-}
+void CurvaturePreconditioner::apply(std::span<const double> g, std::span<double> z) const { impl_->chol.solve(g, z); }
 
 }  // namespace cytoquake::sim

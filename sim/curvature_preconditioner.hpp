@@ -2,8 +2,8 @@
 // Preconditioner of the minimiser from the force terms' element curvatures.
 //
 // M = sum over elements of ForceTerm::element_curvature (each PSD) + sigma I, a sparse
-// positive-definite matrix (pN/nm), factorised by a sparse LDL^T (Eigen, AMD ordering);
-// apply() returns z = M^-1 g. Terms without a curvature (the excluded volume) are left out.
+// positive-definite matrix (pN/nm) of 3 x 3 bead blocks, factorised by BlockCholesky
+// (sim/block_cholesky.hpp); apply() returns z = M^-1 g. Terms without a curvature (the excluded volume) are left out.
 // sigma keeps M definite where the springs leave zero modes (rigid motions of filaments
 // that nothing holds). The element lists must not change between build() and the last
 // refresh: one preconditioner serves one minimisation of one ForceField topology, and the

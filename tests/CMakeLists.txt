@@ -14,6 +14,7 @@ endfunction()
 
 cytoquake_test(test_params cytoquake_sim)
 cytoquake_test(test_terms cytoquake_sim Eigen3::Eigen)
+cytoquake_test(test_block_cholesky cytoquake_sim Eigen3::Eigen)
 cytoquake_test(test_excluded_volume cytoquake_sim)
 cytoquake_test(test_force_field cytoquake_sim cytoquake_io)
 cytoquake_test(test_minimizer cytoquake_sim cytoquake_io)
