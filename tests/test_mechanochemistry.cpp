@@ -313,3 +313,52 @@ TEST(Mechanochemistry, RatesFollowTheMinimisedTensionsAndLoads) {
   EXPECT_NEAR(linker_unbind, chem.linker_unbinding * std::exp(40.0 / chem.linker_slip_force), 1e-9);
   EXPECT_NEAR(mc.linker_tensions()[0], 40.0, 1e-9);
 }
+
+// The site-pair lists against a brute-force count: every pair of free sites on different
+// filaments whose distance is in the window, for linkers and for motors, with a few beads
+// pushed outside the walls (the cell list spans the sites, not the box).
+TEST(Mechanochemistry, SitePairsAreExactlyThePairsInTheWindow) {
+  MechanicsParams mech;
+  std::mt19937_64 rng(21);
+  RandomNetworkSpec spec;
+  spec.filaments = 40;
+  spec.cylinders_per_filament = 4;
+  spec.linkers = 0;
+  spec.motors = 0;
+  Network net = random_network(spec, mech, rng);
+  net.filaments[0].beads[0].x = -6.0;
+  net.filaments[1].beads.back().y = 1007.0;
+  ChemistryParams chem;
+  chem.motor_concentration = 0.05;  // free minifilaments, so that their pairs are built
+  Mechanochemistry mc(net, mech, chem, rng);
+  ForceField ff(net, mech);
+  mc.update_mechanics(ff);
+  for (const Species s : {Species::Linker, Species::Motor}) {
+    const bool motor = s == Species::Motor;
+    const std::int64_t per = motor ? chem.motor_sites_per_cylinder : chem.linker_sites_per_cylinder;
+    const double lo = motor ? chem.motor_min_distance : chem.linker_min_distance;
+    const double hi = motor ? chem.motor_max_distance : chem.linker_max_distance;
+    struct P {
+      std::size_t f;
+      Vec3 r;
+    };
+    std::vector<P> sites;
+    for (std::size_t f = 0; f < net.filaments.size(); ++f)
+      for (std::size_t c = 0; c < net.filaments[f].num_cylinders(); ++c)
+        for (std::int64_t k = 0; k < per; ++k) {
+          // Full cylinders: sites at (k + 1/2) / per of the way, from either end alike.
+          const double u = (static_cast<double>(k) + 0.5) / static_cast<double>(per);
+          const Vec3 a = net.filaments[f].beads[c], b = net.filaments[f].beads[c + 1];
+          sites.push_back({f, (1.0 - u) * a + u * b});
+        }
+    std::size_t expected = 0;
+    for (std::size_t i = 0; i < sites.size(); ++i)
+      for (std::size_t j = i + 1; j < sites.size(); ++j) {
+        if (sites[i].f == sites[j].f) continue;
+        const double d = norm(sites[j].r - sites[i].r);
+        expected += d >= lo && d <= hi;
+      }
+    ASSERT_GT(expected, 0u);
+    EXPECT_EQ(mc.free_pairs(s), expected) << (motor ? "motor" : "linker");
+  }
+}
