@@ -74,14 +74,17 @@ TEST(Minimizer, PerturbedNetworkReachesToleranceMonotonically) {
 TEST(Minimizer, IterationCapNeverReportsTolerance) {
   const Network net = perturbed_network50(7, 2.0);
   ForceField ff(net, {});
-  auto x = net.positions();
-  MinimizerParams p;
-  p.max_iterations = 5;
-  const auto r = minimize_cg(objective(ff), std::span<double>(x), p);
-  EXPECT_EQ(r.reason, StopReason::MaxIterations);
-  EXPECT_EQ(r.iterations, 5);
-  EXPECT_GT(r.max_force, p.force_tolerance);
-  EXPECT_LT(r.final_value, r.initial_value);
+  for (const std::int64_t refresh : {0, 3}) {  // plain and preconditioned CG
+    auto x = net.positions();
+    MinimizerParams p;
+    p.max_iterations = 5;
+    p.preconditioner_refresh = refresh;
+    const auto r = minimize(ff, std::span<double>(x), p);
+    EXPECT_EQ(r.reason, StopReason::MaxIterations) << refresh;
+    EXPECT_EQ(r.iterations, 5) << refresh;
+    EXPECT_GT(r.max_force, p.force_tolerance) << refresh;
+    EXPECT_LT(r.final_value, r.initial_value) << refresh;
+  }
 }
 
 TEST(Minimizer, UnreachableToleranceStopsHonestly) {
@@ -274,18 +277,6 @@ TEST(Minimizer, CurvaturePreconditionedNetworkReachesToleranceMonotonically) {
   // And it relaxes the soft modes that plain CG leaves strained under the same force
   // tolerance (here 66 against 754 pN nm; docs/performance.md).
   EXPECT_LT(r.final_value, plain.final_value);
-}
-
-TEST(Minimizer, CurvaturePreconditionedIterationCapNeverReportsTolerance) {
-  const Network net = perturbed_network50(7, 2.0);
-  ForceField ff(net, {});
-  auto x = net.positions();
-  MinimizerParams p;
-  p.max_iterations = 2;
-  const auto r = minimize(ff, std::span<double>(x), p);
-  EXPECT_EQ(r.reason, StopReason::MaxIterations);
-  EXPECT_GT(r.max_force, p.force_tolerance);
-  EXPECT_LT(r.final_value, r.initial_value);
 }
 
 TEST(Minimizer, CurvaturePreconditionerRebuildsOnSchedule) {

@@ -59,6 +59,13 @@ Network random_small_network(std::mt19937_64& rng) {
   return net;
 }
 
+// random_small_network with one bead near a wall, so that the boundary term is exercised.
+Network network_near_wall(std::mt19937_64& rng, int trial) {
+  Network net = random_small_network(rng);
+  net.filaments[0].beads[0] = {6.0 + trial, 420.0, 500.0};
+  return net;
+}
+
 // The force field's own term list: every term, built from one network and parameter set.
 std::span<const std::unique_ptr<ForceTerm>> all_terms(std::unique_ptr<ForceField>& holder, const Network& net,
                                                       const MechanicsParams& p) {
@@ -154,9 +161,7 @@ TEST(AllTerms, FiniteDifferenceForcesOnRandomConfigurations) {
   MechanicsParams p;
   std::mt19937_64 rng(12345);
   for (int trial = 0; trial < 5; ++trial) {
-    Network net = random_small_network(rng);
-    // Push one bead near a wall so that the boundary term is exercised.
-    net.filaments[0].beads[0] = {6.0 + trial, 420.0, 500.0};
+    const Network net = network_near_wall(rng, trial);
     std::unique_ptr<ForceField> ff;
     auto terms = all_terms(ff, net, p);
     const auto x = net.positions();
@@ -310,8 +315,7 @@ TEST(AllTerms, CurvatureIsSymmetricPositiveSemiDefinite) {
   MechanicsParams p;
   std::mt19937_64 rng(99);
   for (int trial = 0; trial < 5; ++trial) {
-    Network net = random_small_network(rng);
-    net.filaments[0].beads[0] = {6.0 + trial, 420.0, 500.0};
+    const Network net = network_near_wall(rng, trial);
     const ForceField ff(net, p);
     const auto x = net.positions();
     int with = 0;
