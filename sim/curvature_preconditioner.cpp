@@ -14,43 +14,67 @@ namespace cytoquake::sim {
 struct CurvaturePreconditioner::Impl {
   const ForceField* ff;
   BlockCholesky chol;
-  // The 3 x 3 blocks each element adds, in assembly order: where they go in the factor's
-  // storage, and which block of the element's matrix they are.
-  struct Add {
+  // The 3 x 3 blocks the elements add, in assembly order: the beads they couple (needed once,
+  // for the pattern), where they go in the factor's storage, and their values at the last
+  // assembly.
+  struct Block {
+    std::uint32_t i, j;
     BlockCholesky::Slot slot;
-    std::uint8_t p, q;  // element-local beads
   };
-  std::vector<Add> adds;
+  std::vector<Block> blocks;
+  std::vector<double> values;           // 9 per block, row-major
+  std::vector<std::uint32_t> diagonal;  // slot index of each bead's diagonal block
   std::vector<double> h;
-};
+  bool patterned = false;
 
-namespace {
+  // Evaluates every element curvature at x into `values` (and, on the first call, `blocks`):
+  // per element, each unordered pair of distinct beads once (its transpose is implied) and
+  // every block landing on the diagonal.
+  void collect(std::span<const double> x) {
+    const bool first = !patterned;
+    std::size_t k = 0;
+    values.clear();
+    for (const auto& term : ff->terms()) {
+      const std::size_t ne = term->num_elements();
+      for (std::size_t e = 0; e < ne; ++e) {
+        const ElementBeads eb = term->element_beads(e);
+        const std::size_t dim = 3 * eb.count;
+        h.resize(dim * dim);
+        if (!term->element_curvature(x, e, h)) break;  // the term has none
+        for (std::uint32_t p = 0; p < eb.count; ++p)
+          for (std::uint32_t q = 0; q < eb.count; ++q) {
+            if (eb.index[p] != eb.index[q] && p > q) continue;
+            if (first) blocks.push_back({eb.index[p], eb.index[q], {}});
+            else if (k >= blocks.size() || blocks[k].i != eb.index[p] || blocks[k].j != eb.index[q])
+              throw std::logic_error("CurvaturePreconditioner: the element lists changed between builds");
+            ++k;
+            for (std::size_t r = 0; r < 3; ++r)
+              for (std::size_t c = 0; c < 3; ++c) values.push_back(h[(3 * p + r) * dim + 3 * q + c]);
+          }
+      }
+    }
+    if (k != blocks.size()) throw std::logic_error("CurvaturePreconditioner: the element lists changed between builds");
+    patterned = true;
+  }
 
-// Calls visit(term, e, eb) for every element of every term that has a curvature.
-template <class Visit>
-void for_each_curvature_element(const ForceField& ff, std::span<const double> x, std::vector<double>& h,
-                                Visit&& visit) {
-  for (const auto& term : ff.terms()) {
-    const std::size_t ne = term->num_elements();
-    for (std::size_t e = 0; e < ne; ++e) {
-      const ElementBeads eb = term->element_beads(e);
-      h.resize(9 * eb.count * eb.count);
-      if (!term->element_curvature(x, e, h)) break;  // the term has none
-      visit(eb);
+  // The collected blocks, plus sigma on the diagonal, into the factor's storage.
+  void scatter() {
+    chol.clear_values();
+    std::span<double> v = chol.values();
+    for (std::size_t b = 0; b < blocks.size(); ++b) {
+      const BlockCholesky::Slot s = blocks[b].slot;
+      double* out = &v[9 * s.index];
+      const double* in = &values[9 * b];
+      for (std::size_t r = 0; r < 3; ++r)
+        for (std::size_t c = 0; c < 3; ++c) out[s.transposed ? 3 * c + r : 3 * r + c] += in[3 * r + c];
+    }
+    for (const std::uint32_t s : diagonal) {
+      v[9 * s] += kShift;
+      v[9 * s + 4] += kShift;
+      v[9 * s + 8] += kShift;
     }
   }
-}
-
-// The element blocks (p, q) that go into A: each unordered pair of distinct beads once (its
-// transpose is implied), and every block landing on the diagonal.
-template <class Block>
-void for_each_block(const ElementBeads& eb, Block&& block) {
-  for (std::uint8_t p = 0; p < eb.count; ++p)
-    for (std::uint8_t q = 0; q < eb.count; ++q)
-      if (eb.index[p] == eb.index[q] || p < q) block(p, q);
-}
-
-}  // namespace
+};
 
 CurvaturePreconditioner::CurvaturePreconditioner(const ForceField& ff, std::span<const double> x,
                                                  std::int64_t refresh_every)
@@ -60,19 +84,14 @@ CurvaturePreconditioner::CurvaturePreconditioner(const ForceField& ff, std::span
                                 " must be >= 1");
   Impl& d = *impl_;
   d.ff = &ff;
+  d.collect(x);
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
-  for_each_curvature_element(ff, x, d.h, [&](const ElementBeads& eb) {
-    for_each_block(eb, [&](std::uint8_t p, std::uint8_t q) {
-      if (eb.index[p] != eb.index[q]) pairs.emplace_back(eb.index[p], eb.index[q]);
-    });
-  });
+  for (const auto& b : d.blocks)
+    if (b.i != b.j) pairs.emplace_back(b.i, b.j);
   d.chol.analyze(ff.num_beads(), pairs);
-  for_each_curvature_element(ff, x, d.h, [&](const ElementBeads& eb) {
-    for_each_block(eb, [&](std::uint8_t p, std::uint8_t q) {
-      d.adds.push_back({d.chol.slot(eb.index[p], eb.index[q]), p, q});
-    });
-  });
-  assemble(x);
+  for (auto& b : d.blocks) b.slot = d.chol.slot(b.i, b.j);
+  for (std::uint32_t b = 0; b < ff.num_beads(); ++b) d.diagonal.push_back(d.chol.slot(b, b).index);
+  d.scatter();
   d.chol.factorize();
   ++builds_;
 }
@@ -81,35 +100,10 @@ CurvaturePreconditioner::~CurvaturePreconditioner() = default;
 CurvaturePreconditioner::CurvaturePreconditioner(CurvaturePreconditioner&&) noexcept = default;
 CurvaturePreconditioner& CurvaturePreconditioner::operator=(CurvaturePreconditioner&&) noexcept = default;
 
-void CurvaturePreconditioner::assemble(std::span<const double> x) {
-  Impl& d = *impl_;
-  d.chol.clear_values();
-  std::span<double> v = d.chol.values();
-  std::size_t next = 0;
-  for_each_curvature_element(*d.ff, x, d.h, [&](const ElementBeads& eb) {
-    const std::size_t dim = 3 * eb.count;
-    for_each_block(eb, [&](std::uint8_t p, std::uint8_t q) {
-      if (next >= d.adds.size() || d.adds[next].p != p || d.adds[next].q != q)
-        throw std::logic_error("CurvaturePreconditioner: the element lists changed between builds");
-      const BlockCholesky::Slot s = d.adds[next++].slot;
-      double* out = &v[9 * s.index];
-      for (std::size_t r = 0; r < 3; ++r)
-        for (std::size_t c = 0; c < 3; ++c)
-          out[s.transposed ? 3 * c + r : 3 * r + c] += d.h[(3 * p + r) * dim + 3 * q + c];
-    });
-  });
-  if (next != d.adds.size()) throw std::logic_error("CurvaturePreconditioner: the element lists changed between builds");
-  for (std::uint32_t b = 0; b < d.ff->num_beads(); ++b) {
-    double* out = &v[9 * d.chol.slot(b, b).index];
-    out[0] += kShift;
-    out[4] += kShift;
-    out[8] += kShift;
-  }
-}
-
 bool CurvaturePreconditioner::refresh(std::span<const double> x, std::int64_t iteration) {
   if (iteration % refresh_every_ != 0) return false;
-  assemble(x);
+  impl_->collect(x);
+  impl_->scatter();
   impl_->chol.factorize();
   ++builds_;
   return true;

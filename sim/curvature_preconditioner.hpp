@@ -3,11 +3,11 @@
 //
 // M = sum over elements of ForceTerm::element_curvature (each PSD) + sigma I, a sparse
 // positive-definite matrix (pN/nm) of 3 x 3 bead blocks, factorised by BlockCholesky
-// (sim/block_cholesky.hpp); apply() returns z = M^-1 g. Terms without a curvature (the excluded volume) are left out.
-// sigma keeps M definite where the springs leave zero modes (rigid motions of filaments
-// that nothing holds). The element lists must not change between build() and the last
-// refresh: one preconditioner serves one minimisation of one ForceField topology, and the
-// symbolic factorisation is reused by every refresh.
+// (sim/block_cholesky.hpp); apply() returns z = M^-1 g. Terms without a curvature (the
+// excluded volume) are left out. sigma keeps M definite where the springs leave zero modes
+// (rigid motions of filaments that nothing holds). The element lists must not change
+// between construction and the last refresh: one preconditioner serves one minimisation of
+// one ForceField, and every refresh reuses the symbolic factorisation.
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -37,8 +37,6 @@ class CurvaturePreconditioner {
   std::int64_t builds() const { return builds_; }
 
  private:
-  void assemble(std::span<const double> x);
-
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::int64_t refresh_every_;

@@ -119,7 +119,8 @@ MinimizeResult minimize(ForceField& ff, std::span<double> x, const MinimizerPara
                         const MinimizerHooks& hooks) {
   params.validate();
   if (params.preconditioner_refresh == 0) return minimize_cg(EnergyObjective(ff), x, params, hooks);
-  // The curvature terms have fixed element lists, so one preconditioner serves the whole run.
+  // The curvature terms' element lists are fixed for a ForceField, so one preconditioner
+  // (one symbolic factorisation) serves the whole minimisation.
   CurvaturePreconditioner m(ff, x, params.preconditioner_refresh);
   return minimize_pcg(EnergyObjective(ff), x, params, m, hooks);
 }

@@ -99,7 +99,8 @@ struct IdentityPreconditioner {
 };
 
 /// apply: z = M^-1 g (M symmetric positive definite). refresh(x, iteration): called after
-/// every accepted step; may rebuild M at x and then returns true.
+/// every accepted step that leaves the force tolerance unmet (a converged point needs no
+/// next direction); may rebuild M at x and then returns true.
 template <class P>
 concept Preconditioner = requires(P p, const P cp, std::span<const double> x, std::span<double> z, std::int64_t it) {
   cp.apply(x, z);
@@ -247,6 +248,7 @@ MinimizeResult minimize_pcg(F&& f, std::span<double> x, const MinimizerParams& p
     fmax = detail::max_triple_norm(gnew);
     ++res.iterations;
     if (hooks.on_iteration) hooks.on_iteration(res.iterations, fx, fmax);
+    if (fmax <= params.force_tolerance) break;  // converged: no next direction (nor a rebuilt M) needed
 
     // Polak-Ribiere+ update with restarts.
     const bool rebuilt = precond.refresh(std::span<const double>(x), res.iterations);

@@ -230,7 +230,7 @@ TEST(Minimizer, ExactPreconditionerSolvesAQuadraticInOneStep) {
   const auto r = minimize_pcg(q, std::span<double>(x), p, m);
   EXPECT_EQ(r.reason, StopReason::ForceTolerance);
   EXPECT_EQ(r.iterations, 1);
-  EXPECT_EQ(m.refresh_calls, r.iterations);
+  EXPECT_EQ(m.refresh_calls, 0);  // the one step converged: no next direction is needed
   for (double v : x) EXPECT_NEAR(v, 0.0, 1e-9);
   // Plain CG needs many more on the same problem.
   const auto plain = minimize_cg(q, std::span<double>(y), p);
@@ -240,7 +240,7 @@ TEST(Minimizer, ExactPreconditionerSolvesAQuadraticInOneStep) {
 
 TEST(Minimizer, PreconditionerRebuildsAreCalledAfterEveryStep) {
   // An M that reports a rebuild every second step: the restarts must not stop convergence,
-  // and refresh is offered after every accepted step.
+  // and refresh is offered after every accepted step short of the tolerance.
   const DiagonalQuadratic q;
   std::vector<double> x(q.n, 1.0);
   MinimizerParams p;
@@ -248,7 +248,7 @@ TEST(Minimizer, PreconditionerRebuildsAreCalledAfterEveryStep) {
   DiagonalPreconditioner m{&q, 0, 2};
   const auto r = minimize_pcg(q, std::span<double>(x), p, m);
   EXPECT_EQ(r.reason, StopReason::ForceTolerance);
-  EXPECT_EQ(m.refresh_calls, r.iterations);
+  EXPECT_EQ(m.refresh_calls, r.iterations - 1);  // every step but the converged last one
   EXPECT_LE(r.max_force, 1e-6);
 }
 
