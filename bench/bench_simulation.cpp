@@ -10,7 +10,9 @@
 #include "io/config_toml.hpp"
 #include "io/run_file.hpp"
 #include "sim/allocator.hpp"
+#include "sim/force_field.hpp"
 #include "sim/simulation.hpp"
+#include "sim/terms/excluded_volume.hpp"
 
 namespace {
 
@@ -69,6 +71,32 @@ BENCHMARK_CAPTURE(BM_C33Cycle, seed3_t427, "C33_seed3_checkpoint.json")->Unit(be
 BENCHMARK_CAPTURE(BM_C33Cycle, seed3_t1208, "C33_seed3_t1208_checkpoint.json")
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
+
+// The excluded-volume forces alone on the t = 1208 s state (pair list prepared once): the
+// largest part of a cycle's minimisation. `update` measures the per-evaluation refresh of
+// the pair set (no list rebuild: the positions do not move).
+void BM_C33ExcludedVolume(benchmark::State& state) {
+  const io::Config cfg = io::read_config(kDir + "C33_seed1_config.toml");
+  const sim::SimulationState s0 =
+      io::parse_checkpoint(slurp(kDir + "C33_seed3_t1208_checkpoint.json"), cfg.mechanics, "bench");
+  sim::ExcludedVolume ev(s0.network, cfg.mechanics);
+  const auto x = s0.network.positions();
+  ev.update(x);
+  std::vector<double> f(x.size());
+  const bool refresh = state.range(0) != 0;
+  for (auto _ : state) {
+    if (refresh)
+      ev.update(x);
+    else
+      benchmark::DoNotOptimize(ev.add_forces(x, f));
+  }
+  state.counters["pairs"] = static_cast<double>(ev.num_elements());
+  state.counters["candidates"] = static_cast<double>(ev.num_candidates());
+  state.counters["ns_per_pair"] =
+      benchmark::Counter(static_cast<double>(ev.num_elements()) * static_cast<double>(state.iterations()) * 1e-9,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_C33ExcludedVolume)->ArgName("update")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

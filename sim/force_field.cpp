@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <sstream>
 
@@ -66,10 +67,13 @@ double ForceField::energy_and_forces(std::span<const double> x, std::span<double
   check_size(f);
   std::fill(f.begin(), f.end(), 0.0);
   double u = 0.0;
+  last_x_.clear();
+  last_terms_.clear();
   for (const auto& t : terms_) {
     const double ut = t->add_forces(x, f);
     if (!std::isfinite(ut)) report_non_finite(*t, x);
     u += ut;
+    last_terms_.push_back(ut);
   }
   for (double v : f)
     if (!std::isfinite(v)) {
@@ -91,12 +95,18 @@ double ForceField::energy_and_forces(std::span<const double> x, std::span<double
         }
       throw NonFiniteEnergy("non-finite force");
     }
+  last_x_.assign(x.begin(), x.end());
   return u;
 }
 
 std::vector<TermEnergy> ForceField::energy_by_term(std::span<const double> x) {
   update(x);
   std::vector<TermEnergy> out;
+  if (!x.empty() && last_x_.size() == x.size() &&
+      std::memcmp(last_x_.data(), x.data(), x.size() * sizeof(double)) == 0) {
+    for (std::size_t i = 0; i < terms_.size(); ++i) out.push_back({std::string(terms_[i]->name()), last_terms_[i]});
+    return out;
+  }
   for (const auto& t : terms_) {
     const double ut = t->energy(x);
     if (!std::isfinite(ut)) report_non_finite(*t, x);
@@ -106,6 +116,12 @@ std::vector<TermEnergy> ForceField::energy_by_term(std::span<const double> x) {
 }
 
 double EnergyObjective::operator()(std::span<const double> x, std::span<double> grad) const {
+  if (!started_) {
+    started_ = true;
+    const double u = ff_->energy_and_forces(x, grad);
+    for (double& v : grad) v = -v;
+    return u;
+  }
   try {
     const double u = ff_->energy_and_forces(x, grad);
     for (double& v : grad) v = -v;

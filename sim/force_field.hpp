@@ -46,7 +46,10 @@ class ForceField {
   double energy(std::span<const double> x);
   /// Total energy at x; f is overwritten with the forces -dU/dx. Throws NonFiniteEnergy.
   double energy_and_forces(std::span<const double> x, std::span<double> f);
-  /// Energy of each term, in the order of terms(). Throws NonFiniteEnergy.
+  /// Energy of each term, in the order of terms(). Throws NonFiniteEnergy. At the
+  /// configuration of the last energy_and_forces call (bit for bit) the energies it
+  /// computed are reused: every term's energy is the same number with and without forces,
+  /// so the result does not depend on that.
   std::vector<TermEnergy> energy_by_term(std::span<const double> x);
 
  private:
@@ -56,12 +59,15 @@ class ForceField {
   MechanicsParams params_;
   std::size_t num_beads_;
   std::vector<std::unique_ptr<ForceTerm>> terms_;
+  std::vector<double> last_x_;      ///< configuration of the last energy_and_forces, nm
+  std::vector<double> last_terms_;  ///< its energy per term, pN nm
 };
 
-/// The force field as a minimiser objective: value = energy, gradient = -forces. A trial
-/// configuration with a non-finite energy (cylinders driven through each other by a long
-/// trial step) is reported as +inf, so that the line search backs off instead of aborting;
-/// check the starting configuration with ForceField::energy first to get the named error.
+/// The force field as a minimiser objective: value = energy, gradient = -forces. The first
+/// evaluation (the starting configuration) throws NonFiniteEnergy naming the element; a
+/// later trial configuration with a non-finite energy (cylinders driven through each other
+/// by a long trial step) is reported as +inf, so that the line search backs off instead of
+/// aborting.
 class EnergyObjective {
  public:
   explicit EnergyObjective(ForceField& ff) : ff_(&ff) {}
@@ -69,12 +75,14 @@ class EnergyObjective {
 
  private:
   ForceField* ff_;
+  mutable bool started_ = false;
 };
 
 /// Minimises the energy from x (overwritten with the result) with the method params select:
 /// preconditioner_refresh = 0 plain CG (minimize_cg), otherwise CG preconditioned by the
 /// terms' curvatures (CurvaturePreconditioner, rebuilt every preconditioner_refresh
-/// iterations). The starting point must have a finite energy.
+/// iterations). A starting point with a non-finite energy throws NonFiniteEnergy naming the
+/// element.
 MinimizeResult minimize(ForceField& ff, std::span<double> x, const MinimizerParams& params,
                         const MinimizerHooks& hooks = {});
 

@@ -649,12 +649,26 @@ void Mechanochemistry::update_mechanics(ForceField& ff) {
     motor_unbind_rate_[slot] = motor_rates_[slot].unbinding(chem_, m.heads_total, t);
     motor_walk_rate_[slot] = motor_rates_[slot].walking(chem_, t);
   }
-  // Loads on the ends: the forces that resist growth (excluded volume and walls).
+  // Loads on the ends: the forces that resist growth (excluded volume and walls). Only the
+  // elements that touch an end bead are evaluated; they are added in the order of the bulk
+  // loop, so each end's force is the same number as from the whole term.
   ff.update(x);
-  std::vector<double> fext(x.size(), 0.0);
-  for (const auto& term : ff.terms())
-    if (term->name() == "excluded_volume" || term->name() == "boundary") term->add_forces(x, fext);
   const auto offsets = net_.bead_offsets();
+  std::vector<char> is_end(net_.num_beads(), 0);
+  for (std::size_t f = 0; f < net_.filaments.size(); ++f) {
+    is_end[offsets[f]] = 1;
+    is_end[offsets[f] + net_.filaments[f].beads.size() - 1] = 1;
+  }
+  std::vector<double> fext(x.size(), 0.0);
+  for (const auto& term : ff.terms()) {
+    if (term->name() != "excluded_volume" && term->name() != "boundary") continue;
+    for (std::size_t e = 0; e < term->num_elements(); ++e) {
+      const ElementBeads eb = term->element_beads(e);
+      bool touches = false;
+      for (auto b : eb.beads()) touches = touches || is_end[b] != 0;
+      if (touches) term->add_element_forces(x, e, fext);
+    }
+  }
   for (std::size_t f = 0; f < net_.filaments.size(); ++f) {
     const Filament& fil = net_.filaments[f];
     for (int e : {kMinus, kPlus}) {

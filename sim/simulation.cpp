@@ -111,7 +111,7 @@ CycleRecord Simulation::run_cycle() {
   const auto t1 = clock::now();
   ForceField ff(*net_, p_.mechanics);
   std::vector<double> x = net_->positions();
-  ff.energy(x);  // a named error if the chemistry produced a non-finite state
+  // (a non-finite state from the chemistry throws a named error at the first evaluation)
   const MinimizeResult m = minimize(ff, std::span<double>(x), p_.minimizer);
   net_->set_positions(x);
   rec.minimization_seconds = seconds_since(t1);

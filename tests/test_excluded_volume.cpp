@@ -150,6 +150,33 @@ TEST(SegmentDistance, KnownCases) {
   EXPECT_NEAR(segment_distance({0, 0, 0}, {0, 0, 0}, {3, 4, 0}, {0, 0, 0}), 5.0, 1e-12);    // two points
 }
 
+Vec3 unit(const Vec3& v) { return (1.0 / norm(v)) * v; }
+
+TEST(CylinderPairIntegral, EnergyIsTheSameNumberWithAndWithoutTheGradient) {
+  // The energy alone and the energy with forces must be one function (line searches and
+  // records compare values from both). The adaptive quadrature driven by I alone would stop
+  // at other panels than when it also drives the moments (about 0.2% of such pairs differ
+  // in the last digit); the pairs below include those, counted to show they are exercised.
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int tested = 0, adaptive_differs = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const double la = 2.7 * (1.0 + 19.0 * u(rng)), lb = 2.7 * (1.0 + 19.0 * u(rng));
+    const Vec3 a = la * cqtest::random_unit(rng);
+    Vec3 b = lb * cqtest::random_unit(rng);
+    if (k % 2) b = lb * unit(a + la * std::pow(10.0, -4.0 + 3.0 * u(rng)) * cqtest::random_unit(rng));
+    const Vec3 P = 60.0 * u(rng) * cqtest::random_unit(rng);
+    if (segment_distance(P, a, {0, 0, 0}, b) < 2.0) continue;
+    ++tested;
+    const CylinderPairIntegral with = cylinder_pair_integral(P, a, b, true);
+    const CylinderPairIntegral without = cylinder_pair_integral(P, a, b, false);
+    ASSERT_EQ(with.I, without.I) << k;
+    if (!with.closed_form && cylinder_pair_integral_quadrature(P, a, b, false).I != with.I) ++adaptive_differs;
+  }
+  EXPECT_GT(tested, 15000);
+  EXPECT_GT(adaptive_differs, 0);
+}
+
 TEST(ExcludedVolume, PairSelection) {
   MechanicsParams p;
   p.excluded_volume_cutoff = 30.0;
@@ -200,6 +227,49 @@ TEST(ExcludedVolume, NeighbourListGivesAFunctionOfPositionsAlone) {
   fresh.update(x);
   ASSERT_EQ(walker.num_elements(), fresh.num_elements());
   EXPECT_EQ(walker.energy(x), fresh.energy(x));
+}
+
+TEST(ExcludedVolume, PairSetEqualsBruteForceAlongAWalk) {
+  // update() skips the distance test of candidates whose distance at the last build keeps
+  // them clear of the cut-off; the pair set must still be exactly the brute-force one.
+  // Small steps (many updates between rebuilds) with filaments placed so that many pairs
+  // sit near the cut-off.
+  MechanicsParams p;
+  std::mt19937_64 rng(11);
+  Network net;
+  net.box = {400, 400, 400};
+  std::uniform_real_distribution<double> pos(100, 300);
+  for (int f = 0; f < 40; ++f) {
+    const Vec3 s{pos(rng), pos(rng), pos(rng)};
+    const Vec3 d = cqtest::random_unit(rng);
+    net.filaments.push_back({{s, s + 54.0 * d, s + 108.0 * d}, {20, 20}, {}});
+  }
+  ExcludedVolume ev(net, p);
+  auto x = net.positions();
+  const std::size_t nb = x.size() / 3;
+  std::normal_distribution<double> step(0.0, 0.4);
+  std::size_t near_cutoff = 0;
+  for (int it = 0; it < 60; ++it) {
+    for (double& v : x) v += step(rng);
+    ev.update(x);
+    std::set<std::pair<std::uint32_t, std::uint32_t>> got, want;
+    for (std::size_t e = 0; e < ev.num_elements(); ++e) {
+      const ElementBeads b = ev.element_beads(e);
+      got.insert({b.index[0], b.index[2]});
+    }
+    // cylinder k of filament f starts at bead 3 f + k
+    for (std::uint32_t i = 0; i + 1 < nb; ++i)
+      for (std::uint32_t j = i + 1; j + 1 < nb; ++j) {
+        if (i % 3 == 2 || j % 3 == 2 || j == i + 1) continue;  // last bead of a filament; adjacent
+        const Vec3 ri = bead(x, i), rj = bead(x, j);
+        const double d = segment_distance(ri, bead(x, i + 1) - ri, rj, bead(x, j + 1) - rj);
+        if (std::abs(d - p.excluded_volume_cutoff) < ExcludedVolume::kSkin) ++near_cutoff;
+        if (d < p.excluded_volume_cutoff) want.insert({i, j});
+      }
+    ASSERT_EQ(got, want) << "step " << it;
+  }
+  EXPECT_GT(ev.num_rebuilds(), 1u);
+  EXPECT_GT(near_cutoff, 100u);
 }
 
 // Compares the accepted closed-form results with the certified quadrature: I and the three

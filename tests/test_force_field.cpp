@@ -38,6 +38,30 @@ TEST(ForceField, PerTermEnergiesSumToTotal) {
   EXPECT_LT(cqtest::max_abs_diff(f, g), 1e-12 * cqtest::max_abs(f));
 }
 
+TEST(ForceField, EnergyByTermDoesNotDependOnTheCachedEvaluation) {
+  // energy_by_term reuses the energies of an energy_and_forces call at the same x; the
+  // energies must be the very numbers an uncached evaluation gives, and a different x must
+  // not hit the cache.
+  const auto doc = bundled("network50.json");
+  const auto x = doc.network.positions();
+  ForceField cached(doc.network, {});
+  std::vector<double> f(x.size());
+  cached.energy_and_forces(x, f);
+  const auto a = cached.energy_by_term(x);
+  ForceField fresh(doc.network, {});
+  const auto b = fresh.energy_by_term(x);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].energy, b[i].energy) << a[i].name;
+  EXPECT_EQ(fresh.energy(x), cached.energy_and_forces(x, f));
+  auto y = x;
+  y[0] += 0.5;
+  const auto c = cached.energy_by_term(y);
+  ForceField fresh_y(doc.network, {});
+  const auto d = fresh_y.energy_by_term(y);
+  EXPECT_NE(c[0].energy, a[0].energy);  // bead 0 is in a stretched cylinder
+  for (std::size_t i = 0; i < c.size(); ++i) EXPECT_EQ(c[i].energy, d[i].energy) << c[i].name;
+}
+
 TEST(ForceField, FiniteDifferenceForcesOnTheBundledNetwork) {
   const auto doc = bundled("network50.json");
   ForceField ff(doc.network, {});
@@ -96,6 +120,28 @@ TEST(ForceField, CoincidentBeadsAreReportedByTheExcludedVolume) {
     EXPECT_NE(std::string(e.what()).find("'excluded_volume'"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("filament 0 cylinder 0 with filament 1 cylinder 0"), std::string::npos)
         << e.what();
+  }
+}
+
+TEST(ForceField, MinimisingFromANonFiniteStateNamesTheElement) {
+  // The simulator relies on the minimiser's first evaluation for this error (no separate
+  // energy check); both methods must throw it rather than start from +inf.
+  Network net;
+  net.box = {1000, 1000, 1000};
+  net.filaments.push_back({{{473, 500, 500}, {527, 500, 500}}, {20}, {}});
+  net.filaments.push_back({{{500, 473, 500}, {500, 527, 500}}, {20}, {}});
+  for (std::int64_t refresh : {0, 3}) {
+    ForceField ff(net, {});
+    auto x = net.positions();
+    MinimizerParams mp;
+    mp.preconditioner_refresh = refresh;
+    try {
+      minimize(ff, std::span<double>(x), mp);
+      FAIL() << "expected NonFiniteEnergy, preconditioner_refresh = " << refresh;
+    } catch (const NonFiniteEnergy& e) {
+      EXPECT_NE(std::string(e.what()).find("filament 0 cylinder 0 with filament 1 cylinder 0"), std::string::npos)
+          << e.what();
+    }
   }
 }
 

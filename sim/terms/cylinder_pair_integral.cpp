@@ -659,11 +659,14 @@ CylinderPairIntegral cylinder_pair_integral(const Vec3& P, const Vec3& a, const 
   // The choice of method must not depend on whether moments are wanted (the energy alone
   // and the energy with its gradient have to be the same function), so the acceptance test
   // always covers the gradient.
-  if (closed_form(P, a, b, out)) {
-    if (!with_moments) out.dP = out.da = out.db = Vec3{};
-    return out;
+  if (!closed_form(P, a, b, out)) {
+    // The adaptive rule refines until I and the moments all meet the tolerance; with I
+    // alone it would stop elsewhere and give a different last digit, so it always runs
+    // with the moments: I is then the same number whether or not the gradient is wanted.
+    out = cylinder_pair_integral_quadrature(P, a, b, true);
   }
-  return cylinder_pair_integral_quadrature(P, a, b, with_moments);
+  if (!with_moments) out.dP = out.da = out.db = Vec3{};
+  return out;
 }
 
 CylinderPairIntegral cylinder_pair_integral_quadrature(const Vec3& P, const Vec3& a, const Vec3& b, bool with_moments) {

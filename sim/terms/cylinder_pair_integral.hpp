@@ -40,8 +40,8 @@ struct CylinderPairIntegral {
 /// Relative accuracy the adaptive outer rule is driven to, for I and for every moment.
 inline constexpr double kCylinderPairRelTol = 1e-11;
 
-/// I alone (with_moments = false) or I and its gradient. Returns +inf in I when the
-/// cylinders intersect.
+/// I alone (with_moments = false: the gradient is left zero) or I and its gradient; I is the
+/// same number either way. Returns +inf in I when the cylinders intersect.
 CylinderPairIntegral cylinder_pair_integral(const Vec3& P, const Vec3& a, const Vec3& b, bool with_moments);
 
 /// The same by the certified adaptive quadrature alone (the fallback of the closed form;

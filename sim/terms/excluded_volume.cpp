@@ -27,15 +27,32 @@ void ExcludedVolume::update(std::span<const double> x) {
   for (double v : x)
     if (!std::isfinite(v)) return;  // the other terms report the non-finite position
   bool stale = x_at_build_.size() != x.size();
+  double max_move2 = 0.0;
   if (!stale) {
     const double limit2 = 0.25 * kSkin * kSkin;
     for (std::size_t i = 0; i < x.size() / 3 && !stale; ++i) {
-      const Vec3 d = bead(x, i) - bead(x_at_build_, i);
-      stale = norm2(d) > limit2;
+      const double m2 = norm2(bead(x, i) - bead(x_at_build_, i));
+      max_move2 = std::max(max_move2, m2);
+      stale = m2 > limit2;
     }
   }
-  if (stale) rebuild(x);
-  for (const auto& [i, j] : candidates_) {
+  if (stale) {
+    rebuild(x);
+    max_move2 = 0.0;
+  }
+  // Every point of a segment moves at most as far as its farther bead, so a pair's segment
+  // distance has changed by at most twice the largest bead move since the build. Pairs that
+  // that bound keeps clear of the cut-off need no new distance test; the margin covers the
+  // rounding of the distances, so the set is exactly the one the tests would give.
+  const double change = 2.0 * std::sqrt(max_move2) + kDistanceMargin * cutoff_;
+  for (std::size_t k = 0; k < candidates_.size(); ++k) {
+    const auto [i, j] = candidates_[k];
+    const double d0 = build_distance_[k];
+    if (d0 + change < cutoff_) {
+      active_.push_back({i, j});
+      continue;
+    }
+    if (d0 - change >= cutoff_) continue;
     const std::uint32_t bi = cyl_[i].b0, bj = cyl_[j].b0;
     const Vec3 ri = bead(x, bi), rj = bead(x, bj);
     if (segment_distance(ri, bead(x, bi + 1) - ri, rj, bead(x, bj + 1) - rj) < cutoff_) active_.push_back({i, j});
@@ -46,6 +63,7 @@ void ExcludedVolume::rebuild(std::span<const double> x) {
   ++rebuilds_;
   x_at_build_.assign(x.begin(), x.end());
   candidates_.clear();
+  std::vector<std::pair<std::pair<std::uint32_t, std::uint32_t>, double>> found;
   const std::size_t n = cyl_.size();
   std::vector<Vec3> mid(n);
   double lmax = 0.0;
@@ -96,14 +114,19 @@ void ExcludedVolume::rebuild(std::span<const double> x) {
               continue;
             if (norm2(mid[i] - mid[j]) > cell2) continue;
             const Vec3 ri = bead(x, cyl_[i].b0), rj = bead(x, cyl_[j].b0);
-            if (segment_distance(ri, bead(x, cyl_[i].b0 + 1) - ri, rj, bead(x, cyl_[j].b0 + 1) - rj) < range)
-              candidates_.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j)});
+            const double d = segment_distance(ri, bead(x, cyl_[i].b0 + 1) - ri, rj, bead(x, cyl_[j].b0 + 1) - rj);
+            if (d < range) found.push_back({{static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j)}, d});
           }
         }
   }
   // Canonical order: the summation order, hence the energy to the last bit, does not
   // depend on when the list was built.
-  std::sort(candidates_.begin(), candidates_.end());
+  std::sort(found.begin(), found.end());
+  build_distance_.clear();
+  for (const auto& [pair, d] : found) {
+    candidates_.push_back(pair);
+    build_distance_.push_back(d);
+  }
 }
 
 }  // namespace cytoquake::sim

@@ -27,6 +27,9 @@ class ExcludedVolume final : public ElementwiseTerm<ExcludedVolume> {
  public:
   /// Extra range of the candidate list beyond the cut-off, nm.
   static constexpr double kSkin = 10.0;
+  /// Relative safety margin (of the cut-off) on the distance bound that lets update() skip
+  /// the distance test of a candidate; far above the rounding of a segment distance.
+  static constexpr double kDistanceMargin = 1e-9;
 
   ExcludedVolume(const Network& net, const MechanicsParams& p);
 
@@ -72,6 +75,7 @@ class ExcludedVolume final : public ElementwiseTerm<ExcludedVolume> {
   double k_, cutoff_;
   std::vector<Cyl> cyl_;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> candidates_;  ///< sorted (i < j)
+  std::vector<double> build_distance_;  ///< segment distance of each candidate at the build, nm
   std::vector<std::pair<std::uint32_t, std::uint32_t>> active_;
   std::vector<double> x_at_build_;
   std::size_t rebuilds_ = 0;
