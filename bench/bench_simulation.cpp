@@ -11,6 +11,7 @@
 #include "io/run_file.hpp"
 #include "sim/allocator.hpp"
 #include "sim/force_field.hpp"
+#include "sim/mechanochemistry.hpp"
 #include "sim/simulation.hpp"
 #include "sim/terms/excluded_volume.hpp"
 
@@ -97,6 +98,25 @@ void BM_C33ExcludedVolume(benchmark::State& state) {
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_C33ExcludedVolume)->ArgName("update")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// Step (4) of a cycle alone on the contracting t = 214.8 s state, with one minifilament made
+// free so that the NMIIA site pairs are rebuilt: tensions, force-sensitive rates, end loads
+// and the linker and motor site-pair lists.
+void BM_C33RateUpdate(benchmark::State& state) {
+  const io::Config cfg = io::read_config(kDir + "C33_seed1_config.toml");
+  const sim::SimulationState s0 =
+      io::parse_checkpoint(slurp(kDir + "C33_seed1_checkpoint.json"), cfg.mechanics, "bench");
+  sim::Network net = s0.network;
+  std::mt19937_64 rng(1);
+  sim::ChemistryState chem = s0.chemistry;
+  chem.copies[static_cast<std::size_t>(sim::Species::Motor)][0] += 1;  // a free minifilament
+  sim::Mechanochemistry mc(net, cfg.mechanics, cfg.chemistry, rng, chem);
+  sim::ForceField ff(net, cfg.mechanics);
+  for (auto _ : state) mc.update_mechanics(ff);
+  state.counters["linker_pairs"] = static_cast<double>(mc.free_pairs(sim::Species::Linker));
+  state.counters["motor_pairs"] = static_cast<double>(mc.free_pairs(sim::Species::Motor));
+}
+BENCHMARK(BM_C33RateUpdate)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "sim/tensions.hpp"
+#include "sim/terms/cylinder_pair_integral.hpp"
 
 namespace cytoquake::sim {
 
@@ -286,11 +287,20 @@ void Mechanochemistry::build_pairs(PairSet& ps, Species s) {
     for (const auto& l : net_.linkers) hold(l.a), hold(l.b);
   }
   std::vector<Vec3> points;
+  // Sites come in groups, one per cylinder, contiguous in ps.sites; every site of a group
+  // lies on the segment between the group's first and last site.
+  struct Group {
+    std::uint32_t first, last, filament;  // sites [first, last)
+    Vec3 a, b, centre;
+    double half;
+  };
+  std::vector<Group> groups;
   ps.filament_site_start.push_back(0);
   for (std::size_t f = 0; f < net_.filaments.size(); ++f) {
     const Filament& fil = net_.filaments[f];
     const std::size_t nc = fil.num_cylinders();
     for (std::size_t c = 0; c < nc; ++c) {
+      const auto first = static_cast<std::uint32_t>(ps.sites.size());
       const double l0 = static_cast<double>(fil.cylinder_monomers[c]) * mech_.monomer_length;
       // The minus-end cylinder of a longer filament grows at its minus end: its sites are
       // measured from its plus bead so that they stay put while it grows.
@@ -308,62 +318,113 @@ void Mechanochemistry::build_pairs(PairSet& ps, Species s) {
         ps.sites.push_back(site);
         points.push_back(site_position(net_, {f, c, from_c / l0}));
       }
+      const auto last = static_cast<std::uint32_t>(ps.sites.size());
+      if (last > first) {
+        const Vec3 a = points[first], b = points[last - 1];
+        groups.push_back({first, last, static_cast<std::uint32_t>(f), a, b, 0.5 * (a + b), 0.5 * norm(b - a)});
+      }
     }
     ps.filament_site_start.push_back(static_cast<std::uint32_t>(ps.sites.size()));
   }
   const std::size_t ns = ps.sites.size();
   ps.site_valid.assign(ns, true);
-  // Cell list with cells no smaller than the window's upper end.
+  // Two groups' site distances lie between the distance of their segments and the largest
+  // distance of their end points (the distance is convex along both segments). A group pair
+  // whose bounds clear the window on one side by kPairMargin needs no per-site test: its
+  // sites are all in or all out, exactly as the tests would find (the margin is far above
+  // the rounding of the positions). Group pairs are found with a cell list of the centres.
+  double half_max = 0.0;
+  for (const Group& g : groups) half_max = std::max(half_max, g.half);
+  const double margin = kPairMargin * dmax;
+  const double range = dmax + 2.0 * half_max + margin;
   std::array<std::size_t, 3> nc{};
-  for (int a = 0; a < 3; ++a) nc[a] = std::max<std::size_t>(1, static_cast<std::size_t>(net_.box[a] / dmax));
+  for (int a = 0; a < 3; ++a) nc[a] = std::max<std::size_t>(1, static_cast<std::size_t>(net_.box[a] / range));
   auto cell_coord = [&](const Vec3& p, int a) {
     const double v = p[a] / net_.box[a] * static_cast<double>(nc[a]);
     return static_cast<std::size_t>(std::clamp(v, 0.0, static_cast<double>(nc[a] - 1)));
   };
+  const std::size_t ng = groups.size();
   const std::size_t ncells = nc[0] * nc[1] * nc[2];
-  std::vector<std::uint32_t> cell_start(ncells + 1, 0), cell_sites(ns), site_cell(ns);
-  for (std::size_t i = 0; i < ns; ++i) {
-    site_cell[i] = static_cast<std::uint32_t>((cell_coord(points[i], 0) * nc[1] + cell_coord(points[i], 1)) * nc[2] +
-                                              cell_coord(points[i], 2));
-    ++cell_start[site_cell[i] + 1];
+  std::vector<std::uint32_t> cell_start(ncells + 1, 0), cell_groups(ng), group_cell(ng);
+  for (std::size_t g = 0; g < ng; ++g) {
+    const Vec3& p = groups[g].centre;
+    group_cell[g] = static_cast<std::uint32_t>((cell_coord(p, 0) * nc[1] + cell_coord(p, 1)) * nc[2] + cell_coord(p, 2));
+    ++cell_start[group_cell[g] + 1];
   }
   for (std::size_t c = 0; c < ncells; ++c) cell_start[c + 1] += cell_start[c];
   {
     std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
-    for (std::size_t i = 0; i < ns; ++i) cell_sites[fill[site_cell[i]]++] = static_cast<std::uint32_t>(i);
+    for (std::size_t g = 0; g < ng; ++g) cell_groups[fill[group_cell[g]]++] = static_cast<std::uint32_t>(g);
   }
+  // The midpoint of a site pair of two groups lies in the parallelogram spanned by the
+  // midpoints of their end points; when that (widened by the margin) is inside one
+  // compartment, so is every pair's midpoint, by the monotonicity of index_of in each
+  // coordinate. Otherwise each pair's midpoint is placed (kCompartmentUnset).
+  auto common_compartment = [&](const Vec3& a0, const Vec3& a1, const Vec3& b0, const Vec3& b1, double m) {
+    const Vec3 c[4] = {0.5 * (a0 + b0), 0.5 * (a0 + b1), 0.5 * (a1 + b0), 0.5 * (a1 + b1)};
+    Vec3 lo = c[0], hi = c[0];
+    for (const Vec3& v : c)
+      for (int d = 0; d < 3; ++d) {
+        lo[d] = std::min(lo[d], v[d]);
+        hi[d] = std::max(hi[d], v[d]);
+      }
+    const std::size_t k = grid_.index_of(lo - Vec3{m, m, m});
+    return k == grid_.index_of(hi + Vec3{m, m, m}) ? static_cast<std::uint32_t>(k) : kCompartmentUnset;
+  };
   const double dmin2 = dmin * dmin, dmax2 = dmax * dmax;
-  for (std::size_t i = 0; i < ns; ++i) {
-    const std::size_t cx = cell_coord(points[i], 0), cy = cell_coord(points[i], 1), cz = cell_coord(points[i], 2);
+  for (std::size_t g = 0; g < ng; ++g) {
+    const Group& G = groups[g];
+    const Vec3& p = G.centre;
+    const std::size_t cx = cell_coord(p, 0), cy = cell_coord(p, 1), cz = cell_coord(p, 2);
     for (std::size_t x = cx > 0 ? cx - 1 : 0; x <= std::min(cx + 1, nc[0] - 1); ++x)
       for (std::size_t y = cy > 0 ? cy - 1 : 0; y <= std::min(cy + 1, nc[1] - 1); ++y)
         for (std::size_t z = cz > 0 ? cz - 1 : 0; z <= std::min(cz + 1, nc[2] - 1); ++z) {
           const std::size_t cell = (x * nc[1] + y) * nc[2] + z;
           for (std::uint32_t q = cell_start[cell]; q < cell_start[cell + 1]; ++q) {
-            const std::uint32_t j = cell_sites[q];
-            if (j <= i || ps.sites[j].filament == ps.sites[i].filament) continue;
-            const Vec3 d = points[j] - points[i];
-            const double r2 = dot(d, d);
-            if (r2 < dmin2 || r2 > dmax2) continue;
-            ps.pairs.push_back({static_cast<std::uint32_t>(i), j});
+            const std::uint32_t h = cell_groups[q];
+            const Group& H = groups[h];
+            if (h <= g || H.filament == G.filament) continue;
+            const double dc = norm(H.centre - G.centre), spread = G.half + H.half;
+            if (dc - spread > dmax + margin || dc + spread < dmin - margin) continue;
+            const double lo = segment_distance(G.a, G.b - G.a, H.a, H.b - H.a);
+            const double hi = std::sqrt(std::max({norm2(H.a - G.a), norm2(H.b - G.a), norm2(H.a - G.b), norm2(H.b - G.b)}));
+            if (lo > dmax + margin || hi < dmin - margin) continue;
+            const bool all_in = lo >= dmin + margin && hi <= dmax - margin;
+            const std::uint32_t comp = common_compartment(G.a, G.b, H.a, H.b, margin);
+            // groups are in site order, so every i of G is below every j of H
+            for (std::uint32_t i = G.first; i < G.last; ++i)
+              for (std::uint32_t j = H.first; j < H.last; ++j) {
+                if (!all_in) {
+                  const Vec3 d = points[j] - points[i];
+                  const double r2 = dot(d, d);
+                  if (r2 < dmin2 || r2 > dmax2) continue;
+                }
+                ps.pairs.push_back({i, j});
+                ps.pair_comp.push_back(comp);
+              }
           }
         }
   }
-  // The cell loops visit pairs in an order fixed by the positions alone: deterministic.
+  // The loops visit pairs in an order fixed by the positions alone: deterministic.
   const std::size_t np = ps.pairs.size();
   ps.pair_valid.assign(np, true);
-  ps.pair_comp.resize(np);
-  ps.comp_pairs.assign(grid_.size(), {});
   ps.comp_valid.assign(grid_.size(), 0);
   ps.site_pair_start.assign(ns + 1, 0);
   for (std::size_t p = 0; p < np; ++p) {
     const auto [i, j] = ps.pairs[p];
-    const auto c = static_cast<std::uint32_t>(grid_.index_of(0.5 * (points[i] + points[j])));
-    ps.pair_comp[p] = c;
-    ps.comp_pairs[c].push_back(static_cast<std::uint32_t>(p));
-    ++ps.comp_valid[c];
+    if (ps.pair_comp[p] == kCompartmentUnset)
+      ps.pair_comp[p] = static_cast<std::uint32_t>(grid_.index_of(0.5 * (points[i] + points[j])));
+    ++ps.comp_valid[ps.pair_comp[p]];
     ++ps.site_pair_start[i + 1];
     ++ps.site_pair_start[j + 1];
+  }
+  ps.comp_pair_start.assign(grid_.size() + 1, 0);
+  for (std::size_t c = 0; c < grid_.size(); ++c)
+    ps.comp_pair_start[c + 1] = ps.comp_pair_start[c] + static_cast<std::uint32_t>(ps.comp_valid[c]);
+  ps.comp_pair_list.resize(np);
+  {
+    std::vector<std::uint32_t> next(ps.comp_pair_start.begin(), ps.comp_pair_start.end() - 1);
+    for (std::size_t p = 0; p < np; ++p) ps.comp_pair_list[next[ps.pair_comp[p]]++] = static_cast<std::uint32_t>(p);
   }
   for (std::size_t i = 0; i < ns; ++i) ps.site_pair_start[i + 1] += ps.site_pair_start[i];
   ps.site_pair_list.resize(2 * np);
@@ -430,6 +491,11 @@ std::size_t Mechanochemistry::free_pairs(Species s) const {
   std::int64_t n = 0;
   for (auto v : ps.comp_valid) n += v;
   return static_cast<std::size_t>(n);
+}
+
+std::size_t Mechanochemistry::free_pairs(Species s, std::size_t c) const {
+  const PairSet& ps = s == Species::Motor ? motor_pairs_ : linker_pairs_;
+  return ps.built ? static_cast<std::size_t>(ps.comp_valid.at(c)) : 0;
 }
 
 // ---------------------------------------------------------------------------------------
@@ -563,12 +629,13 @@ void Mechanochemistry::fire_end(std::size_t f, int k) {
 
 void Mechanochemistry::fire_binding(Species s, std::size_t comp) {
   PairSet& ps = s == Species::Motor ? motor_pairs_ : linker_pairs_;
-  const auto& candidates = ps.comp_pairs[comp];
   if (!ps.built || ps.comp_valid[comp] <= 0) throw std::logic_error("binding fired without a free site pair");
+  const std::uint32_t* candidates = ps.comp_pair_list.data() + ps.comp_pair_start[comp];
+  const std::size_t ncand = ps.comp_pair_start[comp + 1] - ps.comp_pair_start[comp];
   // Uniform over the valid pairs of the compartment, by rejection.
   std::uint32_t p = 0;
   do {
-    p = candidates[uniform_index(rng_, candidates.size())];
+    p = candidates[uniform_index(rng_, ncand)];
   } while (!ps.pair_valid[p]);
   const auto [i, j] = ps.pairs[p];
   const BindingSite a = site_now(ps.sites[i]), b = site_now(ps.sites[j]);

@@ -102,6 +102,8 @@ class Mechanochemistry : public ReactionSystem {
   std::int64_t free_total(Species s) const { return diffusion_.total(static_cast<std::size_t>(s)); }
   const CompartmentGrid& grid() const { return grid_; }
   std::size_t free_pairs(Species s) const;
+  /// Free site pairs whose midpoint lies in compartment c.
+  std::size_t free_pairs(Species s, std::size_t c) const;
   const std::vector<double>& linker_tensions() const { return linker_tension_; }
   const std::vector<double>& motor_tensions() const { return motor_tension_; }
 
@@ -114,13 +116,17 @@ class Mechanochemistry : public ReactionSystem {
     double distance;                   ///< nm from the anchor bead, along the cylinder's rest length
     bool anchor_plus;                  ///< measured from bead cylinder + 1 (the minus-end cylinder)
   };
+  /// Relative margin (of the window's upper end) by which a cylinder pair's distance bounds
+  /// must clear the window for its site pairs to be decided without per-site tests.
+  static constexpr double kPairMargin = 1e-9;
+  static constexpr std::uint32_t kCompartmentUnset = 0xffffffffu;
   struct PairSet {
     std::vector<Site> sites;
     std::vector<bool> site_valid;
     std::vector<std::array<std::uint32_t, 2>> pairs;
     std::vector<std::uint32_t> pair_comp;
     std::vector<bool> pair_valid;
-    std::vector<std::vector<std::uint32_t>> comp_pairs;  ///< pair indices per compartment
+    std::vector<std::uint32_t> comp_pair_start, comp_pair_list;  ///< CSR: pair indices per compartment
     std::vector<std::int64_t> comp_valid;                ///< valid pairs per compartment
     std::vector<std::uint32_t> site_pair_start, site_pair_list;  ///< CSR: pairs of each site
     std::vector<std::uint32_t> filament_site_start;              ///< CSR: sites of each filament

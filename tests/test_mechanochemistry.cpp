@@ -352,13 +352,23 @@ TEST(Mechanochemistry, SitePairsAreExactlyThePairsInTheWindow) {
           sites.push_back({f, (1.0 - u) * a + u * b});
         }
     std::size_t expected = 0;
+    std::vector<std::size_t> per_comp(mc.grid().size(), 0);
     for (std::size_t i = 0; i < sites.size(); ++i)
       for (std::size_t j = i + 1; j < sites.size(); ++j) {
         if (sites[i].f == sites[j].f) continue;
         const double d = norm(sites[j].r - sites[i].r);
-        expected += d >= lo && d <= hi;
+        if (d < lo || d > hi) continue;
+        ++expected;
+        ++per_comp[mc.grid().index_of(0.5 * (sites[i].r + sites[j].r))];
       }
     ASSERT_GT(expected, 0u);
     EXPECT_EQ(mc.free_pairs(s), expected) << (motor ? "motor" : "linker");
+    // each pair counted in the compartment of its midpoint, pairs across compartment faces included
+    std::size_t occupied = 0;
+    for (std::size_t c = 0; c < per_comp.size(); ++c) {
+      EXPECT_EQ(mc.free_pairs(s, c), per_comp[c]) << (motor ? "motor" : "linker") << " compartment " << c;
+      occupied += per_comp[c] > 0;
+    }
+    EXPECT_GT(occupied, 1u);
   }
 }
