@@ -7,7 +7,7 @@
 #include <string>
 
 #include "sim/tensions.hpp"
-#include "sim/terms/cylinder_pair_integral.hpp"
+#include "sim/terms/cylinder_pair_integral.hpp"  // segment_distance
 
 namespace cytoquake::sim {
 
