@@ -28,12 +28,20 @@ std::string slurp(const std::string& path) {
 }
 
 const std::string kDir = std::string(CYTOQUAKE_DATA_DIR) + "/benchmarks/";
-constexpr int kCycles = 10;  // consecutive cycles per iteration
 
+// All states have the parameters of C33_seed1_config.toml (see BM_C33Cycle).
+io::Config bench_config() { return io::read_config(kDir + "C33_seed1_config.toml"); }
+sim::SimulationState bench_state(const io::Config& cfg, const std::string& checkpoint) {
+  return io::parse_checkpoint(slurp(kDir + checkpoint), cfg.mechanics, "bench");
+}
+// Consecutive cycles per iteration: the benchmark's argument (10 for the figures kept since
+// the first sessions; 100 averages over the long tail of the per-cycle cost, which ten
+// cycles sample by luck).
 void BM_C33Cycle(benchmark::State& state, const char* checkpoint) {
-  const io::Config cfg = io::read_config(kDir + "C33_seed1_config.toml");
+  const auto kCycles = static_cast<int>(state.range(0));
+  const io::Config cfg = bench_config();
   const sim::SimulationParams p{cfg.mechanics, cfg.minimizer, cfg.chemistry, cfg.run};
-  const sim::SimulationState s0 = io::parse_checkpoint(slurp(kDir + checkpoint), p.mechanics, "bench");
+  const sim::SimulationState s0 = bench_state(cfg, checkpoint);
   double chem = 0, mini = 0, book = 0, iters = 0, evals = 0, beads = 0, pairs = 0;
   std::int64_t cycles = 0;
   for (auto _ : state) {
@@ -67,19 +75,26 @@ void BM_C33Cycle(benchmark::State& state, const char* checkpoint) {
 // excluded-volume pairs against 1,500) and at t = 1208.4 s (filaments near their final
 // length, about 3,700 pairs); all runs have the parameters of C33_seed1_config.toml (the seed
 // is not used: the engine's state comes from the checkpoint).
-BENCHMARK_CAPTURE(BM_C33Cycle, seed1_t214, "C33_seed1_checkpoint.json")->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK_CAPTURE(BM_C33Cycle, seed3_t427, "C33_seed3_checkpoint.json")->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK_CAPTURE(BM_C33Cycle, seed3_t1208, "C33_seed3_t1208_checkpoint.json")
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(3);
+// Registered in main(): each state with 10 cycles (three iterations) and 100 cycles (one).
+void register_cycle_benchmarks() {
+  const std::pair<const char*, const char*> states[] = {{"seed1_t214", "C33_seed1_checkpoint.json"},
+                                                        {"seed3_t427", "C33_seed3_checkpoint.json"},
+                                                        {"seed3_t1208", "C33_seed3_t1208_checkpoint.json"}};
+  for (const int cycles : {10, 100})
+    for (const auto& [name, file] : states)
+      benchmark::RegisterBenchmark((std::string("BM_C33Cycle/") + name).c_str(), BM_C33Cycle, file)
+          ->ArgName("cycles")
+          ->Arg(cycles)
+          ->Unit(benchmark::kMillisecond)
+          ->Iterations(cycles == 10 ? 3 : 1);
+}
 
 // The excluded-volume forces alone on the t = 1208 s state (pair list prepared once): the
 // largest part of a cycle's minimisation. `update` measures the per-evaluation refresh of
 // the pair set (no list rebuild: the positions do not move).
 void BM_C33ExcludedVolume(benchmark::State& state) {
-  const io::Config cfg = io::read_config(kDir + "C33_seed1_config.toml");
-  const sim::SimulationState s0 =
-      io::parse_checkpoint(slurp(kDir + "C33_seed3_t1208_checkpoint.json"), cfg.mechanics, "bench");
+  const io::Config cfg = bench_config();
+  const sim::SimulationState s0 = bench_state(cfg, "C33_seed3_t1208_checkpoint.json");
   sim::ExcludedVolume ev(s0.network, cfg.mechanics);
   const auto x = s0.network.positions();
   ev.update(x);
@@ -103,9 +118,8 @@ BENCHMARK(BM_C33ExcludedVolume)->ArgName("update")->Arg(0)->Arg(1)->Unit(benchma
 // free so that the NMIIA site pairs are rebuilt: tensions, force-sensitive rates, end loads
 // and the linker and motor site-pair lists.
 void BM_C33RateUpdate(benchmark::State& state) {
-  const io::Config cfg = io::read_config(kDir + "C33_seed1_config.toml");
-  const sim::SimulationState s0 =
-      io::parse_checkpoint(slurp(kDir + "C33_seed1_checkpoint.json"), cfg.mechanics, "bench");
+  const io::Config cfg = bench_config();
+  const sim::SimulationState s0 = bench_state(cfg, "C33_seed1_checkpoint.json");
   sim::Network net = s0.network;
   std::mt19937_64 rng(1);
   sim::ChemistryState chem = s0.chemistry;
@@ -123,6 +137,7 @@ BENCHMARK(BM_C33RateUpdate)->Unit(benchmark::kMillisecond);
 // As in the cytoquake program (sim/allocator.hpp).
 int main(int argc, char** argv) {
   sim::configure_allocator();
+  register_cycle_benchmarks();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

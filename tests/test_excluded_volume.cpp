@@ -202,19 +202,26 @@ TEST(ExcludedVolume, PairSelection) {
   EXPECT_EQ(pairs.size(), 3u);
 }
 
+// n straight filaments of two full cylinders, starting uniformly in the middle half of a cubic
+// box of the given side (nm), in random directions.
+Network two_cylinder_filaments(int n, double side, std::mt19937_64& rng) {
+  Network net;
+  net.box = {side, side, side};
+  std::uniform_real_distribution<double> pos(side / 4.0, 3.0 * side / 4.0);
+  for (int f = 0; f < n; ++f) {
+    const Vec3 s{pos(rng), pos(rng), pos(rng)};
+    const Vec3 d = cqtest::random_unit(rng);
+    net.filaments.push_back({{s, s + 54.0 * d, s + 108.0 * d}, {20, 20}, {}});
+  }
+  return net;
+}
+
 TEST(ExcludedVolume, NeighbourListGivesAFunctionOfPositionsAlone) {
   // Energy after a random walk of the beads (with list rebuilds along the way) equals the
   // energy of a fresh term built at the final positions, bit for bit.
   MechanicsParams p;
   std::mt19937_64 rng(5);
-  Network net;
-  net.box = {600, 600, 600};
-  std::uniform_real_distribution<double> pos(100, 500);
-  for (int f = 0; f < 30; ++f) {
-    const Vec3 s{pos(rng), pos(rng), pos(rng)};
-    const Vec3 d = cqtest::random_unit(rng);
-    net.filaments.push_back({{s, s + 54.0 * d, s + 108.0 * d}, {20, 20}, {}});
-  }
+  const Network net = two_cylinder_filaments(30, 600.0, rng);
   ExcludedVolume walker(net, p);
   auto x = net.positions();
   std::normal_distribution<double> step(0.0, 1.5);
@@ -236,14 +243,7 @@ TEST(ExcludedVolume, PairSetEqualsBruteForceAlongAWalk) {
   // sit near the cut-off.
   MechanicsParams p;
   std::mt19937_64 rng(11);
-  Network net;
-  net.box = {400, 400, 400};
-  std::uniform_real_distribution<double> pos(100, 300);
-  for (int f = 0; f < 40; ++f) {
-    const Vec3 s{pos(rng), pos(rng), pos(rng)};
-    const Vec3 d = cqtest::random_unit(rng);
-    net.filaments.push_back({{s, s + 54.0 * d, s + 108.0 * d}, {20, 20}, {}});
-  }
+  const Network net = two_cylinder_filaments(40, 400.0, rng);
   ExcludedVolume ev(net, p);
   auto x = net.positions();
   const std::size_t nb = x.size() / 3;
