@@ -114,6 +114,24 @@ void write_dataset(hid_t file, const std::string& path, const std::vector<T>& da
   if (!unit.empty()) set_string_attribute(d, "unit", unit);
 }
 
+// An empty 1-D dataset of n values with the layout of write_dataset, to be filled in parts.
+template <class T>
+H5 create_dataset(hid_t file, const std::string& path, hsize_t n, const std::string& unit) {
+  H5 space(H5Screate_simple(1, &n, nullptr), H5Sclose);
+  H5 dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  if (n > 0) {
+    const hsize_t chunk = std::min<hsize_t>(n, kMaxChunk);
+    H5Pset_chunk(dcpl, 1, &chunk);
+    H5Pset_shuffle(dcpl);
+    H5Pset_deflate(dcpl, kDeflateLevel);
+  }
+  H5 lcpl = link_props();
+  H5 d(H5Dcreate2(file, path.c_str(), h5type<T>(), space, lcpl, dcpl, H5P_DEFAULT), H5Dclose);
+  if (!d.ok()) h5fail("cannot create dataset " + path);
+  if (!unit.empty()) set_string_attribute(d, "unit", unit);
+  return d;
+}
+
 // Reads a whole 1-D (or flattened 2-D) dataset; nullopt if it does not exist.
 template <class T>
 std::optional<std::vector<T>> read_all(hid_t file, const std::string& dset) {
@@ -253,45 +271,9 @@ void write_table(hid_t file, const TableSchema& t, const TableData& d) {
   }
 }
 
-TableData read_table(hid_t file, const std::string& path, const TableSchema& t) {
-  TableData d = empty_table(t);
-  auto need = [&](auto v, const std::string& name) {
-    if (!v) throw std::runtime_error(path + ": segment lacks " + name);
-    return std::move(*v);
-  };
-  std::size_t kf = 0, ki = 0;
-  for (const auto& c : t.scalars) {
-    const std::string p = "/" + t.name + "/" + c.name;
-    if (c.type == ColumnType::Float64) d.f[kf++] = need(read_all<double>(file, p), p);
-    else d.i[ki++] = need(read_all<std::int64_t>(file, p), p);
-  }
-  kf = ki = 0;
-  for (std::size_t a = 0; a < t.arrays.size(); ++a) {
-    const Column& c = t.arrays[a];
-    const std::string p = "/" + t.name + "/" + c.name;
-    if (c.type == ColumnType::Float64) d.af[kf++] = need(read_all<double>(file, p), p);
-    else d.ai[ki++] = need(read_all<std::int64_t>(file, p), p);
-    d.start[a] = need(read_all<std::int64_t>(file, p + "_start"), p + "_start");
-    d.count[a] = need(read_all<std::int64_t>(file, p + "_count"), p + "_count");
-  }
-  return d;
-}
-
 template <class T>
 void append_to(std::vector<T>& a, const std::vector<T>& b) {
   a.insert(a.end(), b.begin(), b.end());
-}
-
-void concat(TableData& a, const TableData& b) {
-  for (std::size_t k = 0; k < a.f.size(); ++k) append_to(a.f[k], b.f[k]);
-  for (std::size_t k = 0; k < a.i.size(); ++k) append_to(a.i[k], b.i[k]);
-  for (std::size_t k = 0; k < a.af.size(); ++k) append_to(a.af[k], b.af[k]);
-  for (std::size_t k = 0; k < a.ai.size(); ++k) append_to(a.ai[k], b.ai[k]);
-  for (std::size_t k = 0; k < a.start.size(); ++k) {
-    append_to(a.start[k], b.start[k]);
-    append_to(a.count[k], b.count[k]);
-  }
-  a.rows += b.rows;
 }
 
 // Writes a complete segment file atomically: temporary name, close, fsync, rename, fsync dir.
@@ -303,6 +285,79 @@ void write_segment_file(const std::string& dir, const std::string& name, const T
     H5 file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
     if (!file.ok()) h5fail("cannot create segment " + tmp);
     for (std::size_t t = 0; t < s.tables.size(); ++t) write_table(file, s.tables[t], data[t]);
+    if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) h5fail("cannot flush segment " + tmp);
+  }
+  fsync_path(tmp, false);
+  fs::rename(tmp, final_path);
+  fsync_path(dir, true);
+}
+
+// Values copied per read and write when segments are merged: the merge holds one block,
+// not the segments (whose size grows with the run).
+constexpr hsize_t kMergeBlock = hsize_t{1} << 18;
+
+// Writes [offset, offset + values) of dataset `name` of the segment `in` into `out` at *at.
+template <class T>
+void copy_range(hid_t in, const std::string& in_path, const std::string& name, hsize_t values, hid_t out,
+                hsize_t& at) {
+  H5 space(H5Dget_space(out), H5Sclose);
+  for (hsize_t done = 0; done < values;) {
+    const hsize_t c = std::min(kMergeBlock, values - done);
+    const std::vector<T> block = read_range<T>(in, in_path, name, done, c);
+    H5Sselect_hyperslab(space, H5S_SELECT_SET, &at, nullptr, &c, nullptr);
+    H5 mem(H5Screate_simple(1, &c, nullptr), H5Sclose);
+    if (H5Dwrite(out, h5type<T>(), mem, space, H5P_DEFAULT, block.data()) < 0) h5fail("cannot write " + name);
+    done += c;
+    at += c;
+  }
+}
+
+// The segments `inputs` (paths; rows per table and values per array, schema order) written
+// one after the other as the segment `name`, atomically as write_segment_file, column by
+// column in blocks. The array starts are global offsets, so they are copied as they are.
+void merge_segment_files(const std::string& dir, const std::string& name, const TrajectorySchema& s,
+                         const std::vector<std::string>& inputs, const std::vector<std::vector<std::int64_t>>& rows,
+                         const std::vector<std::vector<std::int64_t>>& values) {
+  const std::string final_path = (fs::path(dir) / name).string();
+  const std::string tmp = final_path + ".tmp";
+  {
+    std::vector<H5> in;
+    for (const auto& p : inputs) {
+      in.emplace_back(H5Fopen(p.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+      if (!in.back().ok()) h5fail("cannot open segment " + p + " for merging");
+    }
+    H5 file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+    if (!file.ok()) h5fail("cannot create segment " + tmp);
+    auto total = [&](const std::vector<std::vector<std::int64_t>>& per_input, std::size_t k) {
+      hsize_t n = 0;
+      for (const auto& v : per_input) n += static_cast<hsize_t>(v[k]);
+      return n;
+    };
+    auto copy_column = [&](const std::string& path, ColumnType type, const std::string& unit,
+                           const std::vector<std::vector<std::int64_t>>& per_input, std::size_t k) {
+      const bool f = type == ColumnType::Float64;
+      H5 out = f ? create_dataset<double>(file, path, total(per_input, k), unit)
+                 : create_dataset<std::int64_t>(file, path, total(per_input, k), unit);
+      hsize_t at = 0;
+      for (std::size_t q = 0; q < inputs.size(); ++q) {
+        const auto n = static_cast<hsize_t>(per_input[q][k]);
+        if (f) copy_range<double>(in[q], inputs[q], path, n, out, at);
+        else copy_range<std::int64_t>(in[q], inputs[q], path, n, out, at);
+      }
+    };
+    std::size_t global_array = 0;
+    for (std::size_t t = 0; t < s.tables.size(); ++t) {
+      const TableSchema& ts = s.tables[t];
+      for (const auto& c : ts.scalars) copy_column("/" + ts.name + "/" + c.name, c.type, c.unit, rows, t);
+      for (std::size_t a = 0; a < ts.arrays.size(); ++a) {
+        const Column& c = ts.arrays[a];
+        const std::string p = "/" + ts.name + "/" + c.name;
+        copy_column(p, c.type, c.unit, values, global_array + a);
+        copy_column(p + "_start", ColumnType::Int64, "", rows, t);
+        copy_column(p + "_count", ColumnType::Int64, "", rows, t);
+      }
+      global_array += ts.arrays.size();
+    }
     if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) h5fail("cannot flush segment " + tmp);
   }
   fsync_path(tmp, false);
@@ -537,26 +592,21 @@ void TrajectoryWriter::merge_tail() {
     const std::int64_t level = segments_[n - 1].level;
     for (std::size_t k = n - kMergeFanIn; k < n; ++k)
       if (segments_[k].level != level) return;
-    std::vector<TableData> merged;
-    for (const auto& t : schema_.tables) merged.push_back(empty_table(t));
     Segment out;
     out.level = level + 1;
     out.rows.assign(schema_.tables.size(), 0);
     out.values.assign(num_arrays(), 0);
+    std::vector<std::string> inputs;
+    std::vector<std::vector<std::int64_t>> rows, values;
     for (std::size_t k = n - kMergeFanIn; k < n; ++k) {
-      const std::string p = (fs::path(seg_dir_) / segments_[k].file).string();
-      H5 file(H5Fopen(p.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
-      if (!file.ok()) h5fail("cannot open segment " + p + " for merging");
-      for (std::size_t t = 0; t < schema_.tables.size(); ++t) {
-        TableData d = read_table(file, p, schema_.tables[t]);
-        d.rows = segments_[k].rows[t];
-        concat(merged[t], d);
-        out.rows[t] += segments_[k].rows[t];
-      }
+      inputs.push_back((fs::path(seg_dir_) / segments_[k].file).string());
+      rows.push_back(segments_[k].rows);
+      values.push_back(segments_[k].values);
+      for (std::size_t t = 0; t < out.rows.size(); ++t) out.rows[t] += segments_[k].rows[t];
       for (std::size_t a = 0; a < out.values.size(); ++a) out.values[a] += segments_[k].values[a];
     }
     out.file = segment_name(next_segment_++);
-    write_segment_file(seg_dir_, out.file, schema_, merged);
+    merge_segment_files(seg_dir_, out.file, schema_, inputs, rows, values);
     const double t = now_seconds();
     for (std::size_t k = n - kMergeFanIn; k < n; ++k) retired_.push_back({segments_[k].file, t});
     segments_.resize(n - kMergeFanIn);

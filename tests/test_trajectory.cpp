@@ -102,6 +102,35 @@ TEST(Trajectory, MergesSegmentsAndKeepsEveryRecord) {
   fs::remove_all(dir);
 }
 
+TEST(Trajectory, MergesLargeArraysInBlocks) {
+  // A merge copies column by column in blocks of 2^18 values; records of 2^18 + 3 values,
+  // one per flush, make every input of the first merge (8 segments) take two blocks.
+  const std::string dir = temp_dir(), path = dir + "/run.h5";
+  auto big = [](int c) {
+    std::vector<double> pos((std::size_t{1} << 18) + 3);
+    for (std::size_t k = 0; k < pos.size(); ++k) pos[k] = c * 1e6 + static_cast<double>(k);
+    std::vector<std::int64_t> ids(7, c);
+    return Record{{}, {c}, {pos}, {ids}};
+  };
+  {
+    TrajectoryWriter w(path, schema(), {});
+    for (int c = 0; c < 9; ++c) {
+      w.append(0, cycle_record(c));
+      w.append(1, big(c));
+      w.flush();
+    }
+    EXPECT_EQ(w.segments(), 2u);  // one merged segment of 8, then the ninth
+  }
+  TrajectoryReader r(path);
+  ASSERT_EQ(r.rows("snapshots"), 9);
+  for (int c = 0; c < 9; ++c) {
+    ASSERT_EQ(r.array("snapshots", "positions", c), big(c).af[0]) << c;
+    ASSERT_EQ(r.int_array("snapshots", "bead_ids", c), big(c).ai[0]) << c;
+    ASSERT_EQ(r.column("cycles", "t")[c], 0.05 * c);
+  }
+  fs::remove_all(dir);
+}
+
 TEST(Trajectory, ReopenContinuesFromTheLastFlush) {
   const std::string dir = temp_dir(), path = dir + "/run.h5";
   // A child process writes 100 cycles in flushes of 10, appends 5 more without flushing and
