@@ -91,35 +91,15 @@ void set_int_attribute(hid_t obj, const std::string& name, std::int64_t value) {
   if (!attr.ok() || H5Awrite(attr, H5T_NATIVE_INT64, &value) < 0) h5fail("cannot write attribute " + name);
 }
 
-// A plain dataset (segments, writer state): chunked and compressed when non-empty. dims2 > 0
-// makes it two-dimensional, data.size() / dims2 rows.
+// An unwritten dataset of n values (n / dims2 rows of dims2 when dims2 > 0), chunked and
+// compressed when 1-D and non-empty.
 template <class T>
-void write_dataset(hid_t file, const std::string& path, const std::vector<T>& data, const std::string& unit,
-                   hsize_t dims2 = 0) {
+H5 create_dataset(hid_t file, const std::string& path, hsize_t n, const std::string& unit, hsize_t dims2 = 0) {
   const int rank = dims2 > 0 ? 2 : 1;
-  const hsize_t dims[2] = {dims2 > 0 ? data.size() / dims2 : data.size(), dims2};
+  const hsize_t dims[2] = {dims2 > 0 ? n / dims2 : n, dims2};
   H5 space(H5Screate_simple(rank, dims, nullptr), H5Sclose);
   H5 dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
-  if (!data.empty() && rank == 1) {
-    const hsize_t chunk = std::min<hsize_t>(data.size(), kMaxChunk);
-    H5Pset_chunk(dcpl, 1, &chunk);
-    H5Pset_shuffle(dcpl);
-    H5Pset_deflate(dcpl, kDeflateLevel);
-  }
-  H5 lcpl = link_props();
-  H5 d(H5Dcreate2(file, path.c_str(), h5type<T>(), space, lcpl, dcpl, H5P_DEFAULT), H5Dclose);
-  if (!d.ok()) h5fail("cannot create dataset " + path);
-  if (!data.empty() && H5Dwrite(d, h5type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
-    h5fail("cannot write dataset " + path);
-  if (!unit.empty()) set_string_attribute(d, "unit", unit);
-}
-
-// An empty 1-D dataset of n values with the layout of write_dataset, to be filled in parts.
-template <class T>
-H5 create_dataset(hid_t file, const std::string& path, hsize_t n, const std::string& unit) {
-  H5 space(H5Screate_simple(1, &n, nullptr), H5Sclose);
-  H5 dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
-  if (n > 0) {
+  if (n > 0 && rank == 1) {
     const hsize_t chunk = std::min<hsize_t>(n, kMaxChunk);
     H5Pset_chunk(dcpl, 1, &chunk);
     H5Pset_shuffle(dcpl);
@@ -130,6 +110,16 @@ H5 create_dataset(hid_t file, const std::string& path, hsize_t n, const std::str
   if (!d.ok()) h5fail("cannot create dataset " + path);
   if (!unit.empty()) set_string_attribute(d, "unit", unit);
   return d;
+}
+
+// A plain dataset (segments, writer state) written whole. dims2 > 0 makes it two-dimensional,
+// data.size() / dims2 rows.
+template <class T>
+void write_dataset(hid_t file, const std::string& path, const std::vector<T>& data, const std::string& unit,
+                   hsize_t dims2 = 0) {
+  H5 d = create_dataset<T>(file, path, data.size(), unit, dims2);
+  if (!data.empty() && H5Dwrite(d, h5type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
+    h5fail("cannot write dataset " + path);
 }
 
 // Reads a whole 1-D (or flattened 2-D) dataset; nullopt if it does not exist.
