@@ -5,6 +5,7 @@ add_library(cytoquake_sim
   run_params.cpp
   network.cpp
   force_field.cpp
+  far_pair_model.cpp
   minimizer.cpp
   network_builder.cpp
   filament_dynamics.cpp

@@ -4,9 +4,11 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <sstream>
 
 #include "sim/curvature_preconditioner.hpp"
+#include "sim/far_pair_model.hpp"
 #include "sim/terms/boundary_repulsion.hpp"
 #include "sim/terms/excluded_volume.hpp"
 #include "sim/terms/filament_bending.hpp"
@@ -131,9 +133,91 @@ double EnergyObjective::operator()(std::span<const double> x, std::span<double> 
   }
 }
 
+namespace {
+
+// Minimisations of FarPairModel about the current point, each followed by an exact
+// evaluation there, until the exact forces meet the tolerance (docs/model.md, Minimiser).
+// Every reported quantity (reason, energy, largest force) is the exact one at x.
+// Fractions of a far pair's room (FarPairModel::margin_used): an accepted step after which
+// some pair has used more than kInterruptAt ends the minimisation of the model, and every pair
+// beyond kRelineariseAbove is then linearised afresh (so that the next step has room).
+constexpr double kInterruptAt = 0.5;
+constexpr double kRelineariseAbove = 0.25;
+
+// Minimisations of FarPairModel, re-linearised when a far pair runs out of room, each
+// converged one checked by an exact evaluation, until the exact forces meet the tolerance
+// (docs/model.md, Minimiser). The reason, energy and largest force are the exact ones at x.
+MinimizeResult minimize_with_far_pairs_linearised(ForceField& ff, std::span<double> x, const MinimizerParams& params,
+                                                  const MinimizerHooks& hooks) {
+  auto model = std::make_unique<FarPairModel>(ff, std::span<const double>(x), params.far_pair_distance,
+                                              params.far_pair_min_distance);
+  MinimizeResult res;
+  res.evaluations = 1;
+  res.initial_value = model->energy0();
+  double u = model->energy0();
+  std::vector<double> f(model->forces0().begin(), model->forces0().end());
+  bool exact = true;   // u and f are the exact energy and forces at x
+  bool fresh = true;   // the model was built (not re-linearised) at x
+  std::unique_ptr<CurvaturePreconditioner> m;
+  if (params.preconditioner_refresh > 0)
+    m = std::make_unique<CurvaturePreconditioner>(ff, std::span<const double>(x), params.preconditioner_refresh);
+  for (;;) {
+    if (exact && max_bead_norm(f) <= params.force_tolerance) {
+      res.reason = StopReason::ForceTolerance;
+      break;
+    }
+    if (res.iterations >= params.max_iterations) {
+      res.reason = StopReason::MaxIterations;
+      break;
+    }
+    MinimizerParams inner = params;
+    inner.max_iterations = params.max_iterations - res.iterations;
+    MinimizerHooks inner_hooks;
+    const std::int64_t done = res.iterations;
+    if (hooks.on_iteration)
+      inner_hooks.on_iteration = [&](std::int64_t it, double v, double fm) { hooks.on_iteration(done + it, v, fm); };
+    const FarPairModel& mod = *model;
+    inner_hooks.interrupt = [&](std::span<const double> xi) { return mod.margin_used(xi) > kInterruptAt; };
+    const MinimizeResult r = m ? minimize_pcg(mod, x, inner, *m, inner_hooks) : minimize_cg(mod, x, inner, inner_hooks);
+    res.iterations += r.iterations;
+    res.evaluations += r.evaluations;
+    if (r.reason == StopReason::Interrupted) {
+      model->relinearise(std::span<const double>(x), kRelineariseAbove);
+      exact = fresh = false;
+      continue;
+    }
+    // Converged on the model, out of iterations, or no further decrease: decide exactly.
+    u = ff.energy_and_forces(std::span<const double>(x), f);
+    ++res.evaluations;
+    exact = true;
+    if (max_bead_norm(f) <= params.force_tolerance) continue;  // -> ForceTolerance
+    if (r.reason == StopReason::MaxIterations) continue;        // -> MaxIterations
+    if (r.iterations == 0 && fresh) {
+      // No step from a model that equals the exact energy and gradient at x (to rounding).
+      res.reason = StopReason::LineSearchFailed;
+      break;
+    }
+    model = std::make_unique<FarPairModel>(ff, std::span<const double>(x), params.far_pair_distance,
+                                           params.far_pair_min_distance);
+    ++res.evaluations;
+    fresh = true;
+  }
+  if (!exact) {
+    u = ff.energy_and_forces(std::span<const double>(x), f);
+    ++res.evaluations;
+    if (max_bead_norm(f) <= params.force_tolerance) res.reason = StopReason::ForceTolerance;
+  }
+  res.final_value = u;
+  res.max_force = max_bead_norm(f);
+  return res;
+}
+
+}  // namespace
+
 MinimizeResult minimize(ForceField& ff, std::span<double> x, const MinimizerParams& params,
                         const MinimizerHooks& hooks) {
   params.validate();
+  if (params.far_pair_distance > 0.0) return minimize_with_far_pairs_linearised(ff, x, params, hooks);
   if (params.preconditioner_refresh == 0) return minimize_cg(EnergyObjective(ff), x, params, hooks);
   // The curvature terms' element lists are fixed for a ForceField, so one preconditioner
   // (one symbolic factorisation) serves the whole minimisation.

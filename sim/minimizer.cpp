@@ -10,6 +10,8 @@ std::string_view to_string(StopReason r) {
       return "max_iterations";
     case StopReason::LineSearchFailed:
       return "line_search_failed";
+    case StopReason::Interrupted:
+      return "interrupted";
   }
   return "unknown";
 }

@@ -46,7 +46,9 @@
 
 namespace cytoquake::sim {
 
-enum class StopReason { ForceTolerance, MaxIterations, LineSearchFailed };
+/// Interrupted: the caller's MinimizerHooks::interrupt asked to stop (used by sim::minimize
+/// internally, which never returns it; see force_field.hpp).
+enum class StopReason { ForceTolerance, MaxIterations, LineSearchFailed, Interrupted };
 std::string_view to_string(StopReason r);
 
 struct MinimizeResult {
@@ -90,6 +92,9 @@ inline double cubic_min(double a, double fa, double da, double b, double fb, dou
 struct MinimizerHooks {
   /// Called after every accepted step with (iteration, value, max force).
   std::function<void(std::int64_t, double, double)> on_iteration;
+  /// Called with the new point after every accepted step that leaves the force tolerance
+  /// unmet; returning true ends the run there with StopReason::Interrupted.
+  std::function<bool(std::span<const double>)> interrupt;
 };
 
 /// M = I: plain conjugate gradients.
@@ -119,6 +124,7 @@ MinimizeResult minimize_pcg(F&& f, std::span<double> x, const MinimizerParams& p
   constexpr int kMaxBracket = 60;
   constexpr int kMaxZoom = 60;
   constexpr double kEps = std::numeric_limits<double>::epsilon();
+  constexpr double kUndefined = std::numeric_limits<double>::max();  // value of a non-finite trial
 
   const std::size_t n = x.size();
   std::vector<double> g(n), gnew(n), d(n), xt(n), gt(n), z(n), znew(n);
@@ -170,7 +176,7 @@ MinimizeResult minimize_pcg(F&& f, std::span<double> x, const MinimizerParams& p
     auto trial = [&](double a) {
       double slope = 0.0;
       const double v = phi(a, slope);
-      if (!std::isfinite(v) || !std::isfinite(slope)) return Trial{a, std::numeric_limits<double>::max(), 0.0};
+      if (!std::isfinite(v) || !std::isfinite(slope)) return Trial{a, kUndefined, 0.0};
       return Trial{a, v, slope};
     };
     auto sufficient = [&](const Trial& t) { return t.value <= fx + c1 * t.alpha * slope0 && t.value < lo.value; };
@@ -210,6 +216,10 @@ MinimizeResult minimize_pcg(F&& f, std::span<double> x, const MinimizerParams& p
       for (int it = 0; it < kMaxZoom; ++it) {
         const double width = std::abs(hi.alpha - lo.alpha);
         if (width < alpha_min) break;
+        // Beyond hi the objective is undefined (overlapping cylinders, or outside the domain
+        // of a model): zooming would only creep towards that boundary, so a step that
+        // already gives sufficient decrease is taken.
+        if (hi.value == kUndefined && lo.alpha > 0.0) break;
         double a = detail::cubic_min(lo.alpha, lo.value, lo.slope, hi.alpha, hi.value, hi.slope);
         const double a_lo = std::min(lo.alpha, hi.alpha) + 0.1 * width;
         const double a_hi = std::max(lo.alpha, hi.alpha) - 0.1 * width;
@@ -249,6 +259,12 @@ MinimizeResult minimize_pcg(F&& f, std::span<double> x, const MinimizerParams& p
     ++res.iterations;
     if (hooks.on_iteration) hooks.on_iteration(res.iterations, fx, fmax);
     if (fmax <= params.force_tolerance) break;  // converged: no next direction (nor a rebuilt M) needed
+    if (hooks.interrupt && hooks.interrupt(std::span<const double>(x))) {
+      res.reason = StopReason::Interrupted;
+      res.final_value = fx;
+      res.max_force = fmax;
+      return res;
+    }
 
     // Polak-Ribiere+ update with restarts.
     const bool rebuilt = precond.refresh(std::span<const double>(x), res.iterations);

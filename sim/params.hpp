@@ -46,9 +46,18 @@ struct MinimizerParams {
   /// CG iterations between rebuilds of the curvature preconditioner at the current point;
   /// 0 = no preconditioner (plain Polak-Ribiere+ CG)
   std::int64_t preconditioner_refresh = 3;
+  /// nm; excluded-volume pairs farther apart than this (segment distance) where a
+  /// linearisation starts are taken to first order about that point, and the model is
+  /// re-linearised until the exact forces meet the tolerance; 0 = every pair exact in every
+  /// evaluation (docs/model.md, Minimiser)
+  double far_pair_distance = 20.0;
+  /// nm; under a linearisation no far pair may come closer than this (trial points that
+  /// could bring one closer are rejected; a step that uses half of that room re-linearises);
+  /// below far_pair_distance
+  double far_pair_min_distance = 10.0;
 
   static std::span<const ParamField<MinimizerParams>> fields();
-  void validate() const { validate_fields<MinimizerParams>(*this, "minimizer", fields()); }
+  void validate() const;
 };
 
 }  // namespace cytoquake::sim

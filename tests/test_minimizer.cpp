@@ -259,6 +259,7 @@ TEST(Minimizer, CurvaturePreconditionedNetworkReachesToleranceMonotonically) {
   auto y = x;
   MinimizerParams p;
   p.preconditioner_refresh = 3;
+  p.far_pair_distance = 0.0;  // one objective throughout (the model's value jumps when re-linearised)
   std::vector<double> energies;
   MinimizerHooks hooks;
   hooks.on_iteration = [&](std::int64_t, double u, double) { energies.push_back(u); };

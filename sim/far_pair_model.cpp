@@ -1,0 +1,161 @@
+#include "sim/far_pair_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "sim/force_field.hpp"
+#include "sim/terms/cylinder_pair_integral.hpp"  // segment_distance
+#include "sim/terms/excluded_volume.hpp"
+#include "sim/vec3.hpp"
+
+namespace cytoquake::sim {
+
+FarPairModel::FarPairModel(ForceField& ff, std::span<const double> x0, double far_distance, double min_distance)
+    : ff_(&ff),
+      far_distance_(far_distance),
+      min_distance_(min_distance),
+      x0_(x0.begin(), x0.end()),
+      g_far_(x0.size(), 0.0),
+      forces0_(x0.size(), 0.0),
+      scratch_(x0.size(), 0.0),
+      moved_(x0.size() / 3, 0.0) {
+  if (x0.size() != ff.num_dofs())
+    throw std::invalid_argument("FarPairModel: expected " + std::to_string(ff.num_dofs()) + " coordinates, got " +
+                                std::to_string(x0.size()));
+  if (!(min_distance >= 0.0) || !(far_distance > min_distance))
+    throw std::invalid_argument("FarPairModel: need 0 <= min_distance < far_distance (nm)");
+  ff.update(x0);  // the excluded-volume pairs of x0
+  for (const auto& t : ff.terms())
+    if (dynamic_cast<const ExcludedVolume*>(t.get()) != nullptr) ev_ = t.get();
+  double u = 0.0;
+  for (const auto& t : ff.terms())
+    if (t.get() != ev_) u += t->add_forces(x0, forces0_);
+  if (ev_ != nullptr)
+    for (std::size_t e = 0; e < ev_->num_elements(); ++e) {
+      FarPair p;
+      const double d = linearise(x0, e, p);
+      u += p.c;
+      for (std::size_t k = 0; k < 4; ++k)
+        for (std::size_t c = 0; c < 3; ++c) forces0_[3 * p.beads[k] + c] -= p.g[3 * k + c];
+      if (d < far_distance_ || !std::isfinite(p.c)) {
+        near_.push_back(e);
+      } else {
+        far_.push_back(p);
+        add_far(p, 1.0);
+      }
+    }
+  bool finite = std::isfinite(u);
+  for (double v : forces0_) finite = finite && std::isfinite(v);
+  if (!finite) {
+    std::vector<double> f(x0.size());
+    ff.energy_and_forces(x0, f);  // throws the error that names the element
+    throw NonFiniteEnergy("FarPairModel: non-finite energy or forces at the starting point");
+  }
+  energy0_ = u;
+}
+
+double FarPairModel::linearise(std::span<const double> x, std::size_t e, FarPair& p) {
+  const ElementBeads eb = ev_->element_beads(e);
+  p.element = e;
+  p.beads = eb.index;
+  // The scratch array is zero outside this call; the four beads are distinct (the pair's
+  // cylinders share no bead).
+  const double u = ev_->add_element_forces(x, e, scratch_);
+  double shift = 0.0;
+  for (std::size_t k = 0; k < 4; ++k) {
+    double off2 = 0.0;
+    for (std::size_t c = 0; c < 3; ++c) {
+      const std::size_t i = 3 * p.beads[k] + c;
+      p.y[3 * k + c] = x[i];
+      p.g[3 * k + c] = -scratch_[i];
+      scratch_[i] = 0.0;
+      shift += p.g[3 * k + c] * (x0_[i] - x[i]);
+      off2 += (x0_[i] - x[i]) * (x0_[i] - x[i]);
+    }
+    p.offset[k] = std::sqrt(off2);
+  }
+  p.c = u + shift;
+  const Vec3 ri{p.y[0], p.y[1], p.y[2]}, rj{p.y[6], p.y[7], p.y[8]};
+  const double d = segment_distance(ri, Vec3{p.y[3], p.y[4], p.y[5]} - ri, rj, Vec3{p.y[9], p.y[10], p.y[11]} - rj);
+  p.inv_room = 1.0 / (d - min_distance_);
+  return d;
+}
+
+void FarPairModel::add_far(const FarPair& p, double sign) {
+  for (std::size_t k = 0; k < 4; ++k)
+    for (std::size_t c = 0; c < 3; ++c) g_far_[3 * p.beads[k] + c] += sign * p.g[3 * k + c];
+  c_far_ += sign * p.c;
+}
+
+double FarPairModel::exact_part(std::span<const double> x, std::span<double> f) const {
+  double u = 0.0;
+  for (const auto& t : ff_->terms())
+    if (t.get() != ev_) u += t->add_forces(x, f);
+  for (std::size_t e : near_) u += ev_->add_element_forces(x, e, f);
+  return u;
+}
+
+void FarPairModel::measure_moves(std::span<const double> x) const {
+  for (std::size_t b = 0; b < moved_.size(); ++b) moved_[b] = norm(bead(x, b) - bead(x0_, b));
+}
+
+double FarPairModel::pair_use_bound(const FarPair& p) const {
+  double m[4];
+  for (std::size_t k = 0; k < 4; ++k) m[k] = moved_[p.beads[k]] + p.offset[k];
+  return (std::max(m[0], m[1]) + std::max(m[2], m[3])) * p.inv_room;
+}
+
+double FarPairModel::pair_use(std::span<const double> x, const FarPair& p) const {
+  double m[4];
+  for (std::size_t k = 0; k < 4; ++k)
+    m[k] = norm(bead(x, p.beads[k]) - Vec3{p.y[3 * k], p.y[3 * k + 1], p.y[3 * k + 2]});
+  return (std::max(m[0], m[1]) + std::max(m[2], m[3])) * p.inv_room;
+}
+
+double FarPairModel::margin_used(std::span<const double> x) const {
+  measure_moves(x);
+  double used = 0.0;
+  // The exact use only where the cheap bound could raise the maximum.
+  for (const FarPair& p : far_)
+    if (pair_use_bound(p) > used) used = std::max(used, pair_use(x, p));
+  return used;
+}
+
+std::size_t FarPairModel::relinearise(std::span<const double> x, double fraction) {
+  std::size_t count = 0, kept = 0;
+  for (FarPair& p : far_) {
+    if (pair_use(x, p) > fraction) {
+      add_far(p, -1.0);
+      const double d = linearise(x, p.element, p);
+      ++count;
+      if (d < far_distance_ || !std::isfinite(p.c)) {
+        near_.push_back(p.element);
+        continue;
+      }
+      add_far(p, 1.0);
+    }
+    far_[kept++] = p;
+  }
+  far_.resize(kept);
+  return count;
+}
+
+double FarPairModel::operator()(std::span<const double> x, std::span<double> grad) const {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (margin_used(x) > 1.0) return kInf;
+  std::fill(grad.begin(), grad.end(), 0.0);
+  const double un = exact_part(x, grad);
+  if (!std::isfinite(un)) return kInf;
+  double lin = c_far_;
+  for (std::size_t i = 0; i < grad.size(); ++i) {
+    lin += g_far_[i] * (x[i] - x0_[i]);
+    grad[i] = g_far_[i] - grad[i];
+    if (!std::isfinite(grad[i])) return kInf;
+  }
+  return un + lin;
+}
+
+}  // namespace cytoquake::sim

@@ -1,0 +1,94 @@
+#pragma once
+// The energy of a force field with its distant excluded-volume pairs linearised, as a
+// minimiser objective (value = energy, pN nm; gradient = -forces, pN).
+//
+// Why: in a minimisation after one chemistry step the beads move by a few nanometres at
+// most, while most excluded-volume pairs within the cut-off are 20-50 nm apart, where a
+// pair's force changes by ~1e-3 pN per nm (docs/model.md, Minimiser); their exact integrals
+// are most of the cost of an evaluation. This model keeps every other term and the pairs
+// closer than `far_distance` exact, and replaces each other pair p by its first-order Taylor
+// expansion about the point y_p where it was last evaluated:
+//
+//   U~(x) = N(x) + sum_p [ U_p(y_p) + g_p(y_p) . (x - y_p) ],
+//
+// N the exact energy of the other terms and of the near pairs (a fixed pair set, no cut-off
+// re-test: a smooth function), g_p the pair's gradient. Built at x0, every y_p = x0 and the
+// model equals the exact energy and gradient there. A far pair at segment distance d_p at y_p
+// may come no closer than `min_distance` under the model: trial points where the beads of its
+// two cylinders have moved farther than d_p - min_distance together since y_p are rejected
+// (+inf; a segment distance changes by at most that sum). relinearise(x) evaluates the pairs
+// that have used much of that room exactly again at x (those now closer than far_distance
+// join the exact set). sim::minimize alternates minimisations of this model with
+// re-linearisations, and accepts a point only on an exact evaluation (force_field.cpp).
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace cytoquake::sim {
+
+class ForceField;
+class ForceTerm;
+
+class FarPairModel {
+ public:
+  /// Evaluates ff exactly at x0, pair by pair (energy0(), forces0()); a non-finite energy
+  /// throws ForceField's NonFiniteEnergy naming the element. Requires 0 <= min_distance <
+  /// far_distance (nm).
+  FarPairModel(ForceField& ff, std::span<const double> x0, double far_distance, double min_distance);
+
+  /// The exact energy (pN nm) and forces (pN) at x0.
+  double energy0() const { return energy0_; }
+  std::span<const double> forces0() const { return forces0_; }
+
+  /// U~(x), grad = dU~/dx; +inf where margin_used(x) > 1 or N is not finite (the line
+  /// search then backs off).
+  double operator()(std::span<const double> x, std::span<double> grad) const;
+
+  /// Largest fraction of its room d_p - min_distance that any far pair has used at x: the
+  /// largest bead displacements of its two cylinders since y_p, summed, over the room.
+  double margin_used(std::span<const double> x) const;
+
+  /// Re-linearises at x every far pair that has used more than `fraction` of its room;
+  /// returns how many.
+  std::size_t relinearise(std::span<const double> x, double fraction);
+
+  std::size_t num_near_pairs() const { return near_.size(); }
+  std::size_t num_far_pairs() const { return far_.size(); }
+
+ private:
+  struct FarPair {
+    std::size_t element;
+    std::array<std::uint32_t, 4> beads;  ///< cylinder i's two beads, then cylinder j's
+    std::array<double, 12> y;            ///< bead coordinates at the linearisation, nm
+    std::array<double, 12> g;            ///< gradient there, pN
+    std::array<double, 4> offset;        ///< |y - x0| of each bead, nm
+    double c;                            ///< U_p(y_p) + g_p . (x0 - y_p), pN nm
+    double inv_room;                     ///< 1 / (d_p - min_distance), 1/nm
+  };
+  double exact_part(std::span<const double> x, std::span<double> f) const;  // N(x), f -= dN/dx
+  // Evaluates pair `e` exactly at x into p (beads, y, g, c, room); returns its segment distance.
+  double linearise(std::span<const double> x, std::size_t e, FarPair& p);
+  double pair_use(std::span<const double> x, const FarPair& p) const;
+  // An upper bound on it from the bead displacements from x0 in moved_ (|x - y| <= |x - x0| +
+  // |x0 - y|): tight for the pairs still linearised at x0, cheap for all.
+  double pair_use_bound(const FarPair& p) const;
+  void measure_moves(std::span<const double> x) const;  // moved_ = |x - x0| per bead
+  void add_far(const FarPair& p, double sign);  // g_far_, c_far_ += sign * p's share
+
+  const ForceField* ff_;
+  const ForceTerm* ev_ = nullptr;
+  double far_distance_, min_distance_;
+  std::vector<std::size_t> near_;  ///< excluded-volume elements kept exact
+  std::vector<FarPair> far_;
+  std::vector<double> x0_;
+  std::vector<double> g_far_;  ///< sum of the far pairs' g_p, pN
+  double c_far_ = 0.0;         ///< sum of their c_p, pN nm: far part = c_far_ + g_far_ . (x - x0)
+  double energy0_ = 0.0;
+  std::vector<double> forces0_;
+  std::vector<double> scratch_;  ///< zero outside element evaluations
+  mutable std::vector<double> moved_;  ///< bead displacements from x0 (scratch), nm
+};
+
+}  // namespace cytoquake::sim
