@@ -17,7 +17,7 @@ using namespace cytoquake::sim;
 
 namespace {
 
-constexpr double kFar = 20.0, kMin = 10.0;  // nm, the defaults
+constexpr double kFar = 20.0, kMin = 10.0;  // nm
 
 Network perturbed_network50(std::uint64_t seed, double sigma) {
   auto doc = io::read_network(std::string(CYTOQUAKE_DATA_DIR) + "/networks/network50.json", {});
