@@ -7,13 +7,15 @@
 #include <string>
 
 #include "sim/force_field.hpp"
+#include "sim/pair_memo.hpp"
 #include "sim/terms/cylinder_pair_integral.hpp"  // segment_distance
 #include "sim/terms/excluded_volume.hpp"
 #include "sim/vec3.hpp"
 
 namespace cytoquake::sim {
 
-FarPairModel::FarPairModel(ForceField& ff, std::span<const double> x0, double far_distance, double min_distance)
+FarPairModel::FarPairModel(ForceField& ff, std::span<const double> x0, double far_distance, double min_distance,
+                           PairMemo* memo)
     : ff_(&ff),
       far_distance_(far_distance),
       min_distance_(min_distance),
@@ -31,22 +33,43 @@ FarPairModel::FarPairModel(ForceField& ff, std::span<const double> x0, double fa
   for (const auto& t : ff.terms())
     if (dynamic_cast<const ExcludedVolume*>(t.get()) != nullptr) ev_ = t.get();
   double u = 0.0;
-  for (const auto& t : ff.terms())
-    if (t.get() != ev_) u += t->add_forces(x0, forces0_);
-  if (ev_ != nullptr)
-    for (std::size_t e = 0; e < ev_->num_elements(); ++e) {
-      FarPair p;
-      const double d = linearise(x0, e, p);
-      u += p.c;
-      for (std::size_t k = 0; k < 4; ++k)
-        for (std::size_t c = 0; c < 3; ++c) forces0_[3 * p.beads[k] + c] -= p.g[3 * k + c];
-      if (d < far_distance_ || !std::isfinite(p.c)) {
-        near_.push_back(e);
-      } else {
-        far_.push_back(p);
-        add_far(p, 1.0);
+  for (const auto& t : ff.terms()) {
+    double ut = 0.0;
+    if (t.get() != ev_) {
+      ut = t->add_forces(x0, forces0_);
+    } else {
+      if (memo != nullptr) memo->begin(ev_->num_elements());
+      // In element order, as the term's own sum: the same energy to the last bit.
+      for (std::size_t e = 0; e < ev_->num_elements(); ++e) {
+        FarPair p;
+        locate(x0, e, p);
+        const PairMemo::Entry* hit = memo != nullptr ? memo->find(p.y) : nullptr;
+        double up = 0.0, d = 0.0;
+        if (hit != nullptr) {
+          p.g = hit->grad;
+          up = hit->energy;
+          d = hit->distance;
+        } else {
+          up = evaluate(x0, p);
+          d = pair_distance(p);
+        }
+        if (memo != nullptr) memo->add({p.y, up, p.g, d});
+        finish(p, up, d);
+        ut += up;
+        for (std::size_t k = 0; k < 4; ++k)
+          for (std::size_t c = 0; c < 3; ++c) forces0_[3 * p.beads[k] + c] -= p.g[3 * k + c];
+        if (d < far_distance_ || !std::isfinite(up)) {
+          near_.push_back(e);
+        } else {
+          far_.push_back(p);
+          add_far(p, 1.0);
+        }
       }
+      if (memo != nullptr) memo->commit();
     }
+    term_energies0_.push_back(ut);
+    u += ut;
+  }
   bool finite = std::isfinite(u);
   for (double v : forces0_) finite = finite && std::isfinite(v);
   if (!finite) {
@@ -57,31 +80,44 @@ FarPairModel::FarPairModel(ForceField& ff, std::span<const double> x0, double fa
   energy0_ = u;
 }
 
-double FarPairModel::linearise(std::span<const double> x, std::size_t e, FarPair& p) {
-  const ElementBeads eb = ev_->element_beads(e);
+void FarPairModel::locate(std::span<const double> x, std::size_t e, FarPair& p) const {
   p.element = e;
-  p.beads = eb.index;
+  p.beads = ev_->element_beads(e).index;
+  for (std::size_t k = 0; k < 4; ++k)
+    for (std::size_t c = 0; c < 3; ++c) p.y[3 * k + c] = x[3 * p.beads[k] + c];
+}
+
+double FarPairModel::evaluate(std::span<const double> x, FarPair& p) {
   // The scratch array is zero outside this call; the four beads are distinct (the pair's
   // cylinders share no bead).
-  const double u = ev_->add_element_forces(x, e, scratch_);
+  const double u = ev_->add_element_forces(x, p.element, scratch_);
+  for (std::size_t k = 0; k < 4; ++k)
+    for (std::size_t c = 0; c < 3; ++c) {
+      const std::size_t i = 3 * p.beads[k] + c;
+      p.g[3 * k + c] = -scratch_[i];
+      scratch_[i] = 0.0;
+    }
+  return u;
+}
+
+double FarPairModel::pair_distance(const FarPair& p) {
+  const Vec3 ri{p.y[0], p.y[1], p.y[2]}, rj{p.y[6], p.y[7], p.y[8]};
+  return segment_distance(ri, Vec3{p.y[3], p.y[4], p.y[5]} - ri, rj, Vec3{p.y[9], p.y[10], p.y[11]} - rj);
+}
+
+void FarPairModel::finish(FarPair& p, double u, double d) const {
   double shift = 0.0;
   for (std::size_t k = 0; k < 4; ++k) {
     double off2 = 0.0;
     for (std::size_t c = 0; c < 3; ++c) {
-      const std::size_t i = 3 * p.beads[k] + c;
-      p.y[3 * k + c] = x[i];
-      p.g[3 * k + c] = -scratch_[i];
-      scratch_[i] = 0.0;
-      shift += p.g[3 * k + c] * (x0_[i] - x[i]);
-      off2 += (x0_[i] - x[i]) * (x0_[i] - x[i]);
+      const double dx = x0_[3 * p.beads[k] + c] - p.y[3 * k + c];
+      shift += p.g[3 * k + c] * dx;
+      off2 += dx * dx;
     }
     p.offset[k] = std::sqrt(off2);
   }
   p.c = u + shift;
-  const Vec3 ri{p.y[0], p.y[1], p.y[2]}, rj{p.y[6], p.y[7], p.y[8]};
-  const double d = segment_distance(ri, Vec3{p.y[3], p.y[4], p.y[5]} - ri, rj, Vec3{p.y[9], p.y[10], p.y[11]} - rj);
   p.inv_room = 1.0 / (d - min_distance_);
-  return d;
 }
 
 void FarPairModel::add_far(const FarPair& p, double sign) {
@@ -129,7 +165,10 @@ std::size_t FarPairModel::relinearise(std::span<const double> x, double fraction
   for (FarPair& p : far_) {
     if (pair_use(x, p) > fraction) {
       add_far(p, -1.0);
-      const double d = linearise(x, p.element, p);
+      locate(x, p.element, p);
+      const double u = evaluate(x, p);
+      const double d = pair_distance(p);
+      finish(p, u, d);
       ++count;
       if (d < far_distance_ || !std::isfinite(p.c)) {
         near_.push_back(p.element);

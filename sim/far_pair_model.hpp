@@ -30,17 +30,21 @@ namespace cytoquake::sim {
 
 class ForceField;
 class ForceTerm;
+class PairMemo;
 
 class FarPairModel {
  public:
   /// Evaluates ff exactly at x0, pair by pair (energy0(), forces0()); a non-finite energy
   /// throws ForceField's NonFiniteEnergy naming the element. Requires 0 <= min_distance <
-  /// far_distance (nm).
-  FarPairModel(ForceField& ff, std::span<const double> x0, double far_distance, double min_distance);
+  /// far_distance (nm). With a memo, pairs found there are not evaluated again, and the memo
+  /// then holds this evaluation's pairs (the results are the same numbers either way).
+  FarPairModel(ForceField& ff, std::span<const double> x0, double far_distance, double min_distance,
+               PairMemo* memo = nullptr);
 
-  /// The exact energy (pN nm) and forces (pN) at x0.
+  /// The exact energy (pN nm) and forces (pN) at x0, and the energy of each term of ff there.
   double energy0() const { return energy0_; }
   std::span<const double> forces0() const { return forces0_; }
+  std::span<const double> term_energies0() const { return term_energies0_; }
 
   /// U~(x), grad = dU~/dx; +inf where margin_used(x) > 1 or N is not finite (the line
   /// search then backs off).
@@ -68,8 +72,13 @@ class FarPairModel {
     double inv_room;                     ///< 1 / (d_p - min_distance), 1/nm
   };
   double exact_part(std::span<const double> x, std::span<double> f) const;  // N(x), f -= dN/dx
-  // Evaluates pair `e` exactly at x into p (beads, y, g, c, room); returns its segment distance.
-  double linearise(std::span<const double> x, std::size_t e, FarPair& p);
+  // Sets p's element, beads and y to pair e at x.
+  void locate(std::span<const double> x, std::size_t e, FarPair& p) const;
+  // Evaluates p exactly at x (its y): g; returns the energy.
+  double evaluate(std::span<const double> x, FarPair& p);
+  static double pair_distance(const FarPair& p);  // segment distance at y, nm
+  // With p's energy u and segment distance d at y: c, offsets, room.
+  void finish(FarPair& p, double u, double d) const;
   double pair_use(std::span<const double> x, const FarPair& p) const;
   // An upper bound on it from the bead displacements from x0 in moved_ (|x - y| <= |x - x0| +
   // |x0 - y|): tight for the pairs still linearised at x0, cheap for all.
@@ -87,6 +96,7 @@ class FarPairModel {
   double c_far_ = 0.0;         ///< sum of their c_p, pN nm: far part = c_far_ + g_far_ . (x - x0)
   double energy0_ = 0.0;
   std::vector<double> forces0_;
+  std::vector<double> term_energies0_;
   std::vector<double> scratch_;  ///< zero outside element evaluations
   mutable std::vector<double> moved_;  ///< bead displacements from x0 (scratch), nm
 };

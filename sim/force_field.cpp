@@ -9,6 +9,7 @@
 
 #include "sim/curvature_preconditioner.hpp"
 #include "sim/far_pair_model.hpp"
+#include "sim/pair_memo.hpp"
 #include "sim/terms/boundary_repulsion.hpp"
 #include "sim/terms/excluded_volume.hpp"
 #include "sim/terms/filament_bending.hpp"
@@ -135,9 +136,6 @@ double EnergyObjective::operator()(std::span<const double> x, std::span<double> 
 
 namespace {
 
-// Minimisations of FarPairModel about the current point, each followed by an exact
-// evaluation there, until the exact forces meet the tolerance (docs/model.md, Minimiser).
-// Every reported quantity (reason, energy, largest force) is the exact one at x.
 // Fractions of a far pair's room (FarPairModel::margin_used): an accepted step after which
 // some pair has used more than kInterruptAt ends the minimisation of the model, and every pair
 // beyond kRelineariseAbove is then linearised afresh (so that the next step has room).
@@ -145,24 +143,27 @@ constexpr double kInterruptAt = 0.5;
 constexpr double kRelineariseAbove = 0.25;
 
 // Minimisations of FarPairModel, re-linearised when a far pair runs out of room, each
-// converged one checked by an exact evaluation, until the exact forces meet the tolerance
-// (docs/model.md, Minimiser). The reason, energy and largest force are the exact ones at x.
+// converged one checked by an exact evaluation (a fresh model, which the next minimisation
+// uses if needed), until the exact forces meet the tolerance (docs/model.md, Minimiser). The
+// reason, energy and largest force are the exact ones at x; `terms` gets the terms' energies
+// there.
 MinimizeResult minimize_with_far_pairs_linearised(ForceField& ff, std::span<double> x, const MinimizerParams& params,
-                                                  const MinimizerHooks& hooks) {
-  auto model = std::make_unique<FarPairModel>(ff, std::span<const double>(x), params.far_pair_distance,
-                                              params.far_pair_min_distance);
+                                                  const MinimizerHooks& hooks, PairMemo* memo,
+                                                  std::vector<double>& terms) {
+  auto exact_model = [&] {
+    return std::make_unique<FarPairModel>(ff, std::span<const double>(x), params.far_pair_distance,
+                                          params.far_pair_min_distance, memo);
+  };
+  auto model = exact_model();
   MinimizeResult res;
   res.evaluations = 1;
   res.initial_value = model->energy0();
-  double u = model->energy0();
-  std::vector<double> f(model->forces0().begin(), model->forces0().end());
-  bool exact = true;   // u and f are the exact energy and forces at x
-  bool fresh = true;   // the model was built (not re-linearised) at x
+  bool exact = true;  // the model was built (not re-linearised) at x: its energy0 and forces0 hold there
   std::unique_ptr<CurvaturePreconditioner> m;
   if (params.preconditioner_refresh > 0)
     m = std::make_unique<CurvaturePreconditioner>(ff, std::span<const double>(x), params.preconditioner_refresh);
   for (;;) {
-    if (exact && max_bead_norm(f) <= params.force_tolerance) {
+    if (exact && max_bead_norm(model->forces0()) <= params.force_tolerance) {
       res.reason = StopReason::ForceTolerance;
       break;
     }
@@ -183,41 +184,46 @@ MinimizeResult minimize_with_far_pairs_linearised(ForceField& ff, std::span<doub
     res.evaluations += r.evaluations;
     if (r.reason == StopReason::Interrupted) {
       model->relinearise(std::span<const double>(x), kRelineariseAbove);
-      exact = fresh = false;
+      exact = false;
       continue;
     }
     // Converged on the model, out of iterations, or no further decrease: decide exactly.
-    u = ff.energy_and_forces(std::span<const double>(x), f);
+    const bool was_exact = exact;
+    model = exact_model();
     ++res.evaluations;
     exact = true;
-    if (max_bead_norm(f) <= params.force_tolerance) continue;  // -> ForceTolerance
-    if (r.reason == StopReason::MaxIterations) continue;        // -> MaxIterations
-    if (r.iterations == 0 && fresh) {
+    if (max_bead_norm(model->forces0()) <= params.force_tolerance) continue;  // -> ForceTolerance
+    if (r.reason == StopReason::MaxIterations) continue;                      // -> MaxIterations
+    if (r.iterations == 0 && was_exact) {
       // No step from a model that equals the exact energy and gradient at x (to rounding).
       res.reason = StopReason::LineSearchFailed;
       break;
     }
-    model = std::make_unique<FarPairModel>(ff, std::span<const double>(x), params.far_pair_distance,
-                                           params.far_pair_min_distance);
-    ++res.evaluations;
-    fresh = true;
   }
   if (!exact) {
-    u = ff.energy_and_forces(std::span<const double>(x), f);
+    model = exact_model();
     ++res.evaluations;
-    if (max_bead_norm(f) <= params.force_tolerance) res.reason = StopReason::ForceTolerance;
+    if (max_bead_norm(model->forces0()) <= params.force_tolerance) res.reason = StopReason::ForceTolerance;
   }
-  res.final_value = u;
-  res.max_force = max_bead_norm(f);
+  res.final_value = model->energy0();
+  res.max_force = max_bead_norm(model->forces0());
+  terms.assign(model->term_energies0().begin(), model->term_energies0().end());
   return res;
 }
 
 }  // namespace
 
 MinimizeResult minimize(ForceField& ff, std::span<double> x, const MinimizerParams& params,
-                        const MinimizerHooks& hooks) {
+                        const MinimizerHooks& hooks, PairMemo* memo) {
   params.validate();
-  if (params.far_pair_distance > 0.0) return minimize_with_far_pairs_linearised(ff, x, params, hooks);
+  if (params.far_pair_distance > 0.0) {
+    std::vector<double> terms;
+    const MinimizeResult r = minimize_with_far_pairs_linearised(ff, x, params, hooks, memo, terms);
+    // The last exact evaluation was at x: energy_by_term(x) reuses its energies.
+    ff.last_x_.assign(x.begin(), x.end());
+    ff.last_terms_ = std::move(terms);
+    return r;
+  }
   if (params.preconditioner_refresh == 0) return minimize_cg(EnergyObjective(ff), x, params, hooks);
   // The curvature terms' element lists are fixed for a ForceField, so one preconditioner
   // (one symbolic factorisation) serves the whole minimisation.

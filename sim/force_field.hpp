@@ -19,6 +19,8 @@
 
 namespace cytoquake::sim {
 
+class PairMemo;
+
 /// A term produced a NaN or an infinite energy; the message names term and element.
 class NonFiniteEnergy : public std::runtime_error {
  public:
@@ -56,6 +58,9 @@ class ForceField {
   [[noreturn]] void report_non_finite(const ForceTerm& t, std::span<const double> x) const;
   void check_size(std::span<const double> x) const;
 
+  friend MinimizeResult minimize(ForceField&, std::span<double>, const MinimizerParams&, const MinimizerHooks&,
+                                 PairMemo*);
+
   MechanicsParams params_;
   std::size_t num_beads_;
   std::vector<std::unique_ptr<ForceTerm>> terms_;
@@ -83,8 +88,13 @@ class EnergyObjective {
 /// terms' curvatures (CurvaturePreconditioner, rebuilt every preconditioner_refresh
 /// iterations). A starting point with a non-finite energy throws NonFiniteEnergy naming the
 /// element.
+/// With minimizer.far_pair_distance > 0 (the default) the distant excluded-volume pairs are
+/// linearised between exact evaluations (sim/far_pair_model.hpp); the result (reason, energy,
+/// largest force) is always that of an exact evaluation at the returned x, and
+/// energy_by_term(x) reuses it. A memo carries pair results from one call to the next (e.g.
+/// from one simulation cycle to the next); it changes no number.
 MinimizeResult minimize(ForceField& ff, std::span<double> x, const MinimizerParams& params,
-                        const MinimizerHooks& hooks = {});
+                        const MinimizerHooks& hooks = {}, PairMemo* memo = nullptr);
 
 /// Largest Euclidean norm of a bead's 3-vector in f (pN for forces).
 double max_bead_norm(std::span<const double> f);

@@ -272,7 +272,17 @@ void Mechanochemistry::build_pairs(PairSet& ps, Species s) {
   const auto per_cyl = s == Species::Motor ? chem_.motor_sites_per_cylinder : chem_.linker_sites_per_cylinder;
   const double dmin = s == Species::Motor ? chem_.motor_min_distance : chem_.linker_min_distance;
   const double dmax = s == Species::Motor ? chem_.motor_max_distance : chem_.linker_max_distance;
-  ps = PairSet{};
+  // Cleared, not replaced: the arrays keep their capacity from the last build (hundreds of
+  // thousands of NMIIA pairs, rebuilt every cycle).
+  for (auto* v : {&ps.comp_pair_start, &ps.comp_pair_list, &ps.site_pair_start, &ps.site_pair_list,
+                  &ps.filament_site_start, &ps.pair_comp})
+    v->clear();
+  ps.sites.clear();
+  ps.site_valid.clear();
+  ps.pairs.clear();
+  ps.pair_valid.clear();
+  ps.comp_valid.clear();
+  ps.built = false;
   // Sites held by bound elements of this species, per (filament, cylinder): positions along
   // the cylinder in nm from bead c.
   std::vector<std::vector<std::vector<double>>> held(net_.filaments.size());

@@ -125,7 +125,7 @@ class Mechanochemistry : public ReactionSystem {
     std::vector<bool> site_valid;
     std::vector<std::array<std::uint32_t, 2>> pairs;
     std::vector<std::uint32_t> pair_comp;
-    std::vector<bool> pair_valid;
+    std::vector<std::uint8_t> pair_valid;  ///< bytes, not bits: written for every pair of every build
     std::vector<std::uint32_t> comp_pair_start, comp_pair_list;  ///< CSR: pair indices per compartment
     std::vector<std::int64_t> comp_valid;                ///< valid pairs per compartment
     std::vector<std::uint32_t> site_pair_start, site_pair_list;  ///< CSR: pairs of each site

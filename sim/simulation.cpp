@@ -112,7 +112,7 @@ CycleRecord Simulation::run_cycle() {
   ForceField ff(*net_, p_.mechanics);
   std::vector<double> x = net_->positions();
   // (a non-finite state from the chemistry throws a named error at the first evaluation)
-  const MinimizeResult m = minimize(ff, std::span<double>(x), p_.minimizer);
+  const MinimizeResult m = minimize(ff, std::span<double>(x), p_.minimizer, {}, &pair_memo_);
   net_->set_positions(x);
   rec.minimization_seconds = seconds_since(t1);
   const auto t2 = clock::now();

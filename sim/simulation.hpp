@@ -19,6 +19,7 @@
 #include "sim/mechanochemistry.hpp"
 #include "sim/network.hpp"
 #include "sim/observer.hpp"
+#include "sim/pair_memo.hpp"
 #include "sim/params.hpp"
 #include "sim/run_params.hpp"
 
@@ -85,6 +86,9 @@ class Simulation {
   double energy_ = 0.0;
   std::vector<double> configuration_heads_bound_;
   std::vector<Observer*> observers_;
+  /// Excluded-volume pair results of the last exact evaluation, for the next cycle's first
+  /// (a cache of numbers the evaluation would recompute bit for bit: not part of the state).
+  PairMemo pair_memo_;
 };
 
 }  // namespace cytoquake::sim

@@ -8,6 +8,7 @@
 #include "io/network_json.hpp"
 #include "sim/far_pair_model.hpp"
 #include "sim/force_field.hpp"
+#include "sim/pair_memo.hpp"
 #include "sim/params.hpp"
 #include "sim/terms/excluded_volume.hpp"
 #include "test_support.hpp"
@@ -227,4 +228,49 @@ TEST(FarPairMinimization, MinDistanceMustBeBelowTheFarDistance) {
   p.far_pair_distance = 20.0;
   p.far_pair_min_distance = -1.0;
   EXPECT_THROW(p.validate(), ParamError);
+}
+
+TEST(FarPairMinimization, MemoChangesNoNumber) {
+  // A minimisation, one bead moved (as a polymerisation moves an end), and a second
+  // minimisation from there: with the first one's pair results carried over, and without.
+  const Network net = perturbed_network50(45, 1.0);
+  const MinimizerParams p;
+  PairMemo memo;
+  ForceField ff(net, {});
+  auto x = net.positions();
+  minimize(ff, std::span<double>(x), p, {}, &memo);
+  ASSERT_GT(memo.size(), 0u);
+  x[0] += 1.5;
+  auto y = x;
+  ForceField ff_memo(net, {}), ff_plain(net, {});
+  const auto a = minimize(ff_memo, std::span<double>(x), p, {}, &memo);
+  const auto b = minimize(ff_plain, std::span<double>(y), p);
+  EXPECT_EQ(a.reason, b.reason);
+  EXPECT_EQ(a.iterations, b.iterations);
+  EXPECT_EQ(a.evaluations, b.evaluations);
+  EXPECT_EQ(a.final_value, b.final_value);
+  EXPECT_EQ(a.max_force, b.max_force);
+  for (std::size_t i = 0; i < x.size(); ++i) ASSERT_EQ(x[i], y[i]) << i;
+  const auto ta = ff_memo.energy_by_term(x), tb = ff_plain.energy_by_term(y);
+  for (std::size_t i = 0; i < ta.size(); ++i) EXPECT_EQ(ta[i].energy, tb[i].energy) << ta[i].name;
+}
+
+TEST(PairMemo, FindsExactlyTheStoredCoordinates) {
+  PairMemo memo;
+  EXPECT_EQ(memo.find({}), nullptr);
+  PairMemo::Entry e{};
+  for (std::size_t i = 0; i < 12; ++i) e.y[i] = 0.1 * static_cast<double>(i);
+  e.energy = 2.5;
+  memo.begin(1);
+  memo.add(e);
+  EXPECT_EQ(memo.find(e.y), nullptr);  // not before commit
+  memo.commit();
+  ASSERT_NE(memo.find(e.y), nullptr);
+  EXPECT_EQ(memo.find(e.y)->energy, 2.5);
+  auto other = e.y;
+  other[11] = std::nextafter(other[11], 2.0);  // one ulp away
+  EXPECT_EQ(memo.find(other), nullptr);
+  memo.begin(0);
+  memo.commit();
+  EXPECT_EQ(memo.find(e.y), nullptr);
 }

@@ -1,0 +1,87 @@
+#pragma once
+// Excluded-volume pair results of the last exact evaluation, keyed by the pair's geometry.
+//
+// A pair's energy and gradient are a function of its four bead positions alone (in element
+// order), so a pair whose twelve coordinates are bit for bit those of a stored one has bit
+// for bit the stored result: reusing it changes no number. Between the exact evaluation at
+// the end of one cycle's minimisation and the one at the start of the next, only the beads
+// the chemistry moved (growing and shrinking ends) change, so most pairs are found here.
+// Open addressing on a hash of the coordinates' bits; one generation at a time.
+#include <array>
+#include <bit>
+#include <cstdint>
+#include <vector>
+
+namespace cytoquake::sim {
+
+class PairMemo {
+ public:
+  using Coords = std::array<double, 12>;  ///< the four beads' coordinates, nm
+  struct Entry {
+    Coords y;
+    double energy;                ///< pN nm
+    std::array<double, 12> grad;  ///< pN
+    double distance;              ///< segment distance, nm
+  };
+
+  /// The stored entry with exactly these coordinates, or nullptr.
+  const Entry* find(const Coords& y) const {
+    if (slots_.empty()) return nullptr;
+    const std::size_t mask = slots_.size() - 1;
+    for (std::size_t s = hash(y) & mask;; s = (s + 1) & mask) {
+      const std::int32_t k = slots_[s];
+      if (k < 0) return nullptr;
+      if (same(entries_[static_cast<std::size_t>(k)].y, y)) return &entries_[static_cast<std::size_t>(k)];
+    }
+  }
+
+  /// Starts a new generation for up to n entries (the old ones stay findable until commit).
+  void begin(std::size_t n) {
+    next_entries_.clear();
+    next_entries_.reserve(n);
+    std::size_t cap = 16;
+    while (cap < 2 * n) cap *= 2;
+    next_slots_.assign(cap, -1);
+  }
+  /// Adds an entry to the new generation (a repeated key keeps the first).
+  void add(const Entry& e) {
+    const std::size_t mask = next_slots_.size() - 1;
+    for (std::size_t s = hash(e.y) & mask;; s = (s + 1) & mask) {
+      const std::int32_t k = next_slots_[s];
+      if (k < 0) {
+        if (next_entries_.size() * 2 >= next_slots_.size()) return;  // full: not stored
+        next_slots_[s] = static_cast<std::int32_t>(next_entries_.size());
+        next_entries_.push_back(e);
+        return;
+      }
+      if (same(next_entries_[static_cast<std::size_t>(k)].y, e.y)) return;
+    }
+  }
+  /// The new generation replaces the old.
+  void commit() {
+    entries_.swap(next_entries_);
+    slots_.swap(next_slots_);
+  }
+  std::size_t size() const { return entries_.size(); }
+
+ private:
+  static std::uint64_t hash(const Coords& y) {
+    std::uint64_t h = 0x243f6a8885a308d3ull;
+    for (double v : y) {
+      h ^= std::bit_cast<std::uint64_t>(v);
+      h *= 0x9e3779b97f4a7c15ull;
+      h ^= h >> 29;
+    }
+    return h;
+  }
+  static bool same(const Coords& a, const Coords& b) {
+    for (std::size_t i = 0; i < a.size(); ++i)
+      if (std::bit_cast<std::uint64_t>(a[i]) != std::bit_cast<std::uint64_t>(b[i])) return false;
+    return true;
+  }
+
+  std::vector<Entry> entries_, next_entries_;
+  std::vector<std::int32_t> slots_, next_slots_;
+};
+
+}  // namespace cytoquake::sim
