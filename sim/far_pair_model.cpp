@@ -39,6 +39,7 @@ FarPairModel::FarPairModel(ForceField& ff, std::span<const double> x0, double fa
       ut = t->add_forces(x0, forces0_);
     } else {
       if (memo != nullptr) memo->begin(ev_->num_elements());
+      far_.reserve(ev_->num_elements());
       // In element order, as the term's own sum: the same energy to the last bit.
       for (std::size_t e = 0; e < ev_->num_elements(); ++e) {
         FarPair p;

@@ -272,16 +272,20 @@ void Mechanochemistry::build_pairs(PairSet& ps, Species s) {
   const auto per_cyl = s == Species::Motor ? chem_.motor_sites_per_cylinder : chem_.linker_sites_per_cylinder;
   const double dmin = s == Species::Motor ? chem_.motor_min_distance : chem_.linker_min_distance;
   const double dmax = s == Species::Motor ? chem_.motor_max_distance : chem_.linker_max_distance;
-  // Cleared, not replaced: the arrays keep their capacity from the last build (hundreds of
-  // thousands of NMIIA pairs, rebuilt every cycle).
-  for (auto* v : {&ps.comp_pair_start, &ps.comp_pair_list, &ps.site_pair_start, &ps.site_pair_list,
-                  &ps.filament_site_start, &ps.pair_comp})
-    v->clear();
+  // Cleared, not replaced: the arrays keep their capacity from the last build.
   ps.sites.clear();
   ps.site_valid.clear();
-  ps.pairs.clear();
-  ps.pair_valid.clear();
-  ps.comp_valid.clear();
+  ps.points.clear();
+  ps.site_group.clear();
+  ps.group_first.clear();
+  ps.group_pairs.clear();
+  ps.weight_end.clear();
+  ps.group_gp_start.clear();
+  ps.group_gp_list.clear();
+  ps.comp_valid.assign(grid_.size(), 0);
+  ps.filament_site_start.clear();
+  ps.dmin2 = dmin * dmin;
+  ps.dmax2 = dmax * dmax;
   ps.built = false;
   // Sites held by bound elements of this species, per (filament, cylinder): positions along
   // the cylinder in nm from bead c.
@@ -296,7 +300,7 @@ void Mechanochemistry::build_pairs(PairSet& ps, Species s) {
   } else {
     for (const auto& l : net_.linkers) hold(l.a), hold(l.b);
   }
-  std::vector<Vec3> points;
+  std::vector<Vec3>& points = ps.points;
   // Sites come in groups, one per cylinder, contiguous in ps.sites; every site of a group
   // lies on the segment between the group's first and last site.
   struct Group {
@@ -381,7 +385,12 @@ void Mechanochemistry::build_pairs(PairSet& ps, Species s) {
     const std::size_t k = grid_.index_of(lo - Vec3{m, m, m});
     return k == grid_.index_of(hi + Vec3{m, m, m}) ? static_cast<std::uint32_t>(k) : kCompartmentUnset;
   };
-  const double dmin2 = dmin * dmin, dmax2 = dmax * dmax;
+  for (std::size_t g = 0; g < ng; ++g) {
+    ps.group_first.push_back(groups[g].first);
+    for (std::uint32_t i = groups[g].first; i < groups[g].last; ++i) ps.site_group.push_back(static_cast<std::uint32_t>(g));
+  }
+  ps.group_first.push_back(static_cast<std::uint32_t>(ns));
+  std::uint64_t weight = 0;
   for (std::size_t g = 0; g < ng; ++g) {
     const Group& G = groups[g];
     const Vec3& p = G.centre;
@@ -399,60 +408,64 @@ void Mechanochemistry::build_pairs(PairSet& ps, Species s) {
             const double lo = segment_distance(G.a, G.b - G.a, H.a, H.b - H.a);
             const double hi = std::sqrt(std::max({norm2(H.a - G.a), norm2(H.b - G.a), norm2(H.a - G.b), norm2(H.b - G.b)}));
             if (lo > dmax + margin || hi < dmin - margin) continue;
-            const bool all_in = lo >= dmin + margin && hi <= dmax - margin;
-            const std::uint32_t comp = common_compartment(G.a, G.b, H.a, H.b, margin);
-            // groups are in site order, so every i of G is below every j of H
-            for (std::uint32_t i = G.first; i < G.last; ++i)
-              for (std::uint32_t j = H.first; j < H.last; ++j) {
-                if (!all_in) {
-                  const Vec3 d = points[j] - points[i];
-                  const double r2 = dot(d, d);
-                  if (r2 < dmin2 || r2 > dmax2) continue;
+            const GroupPair gp{static_cast<std::uint32_t>(g), h, common_compartment(G.a, G.b, H.a, H.b, margin),
+                               lo >= dmin + margin && hi <= dmax - margin};
+            const std::uint64_t n = static_cast<std::uint64_t>(G.last - G.first) * (H.last - H.first);
+            if (gp.all_in && gp.comp != kCompartmentUnset) {
+              ps.comp_valid[gp.comp] += static_cast<std::int64_t>(n);
+            } else {
+              for (std::uint32_t i = G.first; i < G.last; ++i)
+                for (std::uint32_t j = H.first; j < H.last; ++j) {
+                  const std::uint32_t c = pair_compartment(ps, gp, i, j);
+                  if (c != kCompartmentUnset) ++ps.comp_valid[c];
                 }
-                ps.pairs.push_back({i, j});
-                ps.pair_comp.push_back(comp);
-              }
+            }
+            weight += n;
+            ps.group_pairs.push_back(gp);
+            ps.weight_end.push_back(weight);
           }
         }
   }
   // The loops visit pairs in an order fixed by the positions alone: deterministic.
-  const std::size_t np = ps.pairs.size();
-  ps.pair_valid.assign(np, true);
-  ps.comp_valid.assign(grid_.size(), 0);
-  ps.site_pair_start.assign(ns + 1, 0);
-  for (std::size_t p = 0; p < np; ++p) {
-    const auto [i, j] = ps.pairs[p];
-    if (ps.pair_comp[p] == kCompartmentUnset)
-      ps.pair_comp[p] = static_cast<std::uint32_t>(grid_.index_of(0.5 * (points[i] + points[j])));
-    ++ps.comp_valid[ps.pair_comp[p]];
-    ++ps.site_pair_start[i + 1];
-    ++ps.site_pair_start[j + 1];
-  }
-  ps.comp_pair_start.assign(grid_.size() + 1, 0);
-  for (std::size_t c = 0; c < grid_.size(); ++c)
-    ps.comp_pair_start[c + 1] = ps.comp_pair_start[c] + static_cast<std::uint32_t>(ps.comp_valid[c]);
-  ps.comp_pair_list.resize(np);
+  ps.group_gp_start.assign(ng + 1, 0);
+  for (const GroupPair& gp : ps.group_pairs) ++ps.group_gp_start[gp.g + 1], ++ps.group_gp_start[gp.h + 1];
+  for (std::size_t g = 0; g < ng; ++g) ps.group_gp_start[g + 1] += ps.group_gp_start[g];
+  ps.group_gp_list.resize(ps.group_gp_start[ng]);
   {
-    std::vector<std::uint32_t> next(ps.comp_pair_start.begin(), ps.comp_pair_start.end() - 1);
-    for (std::size_t p = 0; p < np; ++p) ps.comp_pair_list[next[ps.pair_comp[p]]++] = static_cast<std::uint32_t>(p);
+    std::vector<std::uint32_t> fill(ps.group_gp_start.begin(), ps.group_gp_start.end() - 1);
+    for (std::size_t k = 0; k < ps.group_pairs.size(); ++k)
+      for (std::uint32_t g : {ps.group_pairs[k].g, ps.group_pairs[k].h}) ps.group_gp_list[fill[g]++] = static_cast<std::uint32_t>(k);
   }
-  for (std::size_t i = 0; i < ns; ++i) ps.site_pair_start[i + 1] += ps.site_pair_start[i];
-  ps.site_pair_list.resize(2 * np);
-  std::vector<std::uint32_t> fill(ps.site_pair_start.begin(), ps.site_pair_start.end() - 1);
-  for (std::size_t p = 0; p < np; ++p)
-    for (std::uint32_t i : ps.pairs[p]) ps.site_pair_list[fill[i]++] = static_cast<std::uint32_t>(p);
   ps.built = true;
+}
+
+std::uint32_t Mechanochemistry::pair_compartment(const PairSet& ps, const GroupPair& gp, std::uint32_t i,
+                                                 std::uint32_t j) const {
+  if (!gp.all_in) {
+    const Vec3 d = ps.points[j] - ps.points[i];
+    const double r2 = dot(d, d);
+    if (r2 < ps.dmin2 || r2 > ps.dmax2) return kCompartmentUnset;
+  }
+  if (gp.comp != kCompartmentUnset) return gp.comp;
+  // (the midpoint in the order i < j of the build, so the same number everywhere)
+  return static_cast<std::uint32_t>(grid_.index_of(0.5 * (ps.points[std::min(i, j)] + ps.points[std::max(i, j)])));
 }
 
 void Mechanochemistry::invalidate_site(PairSet& ps, Species s, std::uint32_t site) {
   if (!ps.site_valid[site]) return;
   ps.site_valid[site] = false;
-  for (std::uint32_t q = ps.site_pair_start[site]; q < ps.site_pair_start[site + 1]; ++q) {
-    const std::uint32_t p = ps.site_pair_list[q];
-    if (!ps.pair_valid[p]) continue;
-    ps.pair_valid[p] = false;
-    --ps.comp_valid[ps.pair_comp[p]];
-    note_binding_change(s, ps.pair_comp[p]);
+  // Every pair of the site with a still valid partner in the window leaves its compartment.
+  const std::uint32_t g = ps.site_group[site];
+  for (std::uint32_t q = ps.group_gp_start[g]; q < ps.group_gp_start[g + 1]; ++q) {
+    const GroupPair& gp = ps.group_pairs[ps.group_gp_list[q]];
+    const std::uint32_t other = gp.g == g ? gp.h : gp.g;
+    for (std::uint32_t j = ps.group_first[other]; j < ps.group_first[other + 1]; ++j) {
+      if (!ps.site_valid[j]) continue;
+      const std::uint32_t c = pair_compartment(ps, gp, site, j);
+      if (c == kCompartmentUnset) continue;
+      --ps.comp_valid[c];
+      note_binding_change(s, c);
+    }
   }
 }
 
@@ -640,14 +653,26 @@ void Mechanochemistry::fire_end(std::size_t f, int k) {
 void Mechanochemistry::fire_binding(Species s, std::size_t comp) {
   PairSet& ps = s == Species::Motor ? motor_pairs_ : linker_pairs_;
   if (!ps.built || ps.comp_valid[comp] <= 0) throw std::logic_error("binding fired without a free site pair");
-  const std::uint32_t* candidates = ps.comp_pair_list.data() + ps.comp_pair_start[comp];
-  const std::size_t ncand = ps.comp_pair_start[comp + 1] - ps.comp_pair_start[comp];
-  // Uniform over the valid pairs of the compartment, by rejection.
-  std::uint32_t p = 0;
-  do {
-    p = candidates[uniform_index(rng_, ncand)];
-  } while (!ps.pair_valid[p]);
-  const auto [i, j] = ps.pairs[p];
+  // Uniform over the valid pairs of the compartment, by rejection: a site pair uniform over
+  // all group pairs' site pairs (a group pair with probability proportional to its size),
+  // kept if both sites are free, it is in the window and its midpoint in this compartment.
+  const std::uint64_t total = ps.weight_end.back();
+  // Expected tries: total / (valid pairs here), finite whenever the count is right; a count
+  // without pairs behind it would otherwise loop for ever.
+  const std::uint64_t max_tries = kMaxBindingTries * total;
+  std::uint32_t i = 0, j = 0;
+  for (std::uint64_t tries = 0;; ++tries) {
+    if (tries == max_tries) throw std::logic_error("binding: no free site pair found in compartment " + std::to_string(comp));
+    const std::uint64_t k = uniform_index(rng_, total);
+    const auto at = static_cast<std::size_t>(std::upper_bound(ps.weight_end.begin(), ps.weight_end.end(), k) -
+                                             ps.weight_end.begin());
+    const GroupPair& gp = ps.group_pairs[at];
+    const std::uint64_t local = k - (at == 0 ? 0 : ps.weight_end[at - 1]);
+    const std::uint64_t nh = ps.group_first[gp.h + 1] - ps.group_first[gp.h];
+    i = ps.group_first[gp.g] + static_cast<std::uint32_t>(local / nh);
+    j = ps.group_first[gp.h] + static_cast<std::uint32_t>(local % nh);
+    if (ps.site_valid[i] && ps.site_valid[j] && pair_compartment(ps, gp, i, j) == comp) break;
+  }
   const BindingSite a = site_now(ps.sites[i]), b = site_now(ps.sites[j]);
   const double l0 = norm(site_position(net_, a) - site_position(net_, b));
   invalidate_site(ps, s, i);

@@ -120,18 +120,36 @@ class Mechanochemistry : public ReactionSystem {
   /// must clear the window for its site pairs to be decided without per-site tests.
   static constexpr double kPairMargin = 1e-9;
   static constexpr std::uint32_t kCompartmentUnset = 0xffffffffu;
+  /// A binding's rejection sampling gives up (a logic error) after this many times the
+  /// pair set's size in draws (expected: the set's size over the valid pairs of the
+  /// compartment).
+  static constexpr std::uint64_t kMaxBindingTries = 1000;
+  // The free site pairs in the distance window, counted per compartment but not listed: a
+  // cylinder's sites form a group, and the group pairs whose distance bounds overlap the
+  // window are kept; a group pair whose bounds lie inside the window (all_in) has all its
+  // site pairs in it, the others are tested pair by pair where needed (docs/model.md).
+  struct GroupPair {
+    std::uint32_t g, h;  ///< groups, g < h (so every site of g is below every site of h)
+    std::uint32_t comp;  ///< the compartment of all its pair midpoints, or kCompartmentUnset
+    bool all_in;
+  };
   struct PairSet {
     std::vector<Site> sites;
     std::vector<bool> site_valid;
-    std::vector<std::array<std::uint32_t, 2>> pairs;
-    std::vector<std::uint32_t> pair_comp;
-    std::vector<std::uint8_t> pair_valid;  ///< bytes, not bits: written for every pair of every build
-    std::vector<std::uint32_t> comp_pair_start, comp_pair_list;  ///< CSR: pair indices per compartment
-    std::vector<std::int64_t> comp_valid;                ///< valid pairs per compartment
-    std::vector<std::uint32_t> site_pair_start, site_pair_list;  ///< CSR: pairs of each site
-    std::vector<std::uint32_t> filament_site_start;              ///< CSR: sites of each filament
+    std::vector<Vec3> points;                  ///< site positions at the build, nm
+    std::vector<std::uint32_t> site_group;     ///< group of each site
+    std::vector<std::uint32_t> group_first;    ///< CSR over sites: group k = [first[k], first[k+1])
+    std::vector<GroupPair> group_pairs;
+    std::vector<std::uint64_t> weight_end;     ///< running sum of |g| |h| over group_pairs
+    std::vector<std::uint32_t> group_gp_start, group_gp_list;  ///< CSR: group pairs of each group
+    std::vector<std::int64_t> comp_valid;      ///< valid pairs per compartment
+    std::vector<std::uint32_t> filament_site_start;  ///< CSR: sites of each filament
+    double dmin2 = 0.0, dmax2 = 0.0;           ///< the window, nm^2
     bool built = false;
   };
+  // The compartment of site pair (i, j) of group pair gp if it is in the window, else
+  // kCompartmentUnset.
+  std::uint32_t pair_compartment(const PairSet& ps, const GroupPair& gp, std::uint32_t i, std::uint32_t j) const;
   void build_pairs(PairSet& ps, Species s);
   void invalidate_site(PairSet& ps, Species s, std::uint32_t site);
   void ensure_motor_pairs();

@@ -372,3 +372,92 @@ TEST(Mechanochemistry, SitePairsAreExactlyThePairsInTheWindow) {
     EXPECT_GT(occupied, 1u);
   }
 }
+
+TEST(Mechanochemistry, PairCountsFollowTheSitesTakenByBindings) {
+  // Linkers bind (and never unbind) on a random network; after each stretch the per-compartment
+  // counts of free pairs are those of a brute-force search over the sites still free.
+  MechanicsParams mech;
+  std::mt19937_64 rng(21);
+  RandomNetworkSpec spec;
+  spec.filaments = 40;
+  spec.cylinders_per_filament = 4;
+  spec.linkers = 0;
+  spec.motors = 0;
+  Network net = random_network(spec, mech, rng);
+  ChemistryParams chem = linkers_only(5.0);
+  chem.linker_unbinding = 0.0;
+  Mechanochemistry mc(net, mech, chem, rng);
+  ForceField ff(net, mech);
+  mc.update_mechanics(ff);  // builds the pairs of this configuration
+  const std::int64_t per = chem.linker_sites_per_cylinder;
+  const double spacing = kFull / static_cast<double>(per);
+  ASSERT_GT(mc.free_pairs(Species::Linker), 20u);
+  NextReactionMethod nrm(mc, rng, 0.0);
+  std::size_t checked = 0;
+  for (double t : {0.1, 0.5, 2.0, 10.0}) {
+    nrm.run_until(t);
+    std::vector<std::size_t> per_comp(mc.grid().size(), 0);
+    struct P {
+      std::size_t f;
+      Vec3 r;
+    };
+    std::vector<P> free_sites;
+    for (std::size_t f = 0; f < net.filaments.size(); ++f)
+      for (std::size_t c = 0; c < net.filaments[f].num_cylinders(); ++c)
+        for (std::int64_t k = 0; k < per; ++k) {
+          const double u = (static_cast<double>(k) + 0.5) / static_cast<double>(per);
+          bool taken = false;
+          for (const auto& l : net.linkers)
+            for (const auto* s : {&l.a, &l.b})
+              taken = taken || (s->filament == f && s->cylinder == c && std::abs(s->position - u) * kFull < 0.5 * spacing);
+          if (taken) continue;
+          const Vec3 a = net.filaments[f].beads[c], b = net.filaments[f].beads[c + 1];
+          free_sites.push_back({f, (1.0 - u) * a + u * b});
+        }
+    for (std::size_t i = 0; i < free_sites.size(); ++i)
+      for (std::size_t j = i + 1; j < free_sites.size(); ++j) {
+        if (free_sites[i].f == free_sites[j].f) continue;
+        const double d = norm(free_sites[j].r - free_sites[i].r);
+        if (d < chem.linker_min_distance || d > chem.linker_max_distance) continue;
+        ++per_comp[mc.grid().index_of(0.5 * (free_sites[i].r + free_sites[j].r))];
+      }
+    for (std::size_t c = 0; c < per_comp.size(); ++c)
+      EXPECT_EQ(mc.free_pairs(Species::Linker, c), per_comp[c]) << "t = " << t << " compartment " << c;
+    checked += net.linkers.size();
+  }
+  EXPECT_GT(checked, 10u);  // the counts were checked after bindings, not only at the build
+}
+
+TEST(Mechanochemistry, BindingChoosesUniformlyAmongThePairs) {
+  // Two parallel filaments whose linker site pairs straddle the compartment face x = 500 nm:
+  // the first binding of many independent runs is uniform over all pairs (chi-square).
+  MechanicsParams mech;
+  Network net0;
+  net0.box = {1000.0, 1000.0, 1000.0};
+  net0.filaments.push_back(straight({420.0, 300.0, 300.0}, 3));
+  net0.filaments.push_back(straight({420.0, 335.0, 300.0}, 3));
+  net0.assign_bead_ids();
+  ChemistryParams chem = linkers_only(5.0);
+  chem.linker_unbinding = 0.0;
+  std::map<std::array<double, 4>, std::size_t> seen;
+  std::size_t npairs = 0;
+  const std::size_t kRuns = 6000;
+  for (std::size_t run = 0; run < kRuns; ++run) {
+    Network net = net0;
+    std::mt19937_64 rng(1000 + run);
+    Mechanochemistry mc(net, mech, chem, rng);
+    npairs = mc.free_pairs(Species::Linker);
+    NextReactionMethod nrm(mc, rng, 0.0);
+    double t = 0.0;
+    while (net.linkers.empty()) nrm.run_until(t += 0.01);
+    const Linker& l = net.linkers.front();
+    ++seen[{static_cast<double>(l.a.cylinder), l.a.position, static_cast<double>(l.b.cylinder), l.b.position}];
+  }
+  ASSERT_GT(npairs, 20u);
+  EXPECT_EQ(seen.size(), npairs);  // every pair was chosen at some point, and no other
+  const double expect = static_cast<double>(kRuns) / static_cast<double>(npairs);
+  double chi2 = 0.0;
+  for (const auto& [key, n] : seen) chi2 += (static_cast<double>(n) - expect) * (static_cast<double>(n) - expect) / expect;
+  // npairs - 1 degrees of freedom (~33): the 0.1% quantile is about 64.
+  EXPECT_LT(chi2, 70.0) << npairs << " pairs";
+}
