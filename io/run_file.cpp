@@ -217,7 +217,12 @@ Config read_run_config(const TrajectoryReader& r) {
   // format_config stores every key, so a config without minimizer.preconditioner_refresh
   // comes from a run written before the key existed, which minimised with plain CG: a
   // resumed run must go on with the method it started with.
-  if (!toml::parse(text)["minimizer"]["preconditioner_refresh"]) c.minimizer.preconditioner_refresh = 0;
+  const auto parsed = toml::parse(text);
+  if (!parsed["minimizer"]["preconditioner_refresh"]) c.minimizer.preconditioner_refresh = 0;
+  // Likewise runs written before minimizer.far_pair_distance existed evaluated every pair
+  // exactly (and rebuilt the preconditioner every 3 iterations if the key above is there:
+  // it was always written, so it is read back).
+  if (!parsed["minimizer"]["far_pair_distance"]) c.minimizer.far_pair_distance = 0.0;
   return c;
 }
 

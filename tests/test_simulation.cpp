@@ -124,6 +124,29 @@ TEST(Simulation, RunConfigWithoutPreconditionerKeyMeansPlainCG) {
   fs::remove_all(dir);
 }
 
+// Likewise a run file written before minimizer.far_pair_distance existed evaluated every pair
+// exactly: it resumes that way.
+TEST(Simulation, RunConfigWithoutFarPairKeyMeansEveryPairExact) {
+  const auto dir = fs::temp_directory_path() / ("cq_cfg2_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  io::Config cfg;
+  cfg.minimizer.far_pair_distance = 25.0;
+  std::string text = io::format_config(cfg);
+  const std::string with = (dir / "with.h5").string(), without = (dir / "without.h5").string();
+  { io::TrajectoryWriter w(with, io::run_schema(), {{"config_toml", text}}); }
+  for (const char* key : {"far_pair_distance", "far_pair_min_distance"}) {
+    const auto at = text.find(std::string(key) + " ");
+    ASSERT_NE(at, std::string::npos) << key;
+    text.erase(at, text.find('\n', at) - at + 1);
+  }
+  { io::TrajectoryWriter w(without, io::run_schema(), {{"config_toml", text}}); }
+  EXPECT_EQ(io::read_run_config(io::TrajectoryReader(with)).minimizer.far_pair_distance, 25.0);
+  const io::Config old = io::read_run_config(io::TrajectoryReader(without));
+  EXPECT_EQ(old.minimizer.far_pair_distance, 0.0);
+  EXPECT_NO_THROW(old.minimizer.validate());
+  fs::remove_all(dir);
+}
+
 TEST(Simulation, SnapshotRoundTripRebuildsTheEnergy) {
   const auto dir = fs::temp_directory_path() / ("cq_sim_" + std::to_string(::getpid()));
   fs::create_directories(dir);
