@@ -20,14 +20,7 @@ namespace {
 
 constexpr double kFar = 20.0, kMin = 10.0;  // nm
 
-Network perturbed_network50(std::uint64_t seed, double sigma) {
-  auto doc = io::read_network(std::string(CYTOQUAKE_DATA_DIR) + "/networks/network50.json", {});
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> n(0.0, sigma);
-  for (auto& f : doc.network.filaments)
-    for (auto& b : f.beads) b += Vec3{n(rng), n(rng), n(rng)};
-  return doc.network;
-}
+using cqtest::perturbed_network50;
 
 // Exact energy and forces at x with the pair set of the last update (no cut-off re-test).
 double exact_frozen(const ForceField& ff, std::span<const double> x, std::vector<double>& f) {

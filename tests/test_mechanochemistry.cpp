@@ -58,6 +58,46 @@ std::int64_t polymer_monomers(const Network& n) {
   return m;
 }
 
+// 40 random filaments of four full cylinders in the 1 um box, no linkers or motors.
+Network random_bare_network(const MechanicsParams& mech, std::mt19937_64& rng) {
+  RandomNetworkSpec spec;
+  spec.filaments = 40;
+  spec.cylinders_per_filament = 4;
+  spec.linkers = 0;
+  spec.motors = 0;
+  return random_network(spec, mech, rng);
+}
+
+// Brute force over the sites of full cylinders (`per` each, at (k + 1/2) / per of the way,
+// from either end alike) that `taken` leaves free: per compartment, the pairs on different
+// filaments whose distance is in [lo, hi], placed by their midpoint.
+template <class Taken>
+std::vector<std::size_t> brute_force_pairs(const Network& net, const CompartmentGrid& grid, std::int64_t per, double lo,
+                                           double hi, Taken taken) {
+  struct P {
+    std::size_t f;
+    Vec3 r;
+  };
+  std::vector<P> sites;
+  for (std::size_t f = 0; f < net.filaments.size(); ++f)
+    for (std::size_t c = 0; c < net.filaments[f].num_cylinders(); ++c)
+      for (std::int64_t k = 0; k < per; ++k) {
+        const double u = (static_cast<double>(k) + 0.5) / static_cast<double>(per);
+        if (taken(f, c, u)) continue;
+        const Vec3 a = net.filaments[f].beads[c], b = net.filaments[f].beads[c + 1];
+        sites.push_back({f, (1.0 - u) * a + u * b});
+      }
+  std::vector<std::size_t> per_comp(grid.size(), 0);
+  for (std::size_t i = 0; i < sites.size(); ++i)
+    for (std::size_t j = i + 1; j < sites.size(); ++j) {
+      if (sites[i].f == sites[j].f) continue;
+      const double d = norm(sites[j].r - sites[i].r);
+      if (d < lo || d > hi) continue;
+      ++per_comp[grid.index_of(0.5 * (sites[i].r + sites[j].r))];
+    }
+  return per_comp;
+}
+
 }  // namespace
 
 TEST(Mechanochemistry, LinkersBindOnlyInTheWindowAndOnePerSite) {
@@ -320,12 +360,7 @@ TEST(Mechanochemistry, RatesFollowTheMinimisedTensionsAndLoads) {
 TEST(Mechanochemistry, SitePairsAreExactlyThePairsInTheWindow) {
   MechanicsParams mech;
   std::mt19937_64 rng(21);
-  RandomNetworkSpec spec;
-  spec.filaments = 40;
-  spec.cylinders_per_filament = 4;
-  spec.linkers = 0;
-  spec.motors = 0;
-  Network net = random_network(spec, mech, rng);
+  Network net = random_bare_network(mech, rng);
   net.filaments[0].beads[0].x = -6.0;
   net.filaments[1].beads.back().y = 1007.0;
   ChemistryParams chem;
@@ -338,29 +373,10 @@ TEST(Mechanochemistry, SitePairsAreExactlyThePairsInTheWindow) {
     const std::int64_t per = motor ? chem.motor_sites_per_cylinder : chem.linker_sites_per_cylinder;
     const double lo = motor ? chem.motor_min_distance : chem.linker_min_distance;
     const double hi = motor ? chem.motor_max_distance : chem.linker_max_distance;
-    struct P {
-      std::size_t f;
-      Vec3 r;
-    };
-    std::vector<P> sites;
-    for (std::size_t f = 0; f < net.filaments.size(); ++f)
-      for (std::size_t c = 0; c < net.filaments[f].num_cylinders(); ++c)
-        for (std::int64_t k = 0; k < per; ++k) {
-          // Full cylinders: sites at (k + 1/2) / per of the way, from either end alike.
-          const double u = (static_cast<double>(k) + 0.5) / static_cast<double>(per);
-          const Vec3 a = net.filaments[f].beads[c], b = net.filaments[f].beads[c + 1];
-          sites.push_back({f, (1.0 - u) * a + u * b});
-        }
+    const auto per_comp =
+        brute_force_pairs(net, mc.grid(), per, lo, hi, [](std::size_t, std::size_t, double) { return false; });
     std::size_t expected = 0;
-    std::vector<std::size_t> per_comp(mc.grid().size(), 0);
-    for (std::size_t i = 0; i < sites.size(); ++i)
-      for (std::size_t j = i + 1; j < sites.size(); ++j) {
-        if (sites[i].f == sites[j].f) continue;
-        const double d = norm(sites[j].r - sites[i].r);
-        if (d < lo || d > hi) continue;
-        ++expected;
-        ++per_comp[mc.grid().index_of(0.5 * (sites[i].r + sites[j].r))];
-      }
+    for (std::size_t n : per_comp) expected += n;
     ASSERT_GT(expected, 0u);
     EXPECT_EQ(mc.free_pairs(s), expected) << (motor ? "motor" : "linker");
     // each pair counted in the compartment of its midpoint, pairs across compartment faces included
@@ -378,12 +394,7 @@ TEST(Mechanochemistry, PairCountsFollowTheSitesTakenByBindings) {
   // counts of free pairs are those of a brute-force search over the sites still free.
   MechanicsParams mech;
   std::mt19937_64 rng(21);
-  RandomNetworkSpec spec;
-  spec.filaments = 40;
-  spec.cylinders_per_filament = 4;
-  spec.linkers = 0;
-  spec.motors = 0;
-  Network net = random_network(spec, mech, rng);
+  Network net = random_bare_network(mech, rng);
   ChemistryParams chem = linkers_only(5.0);
   chem.linker_unbinding = 0.0;
   Mechanochemistry mc(net, mech, chem, rng);
@@ -396,31 +407,14 @@ TEST(Mechanochemistry, PairCountsFollowTheSitesTakenByBindings) {
   std::size_t checked = 0;
   for (double t : {0.1, 0.5, 2.0, 10.0}) {
     nrm.run_until(t);
-    std::vector<std::size_t> per_comp(mc.grid().size(), 0);
-    struct P {
-      std::size_t f;
-      Vec3 r;
+    auto taken = [&](std::size_t f, std::size_t c, double u) {
+      for (const auto& l : net.linkers)
+        for (const auto* s : {&l.a, &l.b})
+          if (s->filament == f && s->cylinder == c && std::abs(s->position - u) * kFull < 0.5 * spacing) return true;
+      return false;
     };
-    std::vector<P> free_sites;
-    for (std::size_t f = 0; f < net.filaments.size(); ++f)
-      for (std::size_t c = 0; c < net.filaments[f].num_cylinders(); ++c)
-        for (std::int64_t k = 0; k < per; ++k) {
-          const double u = (static_cast<double>(k) + 0.5) / static_cast<double>(per);
-          bool taken = false;
-          for (const auto& l : net.linkers)
-            for (const auto* s : {&l.a, &l.b})
-              taken = taken || (s->filament == f && s->cylinder == c && std::abs(s->position - u) * kFull < 0.5 * spacing);
-          if (taken) continue;
-          const Vec3 a = net.filaments[f].beads[c], b = net.filaments[f].beads[c + 1];
-          free_sites.push_back({f, (1.0 - u) * a + u * b});
-        }
-    for (std::size_t i = 0; i < free_sites.size(); ++i)
-      for (std::size_t j = i + 1; j < free_sites.size(); ++j) {
-        if (free_sites[i].f == free_sites[j].f) continue;
-        const double d = norm(free_sites[j].r - free_sites[i].r);
-        if (d < chem.linker_min_distance || d > chem.linker_max_distance) continue;
-        ++per_comp[mc.grid().index_of(0.5 * (free_sites[i].r + free_sites[j].r))];
-      }
+    const auto per_comp =
+        brute_force_pairs(net, mc.grid(), per, chem.linker_min_distance, chem.linker_max_distance, taken);
     for (std::size_t c = 0; c < per_comp.size(); ++c)
       EXPECT_EQ(mc.free_pairs(Species::Linker, c), per_comp[c]) << "t = " << t << " compartment " << c;
     checked += net.linkers.size();

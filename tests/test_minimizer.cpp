@@ -18,14 +18,7 @@ namespace {
 
 EnergyObjective objective(ForceField& ff) { return EnergyObjective(ff); }
 
-Network perturbed_network50(std::uint64_t seed, double sigma) {
-  auto doc = io::read_network(std::string(CYTOQUAKE_DATA_DIR) + "/networks/network50.json", {});
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> n(0.0, sigma);
-  for (auto& f : doc.network.filaments)
-    for (auto& b : f.beads) b += Vec3{n(rng), n(rng), n(rng)};
-  return doc.network;
-}
+using cqtest::perturbed_network50;
 
 }  // namespace
 

@@ -104,47 +104,49 @@ TEST(Simulation, ResumeFromACheckpointContinuesExactly) {
   EXPECT_THROW(io::parse_checkpoint("{}", p.mechanics, "cp"), io::FormatError);
 }
 
+namespace {
+// Writes run files with cfg's config and with `keys` removed from it; returns their configs
+// as read back.
+std::pair<io::Config, io::Config> run_configs_with_and_without(const io::Config& cfg,
+                                                                std::initializer_list<const char*> keys) {
+  const auto dir = fs::temp_directory_path() / ("cq_cfg_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::string text = io::format_config(cfg);
+  const std::string with = (dir / "with.h5").string(), without = (dir / "without.h5").string();
+  { io::TrajectoryWriter w(with, io::run_schema(), {{"config_toml", text}}); }
+  for (const char* key : keys) {
+    const auto at = text.find(std::string(key) + " ");
+    EXPECT_NE(at, std::string::npos) << key;
+    if (at != std::string::npos) text.erase(at, text.find('\n', at) - at + 1);
+  }
+  { io::TrajectoryWriter w(without, io::run_schema(), {{"config_toml", text}}); }
+  auto out = std::make_pair(io::read_run_config(io::TrajectoryReader(with)),
+                            io::read_run_config(io::TrajectoryReader(without)));
+  fs::remove_all(dir);
+  return out;
+}
+}  // namespace
+
 // A run file written before minimizer.preconditioner_refresh existed minimised with plain
 // CG; read back, its config must say so (a resume goes on with the same method), while a
 // file that stores the key keeps its value.
 TEST(Simulation, RunConfigWithoutPreconditionerKeyMeansPlainCG) {
-  const auto dir = fs::temp_directory_path() / ("cq_cfg_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
   io::Config cfg;
   cfg.minimizer.preconditioner_refresh = 7;
-  std::string text = io::format_config(cfg);
-  const std::string with = (dir / "with.h5").string(), without = (dir / "without.h5").string();
-  { io::TrajectoryWriter w(with, io::run_schema(), {{"config_toml", text}}); }
-  const auto at = text.find("preconditioner_refresh");
-  ASSERT_NE(at, std::string::npos);
-  text.erase(at, text.find('\n', at) - at + 1);
-  { io::TrajectoryWriter w(without, io::run_schema(), {{"config_toml", text}}); }
-  EXPECT_EQ(io::read_run_config(io::TrajectoryReader(with)).minimizer.preconditioner_refresh, 7);
-  EXPECT_EQ(io::read_run_config(io::TrajectoryReader(without)).minimizer.preconditioner_refresh, 0);
-  fs::remove_all(dir);
+  const auto [with, without] = run_configs_with_and_without(cfg, {"preconditioner_refresh"});
+  EXPECT_EQ(with.minimizer.preconditioner_refresh, 7);
+  EXPECT_EQ(without.minimizer.preconditioner_refresh, 0);
 }
 
 // Likewise a run file written before minimizer.far_pair_distance existed evaluated every pair
 // exactly: it resumes that way.
 TEST(Simulation, RunConfigWithoutFarPairKeyMeansEveryPairExact) {
-  const auto dir = fs::temp_directory_path() / ("cq_cfg2_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
   io::Config cfg;
   cfg.minimizer.far_pair_distance = 25.0;
-  std::string text = io::format_config(cfg);
-  const std::string with = (dir / "with.h5").string(), without = (dir / "without.h5").string();
-  { io::TrajectoryWriter w(with, io::run_schema(), {{"config_toml", text}}); }
-  for (const char* key : {"far_pair_distance", "far_pair_min_distance"}) {
-    const auto at = text.find(std::string(key) + " ");
-    ASSERT_NE(at, std::string::npos) << key;
-    text.erase(at, text.find('\n', at) - at + 1);
-  }
-  { io::TrajectoryWriter w(without, io::run_schema(), {{"config_toml", text}}); }
-  EXPECT_EQ(io::read_run_config(io::TrajectoryReader(with)).minimizer.far_pair_distance, 25.0);
-  const io::Config old = io::read_run_config(io::TrajectoryReader(without));
-  EXPECT_EQ(old.minimizer.far_pair_distance, 0.0);
-  EXPECT_NO_THROW(old.minimizer.validate());
-  fs::remove_all(dir);
+  const auto [with, without] = run_configs_with_and_without(cfg, {"far_pair_distance", "far_pair_min_distance"});
+  EXPECT_EQ(with.minimizer.far_pair_distance, 25.0);
+  EXPECT_EQ(without.minimizer.far_pair_distance, 0.0);
+  EXPECT_NO_THROW(without.minimizer.validate());
 }
 
 TEST(Simulation, SnapshotRoundTripRebuildsTheEnergy) {

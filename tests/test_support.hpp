@@ -10,10 +10,23 @@
 #include <string>
 #include <vector>
 
+#include "io/network_json.hpp"
 #include "sim/force_term.hpp"
+#include "sim/network.hpp"
 #include "sim/vec3.hpp"
 
 namespace cqtest {
+
+/// The bundled 50-filament network with every bead displaced by N(0, sigma^2) per coordinate
+/// (nm), seeded.
+inline cytoquake::sim::Network perturbed_network50(std::uint64_t seed, double sigma) {
+  auto doc = cytoquake::io::read_network(std::string(CYTOQUAKE_DATA_DIR) + "/networks/network50.json", {});
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n(0.0, sigma);
+  for (auto& f : doc.network.filaments)
+    for (auto& b : f.beads) b += cytoquake::sim::Vec3{n(rng), n(rng), n(rng)};
+  return doc.network;
+}
 
 using cytoquake::sim::ForceTerm;
 using cytoquake::sim::Vec3;
