@@ -41,6 +41,16 @@ void ForceField::update(std::span<const double> x) {
   for (auto& t : terms_) t->update(x);
 }
 
+bool ForceField::adopt_neighbour_lists(const ForceField& other) {
+  bool any = false;
+  for (std::size_t i = 0; i < terms_.size() && i < other.terms_.size(); ++i) {
+    auto* mine = dynamic_cast<ExcludedVolume*>(terms_[i].get());
+    const auto* theirs = dynamic_cast<const ExcludedVolume*>(other.terms_[i].get());
+    if (mine != nullptr && theirs != nullptr) any = mine->adopt_candidates(*theirs) || any;
+  }
+  return any;
+}
+
 void ForceField::report_non_finite(const ForceTerm& t, std::span<const double> x) const {
   for (std::size_t e = 0; e < t.num_elements(); ++e) {
     const double u = t.element_energy(x, e);

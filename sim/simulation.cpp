@@ -109,7 +109,9 @@ CycleRecord Simulation::run_cycle() {
   rec.chemistry_seconds = seconds_since(t0);
   // (3) minimisation of the new mechanical state.
   const auto t1 = clock::now();
-  ForceField ff(*net_, p_.mechanics);
+  auto ffp = std::make_unique<ForceField>(*net_, p_.mechanics);
+  ForceField& ff = *ffp;
+  if (last_ff_) ff.adopt_neighbour_lists(*last_ff_);
   std::vector<double> x = net_->positions();
   // (a non-finite state from the chemistry throws a named error at the first evaluation)
   const MinimizeResult m = minimize(ff, std::span<double>(x), p_.minimizer, {}, &pair_memo_);
@@ -140,6 +142,7 @@ CycleRecord Simulation::run_cycle() {
   for (const auto& mo : net_->motors) configuration_heads_bound_.push_back(mo.heads_bound);
   chem_->update_mechanics(ff);
   refresh_rates();
+  last_ff_ = std::move(ffp);
   rec.bookkeeping_seconds = seconds_since(t2);
   rec.wall_seconds = seconds_since(t0);
   for (Observer* o : observers_) o->on_cycle(rec);

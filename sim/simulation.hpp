@@ -16,6 +16,7 @@
 
 #include "sim/chemistry/chemistry_params.hpp"
 #include "sim/chemistry/next_reaction.hpp"
+#include "sim/force_field.hpp"
 #include "sim/mechanochemistry.hpp"
 #include "sim/network.hpp"
 #include "sim/observer.hpp"
@@ -89,6 +90,9 @@ class Simulation {
   /// Excluded-volume pair results of the last exact evaluation, for the next cycle's first
   /// (a cache of numbers the evaluation would recompute bit for bit: not part of the state).
   PairMemo pair_memo_;
+  /// The last cycle's force field, whose neighbour lists the next one takes over when the
+  /// cylinders are the same (also a cache: not part of the state).
+  std::unique_ptr<ForceField> last_ff_;
 };
 
 }  // namespace cytoquake::sim

@@ -21,6 +21,14 @@ std::string ExcludedVolume::describe_element(std::size_t e) const {
          " with filament " + std::to_string(cyl_[j].filament) + " cylinder " + std::to_string(cyl_[j].cylinder);
 }
 
+bool ExcludedVolume::adopt_candidates(const ExcludedVolume& other) {
+  if (other.k_ != k_ || other.cutoff_ != cutoff_ || other.cyl_ != cyl_ || other.x_at_build_.empty()) return false;
+  candidates_ = other.candidates_;
+  build_distance_ = other.build_distance_;
+  x_at_build_ = other.x_at_build_;
+  return true;
+}
+
 void ExcludedVolume::update(std::span<const double> x) {
   active_.clear();
   if (k_ == 0.0 || cyl_.size() < 2) return;

@@ -42,6 +42,12 @@ class ExcludedVolume final : public ElementwiseTerm<ExcludedVolume> {
   }
   std::string describe_element(std::size_t e) const override;
 
+  /// Takes over other's candidate list when both terms describe the same cylinders with the
+  /// same parameters (e.g. the force fields of consecutive simulation cycles without a
+  /// cylinder added or removed) and returns true. The pairs at any x are the same either way:
+  /// update() tests the list's build point against its skin as always.
+  bool adopt_candidates(const ExcludedVolume& other);
+
   /// Candidate pairs currently held (diagnostic), and how many times the list was rebuilt.
   std::size_t num_candidates() const { return candidates_.size(); }
   std::size_t num_rebuilds() const { return rebuilds_; }
@@ -69,6 +75,7 @@ class ExcludedVolume final : public ElementwiseTerm<ExcludedVolume> {
   struct Cyl {
     std::uint32_t b0;
     std::uint32_t filament, cylinder;
+    bool operator==(const Cyl&) const = default;
   };
   void rebuild(std::span<const double> x);
 
