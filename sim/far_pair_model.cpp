@@ -15,7 +15,7 @@
 namespace cytoquake::sim {
 
 FarPairModel::FarPairModel(ForceField& ff, std::span<const double> x0, double far_distance, double min_distance,
-                           PairMemo* memo)
+                           const PairMemo* memo)
     : ff_(&ff),
       far_distance_(far_distance),
       min_distance_(min_distance),
@@ -38,8 +38,8 @@ FarPairModel::FarPairModel(ForceField& ff, std::span<const double> x0, double fa
     if (t.get() != ev_) {
       ut = t->add_forces(x0, forces0_);
     } else {
-      if (memo != nullptr) memo->begin(ev_->num_elements());
       far_.reserve(ev_->num_elements());
+      built_.reserve(ev_->num_elements());
       // In element order, as the term's own sum: the same energy to the last bit.
       for (std::size_t e = 0; e < ev_->num_elements(); ++e) {
         FarPair p;
@@ -54,7 +54,7 @@ FarPairModel::FarPairModel(ForceField& ff, std::span<const double> x0, double fa
           up = evaluate(x0, p);
           d = pair_distance(p);
         }
-        if (memo != nullptr) memo->add({p.y, up, p.g, d});
+        built_.push_back({p.y, up, p.g, d});
         finish(p, up, d);
         ut += up;
         for (std::size_t k = 0; k < 4; ++k)
@@ -66,7 +66,6 @@ FarPairModel::FarPairModel(ForceField& ff, std::span<const double> x0, double fa
           add_far(p, 1.0);
         }
       }
-      if (memo != nullptr) memo->commit();
     }
     term_energies0_.push_back(ut);
     u += ut;
@@ -79,6 +78,12 @@ FarPairModel::FarPairModel(ForceField& ff, std::span<const double> x0, double fa
     throw NonFiniteEnergy("FarPairModel: non-finite energy or forces at the starting point");
   }
   energy0_ = u;
+}
+
+void FarPairModel::store(PairMemo& memo) const {
+  memo.begin(built_.size());
+  for (const PairMemo::Entry& e : built_) memo.add(e);
+  memo.commit();
 }
 
 void FarPairModel::locate(std::span<const double> x, std::size_t e, FarPair& p) const {

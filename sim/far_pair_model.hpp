@@ -26,20 +26,24 @@
 #include <span>
 #include <vector>
 
+#include "sim/pair_memo.hpp"
+
 namespace cytoquake::sim {
 
 class ForceField;
 class ForceTerm;
-class PairMemo;
 
 class FarPairModel {
  public:
   /// Evaluates ff exactly at x0, pair by pair (energy0(), forces0()); a non-finite energy
   /// throws ForceField's NonFiniteEnergy naming the element. Requires 0 <= min_distance <
-  /// far_distance (nm). With a memo, pairs found there are not evaluated again, and the memo
-  /// then holds this evaluation's pairs (the results are the same numbers either way).
+  /// far_distance (nm). Pairs found in the memo are not evaluated again (the results are the
+  /// same numbers either way).
   FarPairModel(ForceField& ff, std::span<const double> x0, double far_distance, double min_distance,
-               PairMemo* memo = nullptr);
+               const PairMemo* memo = nullptr);
+
+  /// Replaces memo's contents by the pair results of the exact evaluation at x0.
+  void store(PairMemo& memo) const;
 
   /// The exact energy (pN nm) and forces (pN) at x0, and the energy of each term of ff there.
   double energy0() const { return energy0_; }
@@ -98,6 +102,7 @@ class FarPairModel {
   std::vector<double> forces0_;
   std::vector<double> term_energies0_;
   std::vector<double> scratch_;  ///< zero outside element evaluations
+  std::vector<PairMemo::Entry> built_;  ///< every pair's exact result at x0, in element order
   mutable std::vector<double> moved_;  ///< bead displacements from x0 (scratch), nm
 };
 

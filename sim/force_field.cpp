@@ -160,11 +160,13 @@ constexpr double kRelineariseAbove = 0.25;
 MinimizeResult minimize_with_far_pairs_linearised(ForceField& ff, std::span<double> x, const MinimizerParams& params,
                                                   const MinimizerHooks& hooks, PairMemo* memo,
                                                   std::vector<double>& terms) {
-  auto exact_model = [&] {
+  auto exact_model = [&](const PairMemo* lookup = nullptr) {
     return std::make_unique<FarPairModel>(ff, std::span<const double>(x), params.far_pair_distance,
-                                          params.far_pair_min_distance, memo);
+                                          params.far_pair_min_distance, lookup);
   };
-  auto model = exact_model();
+  // Only the first exact evaluation can find pairs of an earlier call (the minimisation moves
+  // every bead), and only the last one's are worth keeping.
+  auto model = exact_model(memo);
   MinimizeResult res;
   res.evaluations = 1;
   res.initial_value = model->energy0();
@@ -215,6 +217,7 @@ MinimizeResult minimize_with_far_pairs_linearised(ForceField& ff, std::span<doub
     ++res.evaluations;
     if (max_bead_norm(model->forces0()) <= params.force_tolerance) res.reason = StopReason::ForceTolerance;
   }
+  if (memo != nullptr) model->store(*memo);
   res.final_value = model->energy0();
   res.max_force = max_bead_norm(model->forces0());
   terms.assign(model->term_energies0().begin(), model->term_energies0().end());
