@@ -50,11 +50,11 @@ struct MinimizerParams {
   /// linearisation starts are taken to first order about that point, and the model is
   /// re-linearised until the exact forces meet the tolerance; 0 = every pair exact in every
   /// evaluation (docs/model.md, Minimiser)
-  double far_pair_distance = 15.0;
+  double far_pair_distance = 11.0;
   /// nm; under a linearisation no far pair may come closer than this (trial points that
   /// could bring one closer are rejected; a step that uses half of that room re-linearises);
   /// below far_pair_distance
-  double far_pair_min_distance = 7.0;
+  double far_pair_min_distance = 5.0;
 
   static std::span<const ParamField<MinimizerParams>> fields();
   void validate() const;

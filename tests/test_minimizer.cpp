@@ -136,6 +136,40 @@ TEST(Minimizer, StopReasonNames) {
   EXPECT_EQ(to_string(StopReason::ForceTolerance), "force_tolerance");
   EXPECT_EQ(to_string(StopReason::MaxIterations), "max_iterations");
   EXPECT_EQ(to_string(StopReason::LineSearchFailed), "line_search_failed");
+  EXPECT_EQ(to_string(StopReason::Interrupted), "interrupted");
+}
+
+TEST(Minimizer, InterruptHookStopsAfterTheStepItIsShown) {
+  // U = sum_i c_i x_i^2 / 2, ill-conditioned so that it takes many steps; the hook sees each
+  // accepted point and stops the run at the third.
+  const std::size_t n = 20;
+  auto f = [&](std::span<const double> x, std::span<double> g) {
+    double u = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double c = std::pow(10.0, 3.0 * static_cast<double>(i) / (n - 1));
+      u += 0.5 * c * x[i] * x[i];
+      g[i] = c * x[i];
+    }
+    return u;
+  };
+  std::vector<double> x(n, 1.0);
+  MinimizerParams p;
+  p.force_tolerance = 1e-10;
+  MinimizerHooks hooks;
+  int calls = 0;
+  std::vector<double> seen;
+  hooks.interrupt = [&](std::span<const double> xi) {
+    seen.assign(xi.begin(), xi.end());
+    return ++calls == 3;
+  };
+  const auto r = minimize_cg(f, std::span<double>(x), p, hooks);
+  EXPECT_EQ(r.reason, StopReason::Interrupted);
+  EXPECT_EQ(r.iterations, 3);
+  EXPECT_EQ(calls, 3);
+  EXPECT_EQ(seen, x);  // the run stops at the point the hook was shown
+  EXPECT_GT(r.max_force, p.force_tolerance);
+  std::vector<double> g(n);
+  EXPECT_DOUBLE_EQ(r.final_value, f(x, g));
 }
 
 TEST(Minimizer, FirstTrialOfEveryLineSearchRespectsTheDisplacementCap) {
