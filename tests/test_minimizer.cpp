@@ -20,20 +20,25 @@ EnergyObjective objective(ForceField& ff) { return EnergyObjective(ff); }
 
 using cqtest::perturbed_network50;
 
-}  // namespace
-
-TEST(Minimizer, AnisotropicQuadraticConverges) {
-  // U = sum_i c_i x_i^2 / 2 with condition number 1e4; minimum at 0.
-  const std::size_t n = 30;
-  auto f = [&](std::span<const double> x, std::span<double> g) {
+// U = sum_i c_i x_i^2 / 2 with c_i from 1 to 10^decades (log-spaced); minimum at 0.
+auto anisotropic_quadratic(std::size_t n, double decades) {
+  return [n, decades](std::span<const double> x, std::span<double> g) {
     double u = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
-      const double c = std::pow(10.0, 4.0 * i / (n - 1));
+      const double c = std::pow(10.0, decades * static_cast<double>(i) / static_cast<double>(n - 1));
       u += 0.5 * c * x[i] * x[i];
       g[i] = c * x[i];
     }
     return u;
   };
+}
+
+}  // namespace
+
+TEST(Minimizer, AnisotropicQuadraticConverges) {
+  // U = sum_i c_i x_i^2 / 2 with condition number 1e4; minimum at 0.
+  const std::size_t n = 30;
+  const auto f = anisotropic_quadratic(n, 4.0);
   std::vector<double> x(n, 1.0);
   MinimizerParams p;
   p.force_tolerance = 1e-8;
@@ -140,18 +145,10 @@ TEST(Minimizer, StopReasonNames) {
 }
 
 TEST(Minimizer, InterruptHookStopsAfterTheStepItIsShown) {
-  // U = sum_i c_i x_i^2 / 2, ill-conditioned so that it takes many steps; the hook sees each
-  // accepted point and stops the run at the third.
+  // Ill-conditioned so that it takes many steps; the hook sees each accepted point and stops
+  // the run at the third.
   const std::size_t n = 20;
-  auto f = [&](std::span<const double> x, std::span<double> g) {
-    double u = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double c = std::pow(10.0, 3.0 * static_cast<double>(i) / (n - 1));
-      u += 0.5 * c * x[i] * x[i];
-      g[i] = c * x[i];
-    }
-    return u;
-  };
+  const auto f = anisotropic_quadratic(n, 3.0);
   std::vector<double> x(n, 1.0);
   MinimizerParams p;
   p.force_tolerance = 1e-10;
