@@ -414,11 +414,13 @@ void Mechanochemistry::build_pairs(PairSet& ps, Species s) {
             if (gp.all_in && gp.comp != kCompartmentUnset) {
               ps.comp_valid[gp.comp] += static_cast<std::int64_t>(n);
             } else {
+              std::int64_t in_window = 0;
               for (std::uint32_t i = G.first; i < G.last; ++i)
                 for (std::uint32_t j = H.first; j < H.last; ++j) {
                   const std::uint32_t c = pair_compartment(ps, gp, i, j);
-                  if (c != kCompartmentUnset) ++ps.comp_valid[c];
+                  if (c != kCompartmentUnset) ++ps.comp_valid[c], ++in_window;
                 }
+              if (in_window == 0) continue;  // nothing to draw or to invalidate there
             }
             weight += n;
             ps.group_pairs.push_back(gp);
