@@ -240,7 +240,9 @@ TEST(ExcludedVolume, PairSetEqualsBruteForceAlongAWalk) {
   // update() skips the distance test of candidates whose distance at the last build keeps
   // them clear of the cut-off; the pair set must still be exactly the brute-force one.
   // Small steps (many updates between rebuilds) with filaments placed so that many pairs
-  // sit near the cut-off.
+  // sit near the cut-off, three filaments drifting 1 nm per step and three plus-end beads
+  // alone (their cylinders are searched afresh again and again while the others keep their
+  // build points).
   MechanicsParams p;
   std::mt19937_64 rng(11);
   const Network net = two_cylinder_filaments(40, 400.0, rng);
@@ -251,6 +253,8 @@ TEST(ExcludedVolume, PairSetEqualsBruteForceAlongAWalk) {
   std::size_t near_cutoff = 0;
   for (int it = 0; it < 60; ++it) {
     for (double& v : x) v += step(rng);
+    for (std::size_t b = 0; b < 9; ++b) x[3 * b] += 1.0;  // three filaments drift through the others
+    for (std::size_t b : {11, 14, 17}) x[3 * b + 1] += 1.0;  // and three plus ends alone
     ev.update(x);
     std::set<std::pair<std::uint32_t, std::uint32_t>> got, want;
     for (std::size_t e = 0; e < ev.num_elements(); ++e) {
@@ -268,8 +272,71 @@ TEST(ExcludedVolume, PairSetEqualsBruteForceAlongAWalk) {
       }
     ASSERT_EQ(got, want) << "step " << it;
   }
-  EXPECT_GT(ev.num_rebuilds(), 1u);
+  EXPECT_GT(ev.num_fresh_searches(), 10u);  // beads beyond half the skin: their cylinders searched afresh
   EXPECT_GT(near_cutoff, 100u);
+}
+
+TEST(ExcludedVolume, AdoptedCandidatesSurviveAddedAndRemovedCylinders) {
+  // The previous cycle's list, taken over after cylinders were added (a new plus-end bead, a
+  // new minus-end bead), removed (a plus-end cylinder, a whole filament) and beads moved,
+  // gives exactly the pairs and energy of a fresh term, bit for bit, along a walk.
+  MechanicsParams p;
+  std::mt19937_64 rng(23);
+  Network net = two_cylinder_filaments(40, 400.0, rng);
+  net.assign_bead_ids();
+  ExcludedVolume before(net, p);
+  before.update(net.positions());
+  Network next = net;
+  auto grow_plus = [&](Filament& f) {
+    const Vec3 d = f.beads.back() - f.beads[f.beads.size() - 2];
+    f.beads.push_back(f.beads.back() + d);
+    f.cylinder_monomers.push_back(20);
+    f.bead_ids.push_back(next.next_bead_id++);
+  };
+  grow_plus(next.filaments[3]);
+  {
+    Filament& f = next.filaments[5];  // minus end
+    const Vec3 d = f.beads[0] - f.beads[1];
+    f.beads.insert(f.beads.begin(), f.beads[0] + d);
+    f.cylinder_monomers.insert(f.cylinder_monomers.begin(), 20);
+    f.bead_ids.insert(f.bead_ids.begin(), next.next_bead_id++);
+  }
+  for (Filament* f : {&next.filaments[7], &next.filaments[20]}) {
+    f->beads.pop_back();
+    f->cylinder_monomers.pop_back();
+    f->bead_ids.pop_back();
+  }
+  next.filaments.erase(next.filaments.begin() + 10);
+  auto x = next.positions();
+  ExcludedVolume adopted(next, p);
+  ASSERT_TRUE(adopted.adopt_candidates(before));
+  std::normal_distribution<double> step(0.0, 0.2);
+  // beads of the two new cylinders (the filament erased lies after both)
+  const auto off = next.bead_offsets();
+  const std::set<std::uint32_t> fresh_beads{static_cast<std::uint32_t>(off[3] + 3), static_cast<std::uint32_t>(off[5])};
+  std::size_t fresh_pairs = 0;
+  for (int it = 0; it < 30; ++it) {
+    if (it > 0)
+      for (double& v : x) v += step(rng);
+    adopted.update(x);
+    ExcludedVolume fresh(next, p);
+    fresh.update(x);
+    ASSERT_EQ(adopted.num_elements(), fresh.num_elements()) << "step " << it;
+    for (std::size_t e = 0; e < fresh.num_elements(); ++e) {
+      ASSERT_EQ(adopted.element_beads(e).index, fresh.element_beads(e).index) << "step " << it << ", element " << e;
+      const ElementBeads eb = fresh.element_beads(e);
+      for (auto b : eb.beads()) fresh_pairs += fresh_beads.count(b);
+    }
+    ASSERT_EQ(adopted.energy(x), fresh.energy(x)) << "step " << it;
+  }
+  EXPECT_EQ(adopted.num_rebuilds(), 0u);  // no rebuild hid an error of the adoption
+  EXPECT_GT(adopted.num_elements(), 20u);
+  EXPECT_GT(fresh_pairs, 0u);  // the new cylinders' own pairs were searched and found
+  // A term with other parameters is not taken over.
+  MechanicsParams q = p;
+  q.excluded_volume_cutoff *= 1.5;
+  ExcludedVolume other(next, q);
+  EXPECT_FALSE(other.adopt_candidates(before));
 }
 
 // Compares the accepted closed-form results with the certified quadrature: I and the three

@@ -3,16 +3,21 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <unordered_map>
 
 namespace cytoquake::sim {
 
 ExcludedVolume::ExcludedVolume(const Network& net, const MechanicsParams& p)
-    : k_(p.excluded_volume_k), cutoff_(p.excluded_volume_cutoff) {
+    : k_(p.excluded_volume_k), cutoff_(p.excluded_volume_cutoff), bead_ids_(net.bead_id_list()) {
   const auto off = net.bead_offsets();
   for (std::size_t fi = 0; fi < net.filaments.size(); ++fi)
     for (std::size_t c = 0; c < net.filaments[fi].num_cylinders(); ++c)
       cyl_.push_back(
           {static_cast<std::uint32_t>(off[fi] + c), static_cast<std::uint32_t>(fi), static_cast<std::uint32_t>(c)});
+  cyl_from_bead_.assign(net.num_beads(), kNoCylinder);
+  // Without one id per bead (a network built without ids) only an identical list is adopted.
+  if (bead_ids_.size() != net.num_beads()) bead_ids_.clear();
+  for (std::uint32_t c = 0; c < cyl_.size(); ++c) cyl_from_bead_[cyl_[c].b0] = c;
 }
 
 std::string ExcludedVolume::describe_element(std::size_t e) const {
@@ -22,11 +27,105 @@ std::string ExcludedVolume::describe_element(std::size_t e) const {
 }
 
 bool ExcludedVolume::adopt_candidates(const ExcludedVolume& other) {
-  if (other.k_ != k_ || other.cutoff_ != cutoff_ || other.cyl_ != cyl_ || other.x_at_build_.empty()) return false;
-  candidates_ = other.candidates_;
-  build_distance_ = other.build_distance_;
-  x_at_build_ = other.x_at_build_;
+  if (other.k_ != k_ || other.cutoff_ != cutoff_ || other.x_at_build_.empty() || !other.fresh_.empty()) return false;
+  if (other.cyl_ == cyl_ && other.bead_ids_ == bead_ids_) {
+    candidates_ = other.candidates_;
+    build_distance_ = other.build_distance_;
+    x_at_build_ = other.x_at_build_;
+    fresh_.clear();
+    fresh_beads_.clear();
+    return true;
+  }
+  if (bead_ids_.empty() || other.bead_ids_.empty()) return false;
+  // Bead and cylinder indices of other -> this, by bead id (a cylinder is its two beads).
+  std::unordered_map<std::uint64_t, std::uint32_t> bead_of;
+  bead_of.reserve(bead_ids_.size());
+  for (std::uint32_t b = 0; b < bead_ids_.size(); ++b) bead_of.emplace(bead_ids_[b], b);
+  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> bead_map(other.bead_ids_.size(), kNone);
+  for (std::uint32_t b = 0; b < other.bead_ids_.size(); ++b)
+    if (const auto it = bead_of.find(other.bead_ids_[b]); it != bead_of.end()) bead_map[b] = it->second;
+  std::vector<std::uint32_t> cyl_map(other.cyl_.size(), kNone);
+  std::vector<bool> matched(cyl_.size(), false);
+  for (std::uint32_t c = 0; c < other.cyl_.size(); ++c) {
+    const std::uint32_t a = bead_map[other.cyl_[c].b0], b = bead_map[other.cyl_[c].b0 + 1];
+    if (a == kNone || b == kNone || b != a + 1 || cyl_from_bead_[a] == kNoCylinder) continue;
+    cyl_map[c] = cyl_from_bead_[a];
+    matched[cyl_from_bead_[a]] = true;
+  }
+  std::vector<std::pair<std::pair<std::uint32_t, std::uint32_t>, double>> kept;
+  kept.reserve(other.candidates_.size());
+  for (std::size_t k = 0; k < other.candidates_.size(); ++k) {
+    const auto [i, j] = other.candidates_[k];
+    const std::uint32_t a = cyl_map[i], b = cyl_map[j];
+    if (a != kNone && b != kNone) kept.push_back({{std::min(a, b), std::max(a, b)}, other.build_distance_[k]});
+  }
+  std::sort(kept.begin(), kept.end());
+  candidates_.clear();
+  build_distance_.clear();
+  for (const auto& [pair, d] : kept) {
+    candidates_.push_back(pair);
+    build_distance_.push_back(d);
+  }
+  x_at_build_.assign(3 * cyl_from_bead_.size(), 0.0);
+  fresh_beads_.clear();
+  std::vector<bool> has_point(bead_ids_.size(), false);
+  for (std::uint32_t b = 0; b < other.bead_ids_.size(); ++b)
+    if (bead_map[b] != kNone) {
+      std::copy_n(&other.x_at_build_[3 * b], 3, &x_at_build_[3 * bead_map[b]]);
+      has_point[bead_map[b]] = true;
+    }
+  for (std::uint32_t b = 0; b < bead_ids_.size(); ++b)
+    if (!has_point[b]) fresh_beads_.push_back(b);
+  fresh_.clear();
+  for (std::uint32_t c = 0; c < cyl_.size(); ++c)
+    if (!matched[c]) fresh_.push_back(c);
+  add_fresh_pending_ = true;
   return true;
+}
+
+void ExcludedVolume::add_fresh(std::span<const double> x) {
+  for (const std::uint32_t b : fresh_beads_) std::copy_n(&x[3 * b], 3, &x_at_build_[3 * b]);
+  fresh_beads_.clear();
+  if (fresh_.empty()) return;
+  fresh_searches_ += fresh_.size();
+  std::vector<bool> is_fresh(cyl_.size(), false);
+  for (const std::uint32_t c : fresh_) is_fresh[c] = true;
+  // Each fresh cylinder against every cylinder (a few per cycle: cheaper than a cell list), at
+  // the build points, which is what the skin test of update() measures moves from.
+  const double range = cutoff_ + kSkin;
+  using Entry = std::pair<std::pair<std::uint32_t, std::uint32_t>, double>;
+  std::vector<Entry> found;
+  for (const std::uint32_t i : fresh_) {
+    const Vec3 ri = bead(x_at_build_, cyl_[i].b0), ai = bead(x_at_build_, cyl_[i].b0 + 1) - ri;
+    for (std::uint32_t j = 0; j < cyl_.size(); ++j) {
+      if ((is_fresh[j] && j <= i) || !pair_allowed(i, j)) continue;  // pairs of two fresh ones once
+      const Vec3 rj = bead(x_at_build_, cyl_[j].b0);
+      const double d = segment_distance(ri, ai, rj, bead(x_at_build_, cyl_[j].b0 + 1) - rj);
+      if (d < range) found.push_back({{std::min(i, j), std::max(i, j)}, d});
+    }
+  }
+  std::sort(found.begin(), found.end());
+  // The pairs of the other cylinders stay, in their (sorted) order; merged with the new ones.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+  std::vector<double> dist;
+  pairs.reserve(candidates_.size() + found.size());
+  dist.reserve(candidates_.size() + found.size());
+  std::size_t q = 0;
+  for (std::size_t k = 0; k <= candidates_.size(); ++k) {
+    const bool more = k < candidates_.size();
+    if (more && (is_fresh[candidates_[k].first] || is_fresh[candidates_[k].second])) continue;
+    for (; q < found.size() && (!more || found[q].first < candidates_[k]); ++q) {
+      pairs.push_back(found[q].first);
+      dist.push_back(found[q].second);
+    }
+    if (!more) break;
+    pairs.push_back(candidates_[k]);
+    dist.push_back(build_distance_[k]);
+  }
+  candidates_ = std::move(pairs);
+  build_distance_ = std::move(dist);
+  fresh_.clear();
 }
 
 void ExcludedVolume::update(std::span<const double> x) {
@@ -34,15 +133,29 @@ void ExcludedVolume::update(std::span<const double> x) {
   if (k_ == 0.0 || cyl_.size() < 2) return;
   for (double v : x)
     if (!std::isfinite(v)) return;  // the other terms report the non-finite position
+  if (add_fresh_pending_ && x_at_build_.size() == x.size()) add_fresh(x);  // after an adoption
+  add_fresh_pending_ = false;
   bool stale = x_at_build_.size() != x.size();
   double max_move2 = 0.0;
   if (!stale) {
+    // Beads that moved more than half the skin since their build point get a new one, and
+    // every cylinder holding one of them a new search (add_fresh); many such cylinders (a
+    // large collective motion), a whole rebuild.
     const double limit2 = 0.25 * kSkin * kSkin;
-    for (std::size_t i = 0; i < x.size() / 3 && !stale; ++i) {
-      const double m2 = norm2(bead(x, i) - bead(x_at_build_, i));
-      max_move2 = std::max(max_move2, m2);
-      stale = m2 > limit2;
+    for (std::uint32_t b = 0; b < x.size() / 3; ++b) {
+      const double m2 = norm2(bead(x, b) - bead(x_at_build_, b));
+      if (m2 <= limit2) {
+        max_move2 = std::max(max_move2, m2);
+        continue;
+      }
+      fresh_beads_.push_back(b);
+      for (const std::uint32_t c : {cyl_from_bead_[b], b > 0 ? cyl_from_bead_[b - 1] : kNoCylinder})
+        if (c != kNoCylinder && (fresh_.empty() || fresh_.back() != c)) fresh_.push_back(c);
     }
+    std::sort(fresh_.begin(), fresh_.end());
+    fresh_.erase(std::unique(fresh_.begin(), fresh_.end()), fresh_.end());
+    if (fresh_.size() > cyl_.size() / kPartialFraction) stale = true;
+    else add_fresh(x);
   }
   if (stale) {
     rebuild(x);
@@ -69,6 +182,8 @@ void ExcludedVolume::update(std::span<const double> x) {
 
 void ExcludedVolume::rebuild(std::span<const double> x) {
   ++rebuilds_;
+  fresh_.clear();
+  fresh_beads_.clear();
   x_at_build_.assign(x.begin(), x.end());
   candidates_.clear();
   std::vector<std::pair<std::pair<std::uint32_t, std::uint32_t>, double>> found;
@@ -117,9 +232,7 @@ void ExcludedVolume::rebuild(std::span<const double> x) {
           for (std::size_t q = start[k]; q < start[k + 1]; ++q) {
             const std::size_t j = order[q];
             if (j <= i) continue;
-            if (cyl_[i].filament == cyl_[j].filament &&
-                (cyl_[i].cylinder == cyl_[j].cylinder + 1 || cyl_[j].cylinder == cyl_[i].cylinder + 1))
-              continue;
+            if (!pair_allowed(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j))) continue;
             if (norm2(mid[i] - mid[j]) > cell2) continue;
             const Vec3 ri = bead(x, cyl_[i].b0), rj = bead(x, cyl_[j].b0);
             const double d = segment_distance(ri, bead(x, cyl_[i].b0 + 1) - ri, rj, bead(x, cyl_[j].b0 + 1) - rj);

@@ -7,9 +7,11 @@
 // whose segments come closer than the cut-off (minimum segment-segment distance). The
 // integrand is at most d_min^-4, so a pair beyond the cut-off d_c carries at most
 // K_vol / d_c^4 (1e-3 pN nm = 2.4e-4 kT at the defaults): that is the energy neglected per
-// pair. The energy is a function of the positions alone: update(x) rebuilds a Verlet
-// candidate list (cell list, cut-off plus a skin) when some bead has moved more than half
-// the skin since the last build, then keeps the candidates within the cut-off at x.
+// pair. The energy is a function of the positions alone: update(x) keeps a Verlet candidate
+// list (cut-off plus a skin) in which every bead has a build point; a bead that has moved more
+// than half the skin from it gets a new one and its cylinders a new search against the
+// others' build points (a cell list rebuilds everything when that concerns many cylinders);
+// then the candidates within the cut-off at x are kept, in sorted order.
 // Elements are the pairs interacting at the last update(); evaluating an element never
 // re-tests the cut-off, so finite differences see a fixed, smooth set of pairs.
 #include <cstdint>
@@ -42,15 +44,19 @@ class ExcludedVolume final : public ElementwiseTerm<ExcludedVolume> {
   }
   std::string describe_element(std::size_t e) const override;
 
-  /// Takes over other's candidate list when both terms describe the same cylinders with the
-  /// same parameters (e.g. the force fields of consecutive simulation cycles without a
-  /// cylinder added or removed) and returns true. The pairs at any x are the same either way:
-  /// update() tests the list's build point against its skin as always.
+  /// Takes over other's candidate list (e.g. the previous simulation cycle's), matching
+  /// cylinders by the ids of their two beads, when both terms have the same parameters and
+  /// other has a list; returns true if it did. Pairs of cylinders that other did not have are
+  /// searched at the next update(), against the beads' build points. The pairs at any x, and
+  /// their order, are the same either way: update() tests every bead's move since its build
+  /// point against the skin as always, and the list is kept sorted.
   bool adopt_candidates(const ExcludedVolume& other);
 
   /// Candidate pairs currently held (diagnostic), and how many times the list was rebuilt.
   std::size_t num_candidates() const { return candidates_.size(); }
   std::size_t num_rebuilds() const { return rebuilds_; }
+  /// Cylinders searched afresh without a whole rebuild (moved beads, adoptions), in total.
+  std::size_t num_fresh_searches() const { return fresh_searches_; }
 
   template <bool kForces>
   double eval(std::span<const double> x, std::size_t e, std::span<double> f) const {
@@ -78,14 +84,31 @@ class ExcludedVolume final : public ElementwiseTerm<ExcludedVolume> {
     bool operator==(const Cyl&) const = default;
   };
   void rebuild(std::span<const double> x);
+  /// Neither the same cylinder nor adjacent ones of one filament.
+  bool pair_allowed(std::uint32_t i, std::uint32_t j) const {
+    return !(cyl_[i].filament == cyl_[j].filament &&
+             (cyl_[i].cylinder == cyl_[j].cylinder + 1 || cyl_[j].cylinder == cyl_[i].cylinder + 1 || i == j));
+  }
+  /// New build points (x) for fresh_beads_, and new candidates for the cylinders in fresh_
+  /// (adopted without candidates, or holding a bead that moved beyond half the skin).
+  void add_fresh(std::span<const double> x);
 
   double k_, cutoff_;
   std::vector<Cyl> cyl_;
+  static constexpr std::uint32_t kNoCylinder = 0xffffffffu;
+  /// More than 1/kPartialFraction of the cylinders to search afresh: a whole rebuild instead.
+  static constexpr std::size_t kPartialFraction = 8;
+  std::vector<std::uint64_t> bead_ids_;        ///< network bead id of each bead index
+  std::vector<std::uint32_t> cyl_from_bead_;  ///< the cylinder starting at each bead, or kNoCylinder
+  std::vector<std::uint32_t> fresh_;          ///< cylinders to search afresh, ascending
+  std::vector<std::uint32_t> fresh_beads_;    ///< beads whose build point is to be set
+  bool add_fresh_pending_ = false;             ///< an adoption left fresh_ for the next update()
   std::vector<std::pair<std::uint32_t, std::uint32_t>> candidates_;  ///< sorted (i < j)
   std::vector<double> build_distance_;  ///< segment distance of each candidate at the build, nm
   std::vector<std::pair<std::uint32_t, std::uint32_t>> active_;
   std::vector<double> x_at_build_;
   std::size_t rebuilds_ = 0;
+  std::size_t fresh_searches_ = 0;
 };
 
 }  // namespace cytoquake::sim
