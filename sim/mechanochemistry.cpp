@@ -202,7 +202,7 @@ double Mechanochemistry::propensity(std::size_t r) const {
     if (!ps.built) return 0.0;
     const double k = motor ? motor_binding_constant_ : chem_.linker_binding;
     const auto n = static_cast<double>(copies(motor ? Species::Motor : Species::Linker, c));
-    return k / copies_per_uM_ * n * static_cast<double>(ps.comp_valid[c]);
+    return k / copies_per_uM_ * n * static_cast<double>(ps.weight(c));
   }
   if (r < motor_slot_base_) {
     const std::size_t s = r - linker_slot_base_;
@@ -276,13 +276,11 @@ void Mechanochemistry::build_pairs(PairSet& ps, Species s) {
   ps.sites.clear();
   ps.site_valid.clear();
   ps.points.clear();
-  ps.site_group.clear();
   ps.group_first.clear();
   ps.group_pairs.clear();
-  ps.weight_end.clear();
-  ps.group_gp_start.clear();
-  ps.group_gp_list.clear();
-  ps.comp_valid.assign(grid_.size(), 0);
+  ps.comp_gp_start.assign(grid_.size() + 1, 0);
+  ps.comp_gp_list.clear();
+  ps.comp_weight_end.clear();
   ps.filament_site_start.clear();
   ps.dmin2 = dmin * dmin;
   ps.dmax2 = dmax * dmax;
@@ -371,10 +369,11 @@ void Mechanochemistry::build_pairs(PairSet& ps, Species s) {
     for (std::size_t g = 0; g < ng; ++g) cell_groups[fill[group_cell[g]]++] = static_cast<std::uint32_t>(g);
   }
   // The midpoint of a site pair of two groups lies in the parallelogram spanned by the
-  // midpoints of their end points; when that (widened by the margin) is inside one
-  // compartment, so is every pair's midpoint, by the monotonicity of index_of in each
-  // coordinate. Otherwise each pair's midpoint is placed (kCompartmentUnset).
-  auto common_compartment = [&](const Vec3& a0, const Vec3& a1, const Vec3& b0, const Vec3& b1, double m) {
+  // midpoints of their end points; every compartment that box (widened by the margin) meets
+  // may hold some (index_of is monotonic in each coordinate). Exactly one: every midpoint is
+  // in it, and the pairs need no placing.
+  auto compartments = [&](const Vec3& a0, const Vec3& a1, const Vec3& b0, const Vec3& b1, double m,
+                          std::vector<std::uint32_t>& out) {
     const Vec3 c[4] = {0.5 * (a0 + b0), 0.5 * (a0 + b1), 0.5 * (a1 + b0), 0.5 * (a1 + b1)};
     Vec3 lo = c[0], hi = c[0];
     for (const Vec3& v : c)
@@ -382,15 +381,18 @@ void Mechanochemistry::build_pairs(PairSet& ps, Species s) {
         lo[d] = std::min(lo[d], v[d]);
         hi[d] = std::max(hi[d], v[d]);
       }
-    const std::size_t k = grid_.index_of(lo - Vec3{m, m, m});
-    return k == grid_.index_of(hi + Vec3{m, m, m}) ? static_cast<std::uint32_t>(k) : kCompartmentUnset;
+    const auto from = grid_.coords(grid_.index_of(lo - Vec3{m, m, m}));
+    const auto to = grid_.coords(grid_.index_of(hi + Vec3{m, m, m}));
+    const auto& n = grid_.dims();
+    out.clear();
+    for (std::size_t x = from[0]; x <= to[0]; ++x)
+      for (std::size_t y = from[1]; y <= to[1]; ++y)
+        for (std::size_t z = from[2]; z <= to[2]; ++z) out.push_back(static_cast<std::uint32_t>((x * n[1] + y) * n[2] + z));
   };
-  for (std::size_t g = 0; g < ng; ++g) {
-    ps.group_first.push_back(groups[g].first);
-    for (std::uint32_t i = groups[g].first; i < groups[g].last; ++i) ps.site_group.push_back(static_cast<std::uint32_t>(g));
-  }
+  for (std::size_t g = 0; g < ng; ++g) ps.group_first.push_back(groups[g].first);
   ps.group_first.push_back(static_cast<std::uint32_t>(ns));
-  std::uint64_t weight = 0;
+  std::vector<std::uint32_t> touched;
+  std::vector<std::uint32_t> gp_comp_start{0}, gp_comp;  // compartments of each group pair
   for (std::size_t g = 0; g < ng; ++g) {
     const Group& G = groups[g];
     const Vec3& p = G.centre;
@@ -408,35 +410,32 @@ void Mechanochemistry::build_pairs(PairSet& ps, Species s) {
             const double lo = segment_distance(G.a, G.b - G.a, H.a, H.b - H.a);
             const double hi = std::sqrt(std::max({norm2(H.a - G.a), norm2(H.b - G.a), norm2(H.a - G.b), norm2(H.b - G.b)}));
             if (lo > dmax + margin || hi < dmin - margin) continue;
-            const GroupPair gp{static_cast<std::uint32_t>(g), h, common_compartment(G.a, G.b, H.a, H.b, margin),
-                               lo >= dmin + margin && hi <= dmax - margin};
-            const std::uint64_t n = static_cast<std::uint64_t>(G.last - G.first) * (H.last - H.first);
-            if (gp.all_in && gp.comp != kCompartmentUnset) {
-              ps.comp_valid[gp.comp] += static_cast<std::int64_t>(n);
-            } else {
-              std::int64_t in_window = 0;
-              for (std::uint32_t i = G.first; i < G.last; ++i)
-                for (std::uint32_t j = H.first; j < H.last; ++j) {
-                  const std::uint32_t c = pair_compartment(ps, gp, i, j);
-                  if (c != kCompartmentUnset) ++ps.comp_valid[c], ++in_window;
-                }
-              if (in_window == 0) continue;  // nothing to draw or to invalidate there
-            }
-            weight += n;
-            ps.group_pairs.push_back(gp);
-            ps.weight_end.push_back(weight);
+            compartments(G.a, G.b, H.a, H.b, margin, touched);
+            ps.group_pairs.push_back({static_cast<std::uint32_t>(g), h, touched.size() == 1 ? touched[0] : kCompartmentUnset,
+                                      lo >= dmin + margin && hi <= dmax - margin});
+            for (const std::uint32_t c : touched) ++ps.comp_gp_start[c + 1], gp_comp.push_back(c);
+            gp_comp_start.push_back(static_cast<std::uint32_t>(gp_comp.size()));
           }
         }
   }
-  // The loops visit pairs in an order fixed by the positions alone: deterministic.
-  ps.group_gp_start.assign(ng + 1, 0);
-  for (const GroupPair& gp : ps.group_pairs) ++ps.group_gp_start[gp.g + 1], ++ps.group_gp_start[gp.h + 1];
-  for (std::size_t g = 0; g < ng; ++g) ps.group_gp_start[g + 1] += ps.group_gp_start[g];
-  ps.group_gp_list.resize(ps.group_gp_start[ng]);
+  // Grouped by compartment, each in the order of the loops above (fixed by the positions
+  // alone: deterministic).
+  const std::size_t ncomp = grid_.size();
+  for (std::size_t c = 0; c < ncomp; ++c) ps.comp_gp_start[c + 1] += ps.comp_gp_start[c];
+  ps.comp_gp_list.resize(ps.comp_gp_start[ncomp]);
+  ps.comp_weight_end.resize(ps.comp_gp_start[ncomp]);
   {
-    std::vector<std::uint32_t> fill(ps.group_gp_start.begin(), ps.group_gp_start.end() - 1);
+    std::vector<std::uint32_t> fill(ps.comp_gp_start.begin(), ps.comp_gp_start.end() - 1);
     for (std::size_t k = 0; k < ps.group_pairs.size(); ++k)
-      for (std::uint32_t g : {ps.group_pairs[k].g, ps.group_pairs[k].h}) ps.group_gp_list[fill[g]++] = static_cast<std::uint32_t>(k);
+      for (std::uint32_t q = gp_comp_start[k]; q < gp_comp_start[k + 1]; ++q)
+        ps.comp_gp_list[fill[gp_comp[q]]++] = static_cast<std::uint32_t>(k);
+  }
+  std::uint64_t weight = 0;
+  for (std::size_t q = 0; q < ps.comp_gp_list.size(); ++q) {
+    const GroupPair& gp = ps.group_pairs[ps.comp_gp_list[q]];
+    weight += static_cast<std::uint64_t>(ps.group_first[gp.g + 1] - ps.group_first[gp.g]) *
+              (ps.group_first[gp.h + 1] - ps.group_first[gp.h]);
+    ps.comp_weight_end[q] = weight;
   }
   ps.built = true;
 }
@@ -453,28 +452,10 @@ std::uint32_t Mechanochemistry::pair_compartment(const PairSet& ps, const GroupP
   return static_cast<std::uint32_t>(grid_.index_of(0.5 * (ps.points[std::min(i, j)] + ps.points[std::max(i, j)])));
 }
 
-void Mechanochemistry::invalidate_site(PairSet& ps, Species s, std::uint32_t site) {
-  if (!ps.site_valid[site]) return;
-  ps.site_valid[site] = false;
-  // Every pair of the site with a still valid partner in the window leaves its compartment.
-  const std::uint32_t g = ps.site_group[site];
-  for (std::uint32_t q = ps.group_gp_start[g]; q < ps.group_gp_start[g + 1]; ++q) {
-    const GroupPair& gp = ps.group_pairs[ps.group_gp_list[q]];
-    const std::uint32_t other = gp.g == g ? gp.h : gp.g;
-    for (std::uint32_t j = ps.group_first[other]; j < ps.group_first[other + 1]; ++j) {
-      if (!ps.site_valid[j]) continue;
-      const std::uint32_t c = pair_compartment(ps, gp, site, j);
-      if (c == kCompartmentUnset) continue;
-      --ps.comp_valid[c];
-      note_binding_change(s, c);
-    }
-  }
-}
-
 // After a (de)polymerisation of filament f: sites whose cylinder or monomer is gone.
 void Mechanochemistry::invalidate_filament_sites(std::uint32_t f) {
   const Filament& fil = net_.filaments[f];
-  for (auto [ps, s] : {std::pair<PairSet*, Species>{&linker_pairs_, Species::Linker}, {&motor_pairs_, Species::Motor}}) {
+  for (PairSet* ps : {&linker_pairs_, &motor_pairs_}) {
     if (!ps->built) continue;
     for (std::uint32_t i = ps->filament_site_start[f]; i < ps->filament_site_start[f + 1]; ++i) {
       if (!ps->site_valid[i]) continue;
@@ -483,7 +464,7 @@ void Mechanochemistry::invalidate_filament_sites(std::uint32_t f) {
       const bool gone = c < 0 || c >= static_cast<std::int64_t>(fil.num_cylinders()) ||
                         site.distance >= static_cast<double>(fil.cylinder_monomers[static_cast<std::size_t>(c)]) *
                                              mech_.monomer_length;
-      if (gone) invalidate_site(*ps, s, i);
+      if (gone) invalidate_site(*ps, i);
     }
   }
 }
@@ -498,7 +479,7 @@ void Mechanochemistry::invalidate_sites_near(PairSet& ps, Species s, const Bindi
     const Site& site = ps.sites[i];
     if (static_cast<std::int64_t>(site.cylinder) + cylinder_shift_[b.filament] != static_cast<std::int64_t>(b.cylinder))
       continue;
-    if (std::abs(site_now(site).position - b.position) * l0 < half) invalidate_site(ps, s, i);
+    if (std::abs(site_now(site).position - b.position) * l0 < half) invalidate_site(ps, i);
   }
 }
 
@@ -511,16 +492,30 @@ void Mechanochemistry::ensure_motor_pairs() {
 }
 
 std::size_t Mechanochemistry::free_pairs(Species s) const {
-  const PairSet& ps = s == Species::Motor ? motor_pairs_ : linker_pairs_;
-  if (!ps.built) return 0;
-  std::int64_t n = 0;
-  for (auto v : ps.comp_valid) n += v;
-  return static_cast<std::size_t>(n);
+  std::size_t n = 0;
+  for (std::size_t c = 0; c < grid_.size(); ++c) n += free_pairs(s, c);
+  return n;
 }
 
 std::size_t Mechanochemistry::free_pairs(Species s, std::size_t c) const {
   const PairSet& ps = s == Species::Motor ? motor_pairs_ : linker_pairs_;
-  return ps.built ? static_cast<std::size_t>(ps.comp_valid.at(c)) : 0;
+  if (!ps.built) return 0;
+  if (c >= grid_.size()) throw std::out_of_range("free_pairs: no compartment " + std::to_string(c));
+  std::size_t n = 0;
+  for (std::uint32_t q = ps.comp_gp_start[c]; q < ps.comp_gp_start[c + 1]; ++q) {
+    const GroupPair& gp = ps.group_pairs[ps.comp_gp_list[q]];
+    for (std::uint32_t i = ps.group_first[gp.g]; i < ps.group_first[gp.g + 1]; ++i)
+      for (std::uint32_t j = ps.group_first[gp.h]; j < ps.group_first[gp.h + 1]; ++j)
+        n += ps.site_valid[i] && ps.site_valid[j] && pair_compartment(ps, gp, i, j) == c;
+  }
+  return n;
+}
+
+std::size_t Mechanochemistry::candidate_pairs(Species s, std::size_t c) const {
+  const PairSet& ps = s == Species::Motor ? motor_pairs_ : linker_pairs_;
+  if (!ps.built) return 0;
+  if (c >= grid_.size()) throw std::out_of_range("candidate_pairs: no compartment " + std::to_string(c));
+  return static_cast<std::size_t>(ps.weight(c));
 }
 
 // ---------------------------------------------------------------------------------------
@@ -654,31 +649,25 @@ void Mechanochemistry::fire_end(std::size_t f, int k) {
 
 void Mechanochemistry::fire_binding(Species s, std::size_t comp) {
   PairSet& ps = s == Species::Motor ? motor_pairs_ : linker_pairs_;
-  if (!ps.built || ps.comp_valid[comp] <= 0) throw std::logic_error("binding fired without a free site pair");
-  // Uniform over the valid pairs of the compartment, by rejection: a site pair uniform over
-  // all group pairs' site pairs (a group pair with probability proportional to its size),
-  // kept if both sites are free, it is in the window and its midpoint in this compartment.
-  const std::uint64_t total = ps.weight_end.back();
-  // Expected tries: total / (valid pairs here), finite whenever the count is right; a count
-  // without pairs behind it would otherwise loop for ever.
-  const std::uint64_t max_tries = kMaxBindingTries * total;
-  std::uint32_t i = 0, j = 0;
-  for (std::uint64_t tries = 0;; ++tries) {
-    if (tries == max_tries) throw std::logic_error("binding: no free site pair found in compartment " + std::to_string(comp));
-    const std::uint64_t k = uniform_index(rng_, total);
-    const auto at = static_cast<std::size_t>(std::upper_bound(ps.weight_end.begin(), ps.weight_end.end(), k) -
-                                             ps.weight_end.begin());
-    const GroupPair& gp = ps.group_pairs[at];
-    const std::uint64_t local = k - (at == 0 ? 0 : ps.weight_end[at - 1]);
-    const std::uint64_t nh = ps.group_first[gp.h + 1] - ps.group_first[gp.h];
-    i = ps.group_first[gp.g] + static_cast<std::uint32_t>(local / nh);
-    j = ps.group_first[gp.h] + static_cast<std::uint32_t>(local % nh);
-    if (ps.site_valid[i] && ps.site_valid[j] && pair_compartment(ps, gp, i, j) == comp) break;
-  }
+  if (!ps.built || ps.weight(comp) == 0) throw std::logic_error("binding fired without candidate site pairs");
+  // One draw, uniform over the compartment's candidate pairs (a group pair with probability
+  // proportional to its size); unless both sites are free, it is in the window and its
+  // midpoint in this compartment, the event changes nothing (thinning).
+  const std::uint32_t first = ps.comp_gp_start[comp], last = ps.comp_gp_start[comp + 1];
+  const std::uint64_t base = first == 0 ? 0 : ps.comp_weight_end[first - 1];
+  const std::uint64_t k = base + uniform_index(rng_, ps.weight(comp));
+  const auto at = static_cast<std::size_t>(
+      std::upper_bound(ps.comp_weight_end.begin() + first, ps.comp_weight_end.begin() + last, k) - ps.comp_weight_end.begin());
+  const GroupPair& gp = ps.group_pairs[ps.comp_gp_list[at]];
+  const std::uint64_t local = k - (at == 0 ? 0 : ps.comp_weight_end[at - 1]);
+  const std::uint64_t nh = ps.group_first[gp.h + 1] - ps.group_first[gp.h];
+  const std::uint32_t i = ps.group_first[gp.g] + static_cast<std::uint32_t>(local / nh);
+  const std::uint32_t j = ps.group_first[gp.h] + static_cast<std::uint32_t>(local % nh);
+  if (!ps.site_valid[i] || !ps.site_valid[j] || pair_compartment(ps, gp, i, j) != comp) return;
   const BindingSite a = site_now(ps.sites[i]), b = site_now(ps.sites[j]);
   const double l0 = norm(site_position(net_, a) - site_position(net_, b));
-  invalidate_site(ps, s, i);
-  invalidate_site(ps, s, j);
+  invalidate_site(ps, i);
+  invalidate_site(ps, j);
   diffusion_.add_copies(sp(s), comp, -1);
   note_species_change(s, comp);
   if (s == Species::Linker) {

@@ -101,9 +101,14 @@ class Mechanochemistry : public ReactionSystem {
   std::int64_t copies(Species s, std::size_t c) const { return diffusion_.copies(static_cast<std::size_t>(s), c); }
   std::int64_t free_total(Species s) const { return diffusion_.total(static_cast<std::size_t>(s)); }
   const CompartmentGrid& grid() const { return grid_; }
+  /// Free site pairs in the window (counted on demand, by a pass over the candidates: a
+  /// diagnostic; 0 when the species' pairs are not built).
   std::size_t free_pairs(Species s) const;
-  /// Free site pairs whose midpoint lies in compartment c.
+  /// Free site pairs in the window whose midpoint lies in compartment c (on demand).
   std::size_t free_pairs(Species s, std::size_t c) const;
+  /// The site pairs a binding in compartment c draws from (>= free_pairs(s, c)); its
+  /// propensity is k_bind / (copies per uM) * free copies * candidate_pairs.
+  std::size_t candidate_pairs(Species s, std::size_t c) const;
   const std::vector<double>& linker_tensions() const { return linker_tension_; }
   const std::vector<double>& motor_tensions() const { return motor_tension_; }
 
@@ -120,14 +125,15 @@ class Mechanochemistry : public ReactionSystem {
   /// must clear the window for its site pairs to be decided without per-site tests.
   static constexpr double kPairMargin = 1e-9;
   static constexpr std::uint32_t kCompartmentUnset = 0xffffffffu;
-  /// A binding's rejection sampling gives up (a logic error) after this many times the
-  /// pair set's size in draws (expected: the set's size over the valid pairs of the
-  /// compartment).
-  static constexpr std::uint64_t kMaxBindingTries = 1000;
-  // The free site pairs in the distance window, counted per compartment but not listed: a
-  // cylinder's sites form a group, and the group pairs whose distance bounds overlap the
-  // window are kept; a group pair whose bounds lie inside the window (all_in) has all its
-  // site pairs in it, the others are tested pair by pair where needed (docs/model.md).
+  // The free site pairs in the distance window are neither listed nor counted: a cylinder's
+  // sites form a group, and the group pairs whose distance bounds overlap the window are
+  // kept, each under every compartment its pair midpoints may lie in. A compartment's binding
+  // propensity uses all site pairs of its group pairs (an upper bound), and a firing draws
+  // one of them uniformly and binds it only if both sites are free, it is in the window and
+  // its midpoint is in the compartment: the thinning of a Poisson process, exact (Lewis and
+  // Shedler 1979; the rejection-based SSA of Thanh et al. 2014), with the rate per valid
+  // pair unchanged (docs/model.md). A group pair whose bounds lie inside the window (all_in)
+  // has all its site pairs in it.
   struct GroupPair {
     std::uint32_t g, h;  ///< groups, g < h (so every site of g is below every site of h)
     std::uint32_t comp;  ///< the compartment of all its pair midpoints, or kCompartmentUnset
@@ -137,21 +143,26 @@ class Mechanochemistry : public ReactionSystem {
     std::vector<Site> sites;
     std::vector<bool> site_valid;
     std::vector<Vec3> points;                  ///< site positions at the build, nm
-    std::vector<std::uint32_t> site_group;     ///< group of each site
     std::vector<std::uint32_t> group_first;    ///< CSR over sites: group k = [first[k], first[k+1])
     std::vector<GroupPair> group_pairs;
-    std::vector<std::uint64_t> weight_end;     ///< running sum of |g| |h| over group_pairs
-    std::vector<std::uint32_t> group_gp_start, group_gp_list;  ///< CSR: group pairs of each group
-    std::vector<std::int64_t> comp_valid;      ///< valid pairs per compartment
+    /// CSR over compartments: the group pairs whose midpoints may lie in each one, and the
+    /// running sum of their sizes |g| |h| (over the whole list).
+    std::vector<std::uint32_t> comp_gp_start, comp_gp_list;
+    std::vector<std::uint64_t> comp_weight_end;
     std::vector<std::uint32_t> filament_site_start;  ///< CSR: sites of each filament
     double dmin2 = 0.0, dmax2 = 0.0;           ///< the window, nm^2
     bool built = false;
+    /// Site pairs of the group pairs of compartment c (the propensity's bound).
+    std::uint64_t weight(std::size_t c) const {
+      const std::uint32_t a = comp_gp_start[c], b = comp_gp_start[c + 1];
+      return a == b ? 0 : comp_weight_end[b - 1] - (a == 0 ? 0 : comp_weight_end[a - 1]);
+    }
   };
   // The compartment of site pair (i, j) of group pair gp if it is in the window, else
   // kCompartmentUnset.
   std::uint32_t pair_compartment(const PairSet& ps, const GroupPair& gp, std::uint32_t i, std::uint32_t j) const;
   void build_pairs(PairSet& ps, Species s);
-  void invalidate_site(PairSet& ps, Species s, std::uint32_t site);
+  void invalidate_site(PairSet& ps, std::uint32_t site) { ps.site_valid[site] = false; }
   void ensure_motor_pairs();
   void invalidate_filament_sites(std::uint32_t f);
   void invalidate_sites_near(PairSet& ps, Species s, const BindingSite& b);

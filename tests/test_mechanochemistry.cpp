@@ -309,7 +309,8 @@ TEST(Mechanochemistry, PairsBuiltAfterAMinusEndCylinderChangeUseCurrentIndices) 
   for (std::size_t r = 0; r < mc.num_reactions(); ++r)
     if (mc.kind(r) == ReactionKind::MotorBinding && mc.propensity(r) > 0.0) bind = r;
   ASSERT_LT(bind, mc.num_reactions());
-  mc.fire(bind);
+  // (a firing binds only when its draw among the candidate pairs is a free pair in the window)
+  for (int tries = 0; tries < 1000 && net.motors.empty(); ++tries) mc.fire(bind);
   ASSERT_EQ(net.motors.size(), 1u);
   const Motor& m = net.motors[0];
   net.validate(mech);
@@ -420,6 +421,51 @@ TEST(Mechanochemistry, PairCountsFollowTheSitesTakenByBindings) {
     checked += net.linkers.size();
   }
   EXPECT_GT(checked, 10u);  // the counts were checked after bindings, not only at the build
+}
+
+TEST(Mechanochemistry, BindingRateIsPerValidPairDespiteTheCandidates) {
+  // One compartment, linkers only, two parallel filaments whose candidate pairs include
+  // pairs outside the window: the first binding time is exponential with rate
+  // k_bind / (copies per uM) * free copies * valid pairs (not candidate pairs), and the
+  // firings that bind nothing are not counted as bindings.
+  MechanicsParams mech;
+  Network net0;
+  net0.box = {500.0, 500.0, 500.0};
+  net0.filaments.push_back(straight({100.0, 200.0, 250.0}, 3));
+  net0.filaments.push_back(straight({130.0, 232.0, 250.0}, 3));
+  net0.assign_bead_ids();
+  ChemistryParams chem = linkers_only(0.05);
+  chem.linker_unbinding = 0.0;
+  const double copies_per_uM = 602.214076 * 0.125;  // 1 uM in (500 nm)^3 = 0.125 fL
+  double sum_t = 0.0, rate = 0.0;
+  std::size_t candidates = 0, valid = 0;
+  const int kRuns = 4000;
+  for (int run = 0; run < kRuns; ++run) {
+    Network net = net0;
+    std::mt19937_64 rng(5000 + static_cast<std::uint64_t>(run));
+    Mechanochemistry mc(net, mech, chem, rng);
+    if (run == 0) {
+      valid = mc.free_pairs(Species::Linker);
+      candidates = mc.candidate_pairs(Species::Linker, 0);
+      rate = chem.linker_binding / copies_per_uM * static_cast<double>(mc.copies(Species::Linker, 0)) *
+             static_cast<double>(valid);
+    }
+    NextReactionMethod nrm(mc, rng, 0.0);
+    std::array<std::int64_t, kNumReactionKinds> counts{};
+    while (net.linkers.empty()) {
+      nrm.step();
+      const auto c = mc.take_counts();
+      for (std::size_t k = 0; k < c.size(); ++k) counts[k] += c[k];
+    }
+    EXPECT_EQ(counts[static_cast<std::size_t>(ReactionKind::LinkerBinding)], 1);
+    sum_t += nrm.time();
+  }
+  ASSERT_GT(valid, 5u);
+  ASSERT_GT(candidates, valid + valid / 2);  // many draws bind nothing
+  const double mean = sum_t / kRuns, expect = 1.0 / rate;
+  // standard error of the mean of kRuns exponentials: expect / sqrt(kRuns) (1.6%)
+  EXPECT_NEAR(mean, expect, 4.0 * expect / std::sqrt(static_cast<double>(kRuns)))
+      << valid << " valid of " << candidates << " candidate pairs";
 }
 
 TEST(Mechanochemistry, BindingChoosesUniformlyAmongThePairs) {
