@@ -96,20 +96,40 @@ void BlockCholesky::analyze(std::size_t n, std::span<const std::pair<std::uint32
   pos_.assign(n, 0);
   for (std::uint32_t k = 0; k < n; ++k) pos_[order_[k]] = k;
 
-  // Upper triangle of P A P^T by columns.
-  std::vector<std::vector<std::uint32_t>> cols(n);
-  for (std::uint32_t k = 0; k < n; ++k) cols[k].push_back(k);
-  for (const auto& [i, j] : pairs) {
-    const std::uint32_t a = pos_[i], b = pos_[j];
-    cols[std::max(a, b)].push_back(std::min(a, b));
+  // Upper triangle of P A P^T by columns (counting sort of the entries by column, then by
+  // row within each column), remembering where each input pair went.
+  const std::size_t np = pairs.size();
+  std::vector<std::uint32_t> start(n + 1, 0);
+  for (std::uint32_t k = 0; k < n; ++k) ++start[k + 1];  // the diagonal
+  for (const auto& [i, j] : pairs) ++start[std::max(pos_[i], pos_[j]) + 1];
+  for (std::size_t k = 0; k < n; ++k) start[k + 1] += start[k];
+  struct Entry {
+    std::uint32_t row, input;  // input: index in pairs, or np + k for the diagonal of column k
+    bool operator<(const Entry& o) const { return row < o.row || (row == o.row && input < o.input); }
+  };
+  std::vector<Entry> entries(start[n]);
+  {
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (std::uint32_t k = 0; k < n; ++k) entries[fill[k]++] = {k, static_cast<std::uint32_t>(np + k)};
+    for (std::size_t q = 0; q < np; ++q) {
+      const std::uint32_t a = pos_[pairs[q].first], b = pos_[pairs[q].second];
+      entries[fill[std::max(a, b)]++] = {std::min(a, b), static_cast<std::uint32_t>(q)};
+    }
   }
   ap_.assign(n + 1, 0);
   ai_.clear();
+  ai_.reserve(entries.size());
+  pair_slots_.resize(np);
   for (std::uint32_t k = 0; k < n; ++k) {
-    auto& c = cols[k];
-    std::sort(c.begin(), c.end());
-    c.erase(std::unique(c.begin(), c.end()), c.end());
-    ai_.insert(ai_.end(), c.begin(), c.end());
+    std::sort(entries.begin() + start[k], entries.begin() + start[k + 1]);
+    for (std::uint32_t q = start[k]; q < start[k + 1]; ++q) {
+      const Entry& e = entries[q];
+      if (q == start[k] || e.row != entries[q - 1].row) ai_.push_back(e.row);
+      if (e.input < np) {
+        const std::uint32_t a = pos_[pairs[e.input].first], b = pos_[pairs[e.input].second];
+        pair_slots_[e.input] = {static_cast<std::uint32_t>(ai_.size() - 1), a > b};
+      }
+    }
     ap_[k + 1] = static_cast<std::uint32_t>(ai_.size());
   }
   ax_.assign(9 * ai_.size(), 0.0);

@@ -27,6 +27,10 @@ class BlockCholesky {
   /// The pattern: n beads, `pairs` the off-diagonal blocks (i, j), i != j, as unordered pairs
   /// (duplicates and both orders allowed). Diagonal blocks are always present. Values are zero.
   void analyze(std::size_t n, std::span<const std::pair<std::uint32_t, std::uint32_t>> pairs);
+  /// slot(pairs[q].first, pairs[q].second) for the pairs of the last analyze(), in order.
+  std::span<const Slot> pair_slots() const { return pair_slots_; }
+  /// slot(i, i).
+  Slot diagonal_slot(std::uint32_t i) const { return {ap_[pos_.at(i) + 1] - 1, false}; }
 
   std::size_t size() const { return n_; }
   /// Storage of block (i, j); i, j < size(), and (i, j) in the pattern or i == j.
@@ -49,6 +53,7 @@ class BlockCholesky {
   std::vector<std::uint32_t> order_, pos_;  // order_[new] = old bead, pos_[old] = new
   // A in the permuted order, upper triangle by columns: column k holds rows i <= k.
   std::vector<std::uint32_t> ap_, ai_;
+  std::vector<Slot> pair_slots_;
   std::vector<double> ax_;
   std::vector<std::int32_t> parent_;  // elimination tree
   std::vector<std::uint32_t> lp_, li_;

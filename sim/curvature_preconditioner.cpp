@@ -89,8 +89,10 @@ CurvaturePreconditioner::CurvaturePreconditioner(const ForceField& ff, std::span
   for (const auto& b : d.blocks)
     if (b.i != b.j) pairs.emplace_back(b.i, b.j);
   d.chol.analyze(ff.num_beads(), pairs);
-  for (auto& b : d.blocks) b.slot = d.chol.slot(b.i, b.j);
-  for (std::uint32_t b = 0; b < ff.num_beads(); ++b) d.diagonal.push_back(d.chol.slot(b, b).index);
+  const auto slots = d.chol.pair_slots();
+  std::size_t q = 0;
+  for (auto& b : d.blocks) b.slot = b.i != b.j ? slots[q++] : d.chol.diagonal_slot(b.i);
+  for (std::uint32_t b = 0; b < ff.num_beads(); ++b) d.diagonal.push_back(d.chol.diagonal_slot(b).index);
   d.scatter();
   d.chol.factorize();
   ++builds_;

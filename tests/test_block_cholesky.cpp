@@ -81,6 +81,31 @@ TEST(BlockCholesky, SolvesLikeADenseCholesky) {
   }
 }
 
+TEST(BlockCholesky, AnalyzeGivesTheSlotsOfItsPairsInOrder) {
+  std::mt19937_64 rng(17);
+  for (std::size_t n : {2u, 9u, 120u}) {
+    BlockCholesky f;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+    random_spd(n, rng, f, pairs);
+    pairs.insert(pairs.end(), pairs.begin(), pairs.begin() + static_cast<std::ptrdiff_t>(pairs.size() / 2));  // duplicates
+    for (std::size_t q = 0; q < pairs.size(); q += 3) std::swap(pairs[q].first, pairs[q].second);
+    f.analyze(n, pairs);
+    const auto slots = f.pair_slots();
+    ASSERT_EQ(slots.size(), pairs.size());
+    std::set<std::uint32_t> used;
+    for (std::size_t q = 0; q < pairs.size(); ++q) {
+      const BlockCholesky::Slot want = f.slot(pairs[q].first, pairs[q].second);
+      EXPECT_EQ(slots[q].index, want.index) << n << " pair " << q;
+      EXPECT_EQ(slots[q].transposed, want.transposed) << n << " pair " << q;
+      used.insert(want.index);
+    }
+    for (std::uint32_t i = 0; i < n; ++i) {
+      EXPECT_EQ(f.diagonal_slot(i).index, f.slot(i, i).index) << n << " bead " << i;
+      EXPECT_FALSE(used.count(f.diagonal_slot(i).index));
+    }
+  }
+}
+
 TEST(BlockCholesky, FactorHasNoMoreFillThanTheDenseTriangle) {
   std::mt19937_64 rng(3);
   BlockCholesky f;
