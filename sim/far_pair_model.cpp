@@ -63,6 +63,7 @@ FarPairModel::FarPairModel(ForceField& ff, std::span<const double> x0, double fa
           near_.push_back(e);
         } else {
           far_.push_back(p);
+          rooms_.push_back(room_of(p));
           add_far(p, 1.0);
         }
       }
@@ -144,10 +145,10 @@ void FarPairModel::measure_moves(std::span<const double> x) const {
   for (std::size_t b = 0; b < moved_.size(); ++b) moved_[b] = norm(bead(x, b) - bead(x0_, b));
 }
 
-double FarPairModel::pair_use_bound(const FarPair& p) const {
+double FarPairModel::pair_use_bound(const Room& r) const {
   double m[4];
-  for (std::size_t k = 0; k < 4; ++k) m[k] = moved_[p.beads[k]] + p.offset[k];
-  return (std::max(m[0], m[1]) + std::max(m[2], m[3])) * p.inv_room;
+  for (std::size_t k = 0; k < 4; ++k) m[k] = moved_[r.beads[k]] + r.offset[k];
+  return (std::max(m[0], m[1]) + std::max(m[2], m[3])) * r.inv_room;
 }
 
 double FarPairModel::pair_use(std::span<const double> x, const FarPair& p) const {
@@ -161,14 +162,15 @@ double FarPairModel::margin_used(std::span<const double> x) const {
   measure_moves(x);
   double used = 0.0;
   // The exact use only where the cheap bound could raise the maximum.
-  for (const FarPair& p : far_)
-    if (pair_use_bound(p) > used) used = std::max(used, pair_use(x, p));
+  for (std::size_t k = 0; k < rooms_.size(); ++k)
+    if (pair_use_bound(rooms_[k]) > used) used = std::max(used, pair_use(x, far_[k]));
   return used;
 }
 
 std::size_t FarPairModel::relinearise(std::span<const double> x, double fraction) {
   std::size_t count = 0, kept = 0;
-  for (FarPair& p : far_) {
+  for (std::size_t k = 0; k < far_.size(); ++k) {
+    FarPair& p = far_[k];
     if (pair_use(x, p) > fraction) {
       add_far(p, -1.0);
       locate(x, p.element, p);
@@ -181,10 +183,13 @@ std::size_t FarPairModel::relinearise(std::span<const double> x, double fraction
         continue;
       }
       add_far(p, 1.0);
+      rooms_[k] = room_of(p);
     }
+    rooms_[kept] = rooms_[k];
     far_[kept++] = p;
   }
   far_.resize(kept);
+  rooms_.resize(kept);
   return count;
 }
 

@@ -84,9 +84,17 @@ class FarPairModel {
   // With p's energy u and segment distance d at y: c, offsets, room.
   void finish(FarPair& p, double u, double d) const;
   double pair_use(std::span<const double> x, const FarPair& p) const;
-  // An upper bound on it from the bead displacements from x0 in moved_ (|x - y| <= |x - x0| +
-  // |x0 - y|): tight for the pairs still linearised at x0, cheap for all.
-  double pair_use_bound(const FarPair& p) const;
+  // What the room test reads of each far pair, parallel to far_ (compact: the test runs at
+  // every evaluation over every far pair).
+  struct Room {
+    std::array<std::uint32_t, 4> beads;
+    std::array<double, 4> offset;  ///< as FarPair::offset
+    double inv_room;
+  };
+  static Room room_of(const FarPair& p) { return {p.beads, p.offset, p.inv_room}; }
+  // An upper bound on pair_use from the bead displacements from x0 in moved_ (|x - y| <=
+  // |x - x0| + |x0 - y|): tight for the pairs still linearised at x0, cheap for all.
+  double pair_use_bound(const Room& r) const;
   void measure_moves(std::span<const double> x) const;  // moved_ = |x - x0| per bead
   void add_far(const FarPair& p, double sign);  // g_far_, c_far_ += sign * p's share
 
@@ -95,6 +103,7 @@ class FarPairModel {
   double far_distance_, min_distance_;
   std::vector<std::size_t> near_;  ///< excluded-volume elements kept exact
   std::vector<FarPair> far_;
+  std::vector<Room> rooms_;  ///< room_of(far_[k])
   std::vector<double> x0_;
   std::vector<double> g_far_;  ///< sum of the far pairs' g_p, pN
   double c_far_ = 0.0;         ///< sum of their c_p, pN nm: far part = c_far_ + g_far_ . (x - x0)
