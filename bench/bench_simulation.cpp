@@ -79,7 +79,8 @@ void BM_C33Cycle(benchmark::State& state, const char* checkpoint) {
 void register_cycle_benchmarks() {
   const std::pair<const char*, const char*> states[] = {{"seed1_t214", "C33_seed1_checkpoint.json"},
                                                         {"seed3_t427", "C33_seed3_checkpoint.json"},
-                                                        {"seed3_t1208", "C33_seed3_t1208_checkpoint.json"}};
+                                                        {"seed3_t1208", "C33_seed3_t1208_checkpoint.json"},
+                                                        {"seed11_t2000", "C33_seed11_t2000_checkpoint.json"}};
   for (const int cycles : {10, 100})
     for (const auto& [name, file] : states)
       benchmark::RegisterBenchmark((std::string("BM_C33Cycle/") + name).c_str(), BM_C33Cycle, file)
@@ -94,7 +95,7 @@ void register_cycle_benchmarks() {
 // the pair set (no list rebuild: the positions do not move).
 void BM_C33ExcludedVolume(benchmark::State& state) {
   const io::Config cfg = bench_config();
-  const sim::SimulationState s0 = bench_state(cfg, "C33_seed3_t1208_checkpoint.json");
+  const sim::SimulationState s0 = bench_state(cfg, std::getenv("CQ_EVSTATE") ? std::getenv("CQ_EVSTATE") : "C33_seed3_t1208_checkpoint.json");
   sim::ExcludedVolume ev(s0.network, cfg.mechanics);
   const auto x = s0.network.positions();
   ev.update(x);

@@ -223,6 +223,8 @@ Config read_run_config(const TrajectoryReader& r) {
   // exactly (and rebuilt the preconditioner every 3 iterations if the key above is there:
   // it was always written, so it is read back).
   if (!parsed["minimizer"]["far_pair_distance"]) c.minimizer.far_pair_distance = 0.0;
+  // And before minimizer.preconditioner_cross_links the preconditioner held them.
+  if (!parsed["minimizer"]["preconditioner_cross_links"]) c.minimizer.preconditioner_cross_links = 1;
   return c;
 }
 

@@ -26,6 +26,7 @@ struct CurvaturePreconditioner::Impl {
   std::vector<std::uint32_t> diagonal;  // slot index of each bead's diagonal block
   std::vector<double> h;
   bool patterned = false;
+  bool cross_links = true;
 
   // Evaluates every element curvature at x into `values` (and, on the first call, `blocks`):
   // per element, each unordered pair of distinct beads once (its transpose is implied) and
@@ -34,6 +35,7 @@ struct CurvaturePreconditioner::Impl {
     const bool first = !patterned;
     std::size_t k = 0;
     values.clear();
+    const auto filament = ff->bead_filaments();
     for (const auto& term : ff->terms()) {
       const std::size_t ne = term->num_elements();
       for (std::size_t e = 0; e < ne; ++e) {
@@ -44,6 +46,7 @@ struct CurvaturePreconditioner::Impl {
         for (std::uint32_t p = 0; p < eb.count; ++p)
           for (std::uint32_t q = 0; q < eb.count; ++q) {
             if (eb.index[p] != eb.index[q] && p > q) continue;
+            if (!cross_links && filament[eb.index[p]] != filament[eb.index[q]]) continue;
             if (first) blocks.push_back({eb.index[p], eb.index[q], {}});
             else if (k >= blocks.size() || blocks[k].i != eb.index[p] || blocks[k].j != eb.index[q])
               throw std::logic_error("CurvaturePreconditioner: the element lists changed between builds");
@@ -77,13 +80,14 @@ struct CurvaturePreconditioner::Impl {
 };
 
 CurvaturePreconditioner::CurvaturePreconditioner(const ForceField& ff, std::span<const double> x,
-                                                 std::int64_t refresh_every)
+                                                 std::int64_t refresh_every, bool cross_links)
     : impl_(std::make_unique<Impl>()), refresh_every_(refresh_every) {
   if (refresh_every < 1)
     throw std::invalid_argument("CurvaturePreconditioner: refresh_every = " + std::to_string(refresh_every) +
                                 " must be >= 1");
   Impl& d = *impl_;
   d.ff = &ff;
+  d.cross_links = cross_links;
   d.collect(x);
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
   for (const auto& b : d.blocks)

@@ -5,7 +5,12 @@
 // positive-definite matrix (pN/nm) of 3 x 3 bead blocks, factorised by BlockCholesky
 // (sim/block_cholesky.hpp); apply() returns z = M^-1 g. Terms without a curvature (the
 // excluded volume) are left out. sigma keeps M definite where the springs leave zero modes
-// (rigid motions of filaments that nothing holds). The element lists must not change
+// (rigid motions of filaments that nothing holds). Without cross-links, the blocks that couple
+// beads of two different filaments are left out: an element that couples two filaments (a
+// linker or motor spring) then adds only its block diagonal by filament, which is positive
+// semi-definite as the element's matrix is, and M is block-diagonal by filament: each
+// filament sees the springs on it as anchored to fixed points, and the factorisation has
+// no fill between filaments. The element lists must not change
 // between construction and the last refresh: one preconditioner serves one minimisation of
 // one ForceField, and every refresh reuses the symbolic factorisation.
 #include <cstdint>
@@ -23,8 +28,10 @@ class CurvaturePreconditioner {
   /// gave the same counts (docs/performance.md).
   static constexpr double kShift = 0.05;
 
-  /// Builds M at x. refresh_every: CG iterations between rebuilds at the current point (>= 1).
-  CurvaturePreconditioner(const ForceField& ff, std::span<const double> x, std::int64_t refresh_every);
+  /// Builds M at x. refresh_every: CG iterations between rebuilds at the current point (>= 1);
+  /// cross_links: keep the couplings between filaments (above).
+  CurvaturePreconditioner(const ForceField& ff, std::span<const double> x, std::int64_t refresh_every,
+                          bool cross_links = true);
   ~CurvaturePreconditioner();
   CurvaturePreconditioner(CurvaturePreconditioner&&) noexcept;
   CurvaturePreconditioner& operator=(CurvaturePreconditioner&&) noexcept;

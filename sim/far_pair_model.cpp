@@ -167,14 +167,28 @@ double FarPairModel::margin_used(std::span<const double> x) const {
   return used;
 }
 
-std::size_t FarPairModel::relinearise(std::span<const double> x, double fraction) {
+std::size_t FarPairModel::relinearise(std::span<const double> x, double fraction, double* value,
+                                      std::span<double> grad) {
+  if (value != nullptr && grad.size() != x0_.size())
+    throw std::invalid_argument("FarPairModel::relinearise: the gradient has the wrong size");
   std::size_t count = 0, kept = 0;
   for (std::size_t k = 0; k < far_.size(); ++k) {
     FarPair& p = far_[k];
     if (pair_use(x, p) > fraction) {
       add_far(p, -1.0);
+      // The pair's old linear share at x, to be replaced by its exact value there (which the
+      // new linearisation, or the exact set, gives at x).
+      double old_share = p.c;
+      for (std::size_t b = 0; b < 4; ++b)
+        for (std::size_t c = 0; c < 3; ++c) old_share += p.g[3 * b + c] * (x[3 * p.beads[b] + c] - x0_[3 * p.beads[b] + c]);
+      const std::array<double, 12> old_g = p.g;
       locate(x, p.element, p);
       const double u = evaluate(x, p);
+      if (value != nullptr) {
+        *value += u - old_share;
+        for (std::size_t b = 0; b < 4; ++b)
+          for (std::size_t c = 0; c < 3; ++c) grad[3 * p.beads[b] + c] += p.g[3 * b + c] - old_g[3 * b + c];
+      }
       const double d = pair_distance(p);
       finish(p, u, d);
       ++count;

@@ -59,8 +59,10 @@ class FarPairModel {
   double margin_used(std::span<const double> x) const;
 
   /// Re-linearises at x every far pair that has used more than `fraction` of its room;
-  /// returns how many.
-  std::size_t relinearise(std::span<const double> x, double fraction);
+  /// returns how many. With `value` and `grad` holding U~ and its gradient at x before, they
+  /// hold the re-linearised model's after (to rounding: each pair's change is added).
+  std::size_t relinearise(std::span<const double> x, double fraction, double* value = nullptr,
+                          std::span<double> grad = {});
 
   std::size_t num_near_pairs() const { return near_.size(); }
   std::size_t num_far_pairs() const { return far_.size(); }

@@ -22,6 +22,9 @@ namespace cytoquake::sim {
 ForceField::ForceField(const Network& net, const MechanicsParams& params)
     : params_(params), num_beads_(net.num_beads()) {
   params_.validate();
+  bead_filament_.reserve(num_beads_);
+  for (std::size_t f = 0; f < net.filaments.size(); ++f)
+    bead_filament_.insert(bead_filament_.end(), net.filaments[f].beads.size(), static_cast<std::uint32_t>(f));
   terms_.push_back(std::make_unique<FilamentStretching>(net, params_));
   terms_.push_back(std::make_unique<FilamentBending>(net, params_));
   terms_.push_back(std::make_unique<LinkerStretching>(net, params_));
@@ -171,9 +174,20 @@ MinimizeResult minimize_with_far_pairs_linearised(ForceField& ff, std::span<doub
   res.evaluations = 1;
   res.initial_value = model->energy0();
   bool exact = true;  // the model was built (not re-linearised) at x: its energy0 and forces0 hold there
+  // The model's value and gradient at x as far as known (from the exact evaluation or the
+  // last run, adjusted by re-linearisations), and the last step's first-order change.
+  MinimizeCarry carry;
+  auto carry_exact = [&] {
+    carry.value = model->energy0();
+    carry.gradient.resize(x.size());
+    const auto f0 = model->forces0();
+    for (std::size_t i = 0; i < x.size(); ++i) carry.gradient[i] = -f0[i];
+  };
+  carry_exact();
   std::unique_ptr<CurvaturePreconditioner> m;
   if (params.preconditioner_refresh > 0)
-    m = std::make_unique<CurvaturePreconditioner>(ff, std::span<const double>(x), params.preconditioner_refresh);
+    m = std::make_unique<CurvaturePreconditioner>(ff, std::span<const double>(x), params.preconditioner_refresh,
+                                                  params.preconditioner_cross_links != 0);
   for (;;) {
     if (exact && max_bead_norm(model->forces0()) <= params.force_tolerance) {
       res.reason = StopReason::ForceTolerance;
@@ -191,11 +205,12 @@ MinimizeResult minimize_with_far_pairs_linearised(ForceField& ff, std::span<doub
       inner_hooks.on_iteration = [&](std::int64_t it, double v, double fm) { hooks.on_iteration(done + it, v, fm); };
     const FarPairModel& mod = *model;
     inner_hooks.interrupt = [&](std::span<const double> xi) { return mod.margin_used(xi) > kInterruptAt; };
-    const MinimizeResult r = m ? minimize_pcg(mod, x, inner, *m, inner_hooks) : minimize_cg(mod, x, inner, inner_hooks);
+    const MinimizeResult r = m ? minimize_pcg(mod, x, inner, *m, inner_hooks, &carry)
+                               : minimize_cg(mod, x, inner, inner_hooks, &carry);
     res.iterations += r.iterations;
     res.evaluations += r.evaluations;
     if (r.reason == StopReason::Interrupted) {
-      model->relinearise(std::span<const double>(x), kRelineariseAbove);
+      model->relinearise(std::span<const double>(x), kRelineariseAbove, &carry.value, carry.gradient);
       exact = false;
       continue;
     }
@@ -203,6 +218,7 @@ MinimizeResult minimize_with_far_pairs_linearised(ForceField& ff, std::span<doub
     const bool was_exact = exact;
     model = exact_model();
     ++res.evaluations;
+    carry_exact();
     exact = true;
     if (max_bead_norm(model->forces0()) <= params.force_tolerance) continue;  // -> ForceTolerance
     if (r.reason == StopReason::MaxIterations) continue;                      // -> MaxIterations
@@ -240,7 +256,7 @@ MinimizeResult minimize(ForceField& ff, std::span<double> x, const MinimizerPara
   if (params.preconditioner_refresh == 0) return minimize_cg(EnergyObjective(ff), x, params, hooks);
   // The curvature terms' element lists are fixed for a ForceField, so one preconditioner
   // (one symbolic factorisation) serves the whole minimisation.
-  CurvaturePreconditioner m(ff, x, params.preconditioner_refresh);
+  CurvaturePreconditioner m(ff, x, params.preconditioner_refresh, params.preconditioner_cross_links != 0);
   return minimize_pcg(EnergyObjective(ff), x, params, m, hooks);
 }
 

@@ -6,6 +6,7 @@
 // beads each element couples. It is built from a Network's topology and the parameters;
 // positions are passed to every call, so one ForceField serves any configuration of the
 // same topology.
+#include <cstdint>
 #include <memory>
 #include <span>
 #include <stdexcept>
@@ -37,6 +38,8 @@ class ForceField {
   ForceField(const Network& net, const MechanicsParams& params);
 
   std::size_t num_beads() const { return num_beads_; }
+  /// The filament of every bead (its index in the network).
+  std::span<const std::uint32_t> bead_filaments() const { return bead_filament_; }
   std::size_t num_dofs() const { return 3 * num_beads_; }
   const MechanicsParams& params() const { return params_; }
   std::span<const std::unique_ptr<ForceTerm>> terms() const { return terms_; }
@@ -67,6 +70,7 @@ class ForceField {
 
   MechanicsParams params_;
   std::size_t num_beads_;
+  std::vector<std::uint32_t> bead_filament_;
   std::vector<std::unique_ptr<ForceTerm>> terms_;
   std::vector<double> last_x_;      ///< configuration of the last energy_and_forces, nm
   std::vector<double> last_terms_;  ///< its energy per term, pN nm

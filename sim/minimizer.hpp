@@ -22,7 +22,8 @@
 //
 // First trial step of each line search: alpha0 = alpha_prev (g_prev.d_prev) / (g.d) (N&W
 // eq. 3.60, the previous first-order change), capped so that no bead moves more than
-// max_initial_displacement; the cap alone on the first iteration.
+// max_initial_displacement; the cap alone on the first iteration, unless a MinimizeCarry
+// brings the previous change from an earlier run.
 //
 // Coordinates are grouped in consecutive triples (beads). The run stops when the largest
 // triple norm of the gradient (the largest bead force) is at most the force tolerance,
@@ -97,6 +98,16 @@ struct MinimizerHooks {
   std::function<bool(std::span<const double>)> interrupt;
 };
 
+/// What a caller knows when it continues a minimisation with a nearby objective (the same
+/// function re-linearised in places, sim::minimize): passed in, it saves the first
+/// evaluation and seeds the first trial step; on return it holds the same about the returned
+/// point. An empty `gradient` on entry means nothing is known.
+struct MinimizeCarry {
+  double value = 0.0;             ///< f at x
+  std::vector<double> gradient;   ///< grad f at x (x.size() entries), or empty
+  double previous_decrease = 0.0; ///< alpha (grad f . d) of the last accepted step (< 0), or 0
+};
+
 /// M = I: plain conjugate gradients.
 struct IdentityPreconditioner {
   void apply(std::span<const double> g, std::span<double> z) const { std::copy(g.begin(), g.end(), z.begin()); }
@@ -114,7 +125,7 @@ concept Preconditioner = requires(P p, const P cp, std::span<const double> x, st
 
 template <Objective F, Preconditioner P>
 MinimizeResult minimize_pcg(F&& f, std::span<double> x, const MinimizerParams& params, P& precond,
-                            const MinimizerHooks& hooks = {}) {
+                            const MinimizerHooks& hooks = {}, MinimizeCarry* carry = nullptr) {
   params.validate();
   using detail::dotp;
   constexpr double c1 = 1e-4;
@@ -129,15 +140,34 @@ MinimizeResult minimize_pcg(F&& f, std::span<double> x, const MinimizerParams& p
   const std::size_t n = x.size();
   std::vector<double> g(n), gnew(n), d(n), xt(n), gt(n), z(n), znew(n);
   MinimizeResult res;
-  double fx = f(std::span<const double>(x), std::span<double>(g));
-  ++res.evaluations;
+  double fx = 0.0;
+  if (carry != nullptr && !carry->gradient.empty()) {
+    if (carry->gradient.size() != n) throw std::invalid_argument("minimize_cg: the carried gradient has the wrong size");
+    fx = carry->value;
+    std::copy(carry->gradient.begin(), carry->gradient.end(), g.begin());
+  } else {
+    fx = f(std::span<const double>(x), std::span<double>(g));
+    ++res.evaluations;
+  }
   if (!std::isfinite(fx)) throw std::invalid_argument("minimize_cg: the objective is not finite at the start");
   res.initial_value = fx;
   double fmax = detail::max_triple_norm(g);
   precond.apply(g, z);
   for (std::size_t i = 0; i < n; ++i) d[i] = -z[i];
   bool steepest = true;
-  double prev_slope = 0.0, prev_alpha = 0.0;
+  double prev_decrease = carry != nullptr ? std::min(carry->previous_decrease, 0.0) : 0.0;  // alpha (g . d)
+  // Every return: the reason and the point's value and largest force (and the carry).
+  auto done = [&](StopReason reason, const std::vector<double>& gx) {
+    res.reason = reason;
+    res.final_value = fx;
+    res.max_force = fmax;
+    if (carry != nullptr) {
+      carry->value = fx;
+      carry->gradient.assign(gx.begin(), gx.end());
+      carry->previous_decrease = prev_decrease;
+    }
+    return res;
+  };
 
   // phi(alpha) = f(x + alpha d): evaluates into xt/gt, returns value, sets slope.
   auto phi = [&](double alpha, double& slope) {
@@ -149,16 +179,11 @@ MinimizeResult minimize_pcg(F&& f, std::span<double> x, const MinimizerParams& p
   };
 
   while (fmax > params.force_tolerance) {
-    if (res.iterations >= params.max_iterations) {
-      res.reason = StopReason::MaxIterations;
-      res.final_value = fx;
-      res.max_force = fmax;
-      return res;
-    }
+    if (res.iterations >= params.max_iterations) return done(StopReason::MaxIterations, g);
     const double slope0 = dotp(g, d);
     const double dmax = detail::max_triple_norm(d);
     double alpha = params.max_initial_displacement / dmax;
-    if (prev_slope < 0.0 && prev_alpha > 0.0) alpha = std::min(alpha, prev_alpha * prev_slope / slope0);
+    if (prev_decrease < 0.0) alpha = std::min(alpha, prev_decrease / slope0);
     // The smallest step that still changes x in floating point.
     double xmax = 0.0;
     for (double v : x) xmax = std::max(xmax, std::abs(v));
@@ -240,12 +265,7 @@ MinimizeResult minimize_pcg(F&& f, std::span<double> x, const MinimizerParams& p
     }
     if (!found && best_alpha > 0.0) found = true;  // curvature condition unmet, decrease achieved
     if (!found) {
-      if (steepest) {
-        res.reason = StopReason::LineSearchFailed;
-        res.final_value = fx;
-        res.max_force = fmax;
-        return res;
-      }
+      if (steepest) return done(StopReason::LineSearchFailed, g);
       // Retry along (preconditioned) steepest descent before giving up.
       for (std::size_t i = 0; i < n; ++i) d[i] = -z[i];
       steepest = true;
@@ -258,13 +278,9 @@ MinimizeResult minimize_pcg(F&& f, std::span<double> x, const MinimizerParams& p
     fmax = detail::max_triple_norm(gnew);
     ++res.iterations;
     if (hooks.on_iteration) hooks.on_iteration(res.iterations, fx, fmax);
-    if (fmax <= params.force_tolerance) break;  // converged: no next direction (nor a rebuilt M) needed
-    if (hooks.interrupt && hooks.interrupt(std::span<const double>(x))) {
-      res.reason = StopReason::Interrupted;
-      res.final_value = fx;
-      res.max_force = fmax;
-      return res;
-    }
+    prev_decrease = best_alpha * slope0;
+    if (fmax <= params.force_tolerance) return done(StopReason::ForceTolerance, gnew);  // no next direction needed
+    if (hooks.interrupt && hooks.interrupt(std::span<const double>(x))) return done(StopReason::Interrupted, gnew);
 
     // Polak-Ribiere+ update with restarts.
     const bool rebuilt = precond.refresh(std::span<const double>(x), res.iterations);
@@ -280,22 +296,17 @@ MinimizeResult minimize_pcg(F&& f, std::span<double> x, const MinimizerParams& p
       beta = 0.0;
     }
     steepest = beta == 0.0;
-    prev_slope = slope0;
-    prev_alpha = best_alpha;
     std::swap(g, gnew);
     std::swap(z, znew);
   }
-  res.reason = StopReason::ForceTolerance;
-  res.final_value = fx;
-  res.max_force = fmax;
-  return res;
+  return done(StopReason::ForceTolerance, g);
 }
 
 template <Objective F>
 MinimizeResult minimize_cg(F&& f, std::span<double> x, const MinimizerParams& params,
-                           const MinimizerHooks& hooks = {}) {
+                           const MinimizerHooks& hooks = {}, MinimizeCarry* carry = nullptr) {
   IdentityPreconditioner identity;
-  return minimize_pcg(std::forward<F>(f), x, params, identity, hooks);
+  return minimize_pcg(std::forward<F>(f), x, params, identity, hooks, carry);
 }
 
 }  // namespace cytoquake::sim

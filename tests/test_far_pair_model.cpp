@@ -139,6 +139,31 @@ TEST(FarPairModel, RelinearisingEveryPairGivesTheExactValueThere) {
   for (std::size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(-g[i], f[i], 1e-11 * fmax) << i;
 }
 
+TEST(FarPairModel, RelinearisationAdjustsACarriedValueAndGradient) {
+  // The value and gradient of the model at x, adjusted by relinearise, equal a fresh
+  // evaluation of the re-linearised model there (to rounding), also when pairs join the
+  // exact set.
+  const Network net = perturbed_network50(12, 1.0);
+  ForceField ff(net, {});
+  const auto x0 = net.positions();
+  FarPairModel m(ff, x0, kFar, kMin);
+  const auto x = displaced(x0, 2.5, 7);
+  std::vector<double> g(x.size()), fresh(x.size());
+  double u = m(x, g);
+  ASSERT_TRUE(std::isfinite(u));
+  const std::size_t near_before = m.num_near_pairs();
+  const std::size_t redone = m.relinearise(x, 0.1, &u, g);
+  ASSERT_GT(redone, 0u);
+  const double uf = m(x, fresh);
+  EXPECT_NEAR(u, uf, 1e-12 * std::abs(uf));
+  double gmax = 0.0;
+  for (double v : fresh) gmax = std::max(gmax, std::abs(v));
+  for (std::size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(g[i], fresh[i], 1e-12 * gmax) << i;
+  EXPECT_GT(m.num_near_pairs(), near_before);  // some came closer than the far distance
+  std::vector<double> wrong(x.size() + 3);
+  EXPECT_THROW(m.relinearise(x, 0.0, &u, wrong), std::invalid_argument);
+}
+
 TEST(FarPairMinimization, MeetsTheToleranceOnTheExactForces) {
   const Network net = perturbed_network50(42, 2.0);
   MinimizerParams p;
@@ -159,16 +184,25 @@ TEST(FarPairMinimization, MeetsTheToleranceOnTheExactForces) {
     double sum = 0.0;
     for (const auto& te : ff.energy_by_term(x)) sum += te.energy;
     EXPECT_DOUBLE_EQ(sum, u) << refresh;
-    // Against the minimisation with every pair exact: the same kind of minimum (plain CG stops
-    // wherever its soft modes leave it, docs/model.md, so only the preconditioned one).
+    // Against the minimisation with every pair exact: the same minimum. At 1 pN both stop
+    // wherever the network's soft modes leave them (62 and 66 pN nm here, on a slope that
+    // goes down to 31), so both are driven to 0.03 pN, where they must agree to 1%, with the
+    // cross-linked preconditioner (without it the every-pair-exact minimisation's line search
+    // stops at 0.06 pN here, and the collective modes relax more slowly).
     if (refresh == 0) continue;
-    MinimizerParams exact_p = p;
+    MinimizerParams tight = p;
+    tight.force_tolerance = 0.03;
+    tight.preconditioner_cross_links = 1;
+    tight.max_iterations = 20000;
+    MinimizerParams exact_p = tight;
     exact_p.far_pair_distance = 0.0;
-    auto y = net.positions();
-    ForceField ff2(net, {});
+    auto y = net.positions(), z = net.positions();
+    ForceField ff2(net, {}), ff3(net, {});
     const auto r2 = minimize(ff2, std::span<double>(y), exact_p);
+    const auto r3 = minimize(ff3, std::span<double>(z), tight);
     ASSERT_EQ(r2.reason, StopReason::ForceTolerance);
-    EXPECT_NEAR(r.final_value, r2.final_value, 0.05 * std::abs(r2.final_value)) << refresh;
+    ASSERT_EQ(r3.reason, StopReason::ForceTolerance);
+    EXPECT_NEAR(r3.final_value, r2.final_value, 0.01 * std::abs(r2.final_value)) << refresh;
   }
 }
 

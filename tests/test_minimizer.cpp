@@ -169,6 +169,41 @@ TEST(Minimizer, InterruptHookStopsAfterTheStepItIsShown) {
   EXPECT_DOUBLE_EQ(r.final_value, f(x, g));
 }
 
+TEST(Minimizer, CarryContinuesARunWithoutItsFirstEvaluation) {
+  // A run stopped by the interrupt hook leaves the value and gradient of its last point and
+  // its last step's first-order change in the carry; a run continued with it skips the first
+  // evaluation and otherwise takes exactly the steps of one given only the step change.
+  const std::size_t n = 30;
+  const auto f = anisotropic_quadratic(n, 3.0);
+  std::vector<double> x(n, 1.0);
+  MinimizerParams p;
+  p.force_tolerance = 1e-9;
+  MinimizerHooks stop3;
+  int calls = 0;
+  stop3.interrupt = [&](std::span<const double>) { return ++calls == 3; };
+  MinimizeCarry carry;
+  const auto r1 = minimize_cg(f, std::span<double>(x), p, stop3, &carry);
+  ASSERT_EQ(r1.reason, StopReason::Interrupted);
+  std::vector<double> g(n);
+  EXPECT_EQ(carry.value, f(x, g));
+  EXPECT_EQ(carry.gradient, g);
+  EXPECT_LT(carry.previous_decrease, 0.0);
+  auto y = x;
+  MinimizeCarry step_only;
+  step_only.previous_decrease = carry.previous_decrease;
+  const auto with = minimize_cg(f, std::span<double>(x), p, {}, &carry);
+  const auto without = minimize_cg(f, std::span<double>(y), p, {}, &step_only);
+  EXPECT_EQ(with.reason, StopReason::ForceTolerance);
+  EXPECT_EQ(with.iterations, without.iterations);
+  EXPECT_EQ(with.evaluations + 1, without.evaluations);
+  EXPECT_EQ(x, y);
+  EXPECT_EQ(carry.gradient, step_only.gradient);
+  // A carried gradient of the wrong size is an error, not a silent restart.
+  MinimizeCarry bad;
+  bad.gradient.assign(n + 1, 0.0);
+  EXPECT_THROW(minimize_cg(f, std::span<double>(y), p, {}, &bad), std::invalid_argument);
+}
+
 TEST(Minimizer, FirstTrialOfEveryLineSearchRespectsTheDisplacementCap) {
   // max_initial_displacement is the largest bead move of a line search's first trial step.
   // Record every evaluated point; after each accepted step (hook), the next evaluation is the
@@ -302,6 +337,46 @@ TEST(Minimizer, CurvaturePreconditionedNetworkReachesToleranceMonotonically) {
   // And it relaxes the soft modes that plain CG leaves strained under the same force
   // tolerance (here 66 against 754 pN nm; docs/performance.md).
   EXPECT_LT(r.final_value, plain.final_value);
+}
+
+TEST(Minimizer, PreconditionerWithoutCrossLinksKeepsFilamentsApart) {
+  // Without cross-links M is block-diagonal by filament: M^-1 of a vector on one filament's
+  // beads is zero on every other bead; with them, the filament's linkers and motors spread
+  // it. Both make the minimisation converge.
+  const Network net = perturbed_network50(5, 1.0);
+  ASSERT_FALSE(net.linkers.empty());
+  const ForceField ff(net, {});
+  const auto x = net.positions();
+  const std::size_t f = net.linkers.front().a.filament;
+  const auto beads = ff.bead_filaments();
+  std::vector<double> g(x.size(), 0.0), z(x.size());
+  for (std::size_t b = 0; b < beads.size(); ++b)
+    if (beads[b] == f) g[3 * b] = g[3 * b + 1] = 1.0;
+  for (const bool cross : {false, true}) {
+    CurvaturePreconditioner m(ff, x, 4, cross);
+    m.apply(g, z);
+    double inside = 0.0, outside = 0.0;
+    for (std::size_t b = 0; b < beads.size(); ++b)
+      for (int c = 0; c < 3; ++c) (beads[b] == f ? inside : outside) += std::abs(z[3 * b + c]);
+    EXPECT_GT(inside, 0.0) << cross;
+    if (cross) EXPECT_GT(outside, 1e-6 * inside);
+    else EXPECT_EQ(outside, 0.0);
+    ForceField ff2(net, {});
+    auto y = net.positions();
+    MinimizerParams p;
+    p.preconditioner_cross_links = cross ? 1 : 0;
+    const auto r = minimize(ff2, std::span<double>(y), p);
+    EXPECT_EQ(r.reason, StopReason::ForceTolerance) << cross;
+  }
+  MinimizerParams bad;
+  bad.preconditioner_cross_links = 2;
+  try {
+    bad.validate();
+    ADD_FAILURE() << "preconditioner_cross_links = 2 accepted";
+  } catch (const ParamError& e) {
+    EXPECT_EQ(e.key(), "preconditioner_cross_links");
+    EXPECT_NE(std::string(e.what()).find("[0, 1]"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Minimizer, CurvaturePreconditionerRebuildsOnSchedule) {

@@ -149,6 +149,15 @@ TEST(Simulation, RunConfigWithoutFarPairKeyMeansEveryPairExact) {
   EXPECT_NO_THROW(without.minimizer.validate());
 }
 
+// And one written before minimizer.preconditioner_cross_links kept them in the preconditioner.
+TEST(Simulation, RunConfigWithoutCrossLinkKeyKeepsCrossLinks) {
+  io::Config cfg;
+  ASSERT_EQ(cfg.minimizer.preconditioner_cross_links, 0);  // the default
+  const auto [with, without] = run_configs_with_and_without(cfg, {"preconditioner_cross_links"});
+  EXPECT_EQ(with.minimizer.preconditioner_cross_links, 0);
+  EXPECT_EQ(without.minimizer.preconditioner_cross_links, 1);
+}
+
 TEST(Simulation, SnapshotRoundTripRebuildsTheEnergy) {
   const auto dir = fs::temp_directory_path() / ("cq_sim_" + std::to_string(::getpid()));
   fs::create_directories(dir);
