@@ -340,11 +340,12 @@ void Mechanochemistry::build_pairs(PairSet& ps, Species s) {
   }
   const std::size_t ns = ps.sites.size();
   ps.site_valid.assign(ns, true);
-  // Two groups' site distances lie between the distance of their segments and the largest
-  // distance of their end points (the distance is convex along both segments). A group pair
-  // whose bounds clear the window on one side by kPairMargin needs no per-site test: its
-  // sites are all in or all out, exactly as the tests would find (the margin is far above
-  // the rounding of the positions). Group pairs are found with a cell list of the centres.
+  // Two groups' site distances lie between their centres' distance minus their half-lengths
+  // and the largest distance of their end points (the distance is convex along both
+  // segments). A group pair whose bounds clear the window on one side by kPairMargin needs no
+  // per-site test: its sites are all in (all_in) or all out (dropped), exactly as the tests
+  // would find (the margin is far above the rounding of the positions). Group pairs are
+  // found with a cell list of the centres.
   double half_max = 0.0;
   for (const Group& g : groups) half_max = std::max(half_max, g.half);
   const double margin = kPairMargin * dmax;
@@ -405,11 +406,15 @@ void Mechanochemistry::build_pairs(PairSet& ps, Species s) {
             const std::uint32_t h = cell_groups[q];
             const Group& H = groups[h];
             if (h <= g || H.filament == G.filament) continue;
+            // Bounds from the centres (a site is within `half` of its group's centre): the
+            // segment distance would discard a few more all-out group pairs, whose site pairs
+            // cost only rejected draws, at the price of one per group pair (most of them, for
+            // the NMIIA window in a contracted network).
             const double dc = norm(H.centre - G.centre), spread = G.half + H.half;
-            if (dc - spread > dmax + margin || dc + spread < dmin - margin) continue;
-            const double lo = segment_distance(G.a, G.b - G.a, H.a, H.b - H.a);
+            const double lo = std::max(0.0, dc - spread);
+            if (lo > dmax + margin || dc + spread < dmin - margin) continue;
             const double hi = std::sqrt(std::max({norm2(H.a - G.a), norm2(H.b - G.a), norm2(H.a - G.b), norm2(H.b - G.b)}));
-            if (lo > dmax + margin || hi < dmin - margin) continue;
+            if (hi < dmin - margin) continue;
             compartments(G.a, G.b, H.a, H.b, margin, touched);
             ps.group_pairs.push_back({static_cast<std::uint32_t>(g), h, touched.size() == 1 ? touched[0] : kCompartmentUnset,
                                       lo >= dmin + margin && hi <= dmax - margin});

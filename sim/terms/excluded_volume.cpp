@@ -136,19 +136,20 @@ void ExcludedVolume::update(std::span<const double> x) {
   if (add_fresh_pending_ && x_at_build_.size() == x.size()) add_fresh(x);  // after an adoption
   add_fresh_pending_ = false;
   bool stale = x_at_build_.size() != x.size();
-  double max_move2 = 0.0;
+  const std::size_t nb = x.size() / 3;
+  bead_move_.assign(nb, 0.0);
   if (!stale) {
     // Beads that moved more than half the skin since their build point get a new one, and
     // every cylinder holding one of them a new search (add_fresh); many such cylinders (a
     // large collective motion), a whole rebuild.
     const double limit2 = 0.25 * kSkin * kSkin;
-    for (std::uint32_t b = 0; b < x.size() / 3; ++b) {
+    for (std::uint32_t b = 0; b < nb; ++b) {
       const double m2 = norm2(bead(x, b) - bead(x_at_build_, b));
       if (m2 <= limit2) {
-        max_move2 = std::max(max_move2, m2);
+        bead_move_[b] = std::sqrt(m2);
         continue;
       }
-      fresh_beads_.push_back(b);
+      fresh_beads_.push_back(b);  // its new build point is x: no move
       for (const std::uint32_t c : {cyl_from_bead_[b], b > 0 ? cyl_from_bead_[b - 1] : kNoCylinder})
         if (c != kNoCylinder && (fresh_.empty() || fresh_.back() != c)) fresh_.push_back(c);
     }
@@ -159,16 +160,21 @@ void ExcludedVolume::update(std::span<const double> x) {
   }
   if (stale) {
     rebuild(x);
-    max_move2 = 0.0;
+    bead_move_.assign(nb, 0.0);
   }
   // Every point of a segment moves at most as far as its farther bead, so a pair's segment
-  // distance has changed by at most twice the largest bead move since the build. Pairs that
-  // that bound keeps clear of the cut-off need no new distance test; the margin covers the
-  // rounding of the distances, so the set is exactly the one the tests would give.
-  const double change = 2.0 * std::sqrt(max_move2) + kDistanceMargin * cutoff_;
+  // distance has changed by at most the sum of its two cylinders' largest bead moves since
+  // their build points. Pairs that this bound keeps clear of the cut-off need no new distance
+  // test; the margin covers the rounding of the distances, so the set is exactly the one the
+  // tests would give.
+  cyl_move_.resize(cyl_.size());
+  for (std::size_t c = 0; c < cyl_.size(); ++c)
+    cyl_move_[c] = std::max(bead_move_[cyl_[c].b0], bead_move_[cyl_[c].b0 + 1]);
+  const double margin = kDistanceMargin * cutoff_;
   for (std::size_t k = 0; k < candidates_.size(); ++k) {
     const auto [i, j] = candidates_[k];
     const double d0 = build_distance_[k];
+    const double change = cyl_move_[i] + cyl_move_[j] + margin;
     if (d0 + change < cutoff_) {
       active_.push_back({i, j});
       continue;

@@ -103,6 +103,7 @@ class ExcludedVolume final : public ElementwiseTerm<ExcludedVolume> {
   std::vector<std::uint32_t> fresh_;          ///< cylinders to search afresh, ascending
   std::vector<std::uint32_t> fresh_beads_;    ///< beads whose build point is to be set
   bool add_fresh_pending_ = false;             ///< an adoption left fresh_ for the next update()
+  std::vector<double> bead_move_, cyl_move_;   ///< update() scratch: moves from the build points, nm
   std::vector<std::pair<std::uint32_t, std::uint32_t>> candidates_;  ///< sorted (i < j)
   std::vector<double> build_distance_;  ///< segment distance of each candidate at the build, nm
   std::vector<std::pair<std::uint32_t, std::uint32_t>> active_;
