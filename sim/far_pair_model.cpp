@@ -20,7 +20,6 @@ FarPairModel::FarPairModel(ForceField& ff, std::span<const double> x0, double fa
       far_distance_(far_distance),
       min_distance_(min_distance),
       x0_(x0.begin(), x0.end()),
-      g_far_(x0.size(), 0.0),
       forces0_(x0.size(), 0.0),
       scratch_(x0.size(), 0.0),
       moved_(x0.size() / 3, 0.0) {
@@ -38,13 +37,15 @@ FarPairModel::FarPairModel(ForceField& ff, std::span<const double> x0, double fa
     if (t.get() != ev_) {
       ut = t->add_forces(x0, forces0_);
     } else {
-      far_.reserve(ev_->num_elements());
       built_.reserve(ev_->num_elements());
-      // In element order, as the term's own sum: the same energy to the last bit.
+      std::size_t cursor = 0;
+      // In element order, as the term's own sum: the same energy to the last bit. The model
+      // (which pairs are far, their linear shares) is made from these results only when it
+      // is used (build_model): most exact evaluations end a minimisation.
       for (std::size_t e = 0; e < ev_->num_elements(); ++e) {
         FarPair p;
         locate(x0, e, p);
-        const PairMemo::Entry* hit = memo != nullptr ? memo->find(p.y) : nullptr;
+        const PairMemo::Entry* hit = memo != nullptr ? memo->find(p.y, cursor) : nullptr;
         double up = 0.0, d = 0.0;
         if (hit != nullptr) {
           p.g = hit->grad;
@@ -55,17 +56,9 @@ FarPairModel::FarPairModel(ForceField& ff, std::span<const double> x0, double fa
           d = pair_distance(p);
         }
         built_.push_back({p.y, up, p.g, d});
-        finish(p, up, d);
         ut += up;
         for (std::size_t k = 0; k < 4; ++k)
           for (std::size_t c = 0; c < 3; ++c) forces0_[3 * p.beads[k] + c] -= p.g[3 * k + c];
-        if (d < far_distance_ || !std::isfinite(up)) {
-          near_.push_back(e);
-        } else {
-          far_.push_back(p);
-          rooms_.push_back(room_of(p));
-          add_far(p, 1.0);
-        }
       }
     }
     term_energies0_.push_back(ut);
@@ -79,6 +72,30 @@ FarPairModel::FarPairModel(ForceField& ff, std::span<const double> x0, double fa
     throw NonFiniteEnergy("FarPairModel: non-finite energy or forces at the starting point");
   }
   energy0_ = u;
+}
+
+void FarPairModel::build_model() const {
+  if (modelled_) return;
+  modelled_ = true;
+  g_far_.assign(x0_.size(), 0.0);
+  far_.reserve(built_.size());
+  rooms_.reserve(built_.size());
+  for (std::size_t e = 0; e < built_.size(); ++e) {
+    const PairMemo::Entry& b = built_[e];
+    if (b.distance < far_distance_ || !std::isfinite(b.energy)) {
+      near_.push_back(e);
+      continue;
+    }
+    FarPair p;
+    p.element = e;
+    p.beads = ev_->element_beads(e).index;
+    p.y = b.y;  // = x0 at the pair's beads
+    p.g = b.grad;
+    finish(p, b.energy, b.distance);
+    far_.push_back(p);
+    rooms_.push_back(room_of(p));
+    add_far(p, 1.0);
+  }
 }
 
 void FarPairModel::store(PairMemo& memo) const {
@@ -127,7 +144,7 @@ void FarPairModel::finish(FarPair& p, double u, double d) const {
   p.inv_room = 1.0 / (d - min_distance_);
 }
 
-void FarPairModel::add_far(const FarPair& p, double sign) {
+void FarPairModel::add_far(const FarPair& p, double sign) const {
   for (std::size_t k = 0; k < 4; ++k)
     for (std::size_t c = 0; c < 3; ++c) g_far_[3 * p.beads[k] + c] += sign * p.g[3 * k + c];
   c_far_ += sign * p.c;
@@ -159,6 +176,7 @@ double FarPairModel::pair_use(std::span<const double> x, const FarPair& p) const
 }
 
 double FarPairModel::margin_used(std::span<const double> x) const {
+  build_model();
   measure_moves(x);
   double used = 0.0;
   // The exact use only where the cheap bound could raise the maximum.
@@ -171,6 +189,7 @@ std::size_t FarPairModel::relinearise(std::span<const double> x, double fraction
                                       std::span<double> grad) {
   if (value != nullptr && grad.size() != x0_.size())
     throw std::invalid_argument("FarPairModel::relinearise: the gradient has the wrong size");
+  build_model();
   std::size_t count = 0, kept = 0;
   for (std::size_t k = 0; k < far_.size(); ++k) {
     FarPair& p = far_[k];
@@ -209,7 +228,7 @@ std::size_t FarPairModel::relinearise(std::span<const double> x, double fraction
 
 double FarPairModel::operator()(std::span<const double> x, std::span<double> grad) const {
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  if (margin_used(x) > 1.0) return kInf;
+  if (margin_used(x) > 1.0) return kInf;  // (builds the model)
   std::fill(grad.begin(), grad.end(), 0.0);
   const double un = exact_part(x, grad);
   if (!std::isfinite(un)) return kInf;

@@ -64,8 +64,14 @@ class FarPairModel {
   std::size_t relinearise(std::span<const double> x, double fraction, double* value = nullptr,
                           std::span<double> grad = {});
 
-  std::size_t num_near_pairs() const { return near_.size(); }
-  std::size_t num_far_pairs() const { return far_.size(); }
+  std::size_t num_near_pairs() const {
+    build_model();
+    return near_.size();
+  }
+  std::size_t num_far_pairs() const {
+    build_model();
+    return far_.size();
+  }
 
  private:
   struct FarPair {
@@ -98,17 +104,22 @@ class FarPairModel {
   // |x - x0| + |x0 - y|): tight for the pairs still linearised at x0, cheap for all.
   double pair_use_bound(const Room& r) const;
   void measure_moves(std::span<const double> x) const;  // moved_ = |x - x0| per bead
-  void add_far(const FarPair& p, double sign);  // g_far_, c_far_ += sign * p's share
+  void add_far(const FarPair& p, double sign) const;  // g_far_, c_far_ += sign * p's share
+  // Sorts the pairs of the exact evaluation into near and far and linearises the far ones at
+  // x0, once, on the first use of the model.
+  void build_model() const;
 
   const ForceField* ff_;
   const ForceTerm* ev_ = nullptr;
   double far_distance_, min_distance_;
-  std::vector<std::size_t> near_;  ///< excluded-volume elements kept exact
-  std::vector<FarPair> far_;
-  std::vector<Room> rooms_;  ///< room_of(far_[k])
+  // The model, built from built_ on first use (build_model; mutable for that alone).
+  mutable bool modelled_ = false;
+  mutable std::vector<std::size_t> near_;  ///< excluded-volume elements kept exact
+  mutable std::vector<FarPair> far_;
+  mutable std::vector<Room> rooms_;  ///< room_of(far_[k])
+  mutable std::vector<double> g_far_;  ///< sum of the far pairs' g_p, pN
+  mutable double c_far_ = 0.0;         ///< sum of their c_p, pN nm: far part = c_far_ + g_far_ . (x - x0)
   std::vector<double> x0_;
-  std::vector<double> g_far_;  ///< sum of the far pairs' g_p, pN
-  double c_far_ = 0.0;         ///< sum of their c_p, pN nm: far part = c_far_ + g_far_ . (x - x0)
   double energy0_ = 0.0;
   std::vector<double> forces0_;
   std::vector<double> term_energies0_;

@@ -6,7 +6,10 @@
 // for bit the stored result: reusing it changes no number. Between the exact evaluation at
 // the end of one cycle's minimisation and the one at the start of the next, only the beads
 // the chemistry moved (growing and shrinking ends) change, so most pairs are found here.
-// Open addressing on a hash of the coordinates' bits; one generation at a time.
+// Open addressing on a hash of the coordinates' bits; one generation at a time. Entries are
+// kept in the order they were added (the pairs' element order), and the next evaluation
+// visits its pairs in nearly that order, so a lookup first tries the entry after the last one
+// found (sequential memory instead of two random accesses and a hash).
 #include <array>
 #include <bit>
 #include <cstdint>
@@ -24,15 +27,24 @@ class PairMemo {
     double distance;              ///< segment distance, nm
   };
 
-  /// The stored entry with exactly these coordinates, or nullptr.
-  const Entry* find(const Coords& y) const {
+  /// The stored entry with exactly these coordinates, or nullptr. `cursor` (start at 0) is
+  /// where the caller's previous lookup left off: the entry there is tried first.
+  const Entry* find(const Coords& y, std::size_t& cursor) const {
+    if (cursor < entries_.size() && same(entries_[cursor].y, y)) return &entries_[cursor++];
     if (slots_.empty()) return nullptr;
     const std::size_t mask = slots_.size() - 1;
     for (std::size_t s = hash(y) & mask;; s = (s + 1) & mask) {
       const std::int32_t k = slots_[s];
       if (k < 0) return nullptr;
-      if (same(entries_[static_cast<std::size_t>(k)].y, y)) return &entries_[static_cast<std::size_t>(k)];
+      if (same(entries_[static_cast<std::size_t>(k)].y, y)) {
+        cursor = static_cast<std::size_t>(k) + 1;
+        return &entries_[static_cast<std::size_t>(k)];
+      }
     }
+  }
+  const Entry* find(const Coords& y) const {
+    std::size_t cursor = entries_.size();
+    return find(y, cursor);
   }
 
   /// Starts a new generation for up to n entries (the old ones stay findable until commit).
