@@ -202,7 +202,7 @@ double Mechanochemistry::propensity(std::size_t r) const {
     if (!ps.built) return 0.0;
     const double k = motor ? motor_binding_constant_ : chem_.linker_binding;
     const auto n = static_cast<double>(copies(motor ? Species::Motor : Species::Linker, c));
-    return k / copies_per_uM_ * n * static_cast<double>(ps.weight(c));
+    return k / copies_per_uM_ * n * ps.rate_weight(c);
   }
   if (r < motor_slot_base_) {
     const std::size_t s = r - linker_slot_base_;
@@ -282,6 +282,9 @@ void Mechanochemistry::build_pairs(PairSet& ps, Species s) {
   ps.comp_gp_list.clear();
   ps.comp_weight_end.clear();
   ps.filament_site_start.clear();
+  ps.by_sites = s == Species::Motor;
+  ps.comp_site_start.assign(grid_.size() + 1, 0);
+  ps.comp_site_list.clear();
   ps.dmin2 = dmin * dmin;
   ps.dmax2 = dmax * dmax;
   ps.built = false;
@@ -340,6 +343,31 @@ void Mechanochemistry::build_pairs(PairSet& ps, Species s) {
   }
   const std::size_t ns = ps.sites.size();
   ps.site_valid.assign(ns, true);
+  if (ps.by_sites) {
+    // Each site under every compartment within d_max / 2 of it (widened by the margin).
+    const double reach = 0.5 * dmax * (1.0 + kPairMargin);
+    std::vector<std::uint32_t> site_comps, site_comp_start{0};
+    const auto& n = grid_.dims();
+    for (const Vec3& p : points) {
+      const auto from = grid_.coords(grid_.index_of(p - Vec3{reach, reach, reach}));
+      const auto to = grid_.coords(grid_.index_of(p + Vec3{reach, reach, reach}));
+      for (std::size_t x = from[0]; x <= to[0]; ++x)
+        for (std::size_t y = from[1]; y <= to[1]; ++y)
+          for (std::size_t z = from[2]; z <= to[2]; ++z) {
+            const auto c = static_cast<std::uint32_t>((x * n[1] + y) * n[2] + z);
+            site_comps.push_back(c);
+            ++ps.comp_site_start[c + 1];
+          }
+      site_comp_start.push_back(static_cast<std::uint32_t>(site_comps.size()));
+    }
+    for (std::size_t c = 0; c < grid_.size(); ++c) ps.comp_site_start[c + 1] += ps.comp_site_start[c];
+    ps.comp_site_list.resize(ps.comp_site_start[grid_.size()]);
+    std::vector<std::uint32_t> fill(ps.comp_site_start.begin(), ps.comp_site_start.end() - 1);
+    for (std::uint32_t i = 0; i < ns; ++i)
+      for (std::uint32_t q = site_comp_start[i]; q < site_comp_start[i + 1]; ++q) ps.comp_site_list[fill[site_comps[q]]++] = i;
+    ps.built = true;
+    return;
+  }
   // Two groups' site distances lie between their centres' distance minus their half-lengths
   // and the largest distance of their end points (the distance is convex along both
   // segments). A group pair whose bounds clear the window on one side by kPairMargin needs no
@@ -457,6 +485,14 @@ std::uint32_t Mechanochemistry::pair_compartment(const PairSet& ps, const GroupP
   return static_cast<std::uint32_t>(grid_.index_of(0.5 * (ps.points[std::min(i, j)] + ps.points[std::max(i, j)])));
 }
 
+std::uint32_t Mechanochemistry::site_pair_compartment(const PairSet& ps, std::uint32_t i, std::uint32_t j) const {
+  if (ps.sites[i].filament == ps.sites[j].filament) return kCompartmentUnset;
+  const Vec3 d = ps.points[j] - ps.points[i];
+  const double r2 = dot(d, d);
+  if (r2 < ps.dmin2 || r2 > ps.dmax2) return kCompartmentUnset;
+  return static_cast<std::uint32_t>(grid_.index_of(0.5 * (ps.points[std::min(i, j)] + ps.points[std::max(i, j)])));
+}
+
 // After a (de)polymerisation of filament f: sites whose cylinder or monomer is gone.
 void Mechanochemistry::invalidate_filament_sites(std::uint32_t f) {
   const Filament& fil = net_.filaments[f];
@@ -507,6 +543,13 @@ std::size_t Mechanochemistry::free_pairs(Species s, std::size_t c) const {
   if (!ps.built) return 0;
   if (c >= grid_.size()) throw std::out_of_range("free_pairs: no compartment " + std::to_string(c));
   std::size_t n = 0;
+  if (ps.by_sites) {
+    const std::uint32_t ns = static_cast<std::uint32_t>(ps.sites.size());
+    for (std::uint32_t i = 0; i < ns; ++i)
+      for (std::uint32_t j = i + 1; j < ns; ++j)
+        n += ps.site_valid[i] && ps.site_valid[j] && site_pair_compartment(ps, i, j) == c;
+    return n;
+  }
   for (std::uint32_t q = ps.comp_gp_start[c]; q < ps.comp_gp_start[c + 1]; ++q) {
     const GroupPair& gp = ps.group_pairs[ps.comp_gp_list[q]];
     for (std::uint32_t i = ps.group_first[gp.g]; i < ps.group_first[gp.g + 1]; ++i)
@@ -516,11 +559,11 @@ std::size_t Mechanochemistry::free_pairs(Species s, std::size_t c) const {
   return n;
 }
 
-std::size_t Mechanochemistry::candidate_pairs(Species s, std::size_t c) const {
+double Mechanochemistry::candidate_pairs(Species s, std::size_t c) const {
   const PairSet& ps = s == Species::Motor ? motor_pairs_ : linker_pairs_;
-  if (!ps.built) return 0;
+  if (!ps.built) return 0.0;
   if (c >= grid_.size()) throw std::out_of_range("candidate_pairs: no compartment " + std::to_string(c));
-  return static_cast<std::size_t>(ps.weight(c));
+  return ps.rate_weight(c);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -654,21 +697,30 @@ void Mechanochemistry::fire_end(std::size_t f, int k) {
 
 void Mechanochemistry::fire_binding(Species s, std::size_t comp) {
   PairSet& ps = s == Species::Motor ? motor_pairs_ : linker_pairs_;
-  if (!ps.built || ps.weight(comp) == 0) throw std::logic_error("binding fired without candidate site pairs");
-  // One draw, uniform over the compartment's candidate pairs (a group pair with probability
-  // proportional to its size); unless both sites are free, it is in the window and its
-  // midpoint in this compartment, the event changes nothing (thinning).
-  const std::uint32_t first = ps.comp_gp_start[comp], last = ps.comp_gp_start[comp + 1];
-  const std::uint64_t base = first == 0 ? 0 : ps.comp_weight_end[first - 1];
-  const std::uint64_t k = base + uniform_index(rng_, ps.weight(comp));
-  const auto at = static_cast<std::size_t>(
-      std::upper_bound(ps.comp_weight_end.begin() + first, ps.comp_weight_end.begin() + last, k) - ps.comp_weight_end.begin());
-  const GroupPair& gp = ps.group_pairs[ps.comp_gp_list[at]];
-  const std::uint64_t local = k - (at == 0 ? 0 : ps.comp_weight_end[at - 1]);
-  const std::uint64_t nh = ps.group_first[gp.h + 1] - ps.group_first[gp.h];
-  const std::uint32_t i = ps.group_first[gp.g] + static_cast<std::uint32_t>(local / nh);
-  const std::uint32_t j = ps.group_first[gp.h] + static_cast<std::uint32_t>(local % nh);
-  if (!ps.site_valid[i] || !ps.site_valid[j] || pair_compartment(ps, gp, i, j) != comp) return;
+  if (!ps.built || ps.rate_weight(comp) == 0.0) throw std::logic_error("binding fired without candidate site pairs");
+  std::uint32_t i = 0, j = 0;
+  if (ps.by_sites) {
+    // An ordered pair of the compartment's sites, uniform; the same tests.
+    const std::uint32_t first = ps.comp_site_start[comp], n = ps.comp_site_start[comp + 1] - first;
+    i = ps.comp_site_list[first + static_cast<std::uint32_t>(uniform_index(rng_, n))];
+    j = ps.comp_site_list[first + static_cast<std::uint32_t>(uniform_index(rng_, n))];
+    if (!ps.site_valid[i] || !ps.site_valid[j] || site_pair_compartment(ps, i, j) != comp) return;
+  } else {
+    // One draw, uniform over the compartment's candidate pairs (a group pair with probability
+    // proportional to its size); unless both sites are free, it is in the window and its
+    // midpoint in this compartment, the event changes nothing (thinning).
+    const std::uint32_t first = ps.comp_gp_start[comp], last = ps.comp_gp_start[comp + 1];
+    const std::uint64_t base = first == 0 ? 0 : ps.comp_weight_end[first - 1];
+    const std::uint64_t k = base + uniform_index(rng_, ps.weight(comp));
+    const auto at = static_cast<std::size_t>(
+        std::upper_bound(ps.comp_weight_end.begin() + first, ps.comp_weight_end.begin() + last, k) - ps.comp_weight_end.begin());
+    const GroupPair& gp = ps.group_pairs[ps.comp_gp_list[at]];
+    const std::uint64_t local = k - (at == 0 ? 0 : ps.comp_weight_end[at - 1]);
+    const std::uint64_t nh = ps.group_first[gp.h + 1] - ps.group_first[gp.h];
+    i = ps.group_first[gp.g] + static_cast<std::uint32_t>(local / nh);
+    j = ps.group_first[gp.h] + static_cast<std::uint32_t>(local % nh);
+    if (!ps.site_valid[i] || !ps.site_valid[j] || pair_compartment(ps, gp, i, j) != comp) return;
+  }
   const BindingSite a = site_now(ps.sites[i]), b = site_now(ps.sites[j]);
   const double l0 = norm(site_position(net_, a) - site_position(net_, b));
   invalidate_site(ps, i);

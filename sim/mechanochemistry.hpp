@@ -106,9 +106,9 @@ class Mechanochemistry : public ReactionSystem {
   std::size_t free_pairs(Species s) const;
   /// Free site pairs in the window whose midpoint lies in compartment c (on demand).
   std::size_t free_pairs(Species s, std::size_t c) const;
-  /// The site pairs a binding in compartment c draws from (>= free_pairs(s, c)); its
-  /// propensity is k_bind / (copies per uM) * free copies * candidate_pairs.
-  std::size_t candidate_pairs(Species s, std::size_t c) const;
+  /// The number of site pairs a binding in compartment c draws from (>= free_pairs(s, c));
+  /// its propensity is k_bind / (copies per uM) * free copies * candidate_pairs.
+  double candidate_pairs(Species s, std::size_t c) const;
   const std::vector<double>& linker_tensions() const { return linker_tension_; }
   const std::vector<double>& motor_tensions() const { return motor_tension_; }
 
@@ -140,6 +140,14 @@ class Mechanochemistry : public ReactionSystem {
     bool all_in;
   };
   struct PairSet {
+    /// NMIIA: the candidates of compartment c are the ordered pairs of the sites within
+    /// d_max / 2 of it (every pair whose midpoint is in c and whose distance is below d_max
+    /// has both sites there), so no pairs are built at all: the 175-225 nm window holds a few
+    /// percent of a contracted network's site pairs, and bindings are rare (~0.5 per cycle),
+    /// so the rejected draws cost far less than a group-pair build. alpha-actinin's 30-40 nm
+    /// window holds ~1e-5 of them: group pairs (below).
+    bool by_sites = false;
+    std::vector<std::uint32_t> comp_site_start, comp_site_list;  ///< CSR (by_sites)
     std::vector<Site> sites;
     std::vector<bool> site_valid;
     std::vector<Vec3> points;                  ///< site positions at the build, nm
@@ -152,7 +160,15 @@ class Mechanochemistry : public ReactionSystem {
     std::vector<std::uint32_t> filament_site_start;  ///< CSR: sites of each filament
     double dmin2 = 0.0, dmax2 = 0.0;           ///< the window, nm^2
     bool built = false;
-    /// Site pairs of the group pairs of compartment c (the propensity's bound).
+    /// The number of candidate pairs of compartment c (the propensity's bound): the site
+    /// pairs of its group pairs, or with by_sites half the ordered pairs of its sites (each
+    /// unordered pair is drawn in either order).
+    double rate_weight(std::size_t c) const {
+      if (!by_sites) return static_cast<double>(weight(c));
+      const double n = comp_site_start[c + 1] - comp_site_start[c];
+      return 0.5 * n * n;
+    }
+    /// Site pairs of the group pairs of compartment c.
     std::uint64_t weight(std::size_t c) const {
       const std::uint32_t a = comp_gp_start[c], b = comp_gp_start[c + 1];
       return a == b ? 0 : comp_weight_end[b - 1] - (a == 0 ? 0 : comp_weight_end[a - 1]);
@@ -161,6 +177,8 @@ class Mechanochemistry : public ReactionSystem {
   // The compartment of site pair (i, j) of group pair gp if it is in the window, else
   // kCompartmentUnset.
   std::uint32_t pair_compartment(const PairSet& ps, const GroupPair& gp, std::uint32_t i, std::uint32_t j) const;
+  // The same for two sites of a by_sites set (kCompartmentUnset also for one filament).
+  std::uint32_t site_pair_compartment(const PairSet& ps, std::uint32_t i, std::uint32_t j) const;
   void build_pairs(PairSet& ps, Species s);
   void invalidate_site(PairSet& ps, std::uint32_t site) { ps.site_valid[site] = false; }
   void ensure_motor_pairs();

@@ -423,49 +423,71 @@ TEST(Mechanochemistry, PairCountsFollowTheSitesTakenByBindings) {
   EXPECT_GT(checked, 10u);  // the counts were checked after bindings, not only at the build
 }
 
-TEST(Mechanochemistry, BindingRateIsPerValidPairDespiteTheCandidates) {
-  // One compartment, linkers only, two parallel filaments whose candidate pairs include
-  // pairs outside the window: the first binding time is exponential with rate
-  // k_bind / (copies per uM) * free copies * valid pairs (not candidate pairs), and the
-  // firings that bind nothing are not counted as bindings.
-  MechanicsParams mech;
-  Network net0;
-  net0.box = {500.0, 500.0, 500.0};
-  net0.filaments.push_back(straight({100.0, 200.0, 250.0}, 3));
-  net0.filaments.push_back(straight({130.0, 232.0, 250.0}, 3));
-  net0.assign_bead_ids();
-  ChemistryParams chem = linkers_only(0.05);
-  chem.linker_unbinding = 0.0;
+namespace {
+
+// Mean time of the first binding of species s over many runs from net0 (one compartment)
+// against 1 / (k / (copies per uM) * free copies * valid pairs): the thinning's rejected
+// draws must leave the rate per valid pair unchanged, and are not counted as bindings.
+void check_first_binding_rate(Species s, const Network& net0, const ChemistryParams& chem, double k_bind) {
+  const MechanicsParams mech;
   const double copies_per_uM = 602.214076 * 0.125;  // 1 uM in (500 nm)^3 = 0.125 fL
-  double sum_t = 0.0, rate = 0.0;
-  std::size_t candidates = 0, valid = 0;
+  const bool motor = s == Species::Motor;
+  const auto bound = [&](const Network& n) { return motor ? n.motors.size() : n.linkers.size(); };
+  const ReactionKind kind = motor ? ReactionKind::MotorBinding : ReactionKind::LinkerBinding;
+  double sum_t = 0.0, rate = 0.0, candidates = 0.0;
+  std::size_t valid = 0;
   const int kRuns = 4000;
   for (int run = 0; run < kRuns; ++run) {
     Network net = net0;
     std::mt19937_64 rng(5000 + static_cast<std::uint64_t>(run));
     Mechanochemistry mc(net, mech, chem, rng);
     if (run == 0) {
-      valid = mc.free_pairs(Species::Linker);
-      candidates = mc.candidate_pairs(Species::Linker, 0);
-      rate = chem.linker_binding / copies_per_uM * static_cast<double>(mc.copies(Species::Linker, 0)) *
-             static_cast<double>(valid);
+      valid = mc.free_pairs(s);
+      candidates = mc.candidate_pairs(s, 0);
+      rate = k_bind / copies_per_uM * static_cast<double>(mc.copies(s, 0)) * static_cast<double>(valid);
     }
     NextReactionMethod nrm(mc, rng, 0.0);
     std::array<std::int64_t, kNumReactionKinds> counts{};
-    while (net.linkers.empty()) {
+    while (bound(net) == 0) {
       nrm.step();
       const auto c = mc.take_counts();
       for (std::size_t k = 0; k < c.size(); ++k) counts[k] += c[k];
     }
-    EXPECT_EQ(counts[static_cast<std::size_t>(ReactionKind::LinkerBinding)], 1);
+    EXPECT_EQ(counts[static_cast<std::size_t>(kind)], 1);
     sum_t += nrm.time();
   }
   ASSERT_GT(valid, 5u);
-  ASSERT_GT(candidates, valid + valid / 2);  // many draws bind nothing
+  ASSERT_GT(candidates, 1.5 * static_cast<double>(valid));  // many draws bind nothing
   const double mean = sum_t / kRuns, expect = 1.0 / rate;
   // standard error of the mean of kRuns exponentials: expect / sqrt(kRuns) (1.6%)
   EXPECT_NEAR(mean, expect, 4.0 * expect / std::sqrt(static_cast<double>(kRuns)))
       << valid << " valid of " << candidates << " candidate pairs";
+}
+
+}  // namespace
+
+TEST(Mechanochemistry, BindingRateIsPerValidPairDespiteTheCandidates) {
+  // alpha-actinin (group pairs): two parallel filaments whose candidate pairs include pairs
+  // outside the window.
+  Network net;
+  net.box = {500.0, 500.0, 500.0};
+  net.filaments.push_back(straight({100.0, 200.0, 250.0}, 3));
+  net.filaments.push_back(straight({130.0, 232.0, 250.0}, 3));
+  net.assign_bead_ids();
+  ChemistryParams chem = linkers_only(0.05);
+  chem.linker_unbinding = 0.0;
+  check_first_binding_rate(Species::Linker, net, chem, chem.linker_binding);
+  // NMIIA (ordered pairs of the sites near the compartment): filaments 200 nm apart.
+  Network mnet;
+  mnet.box = {500.0, 500.0, 500.0};
+  mnet.filaments.push_back(straight({100.0, 150.0, 250.0}, 3));
+  mnet.filaments.push_back(straight({140.0, 350.0, 250.0}, 3));
+  mnet.assign_bead_ids();
+  ChemistryParams mchem = linkers_only(0.0);
+  mchem.motor_concentration = 0.05;
+  check_first_binding_rate(Species::Motor, mnet, mchem,
+                           0.5 * static_cast<double>(mchem.motor_heads_min + mchem.motor_heads_max) *
+                               mchem.motor_head_binding);
 }
 
 TEST(Mechanochemistry, BindingChoosesUniformlyAmongThePairs) {
