@@ -159,13 +159,9 @@ double FarPairModel::exact_part(std::span<const double> x, std::span<double> f) 
 }
 
 void FarPairModel::measure_moves(std::span<const double> x) const {
-  for (std::size_t b = 0; b < moved_.size(); ++b) moved_[b] = norm(bead(x, b) - bead(x0_, b));
-}
-
-double FarPairModel::pair_use_bound(const Room& r) const {
-  double m[4];
-  for (std::size_t k = 0; k < 4; ++k) m[k] = moved_[r.beads[k]] + r.offset[k];
-  return (std::max(m[0], m[1]) + std::max(m[2], m[3])) * r.inv_room;
+  const std::size_t n = moved_.size();
+  for (std::size_t b = 0; b < n; ++b) moved_[b] = norm(bead(x, b) - bead(x0_, b));
+  for (std::size_t b = 0; b + 1 < n; ++b) moved_[b] = std::max(moved_[b], moved_[b + 1]);
 }
 
 double FarPairModel::pair_use(std::span<const double> x, const FarPair& p) const {

@@ -20,6 +20,7 @@
 // that have used much of that room exactly again at x (those now closer than far_distance
 // join the exact set). sim::minimize alternates minimisations of this model with
 // re-linearisations, and accepts a point only on an exact evaluation (force_field.cpp).
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -94,16 +95,24 @@ class FarPairModel {
   double pair_use(std::span<const double> x, const FarPair& p) const;
   // What the room test reads of each far pair, parallel to far_ (compact: the test runs at
   // every evaluation over every far pair).
+  // (A pair's beads are {a, a + 1, b, b + 1}: cylinder a's, then cylinder b's.)
   struct Room {
-    std::array<std::uint32_t, 4> beads;
-    std::array<double, 4> offset;  ///< as FarPair::offset
+    std::uint32_t a, b;    ///< first bead of each cylinder
+    double off_a, off_b;   ///< largest offset of each cylinder's beads, nm
     double inv_room;
   };
-  static Room room_of(const FarPair& p) { return {p.beads, p.offset, p.inv_room}; }
-  // An upper bound on pair_use from the bead displacements from x0 in moved_ (|x - y| <=
-  // |x - x0| + |x0 - y|): tight for the pairs still linearised at x0, cheap for all.
-  double pair_use_bound(const Room& r) const;
-  void measure_moves(std::span<const double> x) const;  // moved_ = |x - x0| per bead
+  static Room room_of(const FarPair& p) {
+    return {p.beads[0], p.beads[2], std::max(p.offset[0], p.offset[1]), std::max(p.offset[2], p.offset[3]),
+            p.inv_room};
+  }
+  // An upper bound on pair_use from the cylinders' largest bead displacements from x0 in
+  // moved_ (|x - y| <= |x - x0| + |x0 - y|): tight for the pairs still linearised at x0, two
+  // lookups for all.
+  double pair_use_bound(const Room& r) const {
+    return (moved_[r.a] + r.off_a + moved_[r.b] + r.off_b) * r.inv_room;
+  }
+  // moved_[b] = max(|x - x0|) over beads b and b + 1 (the cylinder starting at b).
+  void measure_moves(std::span<const double> x) const;
   void add_far(const FarPair& p, double sign) const;  // g_far_, c_far_ += sign * p's share
   // Sorts the pairs of the exact evaluation into near and far and linearises the far ones at
   // x0, once, on the first use of the model.
@@ -125,7 +134,7 @@ class FarPairModel {
   std::vector<double> term_energies0_;
   std::vector<double> scratch_;  ///< zero outside element evaluations
   std::vector<PairMemo::Entry> built_;  ///< every pair's exact result at x0, in element order
-  mutable std::vector<double> moved_;  ///< bead displacements from x0 (scratch), nm
+  mutable std::vector<double> moved_;  ///< cylinder displacements from x0 (scratch), nm
 };
 
 }  // namespace cytoquake::sim

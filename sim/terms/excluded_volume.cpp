@@ -96,10 +96,22 @@ void ExcludedVolume::add_fresh(std::span<const double> x) {
   const double range = cutoff_ + kSkin;
   using Entry = std::pair<std::pair<std::uint32_t, std::uint32_t>, double>;
   std::vector<Entry> found;
+  // Midpoints and half-lengths at the build points: two segments closer than `range` have
+  // midpoints closer than range plus their half-lengths (most pairs fail that cheap test).
+  const std::size_t nc = cyl_.size();
+  std::vector<Vec3> mid(nc);
+  std::vector<double> half(nc);
+  for (std::size_t c = 0; c < nc; ++c) {
+    const Vec3 r0 = bead(x_at_build_, cyl_[c].b0), r1 = bead(x_at_build_, cyl_[c].b0 + 1);
+    mid[c] = 0.5 * (r0 + r1);
+    half[c] = 0.5 * norm(r1 - r0);
+  }
   for (const std::uint32_t i : fresh_) {
     const Vec3 ri = bead(x_at_build_, cyl_[i].b0), ai = bead(x_at_build_, cyl_[i].b0 + 1) - ri;
-    for (std::uint32_t j = 0; j < cyl_.size(); ++j) {
+    for (std::uint32_t j = 0; j < nc; ++j) {
       if ((is_fresh[j] && j <= i) || !pair_allowed(i, j)) continue;  // pairs of two fresh ones once
+      const double reach = range + half[i] + half[j];
+      if (norm2(mid[j] - mid[i]) > reach * reach * (1.0 + kDistanceMargin)) continue;
       const Vec3 rj = bead(x_at_build_, cyl_[j].b0);
       const double d = segment_distance(ri, ai, rj, bead(x_at_build_, cyl_[j].b0 + 1) - rj);
       if (d < range) found.push_back({{std::min(i, j), std::max(i, j)}, d});
