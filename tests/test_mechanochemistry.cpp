@@ -25,6 +25,16 @@ Filament straight(Vec3 start, std::size_t cylinders) {
   return f;
 }
 
+// Two straight filaments of three full cylinders from a and b along +x in a cubic box.
+Network two_filaments(double box, Vec3 a, Vec3 b) {
+  Network n;
+  n.box = {box, box, box};
+  n.filaments.push_back(straight(a, 3));
+  n.filaments.push_back(straight(b, 3));
+  n.assign_bead_ids();
+  return n;
+}
+
 // Two parallel filaments 35 nm apart (inside the linker window) in a 1 um box.
 Network parallel_pair(double separation = 35.0) {
   Network n;
@@ -469,20 +479,12 @@ void check_first_binding_rate(Species s, const Network& net0, const ChemistryPar
 TEST(Mechanochemistry, BindingRateIsPerValidPairDespiteTheCandidates) {
   // alpha-actinin (group pairs): two parallel filaments whose candidate pairs include pairs
   // outside the window.
-  Network net;
-  net.box = {500.0, 500.0, 500.0};
-  net.filaments.push_back(straight({100.0, 200.0, 250.0}, 3));
-  net.filaments.push_back(straight({130.0, 232.0, 250.0}, 3));
-  net.assign_bead_ids();
+  const Network net = two_filaments(500.0, {100.0, 200.0, 250.0}, {130.0, 232.0, 250.0});
   ChemistryParams chem = linkers_only(0.05);
   chem.linker_unbinding = 0.0;
   check_first_binding_rate(Species::Linker, net, chem, chem.linker_binding);
   // NMIIA (ordered pairs of the sites near the compartment): filaments 200 nm apart.
-  Network mnet;
-  mnet.box = {500.0, 500.0, 500.0};
-  mnet.filaments.push_back(straight({100.0, 150.0, 250.0}, 3));
-  mnet.filaments.push_back(straight({140.0, 350.0, 250.0}, 3));
-  mnet.assign_bead_ids();
+  const Network mnet = two_filaments(500.0, {100.0, 150.0, 250.0}, {140.0, 350.0, 250.0});
   ChemistryParams mchem = linkers_only(0.0);
   mchem.motor_concentration = 0.05;
   check_first_binding_rate(Species::Motor, mnet, mchem,
@@ -494,11 +496,7 @@ TEST(Mechanochemistry, BindingChoosesUniformlyAmongThePairs) {
   // Two parallel filaments whose linker site pairs straddle the compartment face x = 500 nm:
   // the first binding of many independent runs is uniform over all pairs (chi-square).
   MechanicsParams mech;
-  Network net0;
-  net0.box = {1000.0, 1000.0, 1000.0};
-  net0.filaments.push_back(straight({420.0, 300.0, 300.0}, 3));
-  net0.filaments.push_back(straight({420.0, 335.0, 300.0}, 3));
-  net0.assign_bead_ids();
+  const Network net0 = two_filaments(1000.0, {420.0, 300.0, 300.0}, {420.0, 335.0, 300.0});
   ChemistryParams chem = linkers_only(5.0);
   chem.linker_unbinding = 0.0;
   std::map<std::array<double, 4>, std::size_t> seen;

@@ -33,6 +33,17 @@ auto anisotropic_quadratic(std::size_t n, double decades) {
   };
 }
 
+// Hooks that stop a run at the k-th accepted step short of the tolerance; `calls` counts the
+// hook's calls and `seen` (if given) keeps the last point it was shown.
+MinimizerHooks stop_at(int k, int& calls, std::vector<double>* seen = nullptr) {
+  MinimizerHooks hooks;
+  hooks.interrupt = [k, &calls, seen](std::span<const double> xi) {
+    if (seen != nullptr) seen->assign(xi.begin(), xi.end());
+    return ++calls == k;
+  };
+  return hooks;
+}
+
 }  // namespace
 
 TEST(Minimizer, AnisotropicQuadraticConverges) {
@@ -152,14 +163,9 @@ TEST(Minimizer, InterruptHookStopsAfterTheStepItIsShown) {
   std::vector<double> x(n, 1.0);
   MinimizerParams p;
   p.force_tolerance = 1e-10;
-  MinimizerHooks hooks;
   int calls = 0;
   std::vector<double> seen;
-  hooks.interrupt = [&](std::span<const double> xi) {
-    seen.assign(xi.begin(), xi.end());
-    return ++calls == 3;
-  };
-  const auto r = minimize_cg(f, std::span<double>(x), p, hooks);
+  const auto r = minimize_cg(f, std::span<double>(x), p, stop_at(3, calls, &seen));
   EXPECT_EQ(r.reason, StopReason::Interrupted);
   EXPECT_EQ(r.iterations, 3);
   EXPECT_EQ(calls, 3);
@@ -178,11 +184,9 @@ TEST(Minimizer, CarryContinuesARunWithoutItsFirstEvaluation) {
   std::vector<double> x(n, 1.0);
   MinimizerParams p;
   p.force_tolerance = 1e-9;
-  MinimizerHooks stop3;
   int calls = 0;
-  stop3.interrupt = [&](std::span<const double>) { return ++calls == 3; };
   MinimizeCarry carry;
-  const auto r1 = minimize_cg(f, std::span<double>(x), p, stop3, &carry);
+  const auto r1 = minimize_cg(f, std::span<double>(x), p, stop_at(3, calls), &carry);
   ASSERT_EQ(r1.reason, StopReason::Interrupted);
   std::vector<double> g(n);
   EXPECT_EQ(carry.value, f(x, g));
