@@ -130,6 +130,14 @@ void BM_C33RateUpdate(benchmark::State& state) {
   for (auto _ : state) mc.update_mechanics(ff);
   state.counters["linker_pairs"] = static_cast<double>(mc.free_pairs(sim::Species::Linker));
   state.counters["motor_pairs"] = static_cast<double>(mc.free_pairs(sim::Species::Motor));
+  // The candidates binding draws from (valid / candidates: the share of draws that bind).
+  double linker_candidates = 0.0, motor_candidates = 0.0;
+  for (std::size_t c = 0; c < mc.grid().size(); ++c) {
+    linker_candidates += mc.candidate_pairs(sim::Species::Linker, c);
+    motor_candidates += mc.candidate_pairs(sim::Species::Motor, c);
+  }
+  state.counters["linker_candidates"] = linker_candidates;
+  state.counters["motor_candidates"] = motor_candidates;
 }
 BENCHMARK(BM_C33RateUpdate)->Unit(benchmark::kMillisecond);
 
