@@ -194,8 +194,9 @@ std::size_t FarPairModel::relinearise(std::span<const double> x, double fraction
       // The pair's old linear share at x, to be replaced by its exact value there (which the
       // new linearisation, or the exact set, gives at x).
       double old_share = p.c;
-      for (std::size_t b = 0; b < 4; ++b)
-        for (std::size_t c = 0; c < 3; ++c) old_share += p.g[3 * b + c] * (x[3 * p.beads[b] + c] - x0_[3 * p.beads[b] + c]);
+      if (value != nullptr)
+        for (std::size_t b = 0; b < 4; ++b)
+          for (std::size_t c = 0; c < 3; ++c) old_share += p.g[3 * b + c] * (x[3 * p.beads[b] + c] - x0_[3 * p.beads[b] + c]);
       const std::array<double, 12> old_g = p.g;
       locate(x, p.element, p);
       const double u = evaluate(x, p);

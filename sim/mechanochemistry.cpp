@@ -346,18 +346,10 @@ void Mechanochemistry::build_pairs(PairSet& ps, Species s) {
   if (ps.by_sites) {
     // Each site under every compartment within d_max / 2 of it (widened by the margin).
     const double reach = 0.5 * dmax * (1.0 + kPairMargin);
-    std::vector<std::uint32_t> site_comps, site_comp_start{0};
-    const auto& n = grid_.dims();
+    std::vector<std::uint32_t> site_comps, site_comp_start{0}, touched;
     for (const Vec3& p : points) {
-      const auto from = grid_.coords(grid_.index_of(p - Vec3{reach, reach, reach}));
-      const auto to = grid_.coords(grid_.index_of(p + Vec3{reach, reach, reach}));
-      for (std::size_t x = from[0]; x <= to[0]; ++x)
-        for (std::size_t y = from[1]; y <= to[1]; ++y)
-          for (std::size_t z = from[2]; z <= to[2]; ++z) {
-            const auto c = static_cast<std::uint32_t>((x * n[1] + y) * n[2] + z);
-            site_comps.push_back(c);
-            ++ps.comp_site_start[c + 1];
-          }
+      compartments_in_box(p - Vec3{reach, reach, reach}, p + Vec3{reach, reach, reach}, touched);
+      for (const std::uint32_t c : touched) site_comps.push_back(c), ++ps.comp_site_start[c + 1];
       site_comp_start.push_back(static_cast<std::uint32_t>(site_comps.size()));
     }
     for (std::size_t c = 0; c < grid_.size(); ++c) ps.comp_site_start[c + 1] += ps.comp_site_start[c];
@@ -399,8 +391,7 @@ void Mechanochemistry::build_pairs(PairSet& ps, Species s) {
   }
   // The midpoint of a site pair of two groups lies in the parallelogram spanned by the
   // midpoints of their end points; every compartment that box (widened by the margin) meets
-  // may hold some (index_of is monotonic in each coordinate). Exactly one: every midpoint is
-  // in it, and the pairs need no placing.
+  // may hold some. Exactly one: every midpoint is in it, and the pairs need no placing.
   auto compartments = [&](const Vec3& a0, const Vec3& a1, const Vec3& b0, const Vec3& b1, double m,
                           std::vector<std::uint32_t>& out) {
     const Vec3 c[4] = {0.5 * (a0 + b0), 0.5 * (a0 + b1), 0.5 * (a1 + b0), 0.5 * (a1 + b1)};
@@ -410,13 +401,7 @@ void Mechanochemistry::build_pairs(PairSet& ps, Species s) {
         lo[d] = std::min(lo[d], v[d]);
         hi[d] = std::max(hi[d], v[d]);
       }
-    const auto from = grid_.coords(grid_.index_of(lo - Vec3{m, m, m}));
-    const auto to = grid_.coords(grid_.index_of(hi + Vec3{m, m, m}));
-    const auto& n = grid_.dims();
-    out.clear();
-    for (std::size_t x = from[0]; x <= to[0]; ++x)
-      for (std::size_t y = from[1]; y <= to[1]; ++y)
-        for (std::size_t z = from[2]; z <= to[2]; ++z) out.push_back(static_cast<std::uint32_t>((x * n[1] + y) * n[2] + z));
+    compartments_in_box(lo - Vec3{m, m, m}, hi + Vec3{m, m, m}, out);
   };
   for (std::size_t g = 0; g < ng; ++g) ps.group_first.push_back(groups[g].first);
   ps.group_first.push_back(static_cast<std::uint32_t>(ns));
@@ -473,24 +458,34 @@ void Mechanochemistry::build_pairs(PairSet& ps, Species s) {
   ps.built = true;
 }
 
-std::uint32_t Mechanochemistry::pair_compartment(const PairSet& ps, const GroupPair& gp, std::uint32_t i,
-                                                 std::uint32_t j) const {
-  if (!gp.all_in) {
-    const Vec3 d = ps.points[j] - ps.points[i];
-    const double r2 = dot(d, d);
-    if (r2 < ps.dmin2 || r2 > ps.dmax2) return kCompartmentUnset;
-  }
-  if (gp.comp != kCompartmentUnset) return gp.comp;
-  // (the midpoint in the order i < j of the build, so the same number everywhere)
+void Mechanochemistry::compartments_in_box(const Vec3& lo, const Vec3& hi, std::vector<std::uint32_t>& out) const {
+  const auto from = grid_.coords(grid_.index_of(lo)), to = grid_.coords(grid_.index_of(hi));
+  const auto& n = grid_.dims();
+  out.clear();
+  for (std::size_t x = from[0]; x <= to[0]; ++x)
+    for (std::size_t y = from[1]; y <= to[1]; ++y)
+      for (std::size_t z = from[2]; z <= to[2]; ++z) out.push_back(static_cast<std::uint32_t>((x * n[1] + y) * n[2] + z));
+}
+
+bool Mechanochemistry::in_window(const PairSet& ps, std::uint32_t i, std::uint32_t j) {
+  const Vec3 d = ps.points[j] - ps.points[i];
+  const double r2 = dot(d, d);
+  return r2 >= ps.dmin2 && r2 <= ps.dmax2;
+}
+
+std::uint32_t Mechanochemistry::midpoint_compartment(const PairSet& ps, std::uint32_t i, std::uint32_t j) const {
   return static_cast<std::uint32_t>(grid_.index_of(0.5 * (ps.points[std::min(i, j)] + ps.points[std::max(i, j)])));
 }
 
+std::uint32_t Mechanochemistry::pair_compartment(const PairSet& ps, const GroupPair& gp, std::uint32_t i,
+                                                 std::uint32_t j) const {
+  if (!gp.all_in && !in_window(ps, i, j)) return kCompartmentUnset;
+  return gp.comp != kCompartmentUnset ? gp.comp : midpoint_compartment(ps, i, j);
+}
+
 std::uint32_t Mechanochemistry::site_pair_compartment(const PairSet& ps, std::uint32_t i, std::uint32_t j) const {
-  if (ps.sites[i].filament == ps.sites[j].filament) return kCompartmentUnset;
-  const Vec3 d = ps.points[j] - ps.points[i];
-  const double r2 = dot(d, d);
-  if (r2 < ps.dmin2 || r2 > ps.dmax2) return kCompartmentUnset;
-  return static_cast<std::uint32_t>(grid_.index_of(0.5 * (ps.points[std::min(i, j)] + ps.points[std::max(i, j)])));
+  if (ps.sites[i].filament == ps.sites[j].filament || !in_window(ps, i, j)) return kCompartmentUnset;
+  return midpoint_compartment(ps, i, j);
 }
 
 // After a (de)polymerisation of filament f: sites whose cylinder or monomer is gone.
@@ -534,28 +529,34 @@ void Mechanochemistry::ensure_motor_pairs() {
 
 std::size_t Mechanochemistry::free_pairs(Species s) const {
   std::size_t n = 0;
-  for (std::size_t c = 0; c < grid_.size(); ++c) n += free_pairs(s, c);
+  for (const std::size_t v : free_pairs_by_compartment(s)) n += v;
   return n;
 }
 
 std::size_t Mechanochemistry::free_pairs(Species s, std::size_t c) const {
-  const PairSet& ps = s == Species::Motor ? motor_pairs_ : linker_pairs_;
-  if (!ps.built) return 0;
   if (c >= grid_.size()) throw std::out_of_range("free_pairs: no compartment " + std::to_string(c));
-  std::size_t n = 0;
+  return free_pairs_by_compartment(s)[c];
+}
+
+std::vector<std::size_t> Mechanochemistry::free_pairs_by_compartment(Species s) const {
+  const PairSet& ps = s == Species::Motor ? motor_pairs_ : linker_pairs_;
+  std::vector<std::size_t> n(grid_.size(), 0);
+  if (!ps.built) return n;
+  auto count = [&](std::uint32_t c) {
+    if (c != kCompartmentUnset) ++n[c];
+  };
   if (ps.by_sites) {
-    const std::uint32_t ns = static_cast<std::uint32_t>(ps.sites.size());
+    const auto ns = static_cast<std::uint32_t>(ps.sites.size());
     for (std::uint32_t i = 0; i < ns; ++i)
       for (std::uint32_t j = i + 1; j < ns; ++j)
-        n += ps.site_valid[i] && ps.site_valid[j] && site_pair_compartment(ps, i, j) == c;
+        if (ps.site_valid[i] && ps.site_valid[j]) count(site_pair_compartment(ps, i, j));
     return n;
   }
-  for (std::uint32_t q = ps.comp_gp_start[c]; q < ps.comp_gp_start[c + 1]; ++q) {
-    const GroupPair& gp = ps.group_pairs[ps.comp_gp_list[q]];
+  // Each group pair once (it may be listed under several compartments).
+  for (const GroupPair& gp : ps.group_pairs)
     for (std::uint32_t i = ps.group_first[gp.g]; i < ps.group_first[gp.g + 1]; ++i)
       for (std::uint32_t j = ps.group_first[gp.h]; j < ps.group_first[gp.h + 1]; ++j)
-        n += ps.site_valid[i] && ps.site_valid[j] && pair_compartment(ps, gp, i, j) == c;
-  }
+        if (ps.site_valid[i] && ps.site_valid[j]) count(pair_compartment(ps, gp, i, j));
   return n;
 }
 

@@ -106,6 +106,8 @@ class Mechanochemistry : public ReactionSystem {
   std::size_t free_pairs(Species s) const;
   /// Free site pairs in the window whose midpoint lies in compartment c (on demand).
   std::size_t free_pairs(Species s, std::size_t c) const;
+  /// The same for every compartment, in one pass.
+  std::vector<std::size_t> free_pairs_by_compartment(Species s) const;
   /// The number of site pairs a binding in compartment c draws from (>= free_pairs(s, c));
   /// its propensity is k_bind / (copies per uM) * free copies * candidate_pairs.
   double candidate_pairs(Species s, std::size_t c) const;
@@ -179,6 +181,12 @@ class Mechanochemistry : public ReactionSystem {
   std::uint32_t pair_compartment(const PairSet& ps, const GroupPair& gp, std::uint32_t i, std::uint32_t j) const;
   // The same for two sites of a by_sites set (kCompartmentUnset also for one filament).
   std::uint32_t site_pair_compartment(const PairSet& ps, std::uint32_t i, std::uint32_t j) const;
+  static bool in_window(const PairSet& ps, std::uint32_t i, std::uint32_t j);
+  // The compartment of the midpoint of sites i and j (in index order, so the same number
+  // wherever it is computed).
+  std::uint32_t midpoint_compartment(const PairSet& ps, std::uint32_t i, std::uint32_t j) const;
+  // Every compartment that the box [lo, hi] meets (index_of is monotonic in each coordinate).
+  void compartments_in_box(const Vec3& lo, const Vec3& hi, std::vector<std::uint32_t>& out) const;
   void build_pairs(PairSet& ps, Species s);
   void invalidate_site(PairSet& ps, std::uint32_t site) { ps.site_valid[site] = false; }
   void ensure_motor_pairs();

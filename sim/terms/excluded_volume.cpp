@@ -60,13 +60,7 @@ bool ExcludedVolume::adopt_candidates(const ExcludedVolume& other) {
     const std::uint32_t a = cyl_map[i], b = cyl_map[j];
     if (a != kNone && b != kNone) kept.push_back({{std::min(a, b), std::max(a, b)}, other.build_distance_[k]});
   }
-  std::sort(kept.begin(), kept.end());
-  candidates_.clear();
-  build_distance_.clear();
-  for (const auto& [pair, d] : kept) {
-    candidates_.push_back(pair);
-    build_distance_.push_back(d);
-  }
+  set_candidates(kept);
   x_at_build_.assign(3 * cyl_from_bead_.size(), 0.0);
   fresh_beads_.clear();
   std::vector<bool> has_point(bead_ids_.size(), false);
@@ -203,7 +197,6 @@ void ExcludedVolume::rebuild(std::span<const double> x) {
   fresh_.clear();
   fresh_beads_.clear();
   x_at_build_.assign(x.begin(), x.end());
-  candidates_.clear();
   std::vector<std::pair<std::pair<std::uint32_t, std::uint32_t>, double>> found;
   const std::size_t n = cyl_.size();
   std::vector<Vec3> mid(n);
@@ -258,9 +251,14 @@ void ExcludedVolume::rebuild(std::span<const double> x) {
           }
         }
   }
+  set_candidates(found);
+}
+
+void ExcludedVolume::set_candidates(std::vector<std::pair<std::pair<std::uint32_t, std::uint32_t>, double>>& found) {
   // Canonical order: the summation order, hence the energy to the last bit, does not
-  // depend on when the list was built.
+  // depend on when or how the list was built.
   std::sort(found.begin(), found.end());
+  candidates_.clear();
   build_distance_.clear();
   for (const auto& [pair, d] : found) {
     candidates_.push_back(pair);

@@ -84,6 +84,8 @@ class ExcludedVolume final : public ElementwiseTerm<ExcludedVolume> {
     bool operator==(const Cyl&) const = default;
   };
   void rebuild(std::span<const double> x);
+  /// Sorts (pair, build distance) entries into candidates_ and build_distance_.
+  void set_candidates(std::vector<std::pair<std::pair<std::uint32_t, std::uint32_t>, double>>& found);
   /// Neither the same cylinder nor adjacent ones of one filament.
   bool pair_allowed(std::uint32_t i, std::uint32_t j) const {
     return !(cyl_[i].filament == cyl_[j].filament &&
