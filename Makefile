@@ -4,7 +4,7 @@ SANITIZE_BUILD ?= build-sanitize
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CYTOQUAKE = $(BUILD)/apps/cytoquake
 
-.PHONY: all deps build test demo sanitize bench clean
+.PHONY: all deps build test demo sanitize bench references clean
 
 all: build
 
@@ -40,6 +40,11 @@ sanitize: deps
 # Google Benchmark programs (not part of `make test`); figures go to docs/performance.md.
 bench: build
 	$(BUILD)/bench/bench_mechanics --benchmark_counters_tabular=true
+
+# Rewrites the stored reference outputs (tests/reference/data) from the current build: only in
+# a commit that changes the numbers on purpose and says why (tests/reference/README.md).
+references: build
+	/usr/bin/python3 tests/reference/check_references.py $(CYTOQUAKE) $(BUILD)/tests/reference_driver data --regenerate
 
 clean:
 	rm -rf $(BUILD) $(SANITIZE_BUILD)

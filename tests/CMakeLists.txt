@@ -55,3 +55,11 @@ cytoquake_test(test_simulation cytoquake_sim cytoquake_io)
 add_test(NAME simulate COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/simulate_test.py
          $<TARGET_FILE:cytoquake> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(simulate PROPERTIES TIMEOUT 600)
+
+# Stored reference outputs (tests/reference/README.md): the numbers of the bundled inputs,
+# bit for bit. `make references` regenerates them (only in a commit that means to move them).
+add_executable(reference_driver reference/reference_driver.cpp)
+target_link_libraries(reference_driver PRIVATE cytoquake_sim cytoquake_io)
+add_test(NAME reference COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reference/check_references.py
+         $<TARGET_FILE:cytoquake> $<TARGET_FILE:reference_driver> ${PROJECT_SOURCE_DIR}/data)
+set_tests_properties(reference PROPERTIES TIMEOUT 600)
