@@ -8,7 +8,7 @@
 
 #include "io/config_toml.hpp"
 #include "io/trajectory.hpp"
-#include "sim/network.hpp"
+#include "sim/core/network.hpp"
 #include "stability/analysis.hpp"
 
 namespace cytoquake::app {

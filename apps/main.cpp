@@ -19,10 +19,10 @@
 #include "io/run_file.hpp"
 #include "io/trajectory.hpp"
 #include "io/vtk.hpp"
-#include "sim/allocator.hpp"
-#include "sim/force_field.hpp"
-#include "sim/minimizer.hpp"
-#include "sim/network_builder.hpp"
+#include "apps/allocator.hpp"
+#include "sim/mechanics/force_field.hpp"
+#include "sim/minimize/minimizer.hpp"
+#include "sim/core/network_builder.hpp"
 #include "stability/crosscheck.hpp"
 #include "stability/hessian.hpp"
 #include "stability/measures.hpp"
@@ -522,7 +522,7 @@ int cmd_export(const ExportOptions& o, const std::vector<std::string>& petsc_arg
 }  // namespace
 
 int main(int argc, char** argv) {
-  sim::configure_allocator();
+  app::configure_allocator();
   // Everything after a bare `--` goes to the PETSc/SLEPc options database.
   std::vector<std::string> petsc_args;
   for (int i = 1; i < argc; ++i)

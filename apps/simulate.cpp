@@ -20,7 +20,7 @@
 #include "io/format_error.hpp"
 #include "io/network_json.hpp"
 #include "io/run_file.hpp"
-#include "sim/simulation.hpp"
+#include "sim/run/simulation.hpp"
 #include "stability/slepc_session.hpp"
 
 namespace cytoquake::app {

@@ -8,8 +8,8 @@
 
 #include "bench_networks.hpp"
 #include "io/network_json.hpp"
-#include "sim/force_field.hpp"
-#include "sim/minimizer.hpp"
+#include "sim/mechanics/force_field.hpp"
+#include "sim/minimize/minimizer.hpp"
 
 using namespace cytoquake;
 

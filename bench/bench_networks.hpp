@@ -8,7 +8,7 @@
 #include <string>
 
 #include "io/network_json.hpp"
-#include "sim/network_builder.hpp"
+#include "sim/core/network_builder.hpp"
 
 namespace cqbench {
 

@@ -9,11 +9,11 @@
 
 #include "io/config_toml.hpp"
 #include "io/run_file.hpp"
-#include "sim/allocator.hpp"
-#include "sim/force_field.hpp"
-#include "sim/mechanochemistry.hpp"
-#include "sim/simulation.hpp"
-#include "sim/terms/excluded_volume.hpp"
+#include "apps/allocator.hpp"
+#include "sim/mechanics/force_field.hpp"
+#include "sim/chemistry/mechanochemistry.hpp"
+#include "sim/run/simulation.hpp"
+#include "sim/mechanics/terms/excluded_volume.hpp"
 
 namespace {
 
@@ -143,9 +143,9 @@ BENCHMARK(BM_C33RateUpdate)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-// As in the cytoquake program (sim/allocator.hpp).
+// As in the cytoquake program (apps/allocator.hpp).
 int main(int argc, char** argv) {
-  sim::configure_allocator();
+  cytoquake::app::configure_allocator();
   register_cycle_benchmarks();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

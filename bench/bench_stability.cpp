@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "bench_networks.hpp"
-#include "sim/force_field.hpp"
+#include "sim/mechanics/force_field.hpp"
 #include "stability/hessian.hpp"
 #include "stability/modes.hpp"
 #include "stability/slepc_session.hpp"

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "io/network_json.hpp"
-#include "sim/force_field.hpp"
+#include "sim/mechanics/force_field.hpp"
 #include "stability/hessian.hpp"
 #include "stability/modes.hpp"
 #include "stability/slepc_session.hpp"

@@ -5,8 +5,9 @@
 #include <string>
 
 #include "sim/chemistry/chemistry_params.hpp"
-#include "sim/params.hpp"
-#include "sim/run_params.hpp"
+#include "sim/core/mechanics_params.hpp"
+#include "sim/minimize/minimizer_params.hpp"
+#include "sim/run/run_params.hpp"
 
 namespace cytoquake::io {
 

@@ -3,8 +3,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "sim/network.hpp"
-#include "sim/params.hpp"
+#include "sim/core/network.hpp"
+#include "sim/core/mechanics_params.hpp"
 
 namespace cytoquake::io {
 

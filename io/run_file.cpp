@@ -9,7 +9,7 @@
 
 #include "io/format_error.hpp"
 #include "io/network_json.hpp"
-#include "sim/tensions.hpp"
+#include "sim/core/tensions.hpp"
 
 namespace cytoquake::io {
 

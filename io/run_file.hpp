@@ -8,9 +8,9 @@
 
 #include "io/config_toml.hpp"
 #include "io/trajectory.hpp"
-#include "sim/network.hpp"
-#include "sim/observer.hpp"
-#include "sim/simulation.hpp"
+#include "sim/core/network.hpp"
+#include "sim/run/observer.hpp"
+#include "sim/run/simulation.hpp"
 
 namespace cytoquake::io {
 

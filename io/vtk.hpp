@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "sim/network.hpp"
-#include "sim/params.hpp"
+#include "sim/core/network.hpp"
+#include "sim/core/mechanics_params.hpp"
 
 namespace cytoquake::io {
 

@@ -17,7 +17,7 @@ import tomllib
 import h5py
 import numpy as np
 
-# cytoquake's defaults (sim/params.hpp), used only if a run's config_toml lacks the key
+# cytoquake's defaults (sim/core/mechanics_params.hpp), used only if a run's config_toml lacks the key
 DEFAULT_KT_PN_NM = 4.1
 DEFAULT_MONOMER_NM = 2.7
 

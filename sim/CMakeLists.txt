@@ -1,32 +1,33 @@
-# The mechanical (and, later, chemical) simulator. Depends on nothing else of cytoquake.
+# The mechanochemical simulator. Depends on nothing else of cytoquake; its folders are
+# layered (docs/architecture.md): core <- mechanics <- minimize <- chemistry <- run.
 add_library(cytoquake_sim
-  param_spec.cpp
-  params.cpp
-  run_params.cpp
-  network.cpp
-  force_field.cpp
-  far_pair_model.cpp
-  minimizer.cpp
-  network_builder.cpp
-  filament_dynamics.cpp
-  tensions.cpp
-  mechanochemistry.cpp
-  simulation.cpp
-  curvature_preconditioner.cpp
-  block_cholesky.cpp
-  allocator.cpp
-  terms/filament_stretching.cpp
-  terms/filament_bending.cpp
-  terms/linker_stretching.cpp
-  terms/motor_stretching.cpp
-  terms/excluded_volume.cpp
-  terms/cylinder_pair_integral.cpp
-  terms/boundary_repulsion.cpp
+  core/param_spec.cpp
+  core/mechanics_params.cpp
+  core/network.cpp
+  core/network_builder.cpp
+  core/tensions.cpp
+  mechanics/force_field.cpp
+  mechanics/terms/filament_stretching.cpp
+  mechanics/terms/filament_bending.cpp
+  mechanics/terms/linker_stretching.cpp
+  mechanics/terms/motor_stretching.cpp
+  mechanics/terms/excluded_volume.cpp
+  mechanics/terms/cylinder_pair_integral.cpp
+  mechanics/terms/boundary_repulsion.cpp
+  minimize/minimizer_params.cpp
+  minimize/minimizer.cpp
+  minimize/far_pair_model.cpp
+  minimize/curvature_preconditioner.cpp
+  minimize/block_cholesky.cpp
   chemistry/indexed_priority_queue.cpp
   chemistry/next_reaction.cpp
   chemistry/chemistry_params.cpp
   chemistry/rates.cpp
   chemistry/compartments.cpp
+  chemistry/filament_dynamics.cpp
+  chemistry/mechanochemistry.cpp
+  run/run_params.cpp
+  run/simulation.cpp
 )
 target_include_directories(cytoquake_sim PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_compile_features(cytoquake_sim PUBLIC cxx_std_20)

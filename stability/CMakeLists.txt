@@ -1,5 +1,5 @@
 # The stability module: Hessians and spectra through PETSc/SLEPc. It may use the
-# force-field interface of sim (sim/force_field.hpp, sim/force_term.hpp), never its
+# force-field interface of sim (sim/mechanics/force_field.hpp, sim/mechanics/force_term.hpp), never its
 # chemistry; PETSc types stay in this directory's sources and in petsc_error.hpp.
 add_library(cytoquake_stability
   petsc_error.cpp

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/force_field.hpp"
+#include "sim/mechanics/force_field.hpp"
 #include "stability/hessian.hpp"
 #include "stability/measures.hpp"
 #include "stability/modes.hpp"

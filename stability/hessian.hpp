@@ -22,7 +22,7 @@
 #include <string_view>
 #include <vector>
 
-#include "sim/force_field.hpp"
+#include "sim/mechanics/force_field.hpp"
 
 namespace cytoquake::stability {
 

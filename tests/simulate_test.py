@@ -20,7 +20,7 @@ import numpy as np
 BIN = sys.argv[1]
 DATA = sys.argv[2]
 C33 = os.path.join(DATA, "conditions", "C33.toml")
-# C33 keeps the default monomer length and k_B T (sim/params.hpp)
+# C33 keeps the default monomer length and k_B T (sim/core/mechanics_params.hpp)
 MONOMER_UM = 2.7e-3
 KT_PN_NM = 4.1
 WALL_COLUMNS = {"wall_seconds", "chemistry_seconds", "minimization_seconds", "bookkeeping_seconds",

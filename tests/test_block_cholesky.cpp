@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "sim/block_cholesky.hpp"
+#include "sim/minimize/block_cholesky.hpp"
 
 using cytoquake::sim::BlockCholesky;
 

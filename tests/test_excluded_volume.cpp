@@ -10,10 +10,10 @@
 #include <set>
 #include <string>
 
-#include "sim/force_field.hpp"
-#include "sim/terms/cylinder_pair_integral.hpp"
-#include "sim/terms/excluded_volume.hpp"
-#include "sim/terms/fast_atan2.hpp"
+#include "sim/mechanics/force_field.hpp"
+#include "sim/mechanics/terms/cylinder_pair_integral.hpp"
+#include "sim/mechanics/terms/excluded_volume.hpp"
+#include "sim/mechanics/terms/fast_atan2.hpp"
 #include "test_support.hpp"
 
 using namespace cytoquake::sim;

@@ -1,4 +1,4 @@
-// The minimiser's model with distant excluded-volume pairs linearised (sim/far_pair_model.hpp)
+// The minimiser's model with distant excluded-volume pairs linearised (sim/minimize/far_pair_model.hpp)
 // and the minimisation built on it (sim::minimize with minimizer.far_pair_distance > 0).
 #include <gtest/gtest.h>
 
@@ -6,11 +6,11 @@
 #include <random>
 
 #include "io/network_json.hpp"
-#include "sim/far_pair_model.hpp"
-#include "sim/force_field.hpp"
-#include "sim/pair_memo.hpp"
-#include "sim/params.hpp"
-#include "sim/terms/excluded_volume.hpp"
+#include "sim/minimize/far_pair_model.hpp"
+#include "sim/mechanics/force_field.hpp"
+#include "sim/minimize/pair_memo.hpp"
+#include "sim/minimize/minimizer_params.hpp"
+#include "sim/mechanics/terms/excluded_volume.hpp"
 #include "test_support.hpp"
 
 using namespace cytoquake;

@@ -5,8 +5,8 @@
 
 #include <cmath>
 
-#include "sim/filament_dynamics.hpp"
-#include "sim/network.hpp"
+#include "sim/chemistry/filament_dynamics.hpp"
+#include "sim/core/network.hpp"
 
 using namespace cytoquake::sim;
 

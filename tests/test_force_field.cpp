@@ -4,7 +4,7 @@
 #include <limits>
 
 #include "io/network_json.hpp"
-#include "sim/force_field.hpp"
+#include "sim/mechanics/force_field.hpp"
 #include "test_support.hpp"
 
 using namespace cytoquake;

@@ -8,7 +8,7 @@
 #include <random>
 
 #include "io/network_json.hpp"
-#include "sim/force_field.hpp"
+#include "sim/mechanics/force_field.hpp"
 #include "slepc_environment.hpp"
 #include "stability/crosscheck.hpp"
 #include "stability/hessian.hpp"

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <random>
 
-#include "sim/force_field.hpp"
+#include "sim/mechanics/force_field.hpp"
 #include "slepc_environment.hpp"
 #include "stability/hessian.hpp"
 #include "stability/measures.hpp"

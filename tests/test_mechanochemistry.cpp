@@ -7,9 +7,9 @@
 #include <random>
 
 #include "sim/chemistry/next_reaction.hpp"
-#include "sim/force_field.hpp"
-#include "sim/mechanochemistry.hpp"
-#include "sim/network_builder.hpp"
+#include "sim/mechanics/force_field.hpp"
+#include "sim/chemistry/mechanochemistry.hpp"
+#include "sim/core/network_builder.hpp"
 
 using namespace cytoquake::sim;
 

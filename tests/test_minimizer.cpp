@@ -6,9 +6,9 @@
 #include <stdexcept>
 
 #include "io/network_json.hpp"
-#include "sim/curvature_preconditioner.hpp"
-#include "sim/force_field.hpp"
-#include "sim/minimizer.hpp"
+#include "sim/minimize/curvature_preconditioner.hpp"
+#include "sim/mechanics/force_field.hpp"
+#include "sim/minimize/minimizer.hpp"
 #include "test_support.hpp"
 
 using namespace cytoquake;

@@ -7,7 +7,7 @@
 #include "io/atomic_file.hpp"
 #include "io/format_error.hpp"
 #include "io/network_json.hpp"
-#include "sim/network_builder.hpp"
+#include "sim/core/network_builder.hpp"
 #include "test_support.hpp"
 
 using namespace cytoquake;

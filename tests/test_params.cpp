@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
-#include "sim/params.hpp"
+#include "sim/core/mechanics_params.hpp"
+#include "sim/minimize/minimizer_params.hpp"
 
 using namespace cytoquake::sim;
 

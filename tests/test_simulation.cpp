@@ -8,7 +8,7 @@
 #include "io/format_error.hpp"
 #include "io/run_file.hpp"
 #include "io/trajectory.hpp"
-#include "sim/simulation.hpp"
+#include "sim/run/simulation.hpp"
 
 using namespace cytoquake;
 using namespace cytoquake::sim;

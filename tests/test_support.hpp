@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "io/network_json.hpp"
-#include "sim/force_term.hpp"
-#include "sim/network.hpp"
-#include "sim/vec3.hpp"
+#include "sim/mechanics/force_term.hpp"
+#include "sim/core/network.hpp"
+#include "sim/core/vec3.hpp"
 
 namespace cqtest {
 

@@ -11,14 +11,14 @@
 #include <numbers>
 #include <random>
 
-#include "sim/force_field.hpp"
-#include "sim/network.hpp"
-#include "sim/terms/boundary_repulsion.hpp"
-#include "sim/terms/excluded_volume.hpp"
-#include "sim/terms/filament_bending.hpp"
-#include "sim/terms/filament_stretching.hpp"
-#include "sim/terms/linker_stretching.hpp"
-#include "sim/terms/motor_stretching.hpp"
+#include "sim/mechanics/force_field.hpp"
+#include "sim/core/network.hpp"
+#include "sim/mechanics/terms/boundary_repulsion.hpp"
+#include "sim/mechanics/terms/excluded_volume.hpp"
+#include "sim/mechanics/terms/filament_bending.hpp"
+#include "sim/mechanics/terms/filament_stretching.hpp"
+#include "sim/mechanics/terms/linker_stretching.hpp"
+#include "sim/mechanics/terms/motor_stretching.hpp"
 #include "test_support.hpp"
 
 using namespace cytoquake::sim;

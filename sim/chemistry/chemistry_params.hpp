@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <span>
 
-#include "sim/param_spec.hpp"
+#include "sim/core/param_spec.hpp"
 
 namespace cytoquake::sim {
 

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "sim/chemistry/next_reaction.hpp"
-#include "sim/vec3.hpp"
+#include "sim/core/vec3.hpp"
 
 namespace cytoquake::sim {
 

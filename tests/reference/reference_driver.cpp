@@ -19,8 +19,8 @@
 #include "io/config_toml.hpp"
 #include "io/network_json.hpp"
 #include "io/run_file.hpp"
-#include "sim/force_field.hpp"
-#include "sim/simulation.hpp"
+#include "sim/mechanics/force_field.hpp"
+#include "sim/run/simulation.hpp"
 
 namespace {
 

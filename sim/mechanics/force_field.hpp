@@ -1,0 +1,111 @@
+#pragma once
+// The mechanical energy of a network as a sum of force terms.
+//
+// The force field is what the minimiser and the stability module see: positions in
+// (flat x0 y0 z0 x1 ..., nm), energy (pN nm) and forces (pN) out, plus the terms with the
+// beads each element couples. It is built from a Network's topology and the parameters;
+// positions are passed to every call, so one ForceField serves any configuration of the
+// same topology.
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "sim/mechanics/force_term.hpp"
+#include "sim/minimize/minimizer.hpp"
+#include "sim/core/network.hpp"
+#include "sim/core/mechanics_params.hpp"
+#include "sim/minimize/minimizer_params.hpp"
+
+namespace cytoquake::sim {
+
+class PairMemo;
+
+/// A term produced a NaN or an infinite energy; the message names term and element.
+class NonFiniteEnergy : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct TermEnergy {
+  std::string name;
+  double energy;  ///< pN nm
+};
+
+class ForceField {
+ public:
+  ForceField(const Network& net, const MechanicsParams& params);
+
+  std::size_t num_beads() const { return num_beads_; }
+  /// The filament of every bead (its index in the network).
+  std::span<const std::uint32_t> bead_filaments() const { return bead_filament_; }
+  std::size_t num_dofs() const { return 3 * num_beads_; }
+  const MechanicsParams& params() const { return params_; }
+  std::span<const std::unique_ptr<ForceTerm>> terms() const { return terms_; }
+
+  /// Refreshes every term's element lists at x (called by the evaluations below).
+  void update(std::span<const double> x);
+  /// Takes over other's neighbour lists where they describe the same elements (a force field
+  /// of the same network one simulation cycle earlier): saves their rebuild, changes no
+  /// energy. Returns true if it took any.
+  bool adopt_neighbour_lists(const ForceField& other);
+
+  /// Total energy at x. Throws NonFiniteEnergy.
+  double energy(std::span<const double> x);
+  /// Total energy at x; f is overwritten with the forces -dU/dx. Throws NonFiniteEnergy.
+  double energy_and_forces(std::span<const double> x, std::span<double> f);
+  /// Energy of each term, in the order of terms(). Throws NonFiniteEnergy. At the
+  /// configuration of the last energy_and_forces call (bit for bit) the energies it
+  /// computed are reused: every term's energy is the same number with and without forces,
+  /// so the result does not depend on that.
+  std::vector<TermEnergy> energy_by_term(std::span<const double> x);
+
+ private:
+  [[noreturn]] void report_non_finite(const ForceTerm& t, std::span<const double> x) const;
+  void check_size(std::span<const double> x) const;
+
+  friend MinimizeResult minimize(ForceField&, std::span<double>, const MinimizerParams&, const MinimizerHooks&,
+                                 PairMemo*);
+
+  MechanicsParams params_;
+  std::size_t num_beads_;
+  std::vector<std::uint32_t> bead_filament_;
+  std::vector<std::unique_ptr<ForceTerm>> terms_;
+  std::vector<double> last_x_;      ///< configuration of the last energy_and_forces, nm
+  std::vector<double> last_terms_;  ///< its energy per term, pN nm
+};
+
+/// The force field as a minimiser objective: value = energy, gradient = -forces. The first
+/// evaluation (the starting configuration) throws NonFiniteEnergy naming the element; a
+/// later trial configuration with a non-finite energy (cylinders driven through each other
+/// by a long trial step) is reported as +inf, so that the line search backs off instead of
+/// aborting.
+class EnergyObjective {
+ public:
+  explicit EnergyObjective(ForceField& ff) : ff_(&ff) {}
+  double operator()(std::span<const double> x, std::span<double> grad) const;
+
+ private:
+  ForceField* ff_;
+  mutable bool started_ = false;
+};
+
+/// Minimises the energy from x (overwritten with the result) with the method params select:
+/// preconditioner_refresh = 0 plain CG (minimize_cg), otherwise CG preconditioned by the
+/// terms' curvatures (CurvaturePreconditioner, rebuilt every preconditioner_refresh
+/// iterations). A starting point with a non-finite energy throws NonFiniteEnergy naming the
+/// element.
+/// With minimizer.far_pair_distance > 0 (the default) the distant excluded-volume pairs are
+/// linearised between exact evaluations (sim/minimize/far_pair_model.hpp); the result (reason, energy,
+/// largest force) is always that of an exact evaluation at the returned x, and
+/// energy_by_term(x) reuses it. A memo carries pair results from one call to the next (e.g.
+/// from one simulation cycle to the next); it changes no number.
+MinimizeResult minimize(ForceField& ff, std::span<double> x, const MinimizerParams& params,
+                        const MinimizerHooks& hooks = {}, PairMemo* memo = nullptr);
+
+/// Largest Euclidean norm of a bead's 3-vector in f (pN for forces).
+double max_bead_norm(std::span<const double> f);
+
+}  // namespace cytoquake::sim

@@ -1,0 +1,241 @@
+#include "sim/minimize/far_pair_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "sim/mechanics/force_field.hpp"
+#include "sim/minimize/pair_memo.hpp"
+#include "sim/mechanics/terms/cylinder_pair_integral.hpp"  // segment_distance
+#include "sim/mechanics/terms/excluded_volume.hpp"
+#include "sim/core/vec3.hpp"
+
+namespace cytoquake::sim {
+
+FarPairModel::FarPairModel(ForceField& ff, std::span<const double> x0, double far_distance, double min_distance,
+                           const PairMemo* memo)
+    : ff_(&ff),
+      far_distance_(far_distance),
+      min_distance_(min_distance),
+      x0_(x0.begin(), x0.end()),
+      forces0_(x0.size(), 0.0),
+      scratch_(x0.size(), 0.0),
+      moved_(x0.size() / 3, 0.0) {
+  if (x0.size() != ff.num_dofs())
+    throw std::invalid_argument("FarPairModel: expected " + std::to_string(ff.num_dofs()) + " coordinates, got " +
+                                std::to_string(x0.size()));
+  if (!(min_distance >= 0.0) || !(far_distance > min_distance))
+    throw std::invalid_argument("FarPairModel: need 0 <= min_distance < far_distance (nm)");
+  ff.update(x0);  // the excluded-volume pairs of x0
+  for (const auto& t : ff.terms())
+    if (dynamic_cast<const ExcludedVolume*>(t.get()) != nullptr) ev_ = t.get();
+  double u = 0.0;
+  for (const auto& t : ff.terms()) {
+    double ut = 0.0;
+    if (t.get() != ev_) {
+      ut = t->add_forces(x0, forces0_);
+    } else {
+      built_.reserve(ev_->num_elements());
+      std::size_t cursor = 0;
+      // In element order, as the term's own sum: the same energy to the last bit. The model
+      // (which pairs are far, their linear shares) is made from these results only when it
+      // is used (build_model): most exact evaluations end a minimisation.
+      for (std::size_t e = 0; e < ev_->num_elements(); ++e) {
+        FarPair p;
+        locate(x0, e, p);
+        const PairMemo::Entry* hit = memo != nullptr ? memo->find(p.y, cursor) : nullptr;
+        double up = 0.0, d = 0.0;
+        if (hit != nullptr) {
+          p.g = hit->grad;
+          up = hit->energy;
+          d = hit->distance;
+        } else {
+          up = evaluate(x0, p);
+          d = pair_distance(p);
+        }
+        built_.push_back({p.y, up, p.g, d});
+        ut += up;
+        for (std::size_t k = 0; k < 4; ++k)
+          for (std::size_t c = 0; c < 3; ++c) forces0_[3 * p.beads[k] + c] -= p.g[3 * k + c];
+      }
+    }
+    term_energies0_.push_back(ut);
+    u += ut;
+  }
+  bool finite = std::isfinite(u);
+  for (double v : forces0_) finite = finite && std::isfinite(v);
+  if (!finite) {
+    std::vector<double> f(x0.size());
+    ff.energy_and_forces(x0, f);  // throws the error that names the element
+    throw NonFiniteEnergy("FarPairModel: non-finite energy or forces at the starting point");
+  }
+  energy0_ = u;
+}
+
+void FarPairModel::build_model() const {
+  if (modelled_) return;
+  modelled_ = true;
+  g_far_.assign(x0_.size(), 0.0);
+  far_.reserve(built_.size());
+  rooms_.reserve(built_.size());
+  for (std::size_t e = 0; e < built_.size(); ++e) {
+    const PairMemo::Entry& b = built_[e];
+    if (b.distance < far_distance_ || !std::isfinite(b.energy)) {
+      near_.push_back(e);
+      continue;
+    }
+    FarPair p;
+    p.element = e;
+    p.beads = ev_->element_beads(e).index;
+    p.y = b.y;  // = x0 at the pair's beads
+    p.g = b.grad;
+    finish(p, b.energy, b.distance);
+    far_.push_back(p);
+    rooms_.push_back(room_of(p));
+    add_far(p, 1.0);
+  }
+}
+
+void FarPairModel::store(PairMemo& memo) const {
+  memo.begin(built_.size());
+  for (const PairMemo::Entry& e : built_) memo.add(e);
+  memo.commit();
+}
+
+void FarPairModel::locate(std::span<const double> x, std::size_t e, FarPair& p) const {
+  p.element = e;
+  p.beads = ev_->element_beads(e).index;
+  for (std::size_t k = 0; k < 4; ++k)
+    for (std::size_t c = 0; c < 3; ++c) p.y[3 * k + c] = x[3 * p.beads[k] + c];
+}
+
+double FarPairModel::evaluate(std::span<const double> x, FarPair& p) {
+  // The scratch array is zero outside this call; the four beads are distinct (the pair's
+  // cylinders share no bead).
+  const double u = ev_->add_element_forces(x, p.element, scratch_);
+  for (std::size_t k = 0; k < 4; ++k)
+    for (std::size_t c = 0; c < 3; ++c) {
+      const std::size_t i = 3 * p.beads[k] + c;
+      p.g[3 * k + c] = -scratch_[i];
+      scratch_[i] = 0.0;
+    }
+  return u;
+}
+
+double FarPairModel::pair_distance(const FarPair& p) {
+  const Vec3 ri{p.y[0], p.y[1], p.y[2]}, rj{p.y[6], p.y[7], p.y[8]};
+  return segment_distance(ri, Vec3{p.y[3], p.y[4], p.y[5]} - ri, rj, Vec3{p.y[9], p.y[10], p.y[11]} - rj);
+}
+
+void FarPairModel::finish(FarPair& p, double u, double d) const {
+  double shift = 0.0;
+  for (std::size_t k = 0; k < 4; ++k) {
+    double off2 = 0.0;
+    for (std::size_t c = 0; c < 3; ++c) {
+      const double dx = x0_[3 * p.beads[k] + c] - p.y[3 * k + c];
+      shift += p.g[3 * k + c] * dx;
+      off2 += dx * dx;
+    }
+    p.offset[k] = std::sqrt(off2);
+  }
+  p.c = u + shift;
+  p.inv_room = 1.0 / (d - min_distance_);
+}
+
+void FarPairModel::add_far(const FarPair& p, double sign) const {
+  for (std::size_t k = 0; k < 4; ++k)
+    for (std::size_t c = 0; c < 3; ++c) g_far_[3 * p.beads[k] + c] += sign * p.g[3 * k + c];
+  c_far_ += sign * p.c;
+}
+
+double FarPairModel::exact_part(std::span<const double> x, std::span<double> f) const {
+  double u = 0.0;
+  for (const auto& t : ff_->terms())
+    if (t.get() != ev_) u += t->add_forces(x, f);
+  for (std::size_t e : near_) u += ev_->add_element_forces(x, e, f);
+  return u;
+}
+
+void FarPairModel::measure_moves(std::span<const double> x) const {
+  const std::size_t n = moved_.size();
+  for (std::size_t b = 0; b < n; ++b) moved_[b] = norm(bead(x, b) - bead(x0_, b));
+  for (std::size_t b = 0; b + 1 < n; ++b) moved_[b] = std::max(moved_[b], moved_[b + 1]);
+}
+
+double FarPairModel::pair_use(std::span<const double> x, const FarPair& p) const {
+  double m[4];
+  for (std::size_t k = 0; k < 4; ++k)
+    m[k] = norm(bead(x, p.beads[k]) - Vec3{p.y[3 * k], p.y[3 * k + 1], p.y[3 * k + 2]});
+  return (std::max(m[0], m[1]) + std::max(m[2], m[3])) * p.inv_room;
+}
+
+double FarPairModel::margin_used(std::span<const double> x) const {
+  build_model();
+  measure_moves(x);
+  double used = 0.0;
+  // The exact use only where the cheap bound could raise the maximum.
+  for (std::size_t k = 0; k < rooms_.size(); ++k)
+    if (pair_use_bound(rooms_[k]) > used) used = std::max(used, pair_use(x, far_[k]));
+  return used;
+}
+
+std::size_t FarPairModel::relinearise(std::span<const double> x, double fraction, double* value,
+                                      std::span<double> grad) {
+  if (value != nullptr && grad.size() != x0_.size())
+    throw std::invalid_argument("FarPairModel::relinearise: the gradient has the wrong size");
+  build_model();
+  std::size_t count = 0, kept = 0;
+  for (std::size_t k = 0; k < far_.size(); ++k) {
+    FarPair& p = far_[k];
+    if (pair_use(x, p) > fraction) {
+      add_far(p, -1.0);
+      // The pair's old linear share at x, to be replaced by its exact value there (which the
+      // new linearisation, or the exact set, gives at x).
+      double old_share = p.c;
+      if (value != nullptr)
+        for (std::size_t b = 0; b < 4; ++b)
+          for (std::size_t c = 0; c < 3; ++c) old_share += p.g[3 * b + c] * (x[3 * p.beads[b] + c] - x0_[3 * p.beads[b] + c]);
+      const std::array<double, 12> old_g = p.g;
+      locate(x, p.element, p);
+      const double u = evaluate(x, p);
+      if (value != nullptr) {
+        *value += u - old_share;
+        for (std::size_t b = 0; b < 4; ++b)
+          for (std::size_t c = 0; c < 3; ++c) grad[3 * p.beads[b] + c] += p.g[3 * b + c] - old_g[3 * b + c];
+      }
+      const double d = pair_distance(p);
+      finish(p, u, d);
+      ++count;
+      if (d < far_distance_ || !std::isfinite(p.c)) {
+        near_.push_back(p.element);
+        continue;
+      }
+      add_far(p, 1.0);
+      rooms_[k] = room_of(p);
+    }
+    rooms_[kept] = rooms_[k];
+    far_[kept++] = p;
+  }
+  far_.resize(kept);
+  rooms_.resize(kept);
+  return count;
+}
+
+double FarPairModel::operator()(std::span<const double> x, std::span<double> grad) const {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (margin_used(x) > 1.0) return kInf;  // (builds the model)
+  std::fill(grad.begin(), grad.end(), 0.0);
+  const double un = exact_part(x, grad);
+  if (!std::isfinite(un)) return kInf;
+  double lin = c_far_;
+  for (std::size_t i = 0; i < grad.size(); ++i) {
+    lin += g_far_[i] * (x[i] - x0_[i]);
+    grad[i] = g_far_[i] - grad[i];
+    if (!std::isfinite(grad[i])) return kInf;
+  }
+  return un + lin;
+}
+
+}  // namespace cytoquake::sim

@@ -1,0 +1,140 @@
+#pragma once
+// The energy of a force field with its distant excluded-volume pairs linearised, as a
+// minimiser objective (value = energy, pN nm; gradient = -forces, pN).
+//
+// Why: in a minimisation after one chemistry step the beads move by a few nanometres at
+// most, while most excluded-volume pairs within the cut-off are 20-50 nm apart, where a
+// pair's force changes by ~1e-3 pN per nm (docs/model.md, Minimiser); their exact integrals
+// are most of the cost of an evaluation. This model keeps every other term and the pairs
+// closer than `far_distance` exact, and replaces each other pair p by its first-order Taylor
+// expansion about the point y_p where it was last evaluated:
+//
+//   U~(x) = N(x) + sum_p [ U_p(y_p) + g_p(y_p) . (x - y_p) ],
+//
+// N the exact energy of the other terms and of the near pairs (a fixed pair set, no cut-off
+// re-test: a smooth function), g_p the pair's gradient. Built at x0, every y_p = x0 and the
+// model equals the exact energy and gradient there. A far pair at segment distance d_p at y_p
+// may come no closer than `min_distance` under the model: trial points where the beads of its
+// two cylinders have moved farther than d_p - min_distance together since y_p are rejected
+// (+inf; a segment distance changes by at most that sum). relinearise(x) evaluates the pairs
+// that have used much of that room exactly again at x (those now closer than far_distance
+// join the exact set). sim::minimize alternates minimisations of this model with
+// re-linearisations, and accepts a point only on an exact evaluation (force_field.cpp).
+#include <algorithm>
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "sim/minimize/pair_memo.hpp"
+
+namespace cytoquake::sim {
+
+class ForceField;
+class ForceTerm;
+
+class FarPairModel {
+ public:
+  /// Evaluates ff exactly at x0, pair by pair (energy0(), forces0()); a non-finite energy
+  /// throws ForceField's NonFiniteEnergy naming the element. Requires 0 <= min_distance <
+  /// far_distance (nm). Pairs found in the memo are not evaluated again (the results are the
+  /// same numbers either way).
+  FarPairModel(ForceField& ff, std::span<const double> x0, double far_distance, double min_distance,
+               const PairMemo* memo = nullptr);
+
+  /// Replaces memo's contents by the pair results of the exact evaluation at x0.
+  void store(PairMemo& memo) const;
+
+  /// The exact energy (pN nm) and forces (pN) at x0, and the energy of each term of ff there.
+  double energy0() const { return energy0_; }
+  std::span<const double> forces0() const { return forces0_; }
+  std::span<const double> term_energies0() const { return term_energies0_; }
+
+  /// U~(x), grad = dU~/dx; +inf where margin_used(x) > 1 or N is not finite (the line
+  /// search then backs off).
+  double operator()(std::span<const double> x, std::span<double> grad) const;
+
+  /// Largest fraction of its room d_p - min_distance that any far pair has used at x: the
+  /// largest bead displacements of its two cylinders since y_p, summed, over the room.
+  double margin_used(std::span<const double> x) const;
+
+  /// Re-linearises at x every far pair that has used more than `fraction` of its room;
+  /// returns how many. With `value` and `grad` holding U~ and its gradient at x before, they
+  /// hold the re-linearised model's after (to rounding: each pair's change is added).
+  std::size_t relinearise(std::span<const double> x, double fraction, double* value = nullptr,
+                          std::span<double> grad = {});
+
+  std::size_t num_near_pairs() const {
+    build_model();
+    return near_.size();
+  }
+  std::size_t num_far_pairs() const {
+    build_model();
+    return far_.size();
+  }
+
+ private:
+  struct FarPair {
+    std::size_t element;
+    std::array<std::uint32_t, 4> beads;  ///< cylinder i's two beads, then cylinder j's
+    std::array<double, 12> y;            ///< bead coordinates at the linearisation, nm
+    std::array<double, 12> g;            ///< gradient there, pN
+    std::array<double, 4> offset;        ///< |y - x0| of each bead, nm
+    double c;                            ///< U_p(y_p) + g_p . (x0 - y_p), pN nm
+    double inv_room;                     ///< 1 / (d_p - min_distance), 1/nm
+  };
+  double exact_part(std::span<const double> x, std::span<double> f) const;  // N(x), f -= dN/dx
+  // Sets p's element, beads and y to pair e at x.
+  void locate(std::span<const double> x, std::size_t e, FarPair& p) const;
+  // Evaluates p exactly at x (its y): g; returns the energy.
+  double evaluate(std::span<const double> x, FarPair& p);
+  static double pair_distance(const FarPair& p);  // segment distance at y, nm
+  // With p's energy u and segment distance d at y: c, offsets, room.
+  void finish(FarPair& p, double u, double d) const;
+  double pair_use(std::span<const double> x, const FarPair& p) const;
+  // What the room test reads of each far pair, parallel to far_ (compact: the test runs at
+  // every evaluation over every far pair).
+  // (A pair's beads are {a, a + 1, b, b + 1}: cylinder a's, then cylinder b's.)
+  struct Room {
+    std::uint32_t a, b;    ///< first bead of each cylinder
+    double off_a, off_b;   ///< largest offset of each cylinder's beads, nm
+    double inv_room;
+  };
+  static Room room_of(const FarPair& p) {
+    return {p.beads[0], p.beads[2], std::max(p.offset[0], p.offset[1]), std::max(p.offset[2], p.offset[3]),
+            p.inv_room};
+  }
+  // An upper bound on pair_use from the cylinders' largest bead displacements from x0 in
+  // moved_ (|x - y| <= |x - x0| + |x0 - y|): tight for the pairs still linearised at x0, two
+  // lookups for all.
+  double pair_use_bound(const Room& r) const {
+    return (moved_[r.a] + r.off_a + moved_[r.b] + r.off_b) * r.inv_room;
+  }
+  // moved_[b] = max(|x - x0|) over beads b and b + 1 (the cylinder starting at b).
+  void measure_moves(std::span<const double> x) const;
+  void add_far(const FarPair& p, double sign) const;  // g_far_, c_far_ += sign * p's share
+  // Sorts the pairs of the exact evaluation into near and far and linearises the far ones at
+  // x0, once, on the first use of the model.
+  void build_model() const;
+
+  const ForceField* ff_;
+  const ForceTerm* ev_ = nullptr;
+  double far_distance_, min_distance_;
+  // The model, built from built_ on first use (build_model; mutable for that alone).
+  mutable bool modelled_ = false;
+  mutable std::vector<std::size_t> near_;  ///< excluded-volume elements kept exact
+  mutable std::vector<FarPair> far_;
+  mutable std::vector<Room> rooms_;  ///< room_of(far_[k])
+  mutable std::vector<double> g_far_;  ///< sum of the far pairs' g_p, pN
+  mutable double c_far_ = 0.0;         ///< sum of their c_p, pN nm: far part = c_far_ + g_far_ . (x - x0)
+  std::vector<double> x0_;
+  double energy0_ = 0.0;
+  std::vector<double> forces0_;
+  std::vector<double> term_energies0_;
+  std::vector<double> scratch_;  ///< zero outside element evaluations
+  std::vector<PairMemo::Entry> built_;  ///< every pair's exact result at x0, in element order
+  mutable std::vector<double> moved_;  ///< cylinder displacements from x0 (scratch), nm
+};
+
+}  // namespace cytoquake::sim

@@ -1,0 +1,26 @@
+#include "sim/run/run_params.hpp"
+
+#include <array>
+
+namespace cytoquake::sim {
+
+namespace {
+constexpr double kMaxFilaments = 1e7;
+constexpr double kMaxSeed = 9007199254740992.0;  // 2^53: exact in a double, fits int64
+}  // namespace
+
+std::span<const ParamField<RunParams>> RunParams::fields() {
+  using P = RunParams;
+  static const std::array<ParamField<P>, 7> table{{
+      {"box_size", &P::box_size, Range::above(0.0), "nm"},
+      {"filaments", &P::filaments, Range::closed(0.0, kMaxFilaments), ""},
+      {"dt", &P::dt, Range::above(0.0), "s"},
+      {"duration", &P::duration, Range::above(0.0), "s"},
+      {"snapshot_every", &P::snapshot_every, Range::closed(1.0, kMaxFilaments), "cycles"},
+      {"flush_interval", &P::flush_interval, Range::above(0.0), "s"},
+      {"seed", &P::seed, Range::closed(0.0, kMaxSeed), ""},
+  }};
+  return table;
+}
+
+}  // namespace cytoquake::sim

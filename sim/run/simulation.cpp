@@ -1,0 +1,152 @@
+#include "sim/run/simulation.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "sim/mechanics/force_field.hpp"
+#include "sim/minimize/minimizer.hpp"
+#include "sim/core/network_builder.hpp"
+
+namespace cytoquake::sim {
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Seeds: one full cylinder each, no linkers or motors, kept off the walls and each other.
+constexpr double kSeedWallMargin = 20.0;    // nm
+constexpr double kSeedMinSeparation = 10.0;  // nm
+
+Network seed_network(const SimulationParams& p, std::mt19937_64& rng) {
+  RandomNetworkSpec spec;
+  spec.box = {p.run.box_size, p.run.box_size, p.run.box_size};
+  spec.filaments = static_cast<std::size_t>(p.run.filaments);
+  spec.cylinders_per_filament = 1;
+  spec.wall_margin = kSeedWallMargin;
+  spec.min_separation = kSeedMinSeparation;
+  spec.linkers = 0;
+  spec.motors = 0;
+  return random_network(spec, p.mechanics, rng);
+}
+
+}  // namespace
+
+void SimulationParams::validate() const {
+  mechanics.validate();
+  minimizer.validate();
+  chemistry.validate();
+  run.validate();
+  const double n = run.box_size / chemistry.compartment_size;
+  if (std::abs(n - std::round(n)) > 1e-9 * n)
+    throw ParamError("run.box_size", "run.box_size = " + std::to_string(run.box_size) +
+                                         " nm is not a whole number of compartments of chemistry.compartment_size = " +
+                                         std::to_string(chemistry.compartment_size) + " nm");
+}
+
+Simulation::Simulation(const SimulationParams& p, std::uint64_t seed) : p_(p), rng_(seed) {
+  p_.validate();
+  net_ = std::make_unique<Network>(seed_network(p_, rng_));
+  chem_ = std::make_unique<Mechanochemistry>(*net_, p_.mechanics, p_.chemistry, rng_);
+  // The seeds are placed apart but not at a minimum (walls, excluded volume): minimise once
+  // so that the first cycle starts from a mechanical equilibrium.
+  ForceField ff(*net_, p_.mechanics);
+  std::vector<double> x = net_->positions();
+  minimize(ff, std::span<double>(x), p_.minimizer);
+  net_->set_positions(x);
+  energy_ = ff.energy(x);
+  for (const auto& m : net_->motors) configuration_heads_bound_.push_back(m.heads_bound);
+  chem_->update_mechanics(ff);
+  nrm_ = std::make_unique<NextReactionMethod>(*chem_, rng_, 0.0);
+}
+
+Simulation::Simulation(const SimulationParams& p, const SimulationState& s) : p_(p) {
+  p_.validate();
+  std::istringstream in(s.rng);
+  in >> rng_;
+  if (!in) throw std::invalid_argument("checkpoint: unreadable RNG state");
+  net_ = std::make_unique<Network>(s.network);
+  net_->validate(p_.mechanics);
+  chem_ = std::make_unique<Mechanochemistry>(*net_, p_.mechanics, p_.chemistry, rng_, s.chemistry);
+  nrm_ = std::make_unique<NextReactionMethod>(*chem_, rng_, s.reactions, s.time);
+  cycle_ = s.cycle;
+  energy_ = s.energy;
+  configuration_heads_bound_ = s.configuration_heads_bound;
+  if (configuration_heads_bound_.size() != net_->motors.size())
+    throw std::invalid_argument("checkpoint: configuration_heads_bound does not match the motors");
+}
+
+Network Simulation::last_configuration() const {
+  Network n = *net_;
+  for (std::size_t i = 0; i < n.motors.size(); ++i) n.motors[i].heads_bound = configuration_heads_bound_[i];
+  return n;
+}
+
+SimulationState Simulation::state() const {
+  std::ostringstream rng;
+  rng << rng_;
+  return {*net_, chem_->state(), nrm_->state(), nrm_->time(), cycle_, energy_, rng.str(), configuration_heads_bound_};
+}
+
+void Simulation::refresh_rates() {
+  const auto [first, last] = chem_->refresh_range();
+  for (std::size_t r = first; r < last; ++r) nrm_->refresh(r);
+}
+
+CycleRecord Simulation::run_cycle() {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  CycleRecord rec;
+  rec.cycle = cycle_;
+  // (1)-(2) chemistry for dt; every event changes the network at once.
+  // The end time is a multiple of dt from 0, so that resumed runs hit the same times.
+  const double t_end = static_cast<double>(cycle_ + 1) * p_.run.dt;
+  nrm_->run_until(t_end);
+  rec.events = chem_->take_counts();
+  rec.chemistry_seconds = seconds_since(t0);
+  // (3) minimisation of the new mechanical state.
+  const auto t1 = clock::now();
+  auto ffp = std::make_unique<ForceField>(*net_, p_.mechanics);
+  ForceField& ff = *ffp;
+  if (last_ff_) ff.adopt_neighbour_lists(*last_ff_);
+  std::vector<double> x = net_->positions();
+  // (a non-finite state from the chemistry throws a named error at the first evaluation)
+  const MinimizeResult m = minimize(ff, std::span<double>(x), p_.minimizer, {}, &pair_memo_);
+  net_->set_positions(x);
+  rec.minimization_seconds = seconds_since(t1);
+  const auto t2 = clock::now();
+  rec.t = t_end;
+  rec.terms = ff.energy_by_term(x);
+  rec.energy = 0.0;
+  for (const auto& te : rec.terms) rec.energy += te.energy;
+  rec.energy_change = rec.energy - energy_;
+  rec.minimizer_iterations = m.iterations;
+  rec.minimizer_evaluations = m.evaluations;
+  rec.stop_reason = m.reason;
+  rec.max_force = m.max_force;
+  rec.beads = static_cast<std::int64_t>(net_->num_beads());
+  rec.cylinders = static_cast<std::int64_t>(net_->num_cylinders());
+  rec.filaments = static_cast<std::int64_t>(net_->filaments.size());
+  rec.linkers = static_cast<std::int64_t>(net_->linkers.size());
+  rec.motors = static_cast<std::int64_t>(net_->motors.size());
+  rec.free_actin = chem_->free_total(Species::Actin);
+  energy_ = rec.energy;
+  ++cycle_;
+  rec.wall_seconds = seconds_since(t0);
+  for (Observer* o : observers_) o->on_configuration(rec, *net_, ff);
+  // (4) force-sensitive rates from the new tensions and loads.
+  configuration_heads_bound_.clear();
+  for (const auto& mo : net_->motors) configuration_heads_bound_.push_back(mo.heads_bound);
+  chem_->update_mechanics(ff);
+  refresh_rates();
+  last_ff_ = std::move(ffp);
+  rec.bookkeeping_seconds = seconds_since(t2);
+  rec.wall_seconds = seconds_since(t0);
+  for (Observer* o : observers_) o->on_cycle(rec);
+  return rec;
+}
+
+}  // namespace cytoquake::sim
