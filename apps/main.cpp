@@ -21,7 +21,7 @@
 #include "io/vtk.hpp"
 #include "apps/allocator.hpp"
 #include "sim/mechanics/force_field.hpp"
-#include "sim/minimize/minimizer.hpp"
+#include "sim/minimize/energy_minimizer.hpp"
 #include "sim/core/network_builder.hpp"
 #include "stability/crosscheck.hpp"
 #include "stability/hessian.hpp"

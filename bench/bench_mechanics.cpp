@@ -9,7 +9,7 @@
 #include "bench_networks.hpp"
 #include "io/network_json.hpp"
 #include "sim/mechanics/force_field.hpp"
-#include "sim/minimize/minimizer.hpp"
+#include "sim/minimize/energy_minimizer.hpp"
 
 using namespace cytoquake;
 

@@ -16,6 +16,7 @@ add_library(cytoquake_sim
   mechanics/terms/boundary_repulsion.cpp
   minimize/minimizer_params.cpp
   minimize/minimizer.cpp
+  minimize/energy_minimizer.cpp
   minimize/far_pair_model.cpp
   minimize/curvature_preconditioner.cpp
   minimize/block_cholesky.cpp

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "io/network_json.hpp"
+#include "sim/minimize/energy_minimizer.hpp"
 #include "sim/minimize/far_pair_model.hpp"
 #include "sim/mechanics/force_field.hpp"
 #include "sim/minimize/pair_memo.hpp"

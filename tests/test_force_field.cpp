@@ -5,6 +5,7 @@
 
 #include "io/network_json.hpp"
 #include "sim/mechanics/force_field.hpp"
+#include "sim/minimize/energy_minimizer.hpp"
 #include "test_support.hpp"
 
 using namespace cytoquake;

@@ -8,6 +8,7 @@
 #include "io/network_json.hpp"
 #include "sim/minimize/curvature_preconditioner.hpp"
 #include "sim/mechanics/force_field.hpp"
+#include "sim/minimize/energy_minimizer.hpp"
 #include "sim/minimize/minimizer.hpp"
 #include "test_support.hpp"
 

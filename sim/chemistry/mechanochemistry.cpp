@@ -1,12 +1,15 @@
 #include "sim/chemistry/mechanochemistry.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
 
 #include "sim/core/tensions.hpp"
+#include "sim/mechanics/terms/boundary_repulsion.hpp"
+#include "sim/mechanics/terms/excluded_volume.hpp"
 #include "sim/mechanics/terms/cylinder_pair_integral.hpp"  // segment_distance
 
 namespace cytoquake::sim {
@@ -811,8 +814,8 @@ void Mechanochemistry::update_mechanics(ForceField& ff) {
     is_end[offsets[f] + net_.filaments[f].beads.size() - 1] = 1;
   }
   std::vector<double> fext(x.size(), 0.0);
-  for (const auto& term : ff.terms()) {
-    if (term->name() != "excluded_volume" && term->name() != "boundary") continue;
+  const std::array<const ForceTerm*, 2> load_terms{&ff.excluded_volume(), &ff.boundary()};
+  for (const ForceTerm* term : load_terms) {
     for (std::size_t e = 0; e < term->num_elements(); ++e) {
       const ElementBeads eb = term->element_beads(e);
       bool touches = false;

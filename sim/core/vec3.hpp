@@ -1,5 +1,6 @@
 #pragma once
 // A minimal 3-vector for the force kernels. Positions are nm, forces pN.
+#include <algorithm>
 #include <cmath>
 #include <span>
 
@@ -54,6 +55,14 @@ inline void add_to_bead(std::span<double> f, std::size_t i, const Vec3& v) {
   f[3 * i] += v.x;
   f[3 * i + 1] += v.y;
   f[3 * i + 2] += v.z;
+}
+
+/// Largest Euclidean norm of a bead's 3-vector in a flat array (pN for forces).
+inline double max_bead_norm(std::span<const double> f) {
+  double m = 0.0;
+  for (std::size_t i = 0; i + 2 < f.size(); i += 3)
+    m = std::max(m, std::sqrt(f[i] * f[i] + f[i + 1] * f[i + 1] + f[i + 2] * f[i + 2]));
+  return m;
 }
 
 }  // namespace cytoquake::sim

@@ -5,7 +5,8 @@
 // (flat x0 y0 z0 x1 ..., nm), energy (pN nm) and forces (pN) out, plus the terms with the
 // beads each element couples. It is built from a Network's topology and the parameters;
 // positions are passed to every call, so one ForceField serves any configuration of the
-// same topology.
+// same topology. It sums terms and nothing else: how its energy is minimised is
+// sim/minimize/energy_minimizer.hpp.
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -13,15 +14,14 @@
 #include <string>
 #include <vector>
 
-#include "sim/mechanics/force_term.hpp"
-#include "sim/minimize/minimizer.hpp"
-#include "sim/core/network.hpp"
 #include "sim/core/mechanics_params.hpp"
-#include "sim/minimize/minimizer_params.hpp"
+#include "sim/core/network.hpp"
+#include "sim/mechanics/force_term.hpp"
 
 namespace cytoquake::sim {
 
-class PairMemo;
+class ExcludedVolume;
+class BoundaryRepulsion;
 
 /// A term produced a NaN or an infinite energy; the message names term and element.
 class NonFiniteEnergy : public std::runtime_error {
@@ -44,6 +44,10 @@ class ForceField {
   std::size_t num_dofs() const { return 3 * num_beads_; }
   const MechanicsParams& params() const { return params_; }
   std::span<const std::unique_ptr<ForceTerm>> terms() const { return terms_; }
+  /// The excluded-volume and boundary terms among terms() (the minimiser's far-pair model
+  /// and the chemistry's end loads need them by kind).
+  const ExcludedVolume& excluded_volume() const { return *excluded_volume_; }
+  const BoundaryRepulsion& boundary() const { return *boundary_; }
 
   /// Refreshes every term's element lists at x (called by the evaluations below).
   void update(std::span<const double> x);
@@ -66,46 +70,14 @@ class ForceField {
   [[noreturn]] void report_non_finite(const ForceTerm& t, std::span<const double> x) const;
   void check_size(std::span<const double> x) const;
 
-  friend MinimizeResult minimize(ForceField&, std::span<double>, const MinimizerParams&, const MinimizerHooks&,
-                                 PairMemo*);
-
   MechanicsParams params_;
   std::size_t num_beads_;
   std::vector<std::uint32_t> bead_filament_;
   std::vector<std::unique_ptr<ForceTerm>> terms_;
+  ExcludedVolume* excluded_volume_ = nullptr;  ///< owned by terms_
+  BoundaryRepulsion* boundary_ = nullptr;      ///< owned by terms_
   std::vector<double> last_x_;      ///< configuration of the last energy_and_forces, nm
   std::vector<double> last_terms_;  ///< its energy per term, pN nm
 };
-
-/// The force field as a minimiser objective: value = energy, gradient = -forces. The first
-/// evaluation (the starting configuration) throws NonFiniteEnergy naming the element; a
-/// later trial configuration with a non-finite energy (cylinders driven through each other
-/// by a long trial step) is reported as +inf, so that the line search backs off instead of
-/// aborting.
-class EnergyObjective {
- public:
-  explicit EnergyObjective(ForceField& ff) : ff_(&ff) {}
-  double operator()(std::span<const double> x, std::span<double> grad) const;
-
- private:
-  ForceField* ff_;
-  mutable bool started_ = false;
-};
-
-/// Minimises the energy from x (overwritten with the result) with the method params select:
-/// preconditioner_refresh = 0 plain CG (minimize_cg), otherwise CG preconditioned by the
-/// terms' curvatures (CurvaturePreconditioner, rebuilt every preconditioner_refresh
-/// iterations). A starting point with a non-finite energy throws NonFiniteEnergy naming the
-/// element.
-/// With minimizer.far_pair_distance > 0 (the default) the distant excluded-volume pairs are
-/// linearised between exact evaluations (sim/minimize/far_pair_model.hpp); the result (reason, energy,
-/// largest force) is always that of an exact evaluation at the returned x, and
-/// energy_by_term(x) reuses it. A memo carries pair results from one call to the next (e.g.
-/// from one simulation cycle to the next); it changes no number.
-MinimizeResult minimize(ForceField& ff, std::span<double> x, const MinimizerParams& params,
-                        const MinimizerHooks& hooks = {}, PairMemo* memo = nullptr);
-
-/// Largest Euclidean norm of a bead's 3-vector in f (pN for forces).
-double max_bead_norm(std::span<const double> f);
 
 }  // namespace cytoquake::sim

@@ -6,11 +6,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "sim/core/vec3.hpp"
 #include "sim/mechanics/force_field.hpp"
-#include "sim/minimize/pair_memo.hpp"
 #include "sim/mechanics/terms/cylinder_pair_integral.hpp"  // segment_distance
 #include "sim/mechanics/terms/excluded_volume.hpp"
-#include "sim/core/vec3.hpp"
+#include "sim/minimize/pair_memo.hpp"
 
 namespace cytoquake::sim {
 
@@ -29,8 +29,7 @@ FarPairModel::FarPairModel(ForceField& ff, std::span<const double> x0, double fa
   if (!(min_distance >= 0.0) || !(far_distance > min_distance))
     throw std::invalid_argument("FarPairModel: need 0 <= min_distance < far_distance (nm)");
   ff.update(x0);  // the excluded-volume pairs of x0
-  for (const auto& t : ff.terms())
-    if (dynamic_cast<const ExcludedVolume*>(t.get()) != nullptr) ev_ = t.get();
+  ev_ = &ff.excluded_volume();
   double u = 0.0;
   for (const auto& t : ff.terms()) {
     double ut = 0.0;

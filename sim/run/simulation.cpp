@@ -5,9 +5,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "sim/mechanics/force_field.hpp"
-#include "sim/minimize/minimizer.hpp"
 #include "sim/core/network_builder.hpp"
+#include "sim/mechanics/force_field.hpp"
+#include "sim/minimize/energy_minimizer.hpp"
 
 namespace cytoquake::sim {
 
@@ -114,12 +114,12 @@ CycleRecord Simulation::run_cycle() {
   if (last_ff_) ff.adopt_neighbour_lists(*last_ff_);
   std::vector<double> x = net_->positions();
   // (a non-finite state from the chemistry throws a named error at the first evaluation)
-  const MinimizeResult m = minimize(ff, std::span<double>(x), p_.minimizer, {}, &pair_memo_);
+  EnergyMinimizeResult m = minimize(ff, std::span<double>(x), p_.minimizer, {}, &pair_memo_);
   net_->set_positions(x);
   rec.minimization_seconds = seconds_since(t1);
   const auto t2 = clock::now();
   rec.t = t_end;
-  rec.terms = ff.energy_by_term(x);
+  rec.terms = std::move(m.terms);
   rec.energy = 0.0;
   for (const auto& te : rec.terms) rec.energy += te.energy;
   rec.energy_change = rec.energy - energy_;
