@@ -108,7 +108,7 @@ void BM_C33ExcludedVolume(benchmark::State& state) {
       benchmark::DoNotOptimize(ev.add_forces(x, f));
   }
   state.counters["pairs"] = static_cast<double>(ev.num_elements());
-  state.counters["candidates"] = static_cast<double>(ev.num_candidates());
+  state.counters["candidates"] = static_cast<double>(ev.neighbor_list().num_candidates());
   state.counters["ns_per_pair"] =
       benchmark::Counter(static_cast<double>(ev.num_elements()) * static_cast<double>(state.iterations()) * 1e-9,
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);

@@ -3,10 +3,13 @@
 add_library(cytoquake_sim
   core/param_spec.cpp
   core/mechanics_params.cpp
+  core/segment_distance.cpp
+  core/cell_list.cpp
   core/network.cpp
   core/network_builder.cpp
   core/tensions.cpp
   mechanics/force_field.cpp
+  mechanics/cylinder_neighbor_list.cpp
   mechanics/terms/filament_stretching.cpp
   mechanics/terms/filament_bending.cpp
   mechanics/terms/linker_stretching.cpp
@@ -25,6 +28,8 @@ add_library(cytoquake_sim
   chemistry/chemistry_params.cpp
   chemistry/rates.cpp
   chemistry/compartments.cpp
+  chemistry/uniform_index.cpp
+  chemistry/binding_site_pairs.cpp
   chemistry/filament_dynamics.cpp
   chemistry/mechanochemistry.cpp
   run/run_params.cpp

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "sim/mechanics/force_field.hpp"
+#include "sim/core/segment_distance.hpp"
 #include "sim/mechanics/terms/cylinder_pair_integral.hpp"
 #include "sim/mechanics/terms/excluded_volume.hpp"
 #include "sim/mechanics/terms/fast_atan2.hpp"
@@ -229,7 +230,7 @@ TEST(ExcludedVolume, NeighbourListGivesAFunctionOfPositionsAlone) {
     for (double& v : x) v += step(rng);
     walker.update(x);
   }
-  EXPECT_GT(walker.num_rebuilds(), 1u);
+  EXPECT_GT(walker.neighbor_list().num_rebuilds(), 1u);
   ExcludedVolume fresh(net, p);
   fresh.update(x);
   ASSERT_EQ(walker.num_elements(), fresh.num_elements());
@@ -267,12 +268,12 @@ TEST(ExcludedVolume, PairSetEqualsBruteForceAlongAWalk) {
         if (i % 3 == 2 || j % 3 == 2 || j == i + 1) continue;  // last bead of a filament; adjacent
         const Vec3 ri = bead(x, i), rj = bead(x, j);
         const double d = segment_distance(ri, bead(x, i + 1) - ri, rj, bead(x, j + 1) - rj);
-        if (std::abs(d - p.excluded_volume_cutoff) < ExcludedVolume::kSkin) ++near_cutoff;
+        if (std::abs(d - p.excluded_volume_cutoff) < CylinderNeighborList::kSkin) ++near_cutoff;
         if (d < p.excluded_volume_cutoff) want.insert({i, j});
       }
     ASSERT_EQ(got, want) << "step " << it;
   }
-  EXPECT_GT(ev.num_fresh_searches(), 10u);  // beads beyond half the skin: their cylinders searched afresh
+  EXPECT_GT(ev.neighbor_list().num_fresh_searches(), 10u);  // beads beyond half the skin: their cylinders searched afresh
   EXPECT_GT(near_cutoff, 100u);
 }
 
@@ -309,7 +310,7 @@ TEST(ExcludedVolume, AdoptedCandidatesSurviveAddedAndRemovedCylinders) {
   next.filaments.erase(next.filaments.begin() + 10);
   auto x = next.positions();
   ExcludedVolume adopted(next, p);
-  ASSERT_TRUE(adopted.adopt_candidates(before));
+  ASSERT_TRUE(adopted.adopt_neighbors(before));
   std::normal_distribution<double> step(0.0, 0.2);
   // beads of the two new cylinders (the filament erased lies after both)
   const auto off = next.bead_offsets();
@@ -329,14 +330,14 @@ TEST(ExcludedVolume, AdoptedCandidatesSurviveAddedAndRemovedCylinders) {
     }
     ASSERT_EQ(adopted.energy(x), fresh.energy(x)) << "step " << it;
   }
-  EXPECT_EQ(adopted.num_rebuilds(), 0u);  // no rebuild hid an error of the adoption
+  EXPECT_EQ(adopted.neighbor_list().num_rebuilds(), 0u);  // no rebuild hid an error of the adoption
   EXPECT_GT(adopted.num_elements(), 20u);
   EXPECT_GT(fresh_pairs, 0u);  // the new cylinders' own pairs were searched and found
   // A term with other parameters is not taken over.
   MechanicsParams q = p;
   q.excluded_volume_cutoff *= 1.5;
   ExcludedVolume other(next, q);
-  EXPECT_FALSE(other.adopt_candidates(before));
+  EXPECT_FALSE(other.adopt_neighbors(before));
 }
 
 // Compares the accepted closed-form results with the certified quadrature: I and the three

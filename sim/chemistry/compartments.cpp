@@ -39,6 +39,15 @@ std::array<std::size_t, 3> CompartmentGrid::coords(std::size_t c) const {
   return {c / (n_[1] * n_[2]), (c / n_[2]) % n_[1], c % n_[2]};
 }
 
+void CompartmentGrid::compartments_in_box(const Vec3& lo, const Vec3& hi, std::vector<std::uint32_t>& out) const {
+  // index_of is monotonic in each coordinate.
+  const auto from = coords(index_of(lo)), to = coords(index_of(hi));
+  out.clear();
+  for (std::size_t x = from[0]; x <= to[0]; ++x)
+    for (std::size_t y = from[1]; y <= to[1]; ++y)
+      for (std::size_t z = from[2]; z <= to[2]; ++z) out.push_back(static_cast<std::uint32_t>((x * n_[1] + y) * n_[2] + z));
+}
+
 std::size_t CompartmentGrid::index_of(const Vec3& p) const {
   std::size_t k[3];
   for (int d = 0; d < 3; ++d) {

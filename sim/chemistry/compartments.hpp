@@ -26,6 +26,8 @@ class CompartmentGrid {
   /// Compartment of a point (points outside the box map to the nearest compartment).
   std::size_t index_of(const Vec3& p) const;
   std::array<std::size_t, 3> coords(std::size_t c) const;
+  /// Every compartment that the box [lo, hi] meets (out is overwritten), in index order.
+  void compartments_in_box(const Vec3& lo, const Vec3& hi, std::vector<std::uint32_t>& out) const;
   /// Face neighbours of c (at most 6), in the order -x, +x, -y, +y, -z, +z where present.
   std::span<const std::uint32_t> neighbours(std::size_t c) const {
     return {&nbr_[nbr_start_[c]], nbr_start_[c + 1] - nbr_start_[c]};

@@ -10,7 +10,6 @@
 #include "sim/core/tensions.hpp"
 #include "sim/mechanics/terms/boundary_repulsion.hpp"
 #include "sim/mechanics/terms/excluded_volume.hpp"
-#include "sim/mechanics/terms/cylinder_pair_integral.hpp"  // segment_distance
 
 namespace cytoquake::sim {
 
@@ -77,16 +76,6 @@ std::string_view to_string(ReactionKind k) {
     case ReactionKind::Count: break;
   }
   return "unknown";
-}
-
-std::uint64_t uniform_index(std::mt19937_64& rng, std::uint64_t n) {
-  if (n == 0) throw std::invalid_argument("uniform_index: empty range");
-  // Largest multiple of n that fits, so that every residue is equally likely.
-  const std::uint64_t limit = std::numeric_limits<std::uint64_t>::max() - std::numeric_limits<std::uint64_t>::max() % n;
-  for (;;) {
-    const std::uint64_t v = rng();
-    if (v < limit) return v % n;
-  }
 }
 
 Mechanochemistry::Mechanochemistry(Network& net, const MechanicsParams& mech, const ChemistryParams& chem,
@@ -166,8 +155,8 @@ Mechanochemistry::Mechanochemistry(Network& net, const MechanicsParams& mech, co
     }
   }
   cylinder_shift_.assign(net_.filaments.size(), 0);
-  build_pairs(linker_pairs_, Species::Linker);
-  if (free_total(Species::Motor) > 0) build_pairs(motor_pairs_, Species::Motor);
+  build_pairs(Species::Linker);
+  if (free_total(Species::Motor) > 0) build_pairs(Species::Motor);
 }
 
 ReactionKind Mechanochemistry::kind(std::size_t r) const {
@@ -201,8 +190,8 @@ double Mechanochemistry::propensity(std::size_t r) const {
   if (r < linker_slot_base_) {
     const std::size_t c = (r - binding_base_) / 2;
     const bool motor = (r - binding_base_) % 2 == 1;
-    const PairSet& ps = motor ? motor_pairs_ : linker_pairs_;
-    if (!ps.built) return 0.0;
+    const BindingSitePairs& ps = motor ? motor_pairs_ : linker_pairs_;
+    if (!ps.built()) return 0.0;
     const double k = motor ? motor_binding_constant_ : chem_.linker_binding;
     const auto n = static_cast<double>(copies(motor ? Species::Motor : Species::Linker, c));
     return k / copies_per_uM_ * n * ps.rate_weight(c);
@@ -264,269 +253,31 @@ double Mechanochemistry::site_spacing(Species s) const {
   return full_cylinder_length_ / static_cast<double>(n);
 }
 
-BindingSite Mechanochemistry::site_now(const Site& s) const {
-  const std::size_t c = static_cast<std::size_t>(static_cast<std::int64_t>(s.cylinder) + cylinder_shift_[s.filament]);
-  const double l0 = static_cast<double>(net_.filaments[s.filament].cylinder_monomers[c]) * mech_.monomer_length;
-  return {s.filament, c, s.anchor_plus ? 1.0 - s.distance / l0 : s.distance / l0};
-}
-
-void Mechanochemistry::build_pairs(PairSet& ps, Species s) {
-  const double spacing = site_spacing(s);
-  const auto per_cyl = s == Species::Motor ? chem_.motor_sites_per_cylinder : chem_.linker_sites_per_cylinder;
-  const double dmin = s == Species::Motor ? chem_.motor_min_distance : chem_.linker_min_distance;
-  const double dmax = s == Species::Motor ? chem_.motor_max_distance : chem_.linker_max_distance;
-  // Cleared, not replaced: the arrays keep their capacity from the last build.
-  ps.sites.clear();
-  ps.site_valid.clear();
-  ps.points.clear();
-  ps.group_first.clear();
-  ps.group_pairs.clear();
-  ps.comp_gp_start.assign(grid_.size() + 1, 0);
-  ps.comp_gp_list.clear();
-  ps.comp_weight_end.clear();
-  ps.filament_site_start.clear();
-  ps.by_sites = s == Species::Motor;
-  ps.comp_site_start.assign(grid_.size() + 1, 0);
-  ps.comp_site_list.clear();
-  ps.dmin2 = dmin * dmin;
-  ps.dmax2 = dmax * dmax;
-  ps.built = false;
-  // Sites held by bound elements of this species, per (filament, cylinder): positions along
-  // the cylinder in nm from bead c.
-  std::vector<std::vector<std::vector<double>>> held(net_.filaments.size());
-  for (std::size_t f = 0; f < net_.filaments.size(); ++f) held[f].resize(net_.filaments[f].num_cylinders());
-  auto hold = [&](const BindingSite& b) {
-    const double l0 = static_cast<double>(net_.filaments[b.filament].cylinder_monomers[b.cylinder]) * mech_.monomer_length;
-    held[b.filament][b.cylinder].push_back(b.position * l0);
-  };
-  if (s == Species::Motor) {
-    for (const auto& m : net_.motors) hold(m.a), hold(m.b);
+void Mechanochemistry::build_pairs(Species s) {
+  const bool motor = s == Species::Motor;
+  const BindingSitePairs::Window w{motor ? chem_.motor_sites_per_cylinder : chem_.linker_sites_per_cylinder,
+                                   site_spacing(s), motor ? chem_.motor_min_distance : chem_.linker_min_distance,
+                                   motor ? chem_.motor_max_distance : chem_.linker_max_distance, motor};
+  std::vector<BindingSite> held;
+  if (motor) {
+    for (const auto& m : net_.motors) held.push_back(m.a), held.push_back(m.b);
   } else {
-    for (const auto& l : net_.linkers) hold(l.a), hold(l.b);
+    for (const auto& l : net_.linkers) held.push_back(l.a), held.push_back(l.b);
   }
-  std::vector<Vec3>& points = ps.points;
-  // Sites come in groups, one per cylinder, contiguous in ps.sites; every site of a group
-  // lies on the segment between the group's first and last site.
-  struct Group {
-    std::uint32_t first, last, filament;  // sites [first, last)
-    Vec3 a, b, centre;
-    double half;
-  };
-  std::vector<Group> groups;
-  ps.filament_site_start.push_back(0);
-  for (std::size_t f = 0; f < net_.filaments.size(); ++f) {
-    const Filament& fil = net_.filaments[f];
-    const std::size_t nc = fil.num_cylinders();
-    for (std::size_t c = 0; c < nc; ++c) {
-      const auto first = static_cast<std::uint32_t>(ps.sites.size());
-      const double l0 = static_cast<double>(fil.cylinder_monomers[c]) * mech_.monomer_length;
-      // The minus-end cylinder of a longer filament grows at its minus end: its sites are
-      // measured from its plus bead so that they stay put while it grows.
-      const bool anchor_plus = c == 0 && nc > 1;
-      for (std::int64_t k = 0; k < per_cyl; ++k) {
-        const double d = (static_cast<double>(k) + 0.5) * spacing;
-        if (d >= l0) break;
-        const double from_c = anchor_plus ? l0 - d : d;
-        bool taken = false;
-        for (double h : held[f][c]) taken = taken || std::abs(h - from_c) < 0.5 * spacing;
-        if (taken) continue;
-        // Pairs may be built in the middle of a chemistry step (the NMIIA pairs, when the
-        // first minifilament is freed), after minus-end cylinders were added or removed.
-        Site site{static_cast<std::uint32_t>(f), static_cast<std::int32_t>(c) - cylinder_shift_[f], d, anchor_plus};
-        ps.sites.push_back(site);
-        points.push_back(site_position(net_, {f, c, from_c / l0}));
-      }
-      const auto last = static_cast<std::uint32_t>(ps.sites.size());
-      if (last > first) {
-        const Vec3 a = points[first], b = points[last - 1];
-        groups.push_back({first, last, static_cast<std::uint32_t>(f), a, b, 0.5 * (a + b), 0.5 * norm(b - a)});
-      }
-    }
-    ps.filament_site_start.push_back(static_cast<std::uint32_t>(ps.sites.size()));
-  }
-  const std::size_t ns = ps.sites.size();
-  ps.site_valid.assign(ns, true);
-  if (ps.by_sites) {
-    // Each site under every compartment within d_max / 2 of it (widened by the margin).
-    const double reach = 0.5 * dmax * (1.0 + kPairMargin);
-    std::vector<std::uint32_t> site_comps, site_comp_start{0}, touched;
-    for (const Vec3& p : points) {
-      compartments_in_box(p - Vec3{reach, reach, reach}, p + Vec3{reach, reach, reach}, touched);
-      for (const std::uint32_t c : touched) site_comps.push_back(c), ++ps.comp_site_start[c + 1];
-      site_comp_start.push_back(static_cast<std::uint32_t>(site_comps.size()));
-    }
-    for (std::size_t c = 0; c < grid_.size(); ++c) ps.comp_site_start[c + 1] += ps.comp_site_start[c];
-    ps.comp_site_list.resize(ps.comp_site_start[grid_.size()]);
-    std::vector<std::uint32_t> fill(ps.comp_site_start.begin(), ps.comp_site_start.end() - 1);
-    for (std::uint32_t i = 0; i < ns; ++i)
-      for (std::uint32_t q = site_comp_start[i]; q < site_comp_start[i + 1]; ++q) ps.comp_site_list[fill[site_comps[q]]++] = i;
-    ps.built = true;
-    return;
-  }
-  // Two groups' site distances lie between their centres' distance minus their half-lengths
-  // and the largest distance of their end points (the distance is convex along both
-  // segments). A group pair whose bounds clear the window on one side by kPairMargin needs no
-  // per-site test: its sites are all in (all_in) or all out (dropped), exactly as the tests
-  // would find (the margin is far above the rounding of the positions). Group pairs are
-  // found with a cell list of the centres.
-  double half_max = 0.0;
-  for (const Group& g : groups) half_max = std::max(half_max, g.half);
-  const double margin = kPairMargin * dmax;
-  const double range = dmax + 2.0 * half_max + margin;
-  std::array<std::size_t, 3> nc{};
-  for (int a = 0; a < 3; ++a) nc[a] = std::max<std::size_t>(1, static_cast<std::size_t>(net_.box[a] / range));
-  auto cell_coord = [&](const Vec3& p, int a) {
-    const double v = p[a] / net_.box[a] * static_cast<double>(nc[a]);
-    return static_cast<std::size_t>(std::clamp(v, 0.0, static_cast<double>(nc[a] - 1)));
-  };
-  const std::size_t ng = groups.size();
-  const std::size_t ncells = nc[0] * nc[1] * nc[2];
-  std::vector<std::uint32_t> cell_start(ncells + 1, 0), cell_groups(ng), group_cell(ng);
-  for (std::size_t g = 0; g < ng; ++g) {
-    const Vec3& p = groups[g].centre;
-    group_cell[g] = static_cast<std::uint32_t>((cell_coord(p, 0) * nc[1] + cell_coord(p, 1)) * nc[2] + cell_coord(p, 2));
-    ++cell_start[group_cell[g] + 1];
-  }
-  for (std::size_t c = 0; c < ncells; ++c) cell_start[c + 1] += cell_start[c];
-  {
-    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
-    for (std::size_t g = 0; g < ng; ++g) cell_groups[fill[group_cell[g]]++] = static_cast<std::uint32_t>(g);
-  }
-  // The midpoint of a site pair of two groups lies in the parallelogram spanned by the
-  // midpoints of their end points; every compartment that box (widened by the margin) meets
-  // may hold some. Exactly one: every midpoint is in it, and the pairs need no placing.
-  auto compartments = [&](const Vec3& a0, const Vec3& a1, const Vec3& b0, const Vec3& b1, double m,
-                          std::vector<std::uint32_t>& out) {
-    const Vec3 c[4] = {0.5 * (a0 + b0), 0.5 * (a0 + b1), 0.5 * (a1 + b0), 0.5 * (a1 + b1)};
-    Vec3 lo = c[0], hi = c[0];
-    for (const Vec3& v : c)
-      for (int d = 0; d < 3; ++d) {
-        lo[d] = std::min(lo[d], v[d]);
-        hi[d] = std::max(hi[d], v[d]);
-      }
-    compartments_in_box(lo - Vec3{m, m, m}, hi + Vec3{m, m, m}, out);
-  };
-  for (std::size_t g = 0; g < ng; ++g) ps.group_first.push_back(groups[g].first);
-  ps.group_first.push_back(static_cast<std::uint32_t>(ns));
-  std::vector<std::uint32_t> touched;
-  std::vector<std::uint32_t> gp_comp_start{0}, gp_comp;  // compartments of each group pair
-  for (std::size_t g = 0; g < ng; ++g) {
-    const Group& G = groups[g];
-    const Vec3& p = G.centre;
-    const std::size_t cx = cell_coord(p, 0), cy = cell_coord(p, 1), cz = cell_coord(p, 2);
-    for (std::size_t x = cx > 0 ? cx - 1 : 0; x <= std::min(cx + 1, nc[0] - 1); ++x)
-      for (std::size_t y = cy > 0 ? cy - 1 : 0; y <= std::min(cy + 1, nc[1] - 1); ++y)
-        for (std::size_t z = cz > 0 ? cz - 1 : 0; z <= std::min(cz + 1, nc[2] - 1); ++z) {
-          const std::size_t cell = (x * nc[1] + y) * nc[2] + z;
-          for (std::uint32_t q = cell_start[cell]; q < cell_start[cell + 1]; ++q) {
-            const std::uint32_t h = cell_groups[q];
-            const Group& H = groups[h];
-            if (h <= g || H.filament == G.filament) continue;
-            // Bounds from the centres (a site is within `half` of its group's centre): the
-            // segment distance would discard a few more all-out group pairs, whose site pairs
-            // cost only rejected draws, at the price of one per group pair (most of them, for
-            // the NMIIA window in a contracted network).
-            const double dc = norm(H.centre - G.centre), spread = G.half + H.half;
-            const double lo = std::max(0.0, dc - spread);
-            if (lo > dmax + margin || dc + spread < dmin - margin) continue;
-            const double hi = std::sqrt(std::max({norm2(H.a - G.a), norm2(H.b - G.a), norm2(H.a - G.b), norm2(H.b - G.b)}));
-            if (hi < dmin - margin) continue;
-            compartments(G.a, G.b, H.a, H.b, margin, touched);
-            ps.group_pairs.push_back({static_cast<std::uint32_t>(g), h, touched.size() == 1 ? touched[0] : kCompartmentUnset,
-                                      lo >= dmin + margin && hi <= dmax - margin});
-            for (const std::uint32_t c : touched) ++ps.comp_gp_start[c + 1], gp_comp.push_back(c);
-            gp_comp_start.push_back(static_cast<std::uint32_t>(gp_comp.size()));
-          }
-        }
-  }
-  // Grouped by compartment, each in the order of the loops above (fixed by the positions
-  // alone: deterministic).
-  const std::size_t ncomp = grid_.size();
-  for (std::size_t c = 0; c < ncomp; ++c) ps.comp_gp_start[c + 1] += ps.comp_gp_start[c];
-  ps.comp_gp_list.resize(ps.comp_gp_start[ncomp]);
-  ps.comp_weight_end.resize(ps.comp_gp_start[ncomp]);
-  {
-    std::vector<std::uint32_t> fill(ps.comp_gp_start.begin(), ps.comp_gp_start.end() - 1);
-    for (std::size_t k = 0; k < ps.group_pairs.size(); ++k)
-      for (std::uint32_t q = gp_comp_start[k]; q < gp_comp_start[k + 1]; ++q)
-        ps.comp_gp_list[fill[gp_comp[q]]++] = static_cast<std::uint32_t>(k);
-  }
-  std::uint64_t weight = 0;
-  for (std::size_t q = 0; q < ps.comp_gp_list.size(); ++q) {
-    const GroupPair& gp = ps.group_pairs[ps.comp_gp_list[q]];
-    weight += static_cast<std::uint64_t>(ps.group_first[gp.g + 1] - ps.group_first[gp.g]) *
-              (ps.group_first[gp.h + 1] - ps.group_first[gp.h]);
-    ps.comp_weight_end[q] = weight;
-  }
-  ps.built = true;
+  pairs(s).build(site_context(), w, held);
 }
 
-void Mechanochemistry::compartments_in_box(const Vec3& lo, const Vec3& hi, std::vector<std::uint32_t>& out) const {
-  const auto from = grid_.coords(grid_.index_of(lo)), to = grid_.coords(grid_.index_of(hi));
-  const auto& n = grid_.dims();
-  out.clear();
-  for (std::size_t x = from[0]; x <= to[0]; ++x)
-    for (std::size_t y = from[1]; y <= to[1]; ++y)
-      for (std::size_t z = from[2]; z <= to[2]; ++z) out.push_back(static_cast<std::uint32_t>((x * n[1] + y) * n[2] + z));
-}
-
-bool Mechanochemistry::in_window(const PairSet& ps, std::uint32_t i, std::uint32_t j) {
-  const Vec3 d = ps.points[j] - ps.points[i];
-  const double r2 = dot(d, d);
-  return r2 >= ps.dmin2 && r2 <= ps.dmax2;
-}
-
-std::uint32_t Mechanochemistry::midpoint_compartment(const PairSet& ps, std::uint32_t i, std::uint32_t j) const {
-  return static_cast<std::uint32_t>(grid_.index_of(0.5 * (ps.points[std::min(i, j)] + ps.points[std::max(i, j)])));
-}
-
-std::uint32_t Mechanochemistry::pair_compartment(const PairSet& ps, const GroupPair& gp, std::uint32_t i,
-                                                 std::uint32_t j) const {
-  if (!gp.all_in && !in_window(ps, i, j)) return kCompartmentUnset;
-  return gp.comp != kCompartmentUnset ? gp.comp : midpoint_compartment(ps, i, j);
-}
-
-std::uint32_t Mechanochemistry::site_pair_compartment(const PairSet& ps, std::uint32_t i, std::uint32_t j) const {
-  if (ps.sites[i].filament == ps.sites[j].filament || !in_window(ps, i, j)) return kCompartmentUnset;
-  return midpoint_compartment(ps, i, j);
-}
-
-// After a (de)polymerisation of filament f: sites whose cylinder or monomer is gone.
 void Mechanochemistry::invalidate_filament_sites(std::uint32_t f) {
-  const Filament& fil = net_.filaments[f];
-  for (PairSet* ps : {&linker_pairs_, &motor_pairs_}) {
-    if (!ps->built) continue;
-    for (std::uint32_t i = ps->filament_site_start[f]; i < ps->filament_site_start[f + 1]; ++i) {
-      if (!ps->site_valid[i]) continue;
-      const Site& site = ps->sites[i];
-      const std::int64_t c = static_cast<std::int64_t>(site.cylinder) + cylinder_shift_[f];
-      const bool gone = c < 0 || c >= static_cast<std::int64_t>(fil.num_cylinders()) ||
-                        site.distance >= static_cast<double>(fil.cylinder_monomers[static_cast<std::size_t>(c)]) *
-                                             mech_.monomer_length;
-      if (gone) invalidate_site(*ps, i);
-    }
-  }
-}
-
-// A motor end moved onto b: the free motor site under it is taken.
-void Mechanochemistry::invalidate_sites_near(PairSet& ps, Species s, const BindingSite& b) {
-  if (!ps.built) return;
-  const double half = 0.5 * site_spacing(s);
-  const double l0 = static_cast<double>(net_.filaments[b.filament].cylinder_monomers[b.cylinder]) * mech_.monomer_length;
-  for (std::uint32_t i = ps.filament_site_start[b.filament]; i < ps.filament_site_start[b.filament + 1]; ++i) {
-    if (!ps.site_valid[i]) continue;
-    const Site& site = ps.sites[i];
-    if (static_cast<std::int64_t>(site.cylinder) + cylinder_shift_[b.filament] != static_cast<std::int64_t>(b.cylinder))
-      continue;
-    if (std::abs(site_now(site).position - b.position) * l0 < half) invalidate_site(ps, i);
-  }
+  const SiteContext ctx = site_context();
+  linker_pairs_.invalidate_filament(ctx, f);
+  motor_pairs_.invalidate_filament(ctx, f);
 }
 
 void Mechanochemistry::ensure_motor_pairs() {
-  if (motor_pairs_.built) return;
+  if (motor_pairs_.built()) return;
   // The first free motor of this chemistry step: its binding partners are the free site
   // pairs of the configuration now (a stopping time, so the method stays exact).
-  build_pairs(motor_pairs_, Species::Motor);
+  build_pairs(Species::Motor);
   for (std::size_t c = 0; c < grid_.size(); ++c) note_binding_change(Species::Motor, c);
 }
 
@@ -542,32 +293,13 @@ std::size_t Mechanochemistry::free_pairs(Species s, std::size_t c) const {
 }
 
 std::vector<std::size_t> Mechanochemistry::free_pairs_by_compartment(Species s) const {
-  const PairSet& ps = s == Species::Motor ? motor_pairs_ : linker_pairs_;
-  std::vector<std::size_t> n(grid_.size(), 0);
-  if (!ps.built) return n;
-  auto count = [&](std::uint32_t c) {
-    if (c != kCompartmentUnset) ++n[c];
-  };
-  if (ps.by_sites) {
-    const auto ns = static_cast<std::uint32_t>(ps.sites.size());
-    for (std::uint32_t i = 0; i < ns; ++i)
-      for (std::uint32_t j = i + 1; j < ns; ++j)
-        if (ps.site_valid[i] && ps.site_valid[j]) count(site_pair_compartment(ps, i, j));
-    return n;
-  }
-  // Each group pair once (it may be listed under several compartments).
-  for (const GroupPair& gp : ps.group_pairs)
-    for (std::uint32_t i = ps.group_first[gp.g]; i < ps.group_first[gp.g + 1]; ++i)
-      for (std::uint32_t j = ps.group_first[gp.h]; j < ps.group_first[gp.h + 1]; ++j)
-        if (ps.site_valid[i] && ps.site_valid[j]) count(pair_compartment(ps, gp, i, j));
-  return n;
+  return pairs(s).free_pairs_by_compartment(site_context());
 }
 
 double Mechanochemistry::candidate_pairs(Species s, std::size_t c) const {
-  const PairSet& ps = s == Species::Motor ? motor_pairs_ : linker_pairs_;
-  if (!ps.built) return 0.0;
+  if (!pairs(s).built()) return 0.0;
   if (c >= grid_.size()) throw std::out_of_range("candidate_pairs: no compartment " + std::to_string(c));
-  return ps.rate_weight(c);
+  return pairs(s).rate_weight(c);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -625,7 +357,7 @@ void Mechanochemistry::fire(std::size_t r) {
   BindingSite target;
   if (walk_target(net_.motors[i], end, target)) {
     (end == 0 ? net_.motors[i].a : net_.motors[i].b) = target;
-    invalidate_sites_near(motor_pairs_, Species::Motor, target);
+    motor_pairs_.invalidate_near(site_context(), target);
     ++counts_[static_cast<std::size_t>(ReactionKind::MotorWalking)];
   }
 }
@@ -700,35 +432,10 @@ void Mechanochemistry::fire_end(std::size_t f, int k) {
 }
 
 void Mechanochemistry::fire_binding(Species s, std::size_t comp) {
-  PairSet& ps = s == Species::Motor ? motor_pairs_ : linker_pairs_;
-  if (!ps.built || ps.rate_weight(comp) == 0.0) throw std::logic_error("binding fired without candidate site pairs");
-  std::uint32_t i = 0, j = 0;
-  if (ps.by_sites) {
-    // An ordered pair of the compartment's sites, uniform; the same tests.
-    const std::uint32_t first = ps.comp_site_start[comp], n = ps.comp_site_start[comp + 1] - first;
-    i = ps.comp_site_list[first + static_cast<std::uint32_t>(uniform_index(rng_, n))];
-    j = ps.comp_site_list[first + static_cast<std::uint32_t>(uniform_index(rng_, n))];
-    if (!ps.site_valid[i] || !ps.site_valid[j] || site_pair_compartment(ps, i, j) != comp) return;
-  } else {
-    // One draw, uniform over the compartment's candidate pairs (a group pair with probability
-    // proportional to its size); unless both sites are free, it is in the window and its
-    // midpoint in this compartment, the event changes nothing (thinning).
-    const std::uint32_t first = ps.comp_gp_start[comp], last = ps.comp_gp_start[comp + 1];
-    const std::uint64_t base = first == 0 ? 0 : ps.comp_weight_end[first - 1];
-    const std::uint64_t k = base + uniform_index(rng_, ps.weight(comp));
-    const auto at = static_cast<std::size_t>(
-        std::upper_bound(ps.comp_weight_end.begin() + first, ps.comp_weight_end.begin() + last, k) - ps.comp_weight_end.begin());
-    const GroupPair& gp = ps.group_pairs[ps.comp_gp_list[at]];
-    const std::uint64_t local = k - (at == 0 ? 0 : ps.comp_weight_end[at - 1]);
-    const std::uint64_t nh = ps.group_first[gp.h + 1] - ps.group_first[gp.h];
-    i = ps.group_first[gp.g] + static_cast<std::uint32_t>(local / nh);
-    j = ps.group_first[gp.h] + static_cast<std::uint32_t>(local % nh);
-    if (!ps.site_valid[i] || !ps.site_valid[j] || pair_compartment(ps, gp, i, j) != comp) return;
-  }
-  const BindingSite a = site_now(ps.sites[i]), b = site_now(ps.sites[j]);
+  const auto drawn = pairs(s).draw(site_context(), rng_, comp);
+  if (!drawn) return;  // a candidate that is not a free pair of comp: nothing changes (thinning)
+  const auto [a, b] = *drawn;
   const double l0 = norm(site_position(net_, a) - site_position(net_, b));
-  invalidate_site(ps, i);
-  invalidate_site(ps, j);
   diffusion_.add_copies(sp(s), comp, -1);
   note_species_change(s, comp);
   if (s == Species::Linker) {
@@ -833,9 +540,9 @@ void Mechanochemistry::update_mechanics(ForceField& ff) {
     }
   }
   std::fill(cylinder_shift_.begin(), cylinder_shift_.end(), 0);
-  build_pairs(linker_pairs_, Species::Linker);
-  if (free_total(Species::Motor) > 0) build_pairs(motor_pairs_, Species::Motor);
-  else motor_pairs_ = PairSet{};
+  build_pairs(Species::Linker);
+  if (free_total(Species::Motor) > 0) build_pairs(Species::Motor);
+  else motor_pairs_.clear();
 }
 
 ChemistryState Mechanochemistry::state() const {

@@ -7,7 +7,8 @@
 //   binding of alpha-actinin and of NMIIA to free site pairs in the binding windows, one
 //   reaction per compartment and species whose propensity is k / N_c * n_free(c) * P(c),
 //   P(c) the number of free site pairs whose midpoint lies in compartment c (a sum of
-//   identical pair reactions; the pair that binds is drawn uniformly);
+//   identical pair reactions; the pair that binds is drawn uniformly, by thinning from an
+//   upper bound on P(c): sim/chemistry/binding_site_pairs.hpp);
 //   unbinding of every bound linker (slip bond) and motor (catch bond), and walking of each
 //   motor end towards the plus end of its filament.
 //
@@ -21,10 +22,12 @@
 #include <string_view>
 #include <vector>
 
+#include "sim/chemistry/binding_site_pairs.hpp"
 #include "sim/chemistry/chemistry_params.hpp"
 #include "sim/chemistry/compartments.hpp"
 #include "sim/chemistry/next_reaction.hpp"
 #include "sim/chemistry/rates.hpp"
+#include "sim/chemistry/uniform_index.hpp"
 #include "sim/chemistry/filament_dynamics.hpp"
 #include "sim/mechanics/force_field.hpp"
 #include "sim/core/network.hpp"
@@ -51,10 +54,6 @@ enum class ReactionKind : std::uint8_t {
 inline constexpr std::size_t kNumReactionKinds = static_cast<std::size_t>(ReactionKind::Count);
 /// snake_case names, used as trajectory column names ("n_" + name).
 std::string_view to_string(ReactionKind k);
-
-/// Uniform integer in [0, n) from the raw engine output by rejection: platform-independent
-/// (std::uniform_int_distribution is not specified exactly).
-std::uint64_t uniform_index(std::mt19937_64& rng, std::uint64_t n);
 
 /// The persistent part of the chemistry: what, with the network and the NRM state, makes up
 /// a checkpoint. Everything else is rebuilt from it.
@@ -115,84 +114,15 @@ class Mechanochemistry : public ReactionSystem {
   const std::vector<double>& motor_tensions() const { return motor_tension_; }
 
  private:
-  struct Site {
-    std::uint32_t filament;
-    /// Cylinder index minus the filament's cylinder_shift_ when the pairs were built, so that
-    /// cylinder + cylinder_shift_ is always the current index (may be negative).
-    std::int32_t cylinder;
-    double distance;                   ///< nm from the anchor bead, along the cylinder's rest length
-    bool anchor_plus;                  ///< measured from bead cylinder + 1 (the minus-end cylinder)
-  };
-  /// Relative margin (of the window's upper end) by which a cylinder pair's distance bounds
-  /// must clear the window for its site pairs to be decided without per-site tests.
-  static constexpr double kPairMargin = 1e-9;
-  static constexpr std::uint32_t kCompartmentUnset = 0xffffffffu;
-  // The free site pairs in the distance window are neither listed nor counted: a cylinder's
-  // sites form a group, and the group pairs whose distance bounds overlap the window are
-  // kept, each under every compartment its pair midpoints may lie in. A compartment's binding
-  // propensity uses all site pairs of its group pairs (an upper bound), and a firing draws
-  // one of them uniformly and binds it only if both sites are free, it is in the window and
-  // its midpoint is in the compartment: the thinning of a Poisson process, exact (Lewis and
-  // Shedler 1979; the rejection-based SSA of Thanh et al. 2014), with the rate per valid
-  // pair unchanged (docs/model.md). A group pair whose bounds lie inside the window (all_in)
-  // has all its site pairs in it.
-  struct GroupPair {
-    std::uint32_t g, h;  ///< groups, g < h (so every site of g is below every site of h)
-    std::uint32_t comp;  ///< the compartment of all its pair midpoints, or kCompartmentUnset
-    bool all_in;
-  };
-  struct PairSet {
-    /// NMIIA: the candidates of compartment c are the ordered pairs of the sites within
-    /// d_max / 2 of it (every pair whose midpoint is in c and whose distance is below d_max
-    /// has both sites there), so no pairs are built at all: the 175-225 nm window holds a few
-    /// percent of a contracted network's site pairs, and bindings are rare (~0.5 per cycle),
-    /// so the rejected draws cost far less than a group-pair build. alpha-actinin's 30-40 nm
-    /// window holds ~1e-5 of them: group pairs (below).
-    bool by_sites = false;
-    std::vector<std::uint32_t> comp_site_start, comp_site_list;  ///< CSR (by_sites)
-    std::vector<Site> sites;
-    std::vector<bool> site_valid;
-    std::vector<Vec3> points;                  ///< site positions at the build, nm
-    std::vector<std::uint32_t> group_first;    ///< CSR over sites: group k = [first[k], first[k+1])
-    std::vector<GroupPair> group_pairs;
-    /// CSR over compartments: the group pairs whose midpoints may lie in each one, and the
-    /// running sum of their sizes |g| |h| (over the whole list).
-    std::vector<std::uint32_t> comp_gp_start, comp_gp_list;
-    std::vector<std::uint64_t> comp_weight_end;
-    std::vector<std::uint32_t> filament_site_start;  ///< CSR: sites of each filament
-    double dmin2 = 0.0, dmax2 = 0.0;           ///< the window, nm^2
-    bool built = false;
-    /// The number of candidate pairs of compartment c (the propensity's bound): the site
-    /// pairs of its group pairs, or with by_sites half the ordered pairs of its sites (each
-    /// unordered pair is drawn in either order).
-    double rate_weight(std::size_t c) const {
-      if (!by_sites) return static_cast<double>(weight(c));
-      const double n = comp_site_start[c + 1] - comp_site_start[c];
-      return 0.5 * n * n;
-    }
-    /// Site pairs of the group pairs of compartment c.
-    std::uint64_t weight(std::size_t c) const {
-      const std::uint32_t a = comp_gp_start[c], b = comp_gp_start[c + 1];
-      return a == b ? 0 : comp_weight_end[b - 1] - (a == 0 ? 0 : comp_weight_end[a - 1]);
-    }
-  };
-  // The compartment of site pair (i, j) of group pair gp if it is in the window, else
-  // kCompartmentUnset.
-  std::uint32_t pair_compartment(const PairSet& ps, const GroupPair& gp, std::uint32_t i, std::uint32_t j) const;
-  // The same for two sites of a by_sites set (kCompartmentUnset also for one filament).
-  std::uint32_t site_pair_compartment(const PairSet& ps, std::uint32_t i, std::uint32_t j) const;
-  static bool in_window(const PairSet& ps, std::uint32_t i, std::uint32_t j);
-  // The compartment of the midpoint of sites i and j (in index order, so the same number
-  // wherever it is computed).
-  std::uint32_t midpoint_compartment(const PairSet& ps, std::uint32_t i, std::uint32_t j) const;
-  // Every compartment that the box [lo, hi] meets (index_of is monotonic in each coordinate).
-  void compartments_in_box(const Vec3& lo, const Vec3& hi, std::vector<std::uint32_t>& out) const;
-  void build_pairs(PairSet& ps, Species s);
-  void invalidate_site(PairSet& ps, std::uint32_t site) { ps.site_valid[site] = false; }
+  SiteContext site_context() const { return {net_, mech_, grid_, cylinder_shift_}; }
+  BindingSitePairs& pairs(Species s) { return s == Species::Motor ? motor_pairs_ : linker_pairs_; }
+  const BindingSitePairs& pairs(Species s) const { return s == Species::Motor ? motor_pairs_ : linker_pairs_; }
+  /// Builds the species' pair set at the network's positions (its bound elements' sites held).
+  void build_pairs(Species s);
+  /// The NMIIA pairs when the first minifilament of a chemistry step is freed.
   void ensure_motor_pairs();
+  /// After a (de)polymerisation of filament f: both pair sets drop its lost sites.
   void invalidate_filament_sites(std::uint32_t f);
-  void invalidate_sites_near(PairSet& ps, Species s, const BindingSite& b);
-  BindingSite site_now(const Site& s) const;
   double site_spacing(Species s) const;
   void note_binding_change(Species s, std::size_t comp);
   void note_species_change(Species s, std::size_t comp);
@@ -234,7 +164,7 @@ class Mechanochemistry : public ReactionSystem {
   std::vector<std::vector<std::uint32_t>> ends_in_comp_;  ///< poly reactions per compartment
   std::vector<std::int32_t> cylinder_shift_;  ///< per filament: minus-end cylinders added since the pairs were built
 
-  PairSet linker_pairs_, motor_pairs_;
+  BindingSitePairs linker_pairs_, motor_pairs_;
   std::array<std::int64_t, kNumReactionKinds> counts_{};
   mutable std::vector<std::uint32_t> deps_;
 };

@@ -93,6 +93,11 @@ struct Network {
   friend bool operator==(const Network&, const Network&) = default;
 };
 
+/// Rest length of cylinder c of filament f, nm: its monomers times the monomer length.
+inline double cylinder_rest_length(const Filament& f, std::size_t c, const MechanicsParams& p) {
+  return static_cast<double>(f.cylinder_monomers[c]) * p.monomer_length;
+}
+
 /// Position of a binding site, interpolated between the cylinder's beads.
 Vec3 site_position(const Network& net, const BindingSite& s);
 

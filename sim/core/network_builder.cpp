@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "sim/mechanics/terms/cylinder_pair_integral.hpp"
+#include "sim/core/segment_distance.hpp"
 
 namespace cytoquake::sim {
 

@@ -45,8 +45,8 @@ void ForceField::update(std::span<const double> x) {
   for (auto& t : terms_) t->update(x);
 }
 
-bool ForceField::adopt_neighbour_lists(const ForceField& other) {
-  return excluded_volume_->adopt_candidates(*other.excluded_volume_);
+bool ForceField::adopt_neighbor_lists(const ForceField& other) {
+  return excluded_volume_->adopt_neighbors(*other.excluded_volume_);
 }
 
 void ForceField::report_non_finite(const ForceTerm& t, std::span<const double> x) const {

@@ -54,7 +54,7 @@ class ForceField {
   /// Takes over other's neighbour lists where they describe the same elements (a force field
   /// of the same network one simulation cycle earlier): saves their rebuild, changes no
   /// energy. Returns true if it took any.
-  bool adopt_neighbour_lists(const ForceField& other);
+  bool adopt_neighbor_lists(const ForceField& other);
 
   /// Total energy at x. Throws NonFiniteEnergy.
   double energy(std::span<const double> x);

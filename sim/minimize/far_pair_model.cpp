@@ -8,7 +8,7 @@
 
 #include "sim/core/vec3.hpp"
 #include "sim/mechanics/force_field.hpp"
-#include "sim/mechanics/terms/cylinder_pair_integral.hpp"  // segment_distance
+#include "sim/core/segment_distance.hpp"
 #include "sim/mechanics/terms/excluded_volume.hpp"
 #include "sim/minimize/pair_memo.hpp"
 

@@ -111,7 +111,7 @@ CycleRecord Simulation::run_cycle() {
   const auto t1 = clock::now();
   auto ffp = std::make_unique<ForceField>(*net_, p_.mechanics);
   ForceField& ff = *ffp;
-  if (last_ff_) ff.adopt_neighbour_lists(*last_ff_);
+  if (last_ff_) ff.adopt_neighbor_lists(*last_ff_);
   std::vector<double> x = net_->positions();
   // (a non-finite state from the chemistry throws a named error at the first evaluation)
   EnergyMinimizeResult m = minimize(ff, std::span<double>(x), p_.minimizer, {}, &pair_memo_);

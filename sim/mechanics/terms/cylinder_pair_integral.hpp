@@ -48,8 +48,4 @@ CylinderPairIntegral cylinder_pair_integral(const Vec3& P, const Vec3& a, const 
 /// exposed so that tests can compare the two methods).
 CylinderPairIntegral cylinder_pair_integral_quadrature(const Vec3& P, const Vec3& a, const Vec3& b, bool with_moments);
 
-/// Minimum distance between the segments [p0, p0 + a] and [q0, q0 + b] (handles parallel
-/// and degenerate segments).
-double segment_distance(const Vec3& p0, const Vec3& a, const Vec3& q0, const Vec3& b);
-
 }  // namespace cytoquake::sim
