@@ -434,7 +434,7 @@ int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc
   const sim::Network& net = simulation->network();
   double filament_length = 0.0;
   for (const auto& f : net.filaments)
-    for (auto m : f.cylinder_monomers) filament_length += static_cast<double>(m) * cfg.mechanics.monomer_length;
+    for (std::size_t c = 0; c < f.num_cylinders(); ++c) filament_length += sim::cylinder_rest_length(f, c, cfg.mechanics);
   std::cout.setf(std::ios::fixed);
   std::cout.precision(2);
   std::cout << (interrupted ? "interrupted" : "finished") << ": " << out << "\n"

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "io/atomic_file.hpp"
+#include "sim/core/tensions.hpp"
 
 namespace cytoquake::io {
 
@@ -13,10 +14,6 @@ void append_number(std::string& out, double v) {
   char buf[32];
   const int n = std::snprintf(buf, sizeof buf, "%.17g", v);
   out.append(buf, static_cast<std::size_t>(n));
-}
-
-double spring_tension(const sim::Vec3& a, const sim::Vec3& b, double k, double l0) {
-  return k * (sim::norm(a - b) - l0);
 }
 
 }  // namespace
@@ -48,15 +45,16 @@ std::string format_vtk(const sim::Network& net, const sim::MechanicsParams& para
     out += '\n';
   }
   // One line cell per cylinder, so that each cylinder carries its own tension.
-  std::vector<double> tension;
+  const sim::ElementTensions t = sim::element_tensions(net, params);
+  std::vector<double> tension = t.cylinders;
+  tension.insert(tension.end(), t.linkers.begin(), t.linkers.end());
+  tension.insert(tension.end(), t.motors.begin(), t.motors.end());
   std::vector<int> type;
   std::string lines;
   std::size_t ncells = 0, size = 0, bead = 0;
   for (const auto& f : net.filaments) {
     for (std::size_t c = 0; c + 1 < f.beads.size(); ++c) {
       lines += "2 " + std::to_string(bead + c) + " " + std::to_string(bead + c + 1) + "\n";
-      const double l0 = static_cast<double>(f.cylinder_monomers[c]) * params.monomer_length;
-      tension.push_back(spring_tension(f.beads[c + 1], f.beads[c], params.filament_stretching_k, l0));
       type.push_back(0);
       ++ncells;
       size += 3;
@@ -64,18 +62,15 @@ std::string format_vtk(const sim::Network& net, const sim::MechanicsParams& para
     bead += f.beads.size();
   }
   std::size_t p = nb;
-  for (const auto& l : net.linkers) {
+  for (std::size_t i = 0; i < net.linkers.size(); ++i) {
     lines += "2 " + std::to_string(p) + " " + std::to_string(p + 1) + "\n";
-    tension.push_back(spring_tension(pts[p], pts[p + 1], params.linker_stretching_k, l.rest_length));
     type.push_back(1);
     p += 2;
     ++ncells;
     size += 3;
   }
-  for (const auto& m : net.motors) {
+  for (std::size_t i = 0; i < net.motors.size(); ++i) {
     lines += "2 " + std::to_string(p) + " " + std::to_string(p + 1) + "\n";
-    tension.push_back(
-        spring_tension(pts[p], pts[p + 1], params.motor_head_stretching_k * m.heads_bound, m.rest_length));
     type.push_back(2);
     p += 2;
     ++ncells;

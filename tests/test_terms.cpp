@@ -13,6 +13,7 @@
 
 #include "sim/mechanics/force_field.hpp"
 #include "sim/core/network.hpp"
+#include "sim/core/tensions.hpp"
 #include "sim/mechanics/terms/boundary_repulsion.hpp"
 #include "sim/mechanics/terms/excluded_volume.hpp"
 #include "sim/mechanics/terms/filament_bending.hpp"
@@ -93,7 +94,7 @@ TEST(FilamentStretching, ReferenceEnergyAndForce) {
   t.add_forces(x, f);
   EXPECT_DOUBLE_EQ(f[0], 100.0);  // pulled towards the other bead
   EXPECT_DOUBLE_EQ(f[3], -100.0);
-  EXPECT_NEAR(t.tension(x, 0), 100.0, 1e-12);
+  EXPECT_NEAR(element_tensions(net, p).cylinders.at(0), 100.0, 1e-12);
   // 13 monomers, compressed: l0 = 35.1 nm at l = 30 nm: U = 50 * 5.1^2.
   const Network net2 = single_cylinder({100, 100, 100}, {100, 130, 100}, 13);
   FilamentStretching t2(net2, p);
@@ -133,7 +134,8 @@ TEST(LinkerAndMotorStretching, ReferenceEnergies) {
   MotorStretching mt(net, p);
   EXPECT_NEAR(lk.energy(x), 100.0, 1e-10);
   EXPECT_NEAR(mt.energy(x), 31.5, 1e-10);
-  EXPECT_NEAR(lk.tension(x, 0), 8.0 * 5.0, 1e-10);
+  EXPECT_NEAR(element_tensions(net, p).linkers.at(0), 8.0 * 5.0, 1e-10);
+  EXPECT_NEAR(element_tensions(net, p).motors.at(0), 15.75 * 2.0, 1e-10);
   // The linker force (40 pN along y) is split 3/4 : 1/4 between the cylinder's beads.
   std::vector<double> f(x.size(), 0.0);
   lk.add_forces(x, f);

@@ -92,7 +92,7 @@ Mechanochemistry::Mechanochemistry(Network& net, const MechanicsParams& mech, co
       diffusion_(grid_, diffusion_rates(chem),
                  st.copies.empty() ? initial_copies(net, chem, grid_) : st.copies),
       copies_per_uM_(copies_per_micromolar(chem.compartment_size)),
-      full_cylinder_length_(mech.monomer_length * static_cast<double>(mech.cylinder_monomers)),
+      full_cylinder_length_(MechanicsDerived(mech).full_cylinder_length),
       motor_binding_constant_(0.5 * static_cast<double>(chem.motor_heads_min + chem.motor_heads_max) *
                               chem.motor_head_binding) {
   chem_.validate();
@@ -368,7 +368,7 @@ bool Mechanochemistry::walk_target(const Motor& m, int end, BindingSite& target)
   const BindingSite& b = end == 0 ? m.a : m.b;
   const Filament& fil = net_.filaments[b.filament];
   const double spacing = site_spacing(Species::Motor);
-  auto rest = [&](std::size_t c) { return static_cast<double>(fil.cylinder_monomers[c]) * mech_.monomer_length; };
+  auto rest = [&](std::size_t c) { return cylinder_rest_length(fil, c, mech_); };
   double x = b.position * rest(b.cylinder) + spacing;
   std::size_t c = b.cylinder;
   if (x > rest(c)) {

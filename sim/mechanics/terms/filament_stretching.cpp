@@ -9,17 +9,12 @@ FilamentStretching::FilamentStretching(const Network& net, const MechanicsParams
     const auto& fil = net.filaments[fi];
     for (std::size_t c = 0; c < fil.num_cylinders(); ++c)
       cyl_.push_back({static_cast<std::uint32_t>(off[fi] + c), static_cast<std::uint32_t>(fi),
-                      static_cast<std::uint32_t>(c), static_cast<double>(fil.cylinder_monomers[c]) * p.monomer_length});
+                      static_cast<std::uint32_t>(c), cylinder_rest_length(fil, c, p)});
   }
 }
 
 std::string FilamentStretching::describe_element(std::size_t e) const {
   return "filament " + std::to_string(cyl_[e].filament) + ", cylinder " + std::to_string(cyl_[e].cylinder);
-}
-
-double FilamentStretching::tension(std::span<const double> x, std::size_t e) const {
-  const Cyl& c = cyl_[e];
-  return k_ * (norm(bead(x, c.b0 + 1) - bead(x, c.b0)) - c.l0);
 }
 
 }  // namespace cytoquake::sim

@@ -1,6 +1,6 @@
 #pragma once
 // Filament stretching, one element per cylinder:  U = 1/2 K (l - l0)^2,
-// l = |r_{c+1} - r_c|, l0 = monomers * monomer_length. K (pN/nm) is per cylinder and is
+// l = |r_{c+1} - r_c|, l0 = cylinder_rest_length (monomers * monomer_length). K (pN/nm) is per cylinder and is
 // NOT rescaled by the rest length (MEDYAN multiplies it by 54 nm / l0; we do not).
 #include <cstdint>
 #include <vector>
@@ -28,9 +28,6 @@ class FilamentStretching final : public ElementwiseTerm<FilamentStretching> {
     weighted_outer(w, spring_curvature(bead(x, c.b0 + 1) - bead(x, c.b0), k_, c.l0), h);
     return true;
   }
-
-  /// Tension of cylinder e (pN, > 0 stretched): K (l - l0).
-  double tension(std::span<const double> x, std::size_t e) const;
 
   template <bool kForces>
   double eval(std::span<const double> x, std::size_t e, std::span<double> f) const {

@@ -39,12 +39,6 @@ class SiteSpringTerm : public ElementwiseTerm<SiteSpringTerm> {
     return true;
   }
 
-  /// Tension (pN, > 0 stretched) of element e: k (l - l0).
-  double tension(std::span<const double> x, std::size_t e) const {
-    const Spring& s = springs_[e];
-    return s.k * (norm(site(x, s.a0, s.sa) - site(x, s.b0, s.sb)) - s.l0);
-  }
-
   template <bool kForces>
   double eval(std::span<const double> x, std::size_t e, std::span<double> f) const {
     const Spring& s = springs_[e];
