@@ -2,7 +2,20 @@
 add_library(cytoquake_allocator STATIC allocator.cpp)
 target_include_directories(cytoquake_allocator PUBLIC ${PROJECT_SOURCE_DIR})
 
-add_executable(cytoquake main.cpp simulate.cpp)
+# The command line: main.cpp parses, each command has its file, the helpers theirs.
+add_executable(cytoquake
+  main.cpp
+  command_support.cpp
+  inputs.cpp
+  spectrum_choice.cpp
+  stability_spec.cpp
+  work_sharing.cpp
+  network_commands.cpp
+  modes_command.cpp
+  crosscheck_command.cpp
+  export_command.cpp
+  simulate_command.cpp
+)
 target_include_directories(cytoquake PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(cytoquake PRIVATE cytoquake_sim cytoquake_io cytoquake_stability cytoquake_allocator
-                      CLI11::CLI11)
+                      nlohmann_json::nlohmann_json CLI11::CLI11)

@@ -1,14 +1,14 @@
 #pragma once
-// Commands of the cytoquake command line that live outside main.cpp, and the helpers they
-// share with it.
+// The subcommands of the cytoquake command line: their options (filled by main.cpp's parser)
+// and entry points. Each returns the exit status; errors are thrown, and main prints them.
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "io/config_toml.hpp"
-#include "io/trajectory.hpp"
-#include "sim/core/network.hpp"
+#include "apps/spectrum_choice.hpp"
+#include "apps/stability_spec.hpp"
+#include "sim/core/network_builder.hpp"
 #include "stability/analysis.hpp"
 
 namespace cytoquake::app {
@@ -20,37 +20,54 @@ inline constexpr int kExitFailure = 1;
 inline constexpr int kExitNotConverged = 3;
 inline constexpr int kExitInterrupted = 130;
 
-/// One configuration to analyse or export: from a network file, or a trajectory snapshot.
-struct InputConfiguration {
-  std::string label;        ///< "FILE" or "FILE#snapshot I"
-  sim::Network network;
-  sim::MechanicsParams mechanics;
-  std::int64_t snapshot = -1;  ///< -1 for a network file
-  std::int64_t cycle = -1;     ///< the snapshot's cycle
-  double t = 0.0;              ///< s, the snapshot's time
+struct EnergyOptions {
+  std::string network, config;
+  bool as_json = false;
 };
+int cmd_energy(const EnergyOptions& o);
 
-/// True if the file starts with the HDF5 signature.
-bool is_hdf5(const std::string& path);
-/// Network JSON (with --config or the defaults) or an HDF5 trajectory with --snapshot SPEC
-/// (default: the last snapshot); a trajectory carries its own parameters, so --config is
-/// refused for it.
-std::vector<InputConfiguration> load_inputs(const std::string& input, const std::string& cfg_path,
-                                            const std::string& snapshot_spec);
-
-struct StabilitySpec {
-  std::int64_t every = 0;  ///< analyse every N-th cycle (0: off)
-  stability::AnalysisOptions options;
-  /// "every=N" from the command line.
-  static std::int64_t parse_every(const std::string& s);
-  std::string describe() const;  ///< stored as the run's "stability" attribute (JSON)
-  static StabilitySpec from_description(const std::string& json, const std::string& source);
+struct MinimizeOptions {
+  std::string network, out, config;
+  double ftol = 0.0;               ///< pN; 0: the config's
+  std::int64_t max_iterations = 0;  ///< 0: the config's
+  bool force = false, as_json = false;
 };
+int cmd_minimize(const MinimizeOptions& o);
 
-/// The /stability record of one analysed configuration (with the projection of the motion
-/// to the next cycle, if any).
-io::Record stability_record(const stability::ConfigurationAnalysis& a, std::int64_t cycle, double t,
-                            const stability::MotionProjection* p);
+struct GenerateOptions {
+  sim::RandomNetworkSpec spec;
+  std::uint64_t seed = 1;
+  std::string out, config;
+  bool force = false;
+};
+int cmd_generate(const GenerateOptions& o);
+
+struct ModesOptions {
+  std::string input, cfg_path, export_hessian, out, snapshot, hessian = "colored";
+  double step = stability::kDefaultHessianStep;
+  double lambda_t = stability::kDefaultStiffThreshold;
+  stability::SpacingSelection spacing;
+  std::size_t dos_bins = stability::kDosBins;
+  SpectrumChoice spectrum;
+  bool as_json = false, force = false;
+};
+int cmd_modes(const ModesOptions& o, const std::vector<std::string>& petsc_args);
+
+struct CrosscheckOptions {
+  std::string input, config, snapshot, solvers = "slicing,krylovschur,lobpcg,lapack";
+  std::int64_t nev = 20;
+  bool as_json = false;
+};
+int cmd_crosscheck(const CrosscheckOptions& o, const std::vector<std::string>& petsc_args);
+
+struct ExportOptions {
+  std::string input, out, format = "vtk", cfg_path, snapshot;
+  std::int64_t mode = -1;    ///< mode index in ascending order of eigenvalue, or -1
+  std::int64_t animate = 0;  ///< frames of the oscillation along the mode
+  double amplitude = 10.0;   ///< nm, largest bead displacement of the animation
+  bool force = false;
+};
+int cmd_export(const ExportOptions& o, const std::vector<std::string>& petsc_args);
 
 struct SimulateOptions {
   std::string condition, out, resume;
@@ -62,7 +79,6 @@ struct SimulateOptions {
   bool quiet = false;
   StabilitySpec stability;
 };
-
 int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc_args);
 
 }  // namespace cytoquake::app

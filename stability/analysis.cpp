@@ -7,39 +7,7 @@
 
 namespace cytoquake::stability {
 
-SpectrumRequest SpectrumChoice::resolve(std::size_t dofs) const {
-  const int chosen = int(full) + int(nev > 0) + int(!interval.empty());
-  if (chosen > 1) throw std::invalid_argument("choose one of --full, --nev and --interval");
-  if (nev < 0) throw std::invalid_argument("--nev " + std::to_string(nev) + ": expected a positive number of modes");
-  if (full) return SpectrumRequest::full();
-  if (!interval.empty()) {
-    const auto colon = interval.find(':');
-    double a = 0.0, b = 0.0;
-    try {
-      if (colon == std::string::npos) throw std::invalid_argument("no colon");
-      std::size_t ia = 0, ib = 0;
-      a = std::stod(interval.substr(0, colon), &ia);
-      b = std::stod(interval.substr(colon + 1), &ib);
-      if (ia != colon || ib != interval.size() - colon - 1) throw std::invalid_argument("trailing characters");
-    } catch (const std::exception&) {
-      throw std::invalid_argument("--interval '" + interval + "': expected A:B with numbers A < B (pN/nm)");
-    }
-    if (!(a < b)) throw std::invalid_argument("--interval '" + interval + "': expected A < B");
-    return SpectrumRequest::interval(a, b);
-  }
-  if (nev > 0) {
-    if (which == "smallest") return SpectrumRequest::smallest(nev);
-    if (which == "largest") return SpectrumRequest::largest(nev);
-    if (which.rfind("target:", 0) == 0) {
-      try {
-        std::size_t used = 0;
-        const double t = std::stod(which.substr(7), &used);
-        if (used == which.size() - 7) return SpectrumRequest::nearest(nev, t);
-      } catch (const std::exception&) {
-      }
-    }
-    throw std::invalid_argument("--which '" + which + "': expected smallest, largest or target:X (X in pN/nm)");
-  }
+SpectrumRequest default_spectrum(std::size_t dofs) {
   if (dofs <= kMaxFullSpectrumDofs) return SpectrumRequest::full();
   return SpectrumRequest::smallest(kDefaultPartialModes);
 }
@@ -49,7 +17,7 @@ ConfigurationAnalysis analyse_configuration(sim::ForceField& ff, std::span<const
   if (ff.num_beads() == 0) throw std::invalid_argument("the network has no beads");
   ConfigurationAnalysis a;
   a.hessian = assemble_hessian(ff, x, opt.hessian);
-  a.request = opt.spectrum.resolve(a.hessian.dofs());
+  a.request = opt.spectrum ? *opt.spectrum : default_spectrum(a.hessian.dofs());
   a.request.vectors = opt.keep_vectors;
   a.request.local = opt.local;
   a.modes = solve_modes(a.hessian, a.request);

@@ -4,6 +4,7 @@
 // noise floor, mode counts, level spacings and the density of states; plus the projection
 // of the motion to the next configuration onto the modes (matched by stable bead id).
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -24,23 +25,13 @@ inline constexpr std::size_t kMaxFullSpectrumDofs = 6000;
 inline constexpr std::int64_t kDefaultPartialModes = 100;
 inline constexpr std::size_t kDosBins = 60;
 
-/// What the user asked for: --full, --nev K --which smallest|largest|target:X,
-/// --interval A:B, or nothing (the default above).
-struct SpectrumChoice {
-  bool full = false;
-  std::int64_t nev = 0;
-  std::string which = "smallest";
-  std::string interval;
-  /// The request for a matrix of `dofs` dofs; throws std::invalid_argument for a malformed
-  /// or contradictory choice (naming the flag and the valid values).
-  SpectrumRequest resolve(std::size_t dofs) const;
-  /// Throws as resolve() would, without a matrix.
-  void check() const { (void)resolve(1); }
-};
+/// The spectrum analysed when none is asked for: the full one up to kMaxFullSpectrumDofs,
+/// the kDefaultPartialModes smallest above.
+SpectrumRequest default_spectrum(std::size_t dofs);
 
 struct AnalysisOptions {
   HessianOptions hessian;
-  SpectrumChoice spectrum;
+  std::optional<SpectrumRequest> spectrum;  ///< none: default_spectrum of the matrix
   double lambda_t = kDefaultStiffThreshold;  ///< pN/nm
   SpacingSelection spacing;                  ///< lambda_min is raised to the noise floor
   std::size_t dos_bins = kDosBins;

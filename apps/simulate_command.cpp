@@ -1,6 +1,6 @@
 // `cytoquake simulate`: the simulation run with its trajectory, checkpoints, progress line and
-// optional streaming stability analysis; plus the input and record helpers that `modes`,
-// `export` and `crosscheck` share with it.
+// optional streaming stability analysis (the stability module as an observer of the
+// simulator; stability itself never sees the chemistry).
 #include <signal.h>
 #include <unistd.h>
 
@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "apps/commands.hpp"
+#include "apps/stability_spec.hpp"
 #include "cytoquake/version.hpp"
 #include "io/format_error.hpp"
 #include "io/network_json.hpp"
@@ -78,8 +79,8 @@ class TrajectoryObserver : public sim::Observer {
 class StabilityObserver : public sim::Observer {
  public:
   StabilityObserver(io::TrajectoryWriter& w, const StabilitySpec& spec)
-      : w_(w), table_(io::run_schema().index(io::kStabilityTable)), spec_(spec) {
-    spec_.options.keep_vectors = true;
+      : w_(w), table_(io::run_schema().index(io::kStabilityTable)), every_(spec.every), options_(spec.analysis_options()) {
+    options_.keep_vectors = true;
   }
   void on_configuration(const sim::CycleRecord& r, const sim::Network& net, sim::ForceField& ff) override {
     if (pending_) {
@@ -87,14 +88,14 @@ class StabilityObserver : public sim::Observer {
       const auto x = net.positions();
       stability::MotionProjection p;
       const bool moved = pending_->cycle + 1 == r.cycle &&
-                         stability::project_to_next(pending_->a, pending_->ids, pending_->x, ids, x, spec_.options, p);
+                         stability::project_to_next(pending_->a, pending_->ids, pending_->x, ids, x, options_, p);
       emit(moved ? &p : nullptr);
     }
-    if (r.cycle % spec_.every == 0) analyse(net, ff.params(), r.cycle, r.t);
+    if (r.cycle % every_ == 0) analyse(net, ff.params(), r.cycle, r.t);
   }
   // The configuration of the cycle a checkpoint ended with, when its record is still due.
   void resume(const sim::Network& net, const sim::MechanicsParams& p, std::int64_t cycle, double t) {
-    if (cycle >= 0 && cycle % spec_.every == 0) analyse(net, p, cycle, t);
+    if (cycle >= 0 && cycle % every_ == 0) analyse(net, p, cycle, t);
   }
   // The last analysed configuration has no successor: its record goes out without projection.
   void finish() {
@@ -116,7 +117,7 @@ class StabilityObserver : public sim::Observer {
     // A fresh force field, exactly as an offline analysis of the same snapshot builds it.
     sim::ForceField ff(net, p);
     const auto x = net.positions();
-    pending_ = Pending{cycle, t, net.bead_id_list(), x, stability::analyse_configuration(ff, x, spec_.options)};
+    pending_ = Pending{cycle, t, net.bead_id_list(), x, stability::analyse_configuration(ff, x, options_)};
     ++analysed_;
   }
   void emit(const stability::MotionProjection* p) {
@@ -128,7 +129,8 @@ class StabilityObserver : public sim::Observer {
   }
   io::TrajectoryWriter& w_;
   std::size_t table_;
-  StabilitySpec spec_;
+  std::int64_t every_;
+  stability::AnalysisOptions options_;
   std::optional<Pending> pending_;
   std::int64_t analysed_ = 0;
   std::optional<io::Record> last_, last_projected_;
@@ -191,127 +193,6 @@ double record_value(const io::Record& r, const std::string& name) {
 
 // ---------------------------------------------------------------------------------------
 
-bool is_hdf5(const std::string& path) {
-  static constexpr char kSignature[8] = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
-  std::ifstream in(path, std::ios::binary);
-  char head[8] = {};
-  in.read(head, sizeof head);
-  return in.gcount() == 8 && std::equal(head, head + 8, kSignature);
-}
-
-std::vector<InputConfiguration> load_inputs(const std::string& input, const std::string& cfg_path,
-                                            const std::string& snapshot_spec) {
-  if (!std::filesystem::exists(input)) throw io::FormatError(input + ": no such file");
-  std::vector<InputConfiguration> out;
-  if (!is_hdf5(input)) {
-    if (!snapshot_spec.empty())
-      throw io::FormatError(input + ": --snapshot applies to HDF5 trajectories, and this is a network file");
-    const io::Config cfg = cfg_path.empty() ? io::Config{} : io::read_config(cfg_path);
-    out.push_back({input, io::read_network(input, cfg.mechanics).network, cfg.mechanics, -1, -1, 0.0});
-    return out;
-  }
-  if (!cfg_path.empty())
-    throw io::FormatError(input + ": a trajectory carries its own parameters; --config applies to network files only");
-  io::TrajectoryReader r(input);
-  const io::Config cfg = io::read_run_config(r);
-  const std::int64_t n = r.rows(io::kSnapshotsTable);
-  const std::string spec = snapshot_spec.empty() ? std::to_string(n - 1) : snapshot_spec;
-  for (const std::int64_t i : io::parse_snapshot_spec(spec, n, input))
-    out.push_back({input + "#snapshot " + std::to_string(i), io::read_snapshot(r, i, cfg.mechanics), cfg.mechanics, i,
-                   io::snapshot_cycle(r, i), r.value(io::kSnapshotsTable, "t", i)});
-  return out;
-}
-
-std::int64_t StabilitySpec::parse_every(const std::string& s) {
-  const std::string key = "every=";
-  try {
-    if (s.rfind(key, 0) != 0) throw std::invalid_argument("");
-    std::size_t used = 0;
-    const long long n = std::stoll(s.substr(key.size()), &used);
-    if (used != s.size() - key.size() || n < 1) throw std::invalid_argument("");
-    return n;
-  } catch (const std::exception&) {
-    throw std::invalid_argument("--stability '" + s + "': expected every=N with N >= 1 (analyse every N-th cycle)");
-  }
-}
-
-std::string StabilitySpec::describe() const {
-  const auto& o = options;
-  return json{{"every", every},
-              {"hessian", std::string(stability::to_string(o.hessian.method))},
-              {"step_nm", o.hessian.step},
-              {"full", o.spectrum.full},
-              {"nev", o.spectrum.nev},
-              {"which", o.spectrum.which},
-              {"interval", o.spectrum.interval},
-              {"lambda_T", o.lambda_t},
-              {"spacing_lambda_max", o.spacing.lambda_max},
-              {"spacing_ipr_min", o.spacing.ipr_min},
-              {"dos_bins", o.dos_bins}}
-      .dump();
-}
-
-StabilitySpec StabilitySpec::from_description(const std::string& text, const std::string& source) {
-  try {
-    const json j = json::parse(text);
-    StabilitySpec s;
-    s.every = j.at("every").get<std::int64_t>();
-    s.options.hessian.method = stability::hessian_method_from_string(j.at("hessian").get<std::string>());
-    s.options.hessian.step = j.at("step_nm").get<double>();
-    s.options.spectrum.full = j.at("full").get<bool>();
-    s.options.spectrum.nev = j.at("nev").get<std::int64_t>();
-    s.options.spectrum.which = j.at("which").get<std::string>();
-    s.options.spectrum.interval = j.at("interval").get<std::string>();
-    s.options.lambda_t = j.at("lambda_T").get<double>();
-    s.options.spacing.lambda_max = j.at("spacing_lambda_max").get<double>();
-    s.options.spacing.ipr_min = j.at("spacing_ipr_min").get<double>();
-    s.options.dos_bins = j.at("dos_bins").get<std::size_t>();
-    return s;
-  } catch (const std::exception& e) {
-    throw io::FormatError(source + ": malformed 'stability' attribute: " + e.what());
-  }
-}
-
-io::Record stability_record(const stability::ConfigurationAnalysis& a, std::int64_t cycle, double t,
-                            const stability::MotionProjection* p) {
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  io::Record r;
-  r.f = {t,
-         a.noise_floor,
-         a.hessian.asymmetry,
-         a.hessian.antisymmetric_norm,
-         a.max_abs_eigenvalue,
-         a.counts.mean_ipr_stable,
-         a.counts.geometric_mean_stable,
-         p ? p->lambda_p : nan,
-         p ? p->dHd : nan,
-         p ? p->captured_weight : nan,
-         p ? p->n_soft : nan,
-         p ? p->n_stiff : nan,
-         p ? p->soft_stiff_ratio : nan,
-         a.spacing.ks_poisson,
-         a.spacing.ks_wigner,
-         a.spacing.mean_ratio,
-         a.hessian.seconds,
-         a.modes.seconds,
-         a.max_residual,
-         a.dos_lo,
-         a.dos_hi,
-         a.spacing.histogram_max};
-  r.i = {cycle,
-         static_cast<std::int64_t>(a.hessian.dofs()),
-         static_cast<std::int64_t>(a.modes.num_components),
-         a.modes.requested,
-         a.modes.converged,
-         static_cast<std::int64_t>(a.counts.unstable),
-         static_cast<std::int64_t>(a.counts.soft),
-         static_cast<std::int64_t>(a.counts.stiff),
-         static_cast<std::int64_t>(a.spacing.levels),
-         p ? 1 : 0};
-  r.af = {a.modes.eigenvalues, a.modes.ipr, a.modes.residuals, a.dos, a.spacing.histogram};
-  return r;
-}
-
 // ---------------------------------------------------------------------------------------
 
 int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc_args) {
@@ -357,7 +238,7 @@ int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc
   } catch (const sim::ParamError& e) {
     throw io::FormatError((resuming ? out : condition) + ": " + e.what());
   }
-  if (stab.every > 0) stab.options.spectrum.check();
+  if (stab.every > 0) (void)stab.analysis_options();  // a malformed spectrum choice fails here
   const auto total_cycles = static_cast<std::int64_t>(std::llround(cfg.run.duration / cfg.run.dt));
   if (state && state->cycle >= total_cycles) {
     std::cout << out << ": already holds " << state->cycle << " cycles (" << state->time

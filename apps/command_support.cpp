@@ -1,0 +1,27 @@
+#include "apps/command_support.hpp"
+
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+
+namespace cytoquake::app {
+
+io::Config load_config(const std::string& path) { return path.empty() ? io::Config{} : io::read_config(path); }
+
+void refuse_overwrite(const std::string& path, bool force) {
+  if (!force && std::filesystem::exists(path))
+    throw std::runtime_error(path + ": output file exists (use --force to overwrite)");
+  const auto dir = std::filesystem::path(path).parent_path();
+  if (!dir.empty() && !std::filesystem::is_directory(dir))
+    throw std::runtime_error(path + ": directory " + dir.string() + " does not exist");
+}
+
+std::string fixed(double v, int prec) {
+  std::ostringstream os;
+  os.setf(std::ios::fixed);
+  os.precision(prec);
+  os << v;
+  return os.str();
+}
+
+}  // namespace cytoquake::app

@@ -1,0 +1,111 @@
+// `cytoquake export`: networks and trajectory snapshots as VTK (ParaView) or network JSON,
+// optionally with a mode as point vectors or an animation along it.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+
+#include "apps/command_support.hpp"
+#include "apps/commands.hpp"
+#include "apps/inputs.hpp"
+#include "io/network_json.hpp"
+#include "io/vtk.hpp"
+#include "sim/mechanics/force_field.hpp"
+#include "stability/hessian.hpp"
+#include "stability/modes.hpp"
+#include "stability/slepc_session.hpp"
+
+namespace cytoquake::app {
+
+namespace {
+
+using nlohmann::json;
+
+// "out.vtk" -> "out_0007.vtk"
+std::string numbered(const std::string& path, std::int64_t i) {
+  const std::filesystem::path p(path);
+  char idx[32];
+  std::snprintf(idx, sizeof idx, "_%04lld", static_cast<long long>(i));
+  return (p.parent_path() / (p.stem().string() + idx + p.extension().string())).string();
+}
+
+}  // namespace
+
+int cmd_export(const ExportOptions& o, const std::vector<std::string>& petsc_args) {
+  if (o.format != "vtk" && o.format != "json") throw std::runtime_error("--format must be vtk or json");
+  if (o.format == "json" && (o.mode >= 0 || o.animate > 0))
+    throw std::runtime_error("--mode and --animate need --format vtk");
+  if (o.animate > 0 && o.mode < 0) throw std::runtime_error("--animate needs --mode K");
+  const auto inputs = load_inputs(o.input, o.cfg_path, o.snapshot);
+  if (inputs.size() > 1 && o.format != "vtk")
+    throw std::runtime_error("--snapshot A:B writes a numbered VTK series; use --format vtk (or one snapshot)");
+  if (inputs.size() > 1 && o.mode >= 0) throw std::runtime_error("--mode needs one configuration (--snapshot I)");
+  std::vector<std::string> outputs;
+  const std::int64_t frames = o.animate > 0 ? o.animate : static_cast<std::int64_t>(inputs.size());
+  if (frames > 1)
+    for (std::int64_t i = 0; i < frames; ++i) outputs.push_back(numbered(o.out, i));
+  else
+    outputs.push_back(o.out);
+  for (const auto& p : outputs) refuse_overwrite(p, o.force);
+  if (o.format == "json") {
+    io::write_network(o.out, {inputs.front().network, json{{"source", inputs.front().label}}});
+    std::cout << "wrote " << o.out << "\n";
+    return 0;
+  }
+  io::VtkOptions vo;
+  if (inputs.size() > 1) {
+    for (std::size_t i = 0; i < inputs.size(); ++i) {
+      vo.title = "cytoquake " + inputs[i].label;
+      io::write_vtk(outputs[i], inputs[i].network, inputs[i].mechanics, vo);
+    }
+    std::cout << "wrote " << outputs.size() << " frames " << outputs.front() << " ... " << outputs.back() << "\n";
+    return 0;
+  }
+  const auto& in = inputs.front();
+  vo.title = "cytoquake " + in.label;
+  const std::size_t dofs = 3 * in.network.num_beads();
+  if (o.mode >= 0) {
+    if (static_cast<std::size_t>(o.mode) >= dofs)
+      throw std::runtime_error("--mode " + std::to_string(o.mode) + " is out of range [0, " + std::to_string(dofs) +
+                               ")");
+    stability::SlepcSession session(petsc_args);
+    sim::ForceField ff(in.network, in.mechanics);
+    const auto h = stability::assemble_hessian(ff, in.network.positions());
+    auto req = stability::SpectrumRequest::smallest(o.mode + 1);
+    req.vectors = true;
+    const auto m = stability::solve_modes(h, req);
+    if (m.converged < o.mode + 1) throw std::runtime_error("mode " + std::to_string(o.mode) + " did not converge");
+    vo.bead_vectors.assign(m.vectors.begin() + static_cast<std::ptrdiff_t>(o.mode * dofs),
+                           m.vectors.begin() + static_cast<std::ptrdiff_t>((o.mode + 1) * dofs));
+    vo.vector_name = "mode_" + std::to_string(o.mode);
+    std::cout << "mode " << o.mode << ": eigenvalue " << m.eigenvalues[o.mode] << " pN/nm, IPR " << m.ipr[o.mode]
+              << "\n";
+  }
+  if (o.animate == 0) {
+    io::write_vtk(o.out, in.network, in.mechanics, vo);
+    std::cout << "wrote " << o.out << "\n";
+    return 0;
+  }
+  // Oscillation x + A sin(2 pi i / N) v / max_bead |v| along the mode.
+  double vmax = 0.0;
+  for (std::size_t i = 0; i < dofs; i += 3)
+    vmax = std::max(
+        vmax, std::sqrt(vo.bead_vectors[i] * vo.bead_vectors[i] + vo.bead_vectors[i + 1] * vo.bead_vectors[i + 1] +
+                        vo.bead_vectors[i + 2] * vo.bead_vectors[i + 2]));
+  const auto x0 = in.network.positions();
+  for (std::int64_t i = 0; i < o.animate; ++i) {
+    const double s =
+        o.amplitude / vmax * std::sin(2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(o.animate));
+    std::vector<double> x(x0);
+    for (std::size_t k = 0; k < dofs; ++k) x[k] += s * vo.bead_vectors[k];
+    sim::Network frame = in.network;
+    frame.set_positions(x);
+    io::write_vtk(outputs[static_cast<std::size_t>(i)], frame, in.mechanics, vo);
+  }
+  std::cout << "wrote " << outputs.size() << " frames " << outputs.front() << " ... " << outputs.back() << "\n";
+  return 0;
+}
+
+}  // namespace cytoquake::app

@@ -1,0 +1,46 @@
+#include "apps/inputs.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+
+#include "io/config_toml.hpp"
+#include "io/format_error.hpp"
+#include "io/network_json.hpp"
+#include "io/run_file.hpp"
+#include "io/trajectory.hpp"
+
+namespace cytoquake::app {
+
+bool is_hdf5(const std::string& path) {
+  static constexpr char kSignature[8] = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
+  std::ifstream in(path, std::ios::binary);
+  char head[8] = {};
+  in.read(head, sizeof head);
+  return in.gcount() == 8 && std::equal(head, head + 8, kSignature);
+}
+
+std::vector<InputConfiguration> load_inputs(const std::string& input, const std::string& cfg_path,
+                                            const std::string& snapshot_spec) {
+  if (!std::filesystem::exists(input)) throw io::FormatError(input + ": no such file");
+  std::vector<InputConfiguration> out;
+  if (!is_hdf5(input)) {
+    if (!snapshot_spec.empty())
+      throw io::FormatError(input + ": --snapshot applies to HDF5 trajectories, and this is a network file");
+    const io::Config cfg = cfg_path.empty() ? io::Config{} : io::read_config(cfg_path);
+    out.push_back({input, io::read_network(input, cfg.mechanics).network, cfg.mechanics, -1, -1, 0.0});
+    return out;
+  }
+  if (!cfg_path.empty())
+    throw io::FormatError(input + ": a trajectory carries its own parameters; --config applies to network files only");
+  io::TrajectoryReader r(input);
+  const io::Config cfg = io::read_run_config(r);
+  const std::int64_t n = r.rows(io::kSnapshotsTable);
+  const std::string spec = snapshot_spec.empty() ? std::to_string(n - 1) : snapshot_spec;
+  for (const std::int64_t i : io::parse_snapshot_spec(spec, n, input))
+    out.push_back({input + "#snapshot " + std::to_string(i), io::read_snapshot(r, i, cfg.mechanics), cfg.mechanics, i,
+                   io::snapshot_cycle(r, i), r.value(io::kSnapshotsTable, "t", i)});
+  return out;
+}
+
+}  // namespace cytoquake::app

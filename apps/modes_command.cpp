@@ -1,0 +1,216 @@
+// `cytoquake modes`: the stability analysis of network files and trajectory snapshots, printed
+// and optionally written as a /stability table; several snapshots are shared among the
+// processes of an MPI run.
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+
+#include "apps/command_support.hpp"
+#include "apps/commands.hpp"
+#include "apps/inputs.hpp"
+#include "apps/stability_spec.hpp"
+#include "apps/work_sharing.hpp"
+#include "cytoquake/version.hpp"
+#include "io/matrix_market.hpp"
+#include "io/run_file.hpp"
+#include "io/trajectory.hpp"
+#include "sim/mechanics/force_field.hpp"
+#include "stability/analysis.hpp"
+#include "stability/slepc_session.hpp"
+#include "stability/spacings.hpp"
+
+namespace cytoquake::app {
+
+namespace {
+
+using nlohmann::json;
+
+io::CoordinateMatrix lower_triangle(const stability::BlockHessian& h) {
+  io::CoordinateMatrix m;
+  m.rows = m.cols = static_cast<std::int64_t>(h.dofs());
+  m.symmetric = true;
+  for (std::size_t i = 0; i < h.num_beads; ++i)
+    for (std::size_t k = h.row_start[i]; k < h.row_start[i + 1]; ++k)
+      for (int mu = 0; mu < 3; ++mu)
+        for (int nu = 0; nu < 3; ++nu) {
+          const auto r = static_cast<std::int64_t>(3 * i + mu), c = static_cast<std::int64_t>(3 * h.col[k] + nu);
+          const double v = h.blocks[9 * k + 3 * mu + nu];
+          if (c > r || v == 0.0) continue;
+          m.row.push_back(r);
+          m.col.push_back(c);
+          m.value.push_back(v);
+        }
+  return m;
+}
+
+stability::HessianMethod o_method(const ModesOptions& o) { return stability::hessian_method_from_string(o.hessian); }
+
+json analysis_json(const stability::ConfigurationAnalysis& a, const ModesOptions& o,
+                   const stability::MotionProjection* p) {
+  const auto& m = a.modes;
+  const auto& sp = a.spacing;
+  json j{{"dofs", a.hessian.dofs()},
+         {"eigenvalues", m.eigenvalues},
+         {"ipr", m.ipr},
+         {"residuals", m.residuals},
+         {"spectrum", a.request.describe()},
+         {"solver", m.solver},
+         {"requested", m.requested},
+         {"converged", m.converged},
+         {"n_unstable", a.counts.unstable},
+         {"n_soft", a.counts.soft},
+         {"n_stiff", a.counts.stiff},
+         {"mean_ipr_stable", a.counts.mean_ipr_stable},
+         {"geometric_mean_stable_pN_per_nm", a.counts.geometric_mean_stable},
+         {"noise_floor", a.noise_floor},
+         {"dos", {{"lo_pN_per_nm", a.dos_lo}, {"hi_pN_per_nm", a.dos_hi}, {"density", a.dos}}},
+         {"level_spacing",
+          {{"levels", sp.levels},
+           {"lambda_min", a.spacing_selection.lambda_min},
+           {"lambda_max", a.spacing_selection.lambda_max},
+           {"ipr_min", a.spacing_selection.ipr_min},
+           {"ks_poisson", sp.ks_poisson},
+           {"ks_wigner", sp.ks_wigner},
+           {"mean_ratio", sp.mean_ratio},
+           {"histogram", sp.histogram},
+           {"histogram_max", sp.histogram_max}}},
+         {"lambda_T", o.lambda_t},
+         {"asymmetry", a.hessian.asymmetry},
+         {"components", m.num_components},
+         {"hessian_method", std::string(stability::to_string(o_method(o)))},
+         {"hessian_step_nm", o.step},
+         {"hessian_colors", a.hessian.colors},
+         {"hessian_seconds", a.hessian.seconds},
+         {"eigen_seconds", m.seconds}};
+  if (p)
+    j["projection"] = json{{"lambda_p", p->lambda_p},
+                           {"dHd", p->dHd},
+                           {"captured_weight", p->captured_weight},
+                           {"n_soft", p->n_soft},
+                           {"n_stiff", p->n_stiff},
+                           {"soft_stiff_ratio", p->soft_stiff_ratio}};
+  return j;
+}
+
+void print_analysis(std::ostream& os, const std::string& label, const stability::ConfigurationAnalysis& a,
+                    const ModesOptions& o, const stability::MotionProjection* p) {
+  const auto& m = a.modes;
+  const auto& c = a.counts;
+  const auto& sp = a.spacing;
+  const auto& h = a.hessian;
+  os << label << ": " << h.dofs() << " dofs, " << m.num_components << " connected components\n"
+     << "  Hessian (" << stability::to_string(o_method(o)) << ", h = " << o.step << " nm): " << h.nonzeros()
+     << " nonzeros, asymmetry " << h.asymmetry << ", " << fixed(h.seconds, 3) << " s\n"
+     << "  spectrum (" << a.request.describe() << ", " << m.solver << "): " << m.converged << " of " << m.requested
+     << " eigenpairs converged, worst residual " << a.max_residual << ", " << fixed(m.seconds, 3) << " s\n"
+     << "  noise floor tau = " << a.noise_floor << " pN/nm, lambda_T = " << o.lambda_t << " pN/nm\n"
+     << "  unstable " << c.unstable << ", soft " << c.soft << ", stiff " << c.stiff << "\n"
+     << "  mean IPR of stable modes " << fixed(c.mean_ipr_stable, 3) << ", geometric mean of stable eigenvalues "
+     << c.geometric_mean_stable << " pN/nm\n"
+     << "  level spacings of " << sp.levels << " soft delocalised modes: mean ratio " << sp.mean_ratio << " (Poisson "
+     << stability::kPoissonMeanRatio << ", GOE " << stability::kGoeMeanRatio << "), KS distance to Poisson "
+     << sp.ks_poisson << ", to Wigner-Dyson " << sp.ks_wigner << "\n";
+  if (!m.eigenvalues.empty())
+    os << "  lowest eigenvalue " << m.eigenvalues.front() << ", highest " << m.eigenvalues.back() << " pN/nm\n";
+  if (p)
+    os << "  motion to the next cycle: lambda_P = " << p->lambda_p << " pN/nm, d^T H d = " << p->dHd
+       << ", captured weight " << p->captured_weight << ", n_soft/n_stiff = " << p->soft_stiff_ratio << "\n";
+}
+
+// Records travel between processes as JSON; NaN (no projection) as null.
+json record_json(const io::Record& r) {
+  json f = json::array();
+  for (double v : r.f) f.push_back(std::isnan(v) ? json(nullptr) : json(v));
+  return {{"f", f}, {"i", r.i}, {"af", r.af}, {"ai", r.ai}};
+}
+io::Record record_from_json(const json& j) {
+  io::Record r;
+  for (const auto& v : j["f"]) r.f.push_back(v.is_null() ? std::numeric_limits<double>::quiet_NaN() : v.get<double>());
+  r.i = j["i"].get<std::vector<std::int64_t>>();
+  r.af = j["af"].get<std::vector<std::vector<double>>>();
+  r.ai = j["ai"].get<std::vector<std::vector<std::int64_t>>>();
+  return r;
+}
+
+}  // namespace
+
+int cmd_modes(const ModesOptions& o, const std::vector<std::string>& petsc_args) {
+  stability::AnalysisOptions ao;
+  ao.hessian = {stability::hessian_method_from_string(o.hessian), o.step};
+  ao.spectrum = o.spectrum.request();
+  ao.lambda_t = o.lambda_t;
+  ao.spacing = o.spacing;
+  ao.dos_bins = o.dos_bins;
+  if (!o.export_hessian.empty()) refuse_overwrite(o.export_hessian, o.force);
+  if (!o.out.empty()) refuse_overwrite(o.out, o.force);
+  const auto inputs = load_inputs(o.input, o.cfg_path, o.snapshot);
+  if (!o.export_hessian.empty() && inputs.size() != 1)
+    throw std::runtime_error("--export-hessian needs exactly one configuration (--snapshot I)");
+  for (const auto& in : inputs)
+    if (in.network.num_beads() == 0) throw std::runtime_error(in.label + ": the network has no beads");
+  // Consecutive cycles in the selection: the motion between them is projected on the modes.
+  auto successor = [&](std::size_t k) {
+    return k + 1 < inputs.size() && inputs[k].cycle >= 0 && inputs[k + 1].cycle == inputs[k].cycle + 1;
+  };
+  for (std::size_t k = 0; k < inputs.size(); ++k) ao.keep_vectors = ao.keep_vectors || successor(k);
+  stability::SlepcSession session(petsc_args);
+  // Under mpirun every process computes; only the first one writes files and prints.
+  const bool primary = session.rank() == 0;
+  if (!primary) std::cout.setstate(std::ios::failbit);
+  std::optional<io::TrajectoryWriter> writer;
+  const io::TrajectorySchema schema{{io::run_schema().table(io::kStabilityTable)}};
+  if (!o.out.empty() && primary)
+    writer.emplace(o.out, schema,
+                   std::map<std::string, std::string>{{"source", o.input},
+                                                      {"program_version", std::string("cytoquake ") + kVersion}},
+                   o.force);
+  // Several snapshots under mpirun: each process analyses every P-th one on its own (local
+  // solves), and process 0 collects, prints and writes them in order. One configuration:
+  // every process works on it together (distributed matrix and solvers).
+  const bool spread = session.size() > 1 && inputs.size() > 1;
+  ao.local = spread;
+  // Per input: JSON {converged, record, text}.
+  const std::vector<std::string> results = run_items(session, inputs.size(), spread, [&](std::size_t k) {
+    const auto& in = inputs[k];
+    sim::ForceField ff(in.network, in.mechanics);
+    const auto x = in.network.positions();
+    const stability::ConfigurationAnalysis a = stability::analyse_configuration(ff, x, ao);
+    if (!o.export_hessian.empty() && primary)
+      io::write_matrix_market(o.export_hessian, lower_triangle(a.hessian),
+                              "cytoquake symmetrised Hessian (pN/nm) of " + in.label + ", dofs x0 y0 z0 x1 ...");
+    stability::MotionProjection proj;
+    bool has_proj = false;
+    if (successor(k)) {
+      const auto& next = inputs[k + 1].network;
+      has_proj = stability::project_to_next(a, in.network.bead_id_list(), x, next.bead_id_list(), next.positions(), ao,
+                                             proj);
+    }
+    const stability::MotionProjection* p = has_proj ? &proj : nullptr;
+    std::ostringstream text;
+    if (o.as_json) text << analysis_json(a, o, p).dump() << "\n";
+    else print_analysis(text, in.label, a, o, p);
+    return json{{"converged", a.modes.converged == a.modes.requested},
+                {"record", record_json(stability_record(a, in.cycle, in.t, p))},
+                {"text", text.str()}}
+        .dump();
+  });
+  bool all_converged = true;
+  for (const auto& text : results) {
+    const json r = json::parse(text);
+    std::cout << r["text"].get<std::string>();
+    if (writer) writer->append(0, record_from_json(r["record"]));
+    all_converged = all_converged && r["converged"].get<bool>();
+  }
+  if (writer) {
+    writer->flush();
+    std::cout.clear();
+    if (!o.as_json && primary) std::cout << "wrote " << o.out << " (" << inputs.size() << " configurations)\n";
+  }
+  return all_converged ? 0 : kExitNotConverged;
+}
+
+}  // namespace cytoquake::app
