@@ -1,3 +1,6 @@
+# The tests mirror the source folders: one GoogleTest program per folder, built from the
+# test files of that folder's units (tests/sim/mechanics/test_force_field.cpp tests
+# sim/mechanics/force_field.*), with the shared builders and helpers of tests/support/.
 include(GoogleTest)
 
 add_library(cytoquake_test_support INTERFACE)
@@ -6,55 +9,46 @@ target_compile_definitions(cytoquake_test_support INTERFACE
   CYTOQUAKE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   CYTOQUAKE_BINARY="$<TARGET_FILE:cytoquake>")
 
-function(cytoquake_test name)
-  add_executable(${name} ${name}.cpp)
+# cytoquake_test_folder(NAME DIR LIBS...): every test_*.cpp of DIR in one program.
+function(cytoquake_test_folder name dir)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/test_*.cpp)
+  add_executable(${name} ${sources})
   target_link_libraries(${name} PRIVATE ${ARGN} cytoquake_test_support GTest::gtest GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
-cytoquake_test(test_params cytoquake_sim)
-cytoquake_test(test_terms cytoquake_sim Eigen3::Eigen)
-cytoquake_test(test_block_cholesky cytoquake_sim Eigen3::Eigen)
-cytoquake_test(test_excluded_volume cytoquake_sim)
-cytoquake_test(test_force_field cytoquake_sim cytoquake_io)
-cytoquake_test(test_minimizer cytoquake_sim cytoquake_io)
-cytoquake_test(test_far_pair_model cytoquake_sim cytoquake_io)
-cytoquake_test(test_nrm cytoquake_sim)
-cytoquake_test(test_rates cytoquake_sim)
-cytoquake_test(test_compartments cytoquake_sim)
-cytoquake_test(test_filament_dynamics cytoquake_sim)
-cytoquake_test(test_network_json cytoquake_sim cytoquake_io)
-cytoquake_test(test_config_toml cytoquake_sim cytoquake_io)
-cytoquake_test(test_matrix_market cytoquake_io)
-cytoquake_test(test_spectrum cytoquake_stability)
-cytoquake_test(test_hessian cytoquake_stability cytoquake_io)
-cytoquake_test(test_measures cytoquake_stability Eigen3::Eigen)
-target_link_libraries(test_spectrum PRIVATE ${CMAKE_DL_LIBS} PkgConfig::LAPACK)
+cytoquake_test_folder(test_sim_core sim/core cytoquake_sim cytoquake_io)
+cytoquake_test_folder(test_sim_mechanics_terms sim/mechanics/terms cytoquake_sim cytoquake_io Eigen3::Eigen)
+cytoquake_test_folder(test_sim_mechanics sim/mechanics cytoquake_sim cytoquake_io)
+cytoquake_test_folder(test_sim_minimize sim/minimize cytoquake_sim cytoquake_io Eigen3::Eigen)
+cytoquake_test_folder(test_sim_chemistry sim/chemistry cytoquake_sim)
+cytoquake_test_folder(test_sim_run sim/run cytoquake_sim cytoquake_io)
+cytoquake_test_folder(test_io io cytoquake_sim cytoquake_io)
+cytoquake_test_folder(test_stability stability cytoquake_stability cytoquake_io Eigen3::Eigen PkgConfig::LAPACK
+                      ${CMAKE_DL_LIBS})
 
 # The command line end to end: exit codes, messages and outputs of the real binary.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 # Debian's python3 with python3-h5py (scripts/install-deps.sh): the way users read the files.
 find_program(DEBIAN_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
-add_test(NAME cli COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py
+add_test(NAME cli COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/apps/cli_test.py
          $<TARGET_FILE:cytoquake> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(cli PROPERTIES TIMEOUT 300)
 
 # Serial against `mpirun -n 2` (OMPI_ALLOW_RUN_AS_ROOT is set inside: CI runs as root).
-add_test(NAME mpi COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.py ${MPIEXEC_EXECUTABLE}
+add_test(NAME mpi COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/apps/mpi_test.py ${MPIEXEC_EXECUTABLE}
          $<TARGET_FILE:cytoquake> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(mpi PROPERTIES TIMEOUT 600 PROCESSORS 2)
 
-cytoquake_test(test_trajectory cytoquake_io)
-add_executable(trajectory_crash_driver trajectory_crash_driver.cpp)
-target_link_libraries(trajectory_crash_driver PRIVATE cytoquake_io)
-add_test(NAME trajectory_crash COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/trajectory_crash_test.py
-         $<TARGET_FILE:trajectory_crash_driver>)
-set_tests_properties(trajectory_crash PROPERTIES TIMEOUT 300)
-cytoquake_test(test_mechanochemistry cytoquake_sim)
-cytoquake_test(test_simulation cytoquake_sim cytoquake_io)
-add_test(NAME simulate COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/simulate_test.py
+add_test(NAME simulate COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/apps/simulate_test.py
          $<TARGET_FILE:cytoquake> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(simulate PROPERTIES TIMEOUT 600)
+
+add_executable(trajectory_crash_driver io/trajectory_crash_driver.cpp)
+target_link_libraries(trajectory_crash_driver PRIVATE cytoquake_io)
+add_test(NAME trajectory_crash COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/io/trajectory_crash_test.py
+         $<TARGET_FILE:trajectory_crash_driver>)
+set_tests_properties(trajectory_crash PROPERTIES TIMEOUT 300)
 
 # Stored reference outputs (tests/reference/README.md): the numbers of the bundled inputs,
 # bit for bit. `make references` regenerates them (only in a commit that means to move them).

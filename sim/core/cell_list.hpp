@@ -18,8 +18,9 @@ class CellList {
   using Cell = std::array<std::size_t, 3>;
 
   /// n = max(1, floor(extent / min_cell)) cells along each axis over [origin, origin +
-  /// extent] (nm), so every cell is at least min_cell wide; the points are sorted into them
-  /// (within a cell in ascending index). A point outside the box counts in the border cell.
+  /// extent] (nm), so that the cells are at least min_cell wide (or there is one along the
+  /// axis); the points are sorted into them (within a cell in ascending index). A point
+  /// outside the box counts in the border cell.
   CellList(const Vec3& origin, const std::array<double, 3>& extent, double min_cell, std::span<const Vec3> points);
 
   /// The cell of p: floor((p - origin) / extent * n) on each axis, clamped to [0, n - 1].

@@ -1,10 +1,12 @@
+// The condition/parameter file: every key optional, the documented keys, exact round trip
+// through format_config, errors naming file, line, key and range.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "io/config_toml.hpp"
 #include "io/format_error.hpp"
-#include "test_support.hpp"
+#include "support/expect.hpp"
 
 using namespace cytoquake::io;
 

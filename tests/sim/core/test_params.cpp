@@ -1,3 +1,4 @@
+// The mechanics and minimiser parameters: Table S1 defaults, ranges, range descriptions.
 #include <gtest/gtest.h>
 
 #include "sim/core/mechanics_params.hpp"

@@ -1,3 +1,6 @@
+// The generic conjugate-gradient minimiser (sim/minimize/minimizer.hpp) on quadratics and on a
+// network's energy: tolerance, honest stop reasons, monotone decrease, hooks, carry, first
+// trial steps, preconditioning.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,7 +13,7 @@
 #include "sim/mechanics/force_field.hpp"
 #include "sim/minimize/energy_minimizer.hpp"
 #include "sim/minimize/minimizer.hpp"
-#include "test_support.hpp"
+#include "support/networks.hpp"
 
 using namespace cytoquake;
 using namespace cytoquake::sim;
@@ -79,22 +82,6 @@ TEST(Minimizer, PerturbedNetworkReachesToleranceMonotonically) {
   EXPECT_DOUBLE_EQ(u, r.final_value);
   EXPECT_DOUBLE_EQ(max_bead_norm(f), r.max_force);
   EXPECT_LE(max_bead_norm(f), 1.0);
-}
-
-TEST(Minimizer, IterationCapNeverReportsTolerance) {
-  const Network net = perturbed_network50(7, 2.0);
-  ForceField ff(net, {});
-  for (const std::int64_t refresh : {0, 3}) {  // plain and preconditioned CG
-    auto x = net.positions();
-    MinimizerParams p;
-    p.max_iterations = 5;
-    p.preconditioner_refresh = refresh;
-    const auto r = minimize(ff, std::span<double>(x), p);
-    EXPECT_EQ(r.reason, StopReason::MaxIterations) << refresh;
-    EXPECT_EQ(r.iterations, 5) << refresh;
-    EXPECT_GT(r.max_force, p.force_tolerance) << refresh;
-    EXPECT_LT(r.final_value, r.initial_value) << refresh;
-  }
 }
 
 TEST(Minimizer, UnreachableToleranceStopsHonestly) {
@@ -314,92 +301,4 @@ TEST(Minimizer, PreconditionerRebuildsAreCalledAfterEveryStep) {
   EXPECT_EQ(r.reason, StopReason::ForceTolerance);
   EXPECT_EQ(m.refresh_calls, r.iterations - 1);  // every step but the converged last one
   EXPECT_LE(r.max_force, 1e-6);
-}
-
-TEST(Minimizer, CurvaturePreconditionedNetworkReachesToleranceMonotonically) {
-  const Network net = perturbed_network50(42, 2.0);
-  ForceField ff(net, {});
-  auto x = net.positions();
-  auto y = x;
-  MinimizerParams p;
-  p.preconditioner_refresh = 3;
-  p.far_pair_distance = 0.0;  // one objective throughout (the model's value jumps when re-linearised)
-  std::vector<double> energies;
-  MinimizerHooks hooks;
-  hooks.on_iteration = [&](std::int64_t, double u, double) { energies.push_back(u); };
-  const auto r = minimize(ff, std::span<double>(x), p, hooks);
-  EXPECT_EQ(r.reason, StopReason::ForceTolerance);
-  for (std::size_t i = 1; i < energies.size(); ++i) ASSERT_LE(energies[i], energies[i - 1]) << "iteration " << i;
-  std::vector<double> f(x.size());
-  const double u = ff.energy_and_forces(x, f);
-  EXPECT_DOUBLE_EQ(u, r.final_value);
-  EXPECT_LE(max_bead_norm(f), p.force_tolerance);
-  // The point of the preconditioner: far fewer evaluations than plain CG from the same start.
-  p.preconditioner_refresh = 0;
-  const auto plain = minimize(ff, std::span<double>(y), p);
-  EXPECT_EQ(plain.reason, StopReason::ForceTolerance);
-  EXPECT_LT(2 * r.evaluations, plain.evaluations);
-  // And it relaxes the soft modes that plain CG leaves strained under the same force
-  // tolerance (here 66 against 754 pN nm; docs/performance.md).
-  EXPECT_LT(r.final_value, plain.final_value);
-}
-
-TEST(Minimizer, PreconditionerWithoutCrossLinksKeepsFilamentsApart) {
-  // Without cross-links M is block-diagonal by filament: M^-1 of a vector on one filament's
-  // beads is zero on every other bead; with them, the filament's linkers and motors spread
-  // it. Both make the minimisation converge.
-  const Network net = perturbed_network50(5, 1.0);
-  ASSERT_FALSE(net.linkers.empty());
-  const ForceField ff(net, {});
-  const auto x = net.positions();
-  const std::size_t f = net.linkers.front().a.filament;
-  const auto beads = ff.bead_filaments();
-  std::vector<double> g(x.size(), 0.0), z(x.size());
-  for (std::size_t b = 0; b < beads.size(); ++b)
-    if (beads[b] == f) g[3 * b] = g[3 * b + 1] = 1.0;
-  for (const bool cross : {false, true}) {
-    CurvaturePreconditioner m(ff, x, 4, cross);
-    m.apply(g, z);
-    double inside = 0.0, outside = 0.0;
-    for (std::size_t b = 0; b < beads.size(); ++b)
-      for (int c = 0; c < 3; ++c) (beads[b] == f ? inside : outside) += std::abs(z[3 * b + c]);
-    EXPECT_GT(inside, 0.0) << cross;
-    if (cross) EXPECT_GT(outside, 1e-6 * inside);
-    else EXPECT_EQ(outside, 0.0);
-    ForceField ff2(net, {});
-    auto y = net.positions();
-    MinimizerParams p;
-    p.preconditioner_cross_links = cross ? 1 : 0;
-    const auto r = minimize(ff2, std::span<double>(y), p);
-    EXPECT_EQ(r.reason, StopReason::ForceTolerance) << cross;
-  }
-  MinimizerParams bad;
-  bad.preconditioner_cross_links = 2;
-  try {
-    bad.validate();
-    ADD_FAILURE() << "preconditioner_cross_links = 2 accepted";
-  } catch (const ParamError& e) {
-    EXPECT_EQ(e.key(), "preconditioner_cross_links");
-    EXPECT_NE(std::string(e.what()).find("[0, 1]"), std::string::npos) << e.what();
-  }
-}
-
-TEST(Minimizer, CurvaturePreconditionerRebuildsOnSchedule) {
-  const Network net = perturbed_network50(3, 1.0);
-  const ForceField ff(net, {});
-  const auto x = net.positions();
-  EXPECT_THROW(CurvaturePreconditioner(ff, x, 0), std::invalid_argument);
-  CurvaturePreconditioner m(ff, x, 4);
-  EXPECT_EQ(m.builds(), 1);
-  for (std::int64_t it = 1; it <= 12; ++it) EXPECT_EQ(m.refresh(x, it), it % 4 == 0) << it;
-  EXPECT_EQ(m.builds(), 4);
-  // M is symmetric positive definite: g.M^-1 g > 0 for a random g.
-  std::mt19937_64 rng(5);
-  std::normal_distribution<double> n(0.0, 1.0);
-  std::vector<double> g(x.size()), z(x.size());
-  for (double& v : g) v = n(rng);
-  m.apply(g, z);
-  double gz = 0.0;
-  for (std::size_t i = 0; i < g.size(); ++i) gz += g[i] * z[i];
-  EXPECT_GT(gz, 0.0);
 }

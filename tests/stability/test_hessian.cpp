@@ -1,5 +1,5 @@
 // Hessian assembly: exact spectra of simple chains, an analytic spring-network Hessian,
-// colored against naive, symmetry and zero modes, components, IPR.
+// colored against naive assembly, symmetry and zero modes, components, bad inputs.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,12 +9,13 @@
 
 #include "io/network_json.hpp"
 #include "sim/mechanics/force_field.hpp"
-#include "slepc_environment.hpp"
+#include "support/slepc_environment.hpp"
 #include "stability/crosscheck.hpp"
 #include "stability/hessian.hpp"
 #include "stability/modes.hpp"
 #include "stability/slepc_session.hpp"
-#include "test_support.hpp"
+#include "support/networks.hpp"
+#include "support/numerics.hpp"
 
 using namespace cytoquake;
 using namespace cytoquake::sim;
@@ -30,13 +31,10 @@ MechanicsParams only_springs() {
   return p;
 }
 
-Network straight_filament(int beads) {
-  Network net;
-  net.box = {5000, 5000, 5000};
-  Filament f;
-  for (int i = 0; i < beads; ++i) f.beads.push_back({100.0 + 54.0 * i, 2500.0, 2500.0});
-  f.cylinder_monomers.assign(beads - 1, 20);
-  net.filaments.push_back(f);
+// A straight filament of `beads` beads, full cylinders along x, in a 5 um box.
+Network straight_network(int beads) {
+  Network net = cqtest::cubic_box(5000.0);
+  net.filaments.push_back(cqtest::straight_filament({100.0, 2500.0, 2500.0}, {1.0, 0.0, 0.0}, beads - 1));
   return net;
 }
 
@@ -63,7 +61,7 @@ TEST(Hessian, StraightFilamentLongitudinalSpectrum) {
   // m = 0..n-1, along the filament, and 2n zero transverse modes.
   const int n = 12;
   const MechanicsParams p = only_springs();
-  const Network net = straight_filament(n);
+  const Network net = straight_network(n);
   ForceField ff(net, p);
   const auto x = net.positions();
   const BlockHessian H = assemble_hessian(ff, x);
@@ -144,8 +142,8 @@ TEST(Hessian, SymmetricWithTranslationZeroModes) {
 TEST(Hessian, ComponentsAndIpr) {
   // Two far-apart straight filaments: two components, each with its own zero modes.
   MechanicsParams p = only_springs();
-  Network net = straight_filament(5);
-  Network other = straight_filament(4);
+  Network net = straight_network(5);
+  Network other = straight_network(4);
   for (auto& b : other.filaments[0].beads) b.y += 1000.0;
   net.filaments.push_back(other.filaments[0]);
   ForceField ff(net, p);
@@ -165,86 +163,14 @@ TEST(Hessian, ComponentsAndIpr) {
   }
 }
 
-TEST(Ipr, OneHotAndUniform) {
-  std::vector<double> v(30, 0.0);
-  v[7] = -2.5;
-  EXPECT_DOUBLE_EQ(inverse_participation_ratio(v.data(), v.size()), 1.0);
-  std::fill(v.begin(), v.end(), 0.3);
-  EXPECT_NEAR(inverse_participation_ratio(v.data(), v.size()), 30.0, 1e-12);
-}
-
 TEST(Hessian, BadInputs) {
   Network empty;
   empty.box = {100, 100, 100};
   ForceField ff(empty, {});
   EXPECT_THROW(assemble_hessian(ff, {}), std::invalid_argument);
-  const Network net = straight_filament(3);
+  const Network net = straight_network(3);
   ForceField ff2(net, {});
   EXPECT_THROW(assemble_hessian(ff2, net.positions(), {HessianMethod::Colored, 0.0}), std::invalid_argument);
   EXPECT_THROW(assemble_hessian(ff2, net.positions(), {HessianMethod::Colored, -1e-4}), std::invalid_argument);
   EXPECT_THROW(hessian_method_from_string("dense"), std::invalid_argument);
-}
-
-TEST(PartialSpectra, AgreeWithTheFullSpectrum) {
-  const auto doc = io::read_network(std::string(CYTOQUAKE_DATA_DIR) + "/networks/network50.json", {});
-  ForceField ff(doc.network, {});
-  const BlockHessian H = assemble_hessian(ff, doc.network.positions());
-  const ModeSet full = full_modes(H);
-  const auto& e = full.eigenvalues;
-  const double tol = 1e-8 * std::abs(e.back());
-  {
-    const ModeSet m = solve_modes(H, SpectrumRequest::smallest(30));
-    ASSERT_EQ(m.converged, 30);
-    ASSERT_EQ(m.eigenvalues.size(), 30u);
-    for (int k = 0; k < 30; ++k) EXPECT_NEAR(m.eigenvalues[k], e[k], tol) << k;
-  }
-  {
-    const ModeSet m = solve_modes(H, SpectrumRequest::largest(25));
-    ASSERT_EQ(m.converged, 25);
-    for (int k = 0; k < 25; ++k) EXPECT_NEAR(m.eigenvalues[k], e[e.size() - 25 + k], tol) << k;
-  }
-  {
-    const double target = 2.0;
-    const ModeSet m = solve_modes(H, SpectrumRequest::nearest(15, target));
-    ASSERT_EQ(m.converged, 15);
-    std::vector<double> near = e;
-    std::sort(near.begin(), near.end(),
-              [&](double a, double b) { return std::abs(a - target) < std::abs(b - target); });
-    near.resize(15);
-    std::sort(near.begin(), near.end());
-    for (int k = 0; k < 15; ++k) EXPECT_NEAR(m.eigenvalues[k], near[k], tol) << k;
-  }
-  {
-    const double lo = 0.3, hi = 0.9;
-    const ModeSet m = solve_modes(H, SpectrumRequest::interval(lo, hi));
-    std::vector<double> inside;
-    for (double v : e)
-      if (v >= lo && v <= hi) inside.push_back(v);
-    ASSERT_EQ(m.eigenvalues.size(), inside.size());
-    EXPECT_EQ(m.converged, static_cast<std::int64_t>(inside.size()));
-    for (std::size_t k = 0; k < inside.size(); ++k) EXPECT_NEAR(m.eigenvalues[k], inside[k], tol) << k;
-  }
-  for (double r : solve_modes(H, SpectrumRequest::smallest(10)).residuals) EXPECT_LT(r, 1e-8);
-}
-
-TEST(Crosscheck, SolversAgreeWithDenseLapack) {
-  const auto doc = io::read_network(std::string(CYTOQUAKE_DATA_DIR) + "/networks/network50.json", {});
-  ForceField ff(doc.network, {});
-  const BlockHessian H = assemble_hessian(ff, doc.network.positions());
-  const Crosscheck cc = crosscheck(H, 12, {"slicing", "krylovschur", "lapack", "no_such_solver"});
-  ASSERT_EQ(cc.runs.size(), 4u);
-  for (int r = 0; r < 3; ++r) {
-    EXPECT_TRUE(cc.runs[r].error.empty()) << cc.runs[r].name << ": " << cc.runs[r].error;
-    EXPECT_EQ(cc.runs[r].converged, 12) << cc.runs[r].name;
-  }
-  EXPECT_FALSE(cc.runs[3].error.empty());  // reported, not dropped
-  ASSERT_EQ(cc.pairs.size(), 6u);
-  for (const auto& p : cc.pairs) {
-    if (p.b == 3) {
-      EXPECT_EQ(p.compared, 0u);
-      continue;
-    }
-    EXPECT_EQ(p.compared, 12u);
-    EXPECT_LT(p.max_rel_diff, 1e-9) << cc.runs[p.a].name << " vs " << cc.runs[p.b].name;
-  }
 }

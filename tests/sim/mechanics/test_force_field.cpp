@@ -1,3 +1,5 @@
+// The force field: per-term energies add up, forces are the gradient, non-finite energies
+// name their term and element.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -5,20 +7,16 @@
 
 #include "io/network_json.hpp"
 #include "sim/mechanics/force_field.hpp"
-#include "sim/minimize/energy_minimizer.hpp"
-#include "test_support.hpp"
+#include "support/networks.hpp"
+#include "support/numerics.hpp"
 
 using namespace cytoquake;
 using namespace cytoquake::sim;
 
-namespace {
-io::NetworkDocument bundled(const char* name, const MechanicsParams& p = {}) {
-  return io::read_network(std::string(CYTOQUAKE_DATA_DIR) + "/networks/" + name, p);
-}
-}  // namespace
+using cqtest::bundled_network;
 
 TEST(ForceField, PerTermEnergiesSumToTotal) {
-  const auto doc = bundled("network50.json");
+  const auto doc = bundled_network("network50.json");
   ForceField ff(doc.network, {});
   const auto x = doc.network.positions();
   const auto terms = ff.energy_by_term(x);
@@ -43,7 +41,7 @@ TEST(ForceField, EnergyByTermDoesNotDependOnTheCachedEvaluation) {
   // energy_by_term reuses the energies of an energy_and_forces call at the same x; the
   // energies must be the very numbers an uncached evaluation gives, and a different x must
   // not hit the cache.
-  const auto doc = bundled("network50.json");
+  const auto doc = bundled_network("network50.json");
   const auto x = doc.network.positions();
   ForceField cached(doc.network, {});
   std::vector<double> f(x.size());
@@ -64,7 +62,7 @@ TEST(ForceField, EnergyByTermDoesNotDependOnTheCachedEvaluation) {
 }
 
 TEST(ForceField, FiniteDifferenceForcesOnTheBundledNetwork) {
-  const auto doc = bundled("network50.json");
+  const auto doc = bundled_network("network50.json");
   ForceField ff(doc.network, {});
   auto x = doc.network.positions();
   std::vector<double> f(x.size());
@@ -91,7 +89,7 @@ TEST(ForceField, FiniteDifferenceForcesOnTheBundledNetwork) {
 }
 
 TEST(ForceField, NonFiniteEnergyNamesTermAndElement) {
-  auto doc = bundled("two_filaments_linker.json");
+  auto doc = bundled_network("two_filaments_linker.json");
   ForceField ff(doc.network, {});
   auto x = doc.network.positions();
   x[3 * 5 + 1] = std::numeric_limits<double>::quiet_NaN();  // filament 1, bead 1
@@ -122,31 +120,4 @@ TEST(ForceField, CoincidentBeadsAreReportedByTheExcludedVolume) {
     EXPECT_NE(std::string(e.what()).find("filament 0 cylinder 0 with filament 1 cylinder 0"), std::string::npos)
         << e.what();
   }
-}
-
-TEST(ForceField, MinimisingFromANonFiniteStateNamesTheElement) {
-  // The simulator relies on the minimiser's first evaluation for this error (no separate
-  // energy check); both methods must throw it rather than start from +inf.
-  Network net;
-  net.box = {1000, 1000, 1000};
-  net.filaments.push_back({{{473, 500, 500}, {527, 500, 500}}, {20}, {}});
-  net.filaments.push_back({{{500, 473, 500}, {500, 527, 500}}, {20}, {}});
-  for (std::int64_t refresh : {0, 3}) {
-    ForceField ff(net, {});
-    auto x = net.positions();
-    MinimizerParams mp;
-    mp.preconditioner_refresh = refresh;
-    try {
-      minimize(ff, std::span<double>(x), mp);
-      FAIL() << "expected NonFiniteEnergy, preconditioner_refresh = " << refresh;
-    } catch (const NonFiniteEnergy& e) {
-      EXPECT_NE(std::string(e.what()).find("filament 0 cylinder 0 with filament 1 cylinder 0"), std::string::npos)
-          << e.what();
-    }
-  }
-}
-
-TEST(ForceField, MaxBeadNormIsEuclidean) {
-  const std::vector<double> f{3, 4, 0, 1, 1, 1, 0, 0, -6};
-  EXPECT_DOUBLE_EQ(max_bead_norm(f), 6.0);
 }

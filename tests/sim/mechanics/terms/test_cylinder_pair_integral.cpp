@@ -1,7 +1,6 @@
 // The excluded-volume double integral against an independent nested adaptive quadrature
 // (long double, Gauss-Legendre nodes derived in the test), for parallel, collinear,
-// crossing, skew, near-parallel and short cylinders; closed forms where they exist; and
-// the pair selection (cut-off, same and adjacent cylinders, neighbour-list rebuilds).
+// crossing, skew, near-parallel and short cylinders; closed forms where they exist.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,12 +9,9 @@
 #include <set>
 #include <string>
 
-#include "sim/mechanics/force_field.hpp"
 #include "sim/core/segment_distance.hpp"
 #include "sim/mechanics/terms/cylinder_pair_integral.hpp"
-#include "sim/mechanics/terms/excluded_volume.hpp"
-#include "sim/mechanics/terms/fast_atan2.hpp"
-#include "test_support.hpp"
+#include "support/numerics.hpp"
 
 using namespace cytoquake::sim;
 
@@ -57,6 +53,8 @@ std::vector<Geometry> hand_geometries() {
       {"unequal lengths, end to end at an angle", {0, 0, 0}, 30.0 * X, {33, 2, 0}, L * Vec3{0.8, 0.6, 0}},
   };
 }
+
+Vec3 unit(const Vec3& v) { return (1.0 / norm(v)) * v; }
 
 }  // namespace
 
@@ -120,38 +118,10 @@ TEST(CylinderPairIntegral, RandomGeometriesMatchReference) {
   }
 }
 
-TEST(CylinderPairIntegral, MomentsAreTheGradient) {
-  // dI/dF = -2 M00 etc.: check against central differences of I in the bead positions
-  // through the ExcludedVolume force, which uses the moments.
-  Network net;
-  net.box = {1000, 1000, 1000};
-  net.filaments.push_back({{{400, 400, 400}, {454, 402, 401}}, {20}, {}});
-  net.filaments.push_back({{{420, 380, 407}, {425, 434, 409}}, {20}, {}});
-  MechanicsParams p;
-  ExcludedVolume ev(net, p);
-  const auto x = net.positions();
-  ev.update(x);
-  ASSERT_EQ(ev.num_elements(), 1u);
-  std::vector<double> f(x.size(), 0.0);
-  ev.add_forces(x, f);
-  const auto fd = cqtest::fd_forces(ev, x, 1e-4);
-  EXPECT_LT(cqtest::max_abs_diff(f, fd) / cqtest::max_abs(f), 1e-7);
-}
-
 TEST(CylinderPairIntegral, IntersectingCylindersGiveInfinity) {
   const double L = 54.0;
   EXPECT_TRUE(std::isinf(cylinder_pair_integral(Vec3{-27, 0, 0} - Vec3{0, -27, 0}, L * X, L * Y, true).I));
 }
-
-TEST(SegmentDistance, KnownCases) {
-  EXPECT_NEAR(segment_distance({0, 0, 0}, {10, 0, 0}, {5, 3, 0}, {0, 0, 10}), 3.0, 1e-12);  // skew
-  EXPECT_NEAR(segment_distance({0, 0, 0}, {10, 0, 0}, {2, 4, 0}, {5, 0, 0}), 4.0, 1e-12);   // parallel
-  EXPECT_NEAR(segment_distance({0, 0, 0}, {10, 0, 0}, {13, 4, 0}, {5, 0, 0}), 5.0, 1e-12);  // parallel, beyond the end
-  EXPECT_NEAR(segment_distance({0, 0, 0}, {10, 0, 0}, {13, 0, 0}, {5, 0, 0}), 3.0, 1e-12);  // collinear gap
-  EXPECT_NEAR(segment_distance({0, 0, 0}, {0, 0, 0}, {3, 4, 0}, {0, 0, 0}), 5.0, 1e-12);    // two points
-}
-
-Vec3 unit(const Vec3& v) { return (1.0 / norm(v)) * v; }
 
 TEST(CylinderPairIntegral, EnergyIsTheSameNumberWithAndWithoutTheGradient) {
   // The energy alone and the energy with forces must be one function (line searches and
@@ -176,168 +146,6 @@ TEST(CylinderPairIntegral, EnergyIsTheSameNumberWithAndWithoutTheGradient) {
   }
   EXPECT_GT(tested, 15000);
   EXPECT_GT(adaptive_differs, 0);
-}
-
-TEST(ExcludedVolume, PairSelection) {
-  MechanicsParams p;
-  p.excluded_volume_cutoff = 30.0;
-  Network net;
-  net.box = {1000, 1000, 1000};
-  // A bent filament whose cylinders 0 and 3 come within 10 nm of each other, and a second
-  // filament 20 nm away from cylinders 0 and 1 (it starts 20 nm beyond their shared bead)
-  // and at least 54 nm from cylinders 2 and 3.
-  net.filaments.push_back(
-      {{{300, 300, 300}, {354, 300, 300}, {354, 354, 300}, {300, 354, 300}, {300, 310, 300}}, {20, 20, 20, 16}, {}});
-  net.filaments.push_back({{{374, 300, 300}, {374, 250, 300}}, {19}, {}});
-  ExcludedVolume ev(net, p);
-  const auto x = net.positions();
-  ev.update(x);
-  std::set<std::string> pairs;
-  for (std::size_t e = 0; e < ev.num_elements(); ++e) pairs.insert(ev.describe_element(e));
-  // Same-filament pairs (0,2) and (1,3) are 54 nm apart: beyond 30 nm. (0,3): 10 nm.
-  EXPECT_TRUE(pairs.count("filament 0 cylinder 0 with filament 0 cylinder 3")) << ev.num_elements();
-  EXPECT_TRUE(pairs.count("filament 0 cylinder 1 with filament 1 cylinder 0"));
-  EXPECT_TRUE(pairs.count("filament 0 cylinder 0 with filament 1 cylinder 0"));
-  EXPECT_FALSE(pairs.count("filament 0 cylinder 0 with filament 0 cylinder 1"));  // adjacent
-  EXPECT_FALSE(pairs.count("filament 0 cylinder 0 with filament 0 cylinder 2"));  // 54 nm
-  EXPECT_EQ(pairs.size(), 3u);
-}
-
-// n straight filaments of two full cylinders, starting uniformly in the middle half of a cubic
-// box of the given side (nm), in random directions.
-Network two_cylinder_filaments(int n, double side, std::mt19937_64& rng) {
-  Network net;
-  net.box = {side, side, side};
-  std::uniform_real_distribution<double> pos(side / 4.0, 3.0 * side / 4.0);
-  for (int f = 0; f < n; ++f) {
-    const Vec3 s{pos(rng), pos(rng), pos(rng)};
-    const Vec3 d = cqtest::random_unit(rng);
-    net.filaments.push_back({{s, s + 54.0 * d, s + 108.0 * d}, {20, 20}, {}});
-  }
-  return net;
-}
-
-TEST(ExcludedVolume, NeighbourListGivesAFunctionOfPositionsAlone) {
-  // Energy after a random walk of the beads (with list rebuilds along the way) equals the
-  // energy of a fresh term built at the final positions, bit for bit.
-  MechanicsParams p;
-  std::mt19937_64 rng(5);
-  const Network net = two_cylinder_filaments(30, 600.0, rng);
-  ExcludedVolume walker(net, p);
-  auto x = net.positions();
-  std::normal_distribution<double> step(0.0, 1.5);
-  for (int it = 0; it < 40; ++it) {
-    for (double& v : x) v += step(rng);
-    walker.update(x);
-  }
-  EXPECT_GT(walker.neighbor_list().num_rebuilds(), 1u);
-  ExcludedVolume fresh(net, p);
-  fresh.update(x);
-  ASSERT_EQ(walker.num_elements(), fresh.num_elements());
-  EXPECT_EQ(walker.energy(x), fresh.energy(x));
-}
-
-TEST(ExcludedVolume, PairSetEqualsBruteForceAlongAWalk) {
-  // update() skips the distance test of candidates whose distance at the last build keeps
-  // them clear of the cut-off; the pair set must still be exactly the brute-force one.
-  // Small steps (many updates between rebuilds) with filaments placed so that many pairs
-  // sit near the cut-off, three filaments drifting 1 nm per step and three plus-end beads
-  // alone (their cylinders are searched afresh again and again while the others keep their
-  // build points).
-  MechanicsParams p;
-  std::mt19937_64 rng(11);
-  const Network net = two_cylinder_filaments(40, 400.0, rng);
-  ExcludedVolume ev(net, p);
-  auto x = net.positions();
-  const std::size_t nb = x.size() / 3;
-  std::normal_distribution<double> step(0.0, 0.4);
-  std::size_t near_cutoff = 0;
-  for (int it = 0; it < 60; ++it) {
-    for (double& v : x) v += step(rng);
-    for (std::size_t b = 0; b < 9; ++b) x[3 * b] += 1.0;  // three filaments drift through the others
-    for (std::size_t b : {11, 14, 17}) x[3 * b + 1] += 1.0;  // and three plus ends alone
-    ev.update(x);
-    std::set<std::pair<std::uint32_t, std::uint32_t>> got, want;
-    for (std::size_t e = 0; e < ev.num_elements(); ++e) {
-      const ElementBeads b = ev.element_beads(e);
-      got.insert({b.index[0], b.index[2]});
-    }
-    // cylinder k of filament f starts at bead 3 f + k
-    for (std::uint32_t i = 0; i + 1 < nb; ++i)
-      for (std::uint32_t j = i + 1; j + 1 < nb; ++j) {
-        if (i % 3 == 2 || j % 3 == 2 || j == i + 1) continue;  // last bead of a filament; adjacent
-        const Vec3 ri = bead(x, i), rj = bead(x, j);
-        const double d = segment_distance(ri, bead(x, i + 1) - ri, rj, bead(x, j + 1) - rj);
-        if (std::abs(d - p.excluded_volume_cutoff) < CylinderNeighborList::kSkin) ++near_cutoff;
-        if (d < p.excluded_volume_cutoff) want.insert({i, j});
-      }
-    ASSERT_EQ(got, want) << "step " << it;
-  }
-  EXPECT_GT(ev.neighbor_list().num_fresh_searches(), 10u);  // beads beyond half the skin: their cylinders searched afresh
-  EXPECT_GT(near_cutoff, 100u);
-}
-
-TEST(ExcludedVolume, AdoptedCandidatesSurviveAddedAndRemovedCylinders) {
-  // The previous cycle's list, taken over after cylinders were added (a new plus-end bead, a
-  // new minus-end bead), removed (a plus-end cylinder, a whole filament) and beads moved,
-  // gives exactly the pairs and energy of a fresh term, bit for bit, along a walk.
-  MechanicsParams p;
-  std::mt19937_64 rng(23);
-  Network net = two_cylinder_filaments(40, 400.0, rng);
-  net.assign_bead_ids();
-  ExcludedVolume before(net, p);
-  before.update(net.positions());
-  Network next = net;
-  auto grow_plus = [&](Filament& f) {
-    const Vec3 d = f.beads.back() - f.beads[f.beads.size() - 2];
-    f.beads.push_back(f.beads.back() + d);
-    f.cylinder_monomers.push_back(20);
-    f.bead_ids.push_back(next.next_bead_id++);
-  };
-  grow_plus(next.filaments[3]);
-  {
-    Filament& f = next.filaments[5];  // minus end
-    const Vec3 d = f.beads[0] - f.beads[1];
-    f.beads.insert(f.beads.begin(), f.beads[0] + d);
-    f.cylinder_monomers.insert(f.cylinder_monomers.begin(), 20);
-    f.bead_ids.insert(f.bead_ids.begin(), next.next_bead_id++);
-  }
-  for (Filament* f : {&next.filaments[7], &next.filaments[20]}) {
-    f->beads.pop_back();
-    f->cylinder_monomers.pop_back();
-    f->bead_ids.pop_back();
-  }
-  next.filaments.erase(next.filaments.begin() + 10);
-  auto x = next.positions();
-  ExcludedVolume adopted(next, p);
-  ASSERT_TRUE(adopted.adopt_neighbors(before));
-  std::normal_distribution<double> step(0.0, 0.2);
-  // beads of the two new cylinders (the filament erased lies after both)
-  const auto off = next.bead_offsets();
-  const std::set<std::uint32_t> fresh_beads{static_cast<std::uint32_t>(off[3] + 3), static_cast<std::uint32_t>(off[5])};
-  std::size_t fresh_pairs = 0;
-  for (int it = 0; it < 30; ++it) {
-    if (it > 0)
-      for (double& v : x) v += step(rng);
-    adopted.update(x);
-    ExcludedVolume fresh(next, p);
-    fresh.update(x);
-    ASSERT_EQ(adopted.num_elements(), fresh.num_elements()) << "step " << it;
-    for (std::size_t e = 0; e < fresh.num_elements(); ++e) {
-      ASSERT_EQ(adopted.element_beads(e).index, fresh.element_beads(e).index) << "step " << it << ", element " << e;
-      const ElementBeads eb = fresh.element_beads(e);
-      for (auto b : eb.beads()) fresh_pairs += fresh_beads.count(b);
-    }
-    ASSERT_EQ(adopted.energy(x), fresh.energy(x)) << "step " << it;
-  }
-  EXPECT_EQ(adopted.neighbor_list().num_rebuilds(), 0u);  // no rebuild hid an error of the adoption
-  EXPECT_GT(adopted.num_elements(), 20u);
-  EXPECT_GT(fresh_pairs, 0u);  // the new cylinders' own pairs were searched and found
-  // A term with other parameters is not taken over.
-  MechanicsParams q = p;
-  q.excluded_volume_cutoff *= 1.5;
-  ExcludedVolume other(next, q);
-  EXPECT_FALSE(other.adopt_neighbors(before));
 }
 
 // Compares the accepted closed-form results with the certified quadrature: I and the three
@@ -454,35 +262,4 @@ TEST(CylinderPairIntegral, LinesMeetingOutsideTheCylinders) {
   }
   EXPECT_GT(agree.accepted, 0.9 * tried) << agree.accepted << " of " << tried;
   agree.record();
-}
-
-TEST(FastAtan2, WithinTwoUlpOfTheExactValue) {
-  // Against long double atan2 on random operands: both signs, magnitudes over 60 decades,
-  // ratios near the table nodes and near 1; and the special values libm handles.
-  std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> u(-1.0, 1.0), e(-30.0, 30.0);
-  double worst = 0.0;
-  for (int i = 0; i < 300000; ++i) {
-    double y = u(rng), x = u(rng);
-    if (i % 3 == 1) {
-      y *= std::pow(10.0, e(rng));
-      x *= std::pow(10.0, e(rng));
-    } else if (i % 3 == 2) {
-      y = x * ((i % 17) / 16.0 + 1e-9 * u(rng));  // ratio at a node, either side
-    }
-    const double got = fast_atan2(y, x);
-    const long double exact = std::atan2(static_cast<long double>(y), static_cast<long double>(x));
-    const double ref = static_cast<double>(exact);
-    const double ulp = std::nextafter(std::abs(ref), INFINITY) - std::abs(ref);
-    const double err = static_cast<double>(std::abs(static_cast<long double>(got) - exact)) / ulp;
-    worst = std::max(worst, err);
-    ASSERT_LE(err, 2.0) << "y " << y << " x " << x;
-  }
-  for (const auto& [y, x] : {std::pair{0.0, 1.0}, {0.0, -1.0}, {-0.0, -1.0}, {1.0, 0.0}, {-1.0, 0.0}, {0.0, 0.0}})
-    EXPECT_EQ(fast_atan2(y, x), std::atan2(y, x)) << y << " " << x;
-  EXPECT_EQ(fast_atan2(1.0, INFINITY), std::atan2(1.0, INFINITY));
-  EXPECT_TRUE(std::isnan(fast_atan2(NAN, 1.0)));
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3f", worst);
-  RecordProperty("worst_ulp", buf);
 }

@@ -13,14 +13,14 @@
 
 #include "sim/mechanics/force_field.hpp"
 #include "sim/core/network.hpp"
-#include "sim/core/tensions.hpp"
 #include "sim/mechanics/terms/boundary_repulsion.hpp"
 #include "sim/mechanics/terms/excluded_volume.hpp"
 #include "sim/mechanics/terms/filament_bending.hpp"
 #include "sim/mechanics/terms/filament_stretching.hpp"
 #include "sim/mechanics/terms/linker_stretching.hpp"
 #include "sim/mechanics/terms/motor_stretching.hpp"
-#include "test_support.hpp"
+#include "support/networks.hpp"
+#include "support/numerics.hpp"
 
 using namespace cytoquake::sim;
 using cqtest::fd_forces;
@@ -31,38 +31,9 @@ namespace {
 
 constexpr double kBox = 1000.0;
 
-Filament straight(Vec3 start, Vec3 dir, int cylinders, double length, std::int64_t monomers = 20) {
-  Filament f;
-  for (int i = 0; i <= cylinders; ++i) f.beads.push_back(start + (i * length) * dir);
-  f.cylinder_monomers.assign(cylinders, monomers);
-  return f;
-}
-
-// A small random network in the middle of the box: three wiggly filaments, two linkers,
-// two motors; bead positions jittered so that no term sits at a special point.
-Network random_small_network(std::mt19937_64& rng) {
-  Network net;
-  net.box = {kBox, kBox, kBox};
-  std::normal_distribution<double> jitter(0.0, 3.0);
-  const Vec3 starts[3] = {{400, 420, 500}, {430, 380, 520}, {380, 450, 470}};
-  const Vec3 dirs[3] = {{1, 0.1, 0}, {0.2, 1, 0.1}, {0.1, -0.2, 1}};
-  for (int f = 0; f < 3; ++f) {
-    Vec3 d = (1.0 / norm(dirs[f])) * dirs[f];
-    Filament fil = straight(starts[f], d, 4, 52.0);
-    for (auto& b : fil.beads) b += Vec3{jitter(rng), jitter(rng), jitter(rng)};
-    fil.cylinder_monomers = {20, 19, 20, 18};
-    net.filaments.push_back(fil);
-  }
-  net.linkers.push_back({{0, 1, 0.25}, {1, 0, 0.75}, 33.0});
-  net.linkers.push_back({{1, 2, 0.5}, {2, 1, 0.125}, 38.0});
-  net.motors.push_back({{0, 3, 0.9}, {2, 3, 0.3}, 190.0, 20, 6.3});
-  net.motors.push_back({{1, 3, 0.1}, {0, 0, 0.6}, 210.0, 17, 2.5});
-  return net;
-}
-
 // random_small_network with one bead near a wall, so that the boundary term is exercised.
 Network network_near_wall(std::mt19937_64& rng, int trial) {
-  Network net = random_small_network(rng);
+  Network net = cqtest::random_small_network(rng);
   net.filaments[0].beads[0] = {6.0 + trial, 420.0, 500.0};
   return net;
 }
@@ -94,7 +65,6 @@ TEST(FilamentStretching, ReferenceEnergyAndForce) {
   t.add_forces(x, f);
   EXPECT_DOUBLE_EQ(f[0], 100.0);  // pulled towards the other bead
   EXPECT_DOUBLE_EQ(f[3], -100.0);
-  EXPECT_NEAR(element_tensions(net, p).cylinders.at(0), 100.0, 1e-12);
   // 13 monomers, compressed: l0 = 35.1 nm at l = 30 nm: U = 50 * 5.1^2.
   const Network net2 = single_cylinder({100, 100, 100}, {100, 130, 100}, 13);
   FilamentStretching t2(net2, p);
@@ -134,8 +104,6 @@ TEST(LinkerAndMotorStretching, ReferenceEnergies) {
   MotorStretching mt(net, p);
   EXPECT_NEAR(lk.energy(x), 100.0, 1e-10);
   EXPECT_NEAR(mt.energy(x), 31.5, 1e-10);
-  EXPECT_NEAR(element_tensions(net, p).linkers.at(0), 8.0 * 5.0, 1e-10);
-  EXPECT_NEAR(element_tensions(net, p).motors.at(0), 15.75 * 2.0, 1e-10);
   // The linker force (40 pN along y) is split 3/4 : 1/4 between the cylinder's beads.
   std::vector<double> f(x.size(), 0.0);
   lk.add_forces(x, f);
@@ -183,7 +151,7 @@ TEST(AllTerms, FiniteDifferenceForcesOnRandomConfigurations) {
 TEST(AllTerms, OneElementMatchesBulk) {
   MechanicsParams p;
   std::mt19937_64 rng(7);
-  const Network net = random_small_network(rng);
+  const Network net = cqtest::random_small_network(rng);
   std::unique_ptr<ForceField> ff;
   auto terms = all_terms(ff, net, p);
   const auto x = net.positions();
@@ -216,7 +184,7 @@ TEST(AllTerms, OneElementMatchesBulk) {
 TEST(AllTerms, TranslationInvarianceAwayFromWalls) {
   MechanicsParams p;
   std::mt19937_64 rng(99);
-  const Network net = random_small_network(rng);
+  const Network net = cqtest::random_small_network(rng);
   std::unique_ptr<ForceField> ff;
   auto terms = all_terms(ff, net, p);
   auto x = net.positions();
@@ -252,7 +220,7 @@ TEST(AllTerms, ZeroConstantDisablesTerm) {
   p.excluded_volume_k = 0.0;
   p.boundary_eps = 0.0;
   std::mt19937_64 rng(3);
-  const Network net = random_small_network(rng);
+  const Network net = cqtest::random_small_network(rng);
   const auto x = net.positions();
   std::unique_ptr<ForceField> ff;
   for (auto& t : all_terms(ff, net, p)) {
@@ -348,8 +316,8 @@ TEST(AllTerms, CurvatureIsTheHessianWhereTheEnergyIsConvex) {
   // Straight filaments (theta = 0, where the bending energy is convex) of cylinders 56 nm
   // long against l0 = 54 nm (stretched); filament 0 starts near a wall.
   const Vec3 d0 = (1.0 / norm(Vec3{1, 0.3, 0.2})) * Vec3{1, 0.3, 0.2};
-  net.filaments.push_back(straight({8, 420, 500}, d0, 3, 56.0));
-  net.filaments.push_back(straight({400, 300, 480}, (1.0 / norm(Vec3{0.2, 1, 0.1})) * Vec3{0.2, 1, 0.1}, 3, 56.0));
+  net.filaments.push_back(cqtest::straight_filament({8, 420, 500}, d0, 3, 56.0));
+  net.filaments.push_back(cqtest::straight_filament({400, 300, 480}, (1.0 / norm(Vec3{0.2, 1, 0.1})) * Vec3{0.2, 1, 0.1}, 3, 56.0));
   // Rest lengths below the site distances (about 30 and 200 nm apart): stretched.
   net.linkers.push_back({{0, 1, 0.25}, {1, 0, 0.75}, 1.0});
   net.motors.push_back({{0, 2, 0.5}, {1, 2, 0.5}, 1.0, 20, 6.3});

@@ -1,5 +1,6 @@
 // The mechanochemical reactions: binding windows and site occupancy, conservation of every
-// species, the slip-bond unbinding law (statistically), motor walking steps, and determinism.
+// species, the slip-bond unbinding law (statistically), motor walking steps, rates from the
+// minimised tensions and loads, binding rates per valid pair and uniform choice, determinism.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +11,7 @@
 #include "sim/mechanics/force_field.hpp"
 #include "sim/chemistry/mechanochemistry.hpp"
 #include "sim/core/network_builder.hpp"
+#include "support/networks.hpp"
 
 using namespace cytoquake::sim;
 
@@ -17,33 +19,8 @@ namespace {
 
 constexpr double kFull = 54.0;  // nm, full cylinder at the default monomer length
 
-// A straight filament of `cylinders` full cylinders from `start` along +x.
-Filament straight(Vec3 start, std::size_t cylinders) {
-  Filament f;
-  for (std::size_t b = 0; b <= cylinders; ++b) f.beads.push_back(start + Vec3{kFull * static_cast<double>(b), 0.0, 0.0});
-  f.cylinder_monomers.assign(cylinders, 20);
-  return f;
-}
 
-// Two straight filaments of three full cylinders from a and b along +x in a cubic box.
-Network two_filaments(double box, Vec3 a, Vec3 b) {
-  Network n;
-  n.box = {box, box, box};
-  n.filaments.push_back(straight(a, 3));
-  n.filaments.push_back(straight(b, 3));
-  n.assign_bead_ids();
-  return n;
-}
 
-// Two parallel filaments 35 nm apart (inside the linker window) in a 1 um box.
-Network parallel_pair(double separation = 35.0) {
-  Network n;
-  n.box = {1000.0, 1000.0, 1000.0};
-  n.filaments.push_back(straight({300.0, 500.0, 500.0}, 3));
-  n.filaments.push_back(straight({300.0, 500.0 + separation, 500.0}, 3));
-  n.assign_bead_ids();
-  return n;
-}
 
 // Chemistry with only linkers (no actin turnover, no motors).
 ChemistryParams linkers_only(double concentration) {
@@ -66,16 +43,6 @@ std::int64_t polymer_monomers(const Network& n) {
   for (const auto& f : n.filaments)
     for (auto k : f.cylinder_monomers) m += k;
   return m;
-}
-
-// 40 random filaments of four full cylinders in the 1 um box, no linkers or motors.
-Network random_bare_network(const MechanicsParams& mech, std::mt19937_64& rng) {
-  RandomNetworkSpec spec;
-  spec.filaments = 40;
-  spec.cylinders_per_filament = 4;
-  spec.linkers = 0;
-  spec.motors = 0;
-  return random_network(spec, mech, rng);
 }
 
 // Brute force over the sites of full cylinders (`per` each, at (k + 1/2) / per of the way,
@@ -112,7 +79,7 @@ std::vector<std::size_t> brute_force_pairs(const Network& net, const Compartment
 
 TEST(Mechanochemistry, LinkersBindOnlyInTheWindowAndOnePerSite) {
   MechanicsParams mech;
-  Network net = parallel_pair();
+  Network net = cqtest::parallel_pair();
   ChemistryParams chem = linkers_only(5.0);
   chem.linker_unbinding = 0.0;  // bindings are permanent: the pairs saturate
   std::mt19937_64 rng(11);
@@ -143,7 +110,7 @@ TEST(Mechanochemistry, LinkersBindOnlyInTheWindowAndOnePerSite) {
 
 TEST(Mechanochemistry, NoBindingOutsideTheWindow) {
   MechanicsParams mech;
-  Network net = parallel_pair(60.0);  // farther apart than 40 nm everywhere
+  Network net = cqtest::parallel_pair(60.0);  // farther apart than 40 nm everywhere
   std::mt19937_64 rng(3);
   Mechanochemistry mc(net, mech, linkers_only(5.0), rng);
   EXPECT_EQ(mc.free_pairs(Species::Linker), 0u);
@@ -160,7 +127,7 @@ TEST(Mechanochemistry, SlipBondUnbindingFollowsItsRate) {
   const double t = 2.0;
   std::int64_t survivors = 0, total = 0;
   for (std::uint64_t seed = 0; seed < 200; ++seed) {
-    Network net = parallel_pair();
+    Network net = cqtest::parallel_pair();
     for (int k = 0; k < 12; ++k)
       net.linkers.push_back({{0, static_cast<std::size_t>(k / 4), (k % 4 + 0.5) / 4.0},
                              {1, static_cast<std::size_t>(k / 4), (k % 4 + 0.5) / 4.0},
@@ -224,7 +191,7 @@ TEST(Mechanochemistry, MotorsWalkOneSiteTowardsThePlusEnd) {
   chem.motor_concentration = 0.002;  // one minifilament in the box
   chem.motor_min_distance = 30.0;    // a window that fits the pair of filaments
   chem.motor_max_distance = 40.0;
-  Network net = parallel_pair();
+  Network net = cqtest::parallel_pair();
   std::mt19937_64 rng(21);
   Mechanochemistry mc(net, mech, chem, rng);
   ASSERT_EQ(mc.free_total(Species::Motor), 1);
@@ -249,18 +216,9 @@ TEST(Mechanochemistry, MotorsWalkOneSiteTowardsThePlusEnd) {
   EXPECT_GT(walks, 0);
 }
 
-TEST(Mechanochemistry, UniformIndexIsUnbiased) {
-  std::mt19937_64 rng(1);
-  std::vector<int> hist(7, 0);
-  const int n = 70000;
-  for (int k = 0; k < n; ++k) ++hist[uniform_index(rng, 7)];
-  for (int h : hist) EXPECT_NEAR(h, n / 7.0, 5.0 * std::sqrt(n / 7.0));
-  EXPECT_THROW(uniform_index(rng, 0), std::invalid_argument);
-}
-
 TEST(Mechanochemistry, DepolymerisationReturnsOnlyTheElementsItUnbinds) {
   MechanicsParams mech;
-  Network net = parallel_pair();
+  Network net = cqtest::parallel_pair();
   // One linker on the plus-end cylinder's last site, one on the first cylinder, one motor
   // whose end sits near the plus tip of filament 0.
   net.linkers.push_back({{0, 2, 0.875}, {1, 2, 0.875}, 35.0});
@@ -292,44 +250,6 @@ TEST(Mechanochemistry, DepolymerisationReturnsOnlyTheElementsItUnbinds) {
   net.validate(mech);
 }
 
-TEST(Mechanochemistry, PairsBuiltAfterAMinusEndCylinderChangeUseCurrentIndices) {
-  MechanicsParams mech;
-  ChemistryParams chem;
-  chem.linker_concentration = 0.0;
-  chem.motor_concentration = 0.002;  // one minifilament, bound below: no free one, no pairs
-  chem.motor_min_distance = 30.0;
-  chem.motor_max_distance = 40.0;
-  Network net = parallel_pair();
-  net.motors.push_back({{0, 1, 0.5}, {1, 1, 0.5}, 35.0, 20, 2.0});
-  std::mt19937_64 rng(4);
-  Mechanochemistry mc(net, mech, chem, rng);
-  ASSERT_EQ(mc.free_total(Species::Motor), 0);
-  auto first = [&](ReactionKind k) {
-    for (std::size_t r = 0; r < mc.num_reactions(); ++r)
-      if (mc.kind(r) == k) return r;
-    return mc.num_reactions();
-  };
-  // A new minus-end cylinder on filament 0 shifts its cylinder indices by one.
-  mc.fire(first(ReactionKind::PolymerizationMinus));
-  ASSERT_EQ(net.filaments[0].num_cylinders(), 4u);
-  // Freeing the minifilament builds the NMIIA pairs now, then it binds again.
-  mc.fire(first(ReactionKind::MotorUnbinding));
-  ASSERT_GT(mc.free_pairs(Species::Motor), 0u);
-  std::size_t bind = mc.num_reactions();
-  for (std::size_t r = 0; r < mc.num_reactions(); ++r)
-    if (mc.kind(r) == ReactionKind::MotorBinding && mc.propensity(r) > 0.0) bind = r;
-  ASSERT_LT(bind, mc.num_reactions());
-  // (a firing binds only when its draw among the candidate pairs is a free pair in the window)
-  for (int tries = 0; tries < 1000 && net.motors.empty(); ++tries) mc.fire(bind);
-  ASSERT_EQ(net.motors.size(), 1u);
-  const Motor& m = net.motors[0];
-  net.validate(mech);
-  EXPECT_GE(m.rest_length, chem.motor_min_distance);
-  EXPECT_LE(m.rest_length, chem.motor_max_distance);
-  // The new cylinder 0 of filament 0 has one monomer: no NMIIA site exists on it.
-  EXPECT_TRUE(m.a.filament != 0 || m.a.cylinder != 0);
-}
-
 TEST(Mechanochemistry, RatesFollowTheMinimisedTensionsAndLoads) {
   MechanicsParams mech;
   ChemistryParams chem;
@@ -339,8 +259,8 @@ TEST(Mechanochemistry, RatesFollowTheMinimisedTensionsAndLoads) {
   // 5 nm between them.
   Network net;
   net.box = {1000.0, 1000.0, 1000.0};
-  net.filaments.push_back(straight({1000.0 - 1.0 - 2 * kFull, 500.0, 500.0}, 2));
-  net.filaments.push_back(straight({1000.0 - 1.0 - 2 * kFull, 560.0, 500.0}, 2));
+  net.filaments.push_back(cqtest::straight_filament({1000.0 - 1.0 - 2 * kFull, 500.0, 500.0}, {1.0, 0.0, 0.0}, 2));
+  net.filaments.push_back(cqtest::straight_filament({1000.0 - 1.0 - 2 * kFull, 560.0, 500.0}, {1.0, 0.0, 0.0}, 2));
   net.assign_bead_ids();
   net.linkers.push_back({{0, 0, 0.125}, {1, 0, 0.125}, 55.0});  // sites 60 nm apart
   std::mt19937_64 rng(8);
@@ -368,70 +288,6 @@ TEST(Mechanochemistry, RatesFollowTheMinimisedTensionsAndLoads) {
 // The site-pair lists against a brute-force count: every pair of free sites on different
 // filaments whose distance is in the window, for linkers and for motors, with a few beads
 // pushed outside the walls (the cell list spans the sites, not the box).
-TEST(Mechanochemistry, SitePairsAreExactlyThePairsInTheWindow) {
-  MechanicsParams mech;
-  std::mt19937_64 rng(21);
-  Network net = random_bare_network(mech, rng);
-  net.filaments[0].beads[0].x = -6.0;
-  net.filaments[1].beads.back().y = 1007.0;
-  ChemistryParams chem;
-  chem.motor_concentration = 0.05;  // free minifilaments, so that their pairs are built
-  Mechanochemistry mc(net, mech, chem, rng);
-  ForceField ff(net, mech);
-  mc.update_mechanics(ff);
-  for (const Species s : {Species::Linker, Species::Motor}) {
-    const bool motor = s == Species::Motor;
-    const std::int64_t per = motor ? chem.motor_sites_per_cylinder : chem.linker_sites_per_cylinder;
-    const double lo = motor ? chem.motor_min_distance : chem.linker_min_distance;
-    const double hi = motor ? chem.motor_max_distance : chem.linker_max_distance;
-    const auto per_comp =
-        brute_force_pairs(net, mc.grid(), per, lo, hi, [](std::size_t, std::size_t, double) { return false; });
-    std::size_t expected = 0;
-    for (std::size_t n : per_comp) expected += n;
-    ASSERT_GT(expected, 0u);
-    EXPECT_EQ(mc.free_pairs(s), expected) << (motor ? "motor" : "linker");
-    // each pair counted in the compartment of its midpoint, pairs across compartment faces included
-    std::size_t occupied = 0;
-    for (std::size_t c = 0; c < per_comp.size(); ++c) {
-      EXPECT_EQ(mc.free_pairs(s, c), per_comp[c]) << (motor ? "motor" : "linker") << " compartment " << c;
-      occupied += per_comp[c] > 0;
-    }
-    EXPECT_GT(occupied, 1u);
-  }
-}
-
-TEST(Mechanochemistry, PairCountsFollowTheSitesTakenByBindings) {
-  // Linkers bind (and never unbind) on a random network; after each stretch the per-compartment
-  // counts of free pairs are those of a brute-force search over the sites still free.
-  MechanicsParams mech;
-  std::mt19937_64 rng(21);
-  Network net = random_bare_network(mech, rng);
-  ChemistryParams chem = linkers_only(5.0);
-  chem.linker_unbinding = 0.0;
-  Mechanochemistry mc(net, mech, chem, rng);
-  ForceField ff(net, mech);
-  mc.update_mechanics(ff);  // builds the pairs of this configuration
-  const std::int64_t per = chem.linker_sites_per_cylinder;
-  const double spacing = kFull / static_cast<double>(per);
-  ASSERT_GT(mc.free_pairs(Species::Linker), 20u);
-  NextReactionMethod nrm(mc, rng, 0.0);
-  std::size_t checked = 0;
-  for (double t : {0.1, 0.5, 2.0, 10.0}) {
-    nrm.run_until(t);
-    auto taken = [&](std::size_t f, std::size_t c, double u) {
-      for (const auto& l : net.linkers)
-        for (const auto* s : {&l.a, &l.b})
-          if (s->filament == f && s->cylinder == c && std::abs(s->position - u) * kFull < 0.5 * spacing) return true;
-      return false;
-    };
-    const auto per_comp =
-        brute_force_pairs(net, mc.grid(), per, chem.linker_min_distance, chem.linker_max_distance, taken);
-    for (std::size_t c = 0; c < per_comp.size(); ++c)
-      EXPECT_EQ(mc.free_pairs(Species::Linker, c), per_comp[c]) << "t = " << t << " compartment " << c;
-    checked += net.linkers.size();
-  }
-  EXPECT_GT(checked, 10u);  // the counts were checked after bindings, not only at the build
-}
 
 namespace {
 
@@ -479,12 +335,12 @@ void check_first_binding_rate(Species s, const Network& net0, const ChemistryPar
 TEST(Mechanochemistry, BindingRateIsPerValidPairDespiteTheCandidates) {
   // alpha-actinin (group pairs): two parallel filaments whose candidate pairs include pairs
   // outside the window.
-  const Network net = two_filaments(500.0, {100.0, 200.0, 250.0}, {130.0, 232.0, 250.0});
+  const Network net = cqtest::two_straight_filaments(500.0, {100.0, 200.0, 250.0}, {130.0, 232.0, 250.0});
   ChemistryParams chem = linkers_only(0.05);
   chem.linker_unbinding = 0.0;
   check_first_binding_rate(Species::Linker, net, chem, chem.linker_binding);
   // NMIIA (ordered pairs of the sites near the compartment): filaments 200 nm apart.
-  const Network mnet = two_filaments(500.0, {100.0, 150.0, 250.0}, {140.0, 350.0, 250.0});
+  const Network mnet = cqtest::two_straight_filaments(500.0, {100.0, 150.0, 250.0}, {140.0, 350.0, 250.0});
   ChemistryParams mchem = linkers_only(0.0);
   mchem.motor_concentration = 0.05;
   check_first_binding_rate(Species::Motor, mnet, mchem,
@@ -496,7 +352,7 @@ TEST(Mechanochemistry, BindingChoosesUniformlyAmongThePairs) {
   // Two parallel filaments whose linker site pairs straddle the compartment face x = 500 nm:
   // the first binding of many independent runs is uniform over all pairs (chi-square).
   MechanicsParams mech;
-  const Network net0 = two_filaments(1000.0, {420.0, 300.0, 300.0}, {420.0, 335.0, 300.0});
+  const Network net0 = cqtest::two_straight_filaments(1000.0, {420.0, 300.0, 300.0}, {420.0, 335.0, 300.0});
   ChemistryParams chem = linkers_only(5.0);
   chem.linker_unbinding = 0.0;
   std::map<std::array<double, 4>, std::size_t> seen;

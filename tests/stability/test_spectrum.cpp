@@ -7,7 +7,7 @@
 #include <numbers>
 #include <string>
 
-#include "slepc_environment.hpp"
+#include "support/slepc_environment.hpp"
 #include "stability/slepc_session.hpp"
 #include "stability/symmetric_eigen.hpp"
 

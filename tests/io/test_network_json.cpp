@@ -1,3 +1,5 @@
+// The network file: the documented example, soft-wall penetration, bead ids, monomers from
+// lengths, exact round trip, malformed inputs named by element.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -8,7 +10,7 @@
 #include "io/format_error.hpp"
 #include "io/network_json.hpp"
 #include "sim/core/network_builder.hpp"
-#include "test_support.hpp"
+#include "support/expect.hpp"
 
 using namespace cytoquake;
 using namespace cytoquake::io;
@@ -51,13 +53,6 @@ void expect_error(const std::string& text, std::initializer_list<const char*> fr
   const std::string msg = error_of(text);
   cqtest::expect_contains(msg, fragments, text);
   EXPECT_EQ(msg.rfind("net.json: ", 0), 0u) << msg;
-}
-
-std::string temp_dir() {
-  auto d = fs::temp_directory_path() /
-           ("cq_json_" + std::to_string(::getpid()) + "_" + std::to_string(std::random_device{}()));
-  fs::create_directories(d);
-  return d.string();
 }
 
 }  // namespace
@@ -176,27 +171,4 @@ TEST(NetworkJson, MalformedInputsNameTheElement) {
 
 TEST(NetworkJson, UnreadableFileIsAFormatError) {
   EXPECT_THROW(read_network("/nonexistent/dir/net.json", {}), FormatError);
-}
-
-TEST(AtomicFile, WriteReplacesWholeAndFailureLeavesNoPartialFile) {
-  const std::string dir = temp_dir();
-  const std::string path = dir + "/out.json";
-  write_file_atomic(path, "first");
-  EXPECT_EQ(read_file(path), "first");
-  write_file_atomic(path, "second, longer content");
-  EXPECT_EQ(read_file(path), "second, longer content");
-  // The destination is a non-empty directory: rename fails, nothing else is touched.
-  const std::string blocked = dir + "/blocked";
-  fs::create_directories(blocked + "/inner");
-  EXPECT_THROW(write_file_atomic(blocked, "x"), std::runtime_error);
-  EXPECT_TRUE(fs::is_directory(blocked + "/inner"));
-  // No temporary files are left behind.
-  std::size_t entries = 0;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    (void)e;
-    ++entries;
-  }
-  EXPECT_EQ(entries, 2u);  // out.json and blocked/
-  EXPECT_THROW(write_file_atomic(dir + "/no/such/dir/file", "x"), std::runtime_error);
-  fs::remove_all(dir);
 }

@@ -1,32 +1,16 @@
 #pragma once
-// Shared helpers for the tests: random configurations, finite differences, and an
-// independent reference quadrature (Gauss-Legendre nodes derived here by Newton's method).
-#include <gtest/gtest.h>
-
+// Numerical helpers of the tests: finite differences, norms of differences, random
+// directions, and an independent reference quadrature (Gauss-Legendre nodes derived here by
+// Newton's method) for the excluded-volume integral.
 #include <cmath>
-#include <initializer_list>
 #include <random>
 #include <span>
-#include <string>
 #include <vector>
 
-#include "io/network_json.hpp"
-#include "sim/mechanics/force_term.hpp"
-#include "sim/core/network.hpp"
 #include "sim/core/vec3.hpp"
+#include "sim/mechanics/force_term.hpp"
 
 namespace cqtest {
-
-/// The bundled 50-filament network with every bead displaced by N(0, sigma^2) per coordinate
-/// (nm), seeded.
-inline cytoquake::sim::Network perturbed_network50(std::uint64_t seed, double sigma) {
-  auto doc = cytoquake::io::read_network(std::string(CYTOQUAKE_DATA_DIR) + "/networks/network50.json", {});
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> n(0.0, sigma);
-  for (auto& f : doc.network.filaments)
-    for (auto& b : f.beads) b += cytoquake::sim::Vec3{n(rng), n(rng), n(rng)};
-  return doc.network;
-}
 
 using cytoquake::sim::ForceTerm;
 using cytoquake::sim::Vec3;
@@ -123,13 +107,6 @@ inline long double reference_pair_integral(const Vec3& P, const Vec3& a, const V
     return adaptive_gl(g, 0.0L, 1.0L, tol / 100);
   };
   return adaptive_gl(inner, 0.0L, 1.0L, tol);
-}
-
-/// Asserts that `message` is non-empty and contains every fragment.
-inline void expect_contains(const std::string& message, std::initializer_list<const char*> fragments,
-                            const std::string& context) {
-  ASSERT_FALSE(message.empty()) << "no error for:\n" << context;
-  for (const char* f : fragments) EXPECT_NE(message.find(f), std::string::npos) << "'" << f << "' not in: " << message;
 }
 
 inline Vec3 random_unit(std::mt19937_64& rng) {

@@ -1,3 +1,4 @@
+// Matrix Market export: the coordinate format read back exactly.
 #include <gtest/gtest.h>
 
 #include <filesystem>

@@ -1,0 +1,162 @@
+// The excluded-volume neighbour list: the pairs within the cut-off at any x are exactly the
+// brute-force pairs, whatever the history of rebuilds, partial searches and adoptions
+// (through the term that uses them: energies bit for bit against a fresh term).
+#include <gtest/gtest.h>
+
+#include <random>
+#include <set>
+#include <string>
+
+#include "sim/core/segment_distance.hpp"
+#include "sim/mechanics/cylinder_neighbor_list.hpp"
+#include "sim/mechanics/terms/excluded_volume.hpp"
+#include "support/networks.hpp"
+
+using namespace cytoquake::sim;
+using cqtest::random_two_cylinder_filaments;
+
+TEST(CylinderNeighborList, NeighbourListGivesAFunctionOfPositionsAlone) {
+  // Energy after a random walk of the beads (with list rebuilds along the way) equals the
+  // energy of a fresh term built at the final positions, bit for bit.
+  MechanicsParams p;
+  std::mt19937_64 rng(5);
+  const Network net = random_two_cylinder_filaments(30, 600.0, rng);
+  ExcludedVolume walker(net, p);
+  auto x = net.positions();
+  std::normal_distribution<double> step(0.0, 1.5);
+  for (int it = 0; it < 40; ++it) {
+    for (double& v : x) v += step(rng);
+    walker.update(x);
+  }
+  EXPECT_GT(walker.neighbor_list().num_rebuilds(), 1u);
+  ExcludedVolume fresh(net, p);
+  fresh.update(x);
+  ASSERT_EQ(walker.num_elements(), fresh.num_elements());
+  EXPECT_EQ(walker.energy(x), fresh.energy(x));
+}
+
+TEST(CylinderNeighborList, PairSetEqualsBruteForceAlongAWalk) {
+  // update() skips the distance test of candidates whose distance at the last build keeps
+  // them clear of the cut-off; the pair set must still be exactly the brute-force one.
+  // Small steps (many updates between rebuilds) with filaments placed so that many pairs
+  // sit near the cut-off, three filaments drifting 1 nm per step and three plus-end beads
+  // alone (their cylinders are searched afresh again and again while the others keep their
+  // build points).
+  MechanicsParams p;
+  std::mt19937_64 rng(11);
+  const Network net = random_two_cylinder_filaments(40, 400.0, rng);
+  ExcludedVolume ev(net, p);
+  auto x = net.positions();
+  const std::size_t nb = x.size() / 3;
+  std::normal_distribution<double> step(0.0, 0.4);
+  std::size_t near_cutoff = 0;
+  for (int it = 0; it < 60; ++it) {
+    for (double& v : x) v += step(rng);
+    for (std::size_t b = 0; b < 9; ++b) x[3 * b] += 1.0;  // three filaments drift through the others
+    for (std::size_t b : {11, 14, 17}) x[3 * b + 1] += 1.0;  // and three plus ends alone
+    ev.update(x);
+    std::set<std::pair<std::uint32_t, std::uint32_t>> got, want;
+    for (std::size_t e = 0; e < ev.num_elements(); ++e) {
+      const ElementBeads b = ev.element_beads(e);
+      got.insert({b.index[0], b.index[2]});
+    }
+    // cylinder k of filament f starts at bead 3 f + k
+    for (std::uint32_t i = 0; i + 1 < nb; ++i)
+      for (std::uint32_t j = i + 1; j + 1 < nb; ++j) {
+        if (i % 3 == 2 || j % 3 == 2 || j == i + 1) continue;  // last bead of a filament; adjacent
+        const Vec3 ri = bead(x, i), rj = bead(x, j);
+        const double d = segment_distance(ri, bead(x, i + 1) - ri, rj, bead(x, j + 1) - rj);
+        if (std::abs(d - p.excluded_volume_cutoff) < CylinderNeighborList::kSkin) ++near_cutoff;
+        if (d < p.excluded_volume_cutoff) want.insert({i, j});
+      }
+    ASSERT_EQ(got, want) << "step " << it;
+  }
+  EXPECT_GT(ev.neighbor_list().num_fresh_searches(), 10u);  // beads beyond half the skin: their cylinders searched afresh
+  EXPECT_GT(near_cutoff, 100u);
+}
+
+TEST(CylinderNeighborList, AdoptedCandidatesSurviveAddedAndRemovedCylinders) {
+  // The previous cycle's list, taken over after cylinders were added (a new plus-end bead, a
+  // new minus-end bead), removed (a plus-end cylinder, a whole filament) and beads moved,
+  // gives exactly the pairs and energy of a fresh term, bit for bit, along a walk.
+  MechanicsParams p;
+  std::mt19937_64 rng(23);
+  Network net = random_two_cylinder_filaments(40, 400.0, rng);
+  net.assign_bead_ids();
+  ExcludedVolume before(net, p);
+  before.update(net.positions());
+  Network next = net;
+  auto grow_plus = [&](Filament& f) {
+    const Vec3 d = f.beads.back() - f.beads[f.beads.size() - 2];
+    f.beads.push_back(f.beads.back() + d);
+    f.cylinder_monomers.push_back(20);
+    f.bead_ids.push_back(next.next_bead_id++);
+  };
+  grow_plus(next.filaments[3]);
+  {
+    Filament& f = next.filaments[5];  // minus end
+    const Vec3 d = f.beads[0] - f.beads[1];
+    f.beads.insert(f.beads.begin(), f.beads[0] + d);
+    f.cylinder_monomers.insert(f.cylinder_monomers.begin(), 20);
+    f.bead_ids.insert(f.bead_ids.begin(), next.next_bead_id++);
+  }
+  for (Filament* f : {&next.filaments[7], &next.filaments[20]}) {
+    f->beads.pop_back();
+    f->cylinder_monomers.pop_back();
+    f->bead_ids.pop_back();
+  }
+  next.filaments.erase(next.filaments.begin() + 10);
+  auto x = next.positions();
+  ExcludedVolume adopted(next, p);
+  ASSERT_TRUE(adopted.adopt_neighbors(before));
+  std::normal_distribution<double> step(0.0, 0.2);
+  // beads of the two new cylinders (the filament erased lies after both)
+  const auto off = next.bead_offsets();
+  const std::set<std::uint32_t> fresh_beads{static_cast<std::uint32_t>(off[3] + 3), static_cast<std::uint32_t>(off[5])};
+  std::size_t fresh_pairs = 0;
+  for (int it = 0; it < 30; ++it) {
+    if (it > 0)
+      for (double& v : x) v += step(rng);
+    adopted.update(x);
+    ExcludedVolume fresh(next, p);
+    fresh.update(x);
+    ASSERT_EQ(adopted.num_elements(), fresh.num_elements()) << "step " << it;
+    for (std::size_t e = 0; e < fresh.num_elements(); ++e) {
+      ASSERT_EQ(adopted.element_beads(e).index, fresh.element_beads(e).index) << "step " << it << ", element " << e;
+      const ElementBeads eb = fresh.element_beads(e);
+      for (auto b : eb.beads()) fresh_pairs += fresh_beads.count(b);
+    }
+    ASSERT_EQ(adopted.energy(x), fresh.energy(x)) << "step " << it;
+  }
+  EXPECT_EQ(adopted.neighbor_list().num_rebuilds(), 0u);  // no rebuild hid an error of the adoption
+  EXPECT_GT(adopted.num_elements(), 20u);
+  EXPECT_GT(fresh_pairs, 0u);  // the new cylinders' own pairs were searched and found
+  // A term with other parameters is not taken over.
+  MechanicsParams q = p;
+  q.excluded_volume_cutoff *= 1.5;
+  ExcludedVolume other(next, q);
+  EXPECT_FALSE(other.adopt_neighbors(before));
+}
+
+// Compares the accepted closed-form results with the certified quadrature: I and the three
+// gradient vectors to 1e-10 relative; keeps the count and the worst difference.
+struct QuadratureAgreement {
+  int accepted = 0;
+  double worst = 0.0;
+  void check(const Vec3& P, const Vec3& a, const Vec3& b, const CylinderPairIntegral& c, int which) {
+    ++accepted;
+    const CylinderPairIntegral q = cylinder_pair_integral_quadrature(P, a, b, true);
+    const double rel[] = {std::abs(c.I - q.I) / q.I, norm(c.dP - q.dP) / norm(q.dP), norm(c.da - q.da) / norm(q.da),
+                          norm(c.db - q.db) / norm(q.db)};
+    for (double r : rel) {
+      EXPECT_LT(r, 1e-10) << "pair " << which << ", P " << P.x << " " << P.y << " " << P.z;
+      worst = std::max(worst, r);
+    }
+  }
+  void record() const {
+    ::testing::Test::RecordProperty("accepted", std::to_string(accepted));
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3e", worst);
+    ::testing::Test::RecordProperty("worst_relative_difference", buf);
+  }
+};
