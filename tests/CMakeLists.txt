@@ -57,3 +57,6 @@ target_link_libraries(reference_driver PRIVATE cytoquake_sim cytoquake_io)
 add_test(NAME reference COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/reference/check_references.py
          $<TARGET_FILE:cytoquake> $<TARGET_FILE:reference_driver> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(reference PROPERTIES TIMEOUT 600)
+
+# The module map of docs/architecture.md on every #include of the sources.
+add_test(NAME layering COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/layering_test.py ${PROJECT_SOURCE_DIR})
