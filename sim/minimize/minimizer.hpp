@@ -43,6 +43,7 @@
 #include <utility>
 #include <vector>
 
+#include "sim/core/vec3.hpp"
 #include "sim/minimize/minimizer_params.hpp"
 
 namespace cytoquake::sim {
@@ -68,11 +69,6 @@ concept Objective = requires(F f, std::span<const double> x, std::span<double> g
 };
 
 namespace detail {
-inline double max_triple_norm(std::span<const double> g) {
-  double m = 0.0;
-  for (std::size_t i = 0; i + 2 < g.size(); i += 3) m = std::max(m, std::hypot(g[i], g[i + 1], g[i + 2]));
-  return m;
-}
 inline double dotp(std::span<const double> a, std::span<const double> b) {
   double s = 0.0;
   for (std::size_t i = 0; i < a.size(); ++i) s += a[i] * b[i];
@@ -151,7 +147,7 @@ MinimizeResult minimize_pcg(F&& f, std::span<double> x, const MinimizerParams& p
   }
   if (!std::isfinite(fx)) throw std::invalid_argument("minimize_cg: the objective is not finite at the start");
   res.initial_value = fx;
-  double fmax = detail::max_triple_norm(g);
+  double fmax = max_bead_norm(g);
   precond.apply(g, z);
   for (std::size_t i = 0; i < n; ++i) d[i] = -z[i];
   bool steepest = true;
@@ -181,7 +177,7 @@ MinimizeResult minimize_pcg(F&& f, std::span<double> x, const MinimizerParams& p
   while (fmax > params.force_tolerance) {
     if (res.iterations >= params.max_iterations) return done(StopReason::MaxIterations, g);
     const double slope0 = dotp(g, d);
-    const double dmax = detail::max_triple_norm(d);
+    const double dmax = max_bead_norm(d);
     double alpha = params.max_initial_displacement / dmax;
     if (prev_decrease < 0.0) alpha = std::min(alpha, prev_decrease / slope0);
     // The smallest step that still changes x in floating point.
@@ -275,7 +271,7 @@ MinimizeResult minimize_pcg(F&& f, std::span<double> x, const MinimizerParams& p
     std::copy(best_x.begin(), best_x.end(), x.begin());
     std::copy(best_g.begin(), best_g.end(), gnew.begin());
     fx = best_f;
-    fmax = detail::max_triple_norm(gnew);
+    fmax = max_bead_norm(gnew);
     ++res.iterations;
     if (hooks.on_iteration) hooks.on_iteration(res.iterations, fx, fmax);
     prev_decrease = best_alpha * slope0;
