@@ -91,17 +91,17 @@ class StabilityObserver : public sim::Observer {
                          stability::project_to_next(pending_->a, pending_->ids, pending_->x, ids, x, options_, p);
       emit(moved ? &p : nullptr);
     }
-    if (r.cycle % every_ == 0) analyse(net, ff.params(), r.cycle, r.t);
+    if (r.cycle % every_ == 0) analyze(net, ff.params(), r.cycle, r.t);
   }
   // The configuration of the cycle a checkpoint ended with, when its record is still due.
   void resume(const sim::Network& net, const sim::MechanicsParams& p, std::int64_t cycle, double t) {
-    if (cycle >= 0 && cycle % every_ == 0) analyse(net, p, cycle, t);
+    if (cycle >= 0 && cycle % every_ == 0) analyze(net, p, cycle, t);
   }
   // The last analysed configuration has no successor: its record goes out without projection.
   void finish() {
     if (pending_) emit(nullptr);
   }
-  std::int64_t analysed() const { return analysed_; }
+  std::int64_t analyzed() const { return analyzed_; }
   const std::optional<io::Record>& last_record() const { return last_; }
   const std::optional<io::Record>& last_projected() const { return last_projected_; }
 
@@ -113,12 +113,12 @@ class StabilityObserver : public sim::Observer {
     std::vector<double> x;
     stability::ConfigurationAnalysis a;
   };
-  void analyse(const sim::Network& net, const sim::MechanicsParams& p, std::int64_t cycle, double t) {
+  void analyze(const sim::Network& net, const sim::MechanicsParams& p, std::int64_t cycle, double t) {
     // A fresh force field, exactly as an offline analysis of the same snapshot builds it.
     sim::ForceField ff(net, p);
     const auto x = net.positions();
-    pending_ = Pending{cycle, t, net.bead_id_list(), x, stability::analyse_configuration(ff, x, options_)};
-    ++analysed_;
+    pending_ = Pending{cycle, t, net.bead_id_list(), x, stability::analyze_configuration(ff, x, options_)};
+    ++analyzed_;
   }
   void emit(const stability::MotionProjection* p) {
     io::Record rec = stability_record(pending_->a, pending_->cycle, pending_->t, p);
@@ -132,7 +132,7 @@ class StabilityObserver : public sim::Observer {
   std::int64_t every_;
   stability::AnalysisOptions options_;
   std::optional<Pending> pending_;
-  std::int64_t analysed_ = 0;
+  std::int64_t analyzed_ = 0;
   std::optional<io::Record> last_, last_projected_;
 };
 
@@ -332,7 +332,7 @@ int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc
     std::cout << "\n  minimisations short of the force tolerance: " << not_converged << " of " << ran << "\n";
   }
   if (stab_obs) {
-    std::cout << "  stability: " << stab_obs->analysed() << " configurations analysed in this session";
+    std::cout << "  stability: " << stab_obs->analyzed() << " configurations analysed in this session";
     if (const auto& r = stab_obs->last_record()) {
       std::cout.precision(4);
       std::cout << "; last (cycle " << static_cast<std::int64_t>(record_value(*r, "cycle")) << ", "

@@ -56,7 +56,7 @@ def eta(x):
     return float(np.mean(x ** 4) / (3.0 * m2 ** 2) - 1.0)
 
 
-def analyse(path, a):
+def analyze(path, a):
     with h5py.File(path, "r") as f:
         t = f["/cycles/t"][:]
         # --until: the run as it was at that simulated time (a run that went on past it)
@@ -158,7 +158,7 @@ def main():
     for k, path in enumerate(a.runs):
         if k:
             print("\n" + "-" * 72 + "\n")
-        stats.append(analyse(path, a))
+        stats.append(analyze(path, a))
     if len(stats) > 1:
         print("\nover the runs (steady-state windows):")
         for s in stats:

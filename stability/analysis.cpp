@@ -12,7 +12,7 @@ SpectrumRequest default_spectrum(std::size_t dofs) {
   return SpectrumRequest::smallest(kDefaultPartialModes);
 }
 
-ConfigurationAnalysis analyse_configuration(sim::ForceField& ff, std::span<const double> x,
+ConfigurationAnalysis analyze_configuration(sim::ForceField& ff, std::span<const double> x,
                                             const AnalysisOptions& opt) {
   if (ff.num_beads() == 0) throw std::invalid_argument("the network has no beads");
   ConfigurationAnalysis a;

@@ -56,7 +56,7 @@ struct ConfigurationAnalysis {
 };
 
 /// Requires an active SlepcSession. Throws SolverError / std::invalid_argument.
-ConfigurationAnalysis analyse_configuration(sim::ForceField& ff, std::span<const double> x,
+ConfigurationAnalysis analyze_configuration(sim::ForceField& ff, std::span<const double> x,
                                             const AnalysisOptions& opt);
 
 /// Displacement from configuration a to configuration b in the dof order of a: beads are

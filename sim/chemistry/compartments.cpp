@@ -67,7 +67,7 @@ DiffusionSystem::DiffusionSystem(const CompartmentGrid& grid, std::vector<double
   for (std::size_t s = 0; s < rate_.size(); ++s)
     for (std::size_t c = 0; c < grid.size(); ++c) {
       first_channel_[s * grid.size() + c] = channels_.size();
-      for (const auto to : grid.neighbours(c))
+      for (const auto to : grid.neighbors(c))
         channels_.push_back({static_cast<std::uint32_t>(s), static_cast<std::uint32_t>(c), to});
     }
   first_channel_.back() = channels_.size();

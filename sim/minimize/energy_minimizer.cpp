@@ -32,15 +32,15 @@ namespace {
 
 // Fractions of a far pair's room (FarPairModel::margin_used): an accepted step after which
 // some pair has used more than kInterruptAt ends the minimisation of the model, and every pair
-// beyond kRelineariseAbove is then linearised afresh (so that the next step has room).
+// beyond kRelinearizeAbove is then linearised afresh (so that the next step has room).
 constexpr double kInterruptAt = 0.5;
-constexpr double kRelineariseAbove = 0.25;
+constexpr double kRelinearizeAbove = 0.25;
 
 // Minimisations of FarPairModel, re-linearised when a far pair runs out of room, each
 // converged one checked by an exact evaluation (a fresh model, which the next minimisation
 // uses if needed), until the exact forces meet the tolerance (docs/model.md, Minimiser). The
 // reason, energy, largest force and the terms' energies are the exact ones at x.
-EnergyMinimizeResult minimize_with_far_pairs_linearised(ForceField& ff, std::span<double> x,
+EnergyMinimizeResult minimize_with_far_pairs_linearized(ForceField& ff, std::span<double> x,
                                                         const MinimizerParams& params, const MinimizerHooks& hooks,
                                                         PairMemo* memo) {
   auto exact_model = [&](const PairMemo* lookup = nullptr) {
@@ -90,7 +90,7 @@ EnergyMinimizeResult minimize_with_far_pairs_linearised(ForceField& ff, std::spa
     res.iterations += r.iterations;
     res.evaluations += r.evaluations;
     if (r.reason == StopReason::Interrupted) {
-      model->relinearise(std::span<const double>(x), kRelineariseAbove, &carry.value, carry.gradient);
+      model->relinearize(std::span<const double>(x), kRelinearizeAbove, &carry.value, carry.gradient);
       exact = false;
       continue;
     }
@@ -126,7 +126,7 @@ EnergyMinimizeResult minimize_with_far_pairs_linearised(ForceField& ff, std::spa
 EnergyMinimizeResult minimize(ForceField& ff, std::span<double> x, const MinimizerParams& params,
                               const MinimizerHooks& hooks, PairMemo* memo) {
   params.validate();
-  if (params.far_pair_distance > 0.0) return minimize_with_far_pairs_linearised(ff, x, params, hooks, memo);
+  if (params.far_pair_distance > 0.0) return minimize_with_far_pairs_linearized(ff, x, params, hooks, memo);
   EnergyMinimizeResult res;
   if (params.preconditioner_refresh == 0) {
     static_cast<MinimizeResult&>(res) = minimize_cg(EnergyObjective(ff), x, params, hooks);

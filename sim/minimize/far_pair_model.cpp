@@ -180,10 +180,10 @@ double FarPairModel::margin_used(std::span<const double> x) const {
   return used;
 }
 
-std::size_t FarPairModel::relinearise(std::span<const double> x, double fraction, double* value,
+std::size_t FarPairModel::relinearize(std::span<const double> x, double fraction, double* value,
                                       std::span<double> grad) {
   if (value != nullptr && grad.size() != x0_.size())
-    throw std::invalid_argument("FarPairModel::relinearise: the gradient has the wrong size");
+    throw std::invalid_argument("FarPairModel::relinearize: the gradient has the wrong size");
   build_model();
   std::size_t count = 0, kept = 0;
   for (std::size_t k = 0; k < far_.size(); ++k) {

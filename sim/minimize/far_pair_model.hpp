@@ -16,7 +16,7 @@
 // model equals the exact energy and gradient there. A far pair at segment distance d_p at y_p
 // may come no closer than `min_distance` under the model: trial points where the beads of its
 // two cylinders have moved farther than d_p - min_distance together since y_p are rejected
-// (+inf; a segment distance changes by at most that sum). relinearise(x) evaluates the pairs
+// (+inf; a segment distance changes by at most that sum). relinearize(x) evaluates the pairs
 // that have used much of that room exactly again at x (those now closer than far_distance
 // join the exact set). sim::minimize alternates minimisations of this model with
 // re-linearisations, and accepts a point only on an exact evaluation (force_field.cpp).
@@ -62,7 +62,7 @@ class FarPairModel {
   /// Re-linearises at x every far pair that has used more than `fraction` of its room;
   /// returns how many. With `value` and `grad` holding U~ and its gradient at x before, they
   /// hold the re-linearised model's after (to rounding: each pair's change is added).
-  std::size_t relinearise(std::span<const double> x, double fraction, double* value = nullptr,
+  std::size_t relinearize(std::span<const double> x, double fraction, double* value = nullptr,
                           std::span<double> grad = {});
 
   std::size_t num_near_pairs() const {

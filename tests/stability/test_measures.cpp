@@ -32,7 +32,7 @@ TEST(ClassifyModes, CountsAndMeans) {
   EXPECT_THROW(classify_modes(ev, std::vector<double>(3), 0.0), std::invalid_argument);
 }
 
-TEST(DensityHistogram, NormalisedCounts) {
+TEST(DensityHistogram, NormalizedCounts) {
   const std::vector<double> v{0.1, 0.2, 0.3, 1.5, 2.5, 2.6, -1.0};
   const auto h = density_histogram(v, 0.0, 3.0, 3);
   EXPECT_DOUBLE_EQ(h[0], 3.0 / 7.0);

@@ -11,15 +11,15 @@
 
 using namespace cytoquake::sim;
 
-TEST(CompartmentGrid, GeometryAndNeighbours) {
+TEST(CompartmentGrid, GeometryAndNeighbors) {
   CompartmentGrid g({1000, 1500, 500}, 500);
   EXPECT_EQ(g.size(), 6u);
   EXPECT_EQ(g.dims()[1], 3u);
   EXPECT_EQ(g.index_of({10, 10, 10}), 0u);
   EXPECT_EQ(g.index_of({999, 1499, 499}), 5u);
   EXPECT_EQ(g.index_of({-5, 2000, 250}), g.index_of({0, 1499, 250}));
-  EXPECT_EQ(g.neighbours(0).size(), 2u);  // +x, +y
-  EXPECT_EQ(g.neighbours(g.index_of({10, 700, 10})).size(), 3u);
+  EXPECT_EQ(g.neighbors(0).size(), 2u);  // +x, +y
+  EXPECT_EQ(g.neighbors(g.index_of({10, 700, 10})).size(), 3u);
   EXPECT_THROW(CompartmentGrid({1000, 1200, 500}, 500), std::invalid_argument);
 }
 

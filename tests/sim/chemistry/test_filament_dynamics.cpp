@@ -72,7 +72,7 @@ TEST(FilamentDynamics, MinusEndSplitShiftsSiteIndices) {
   EXPECT_NO_THROW(net.validate(p));
 }
 
-TEST(FilamentDynamics, DepolymerisationUndoesPolymerisation) {
+TEST(FilamentDynamics, DepolymerizationUndoesPolymerization) {
   MechanicsParams p;
   const Network start = two_filaments();
   for (FilamentEnd end : {FilamentEnd::Plus, FilamentEnd::Minus}) {

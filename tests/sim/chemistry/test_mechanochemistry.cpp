@@ -216,7 +216,7 @@ TEST(Mechanochemistry, MotorsWalkOneSiteTowardsThePlusEnd) {
   EXPECT_GT(walks, 0);
 }
 
-TEST(Mechanochemistry, DepolymerisationReturnsOnlyTheElementsItUnbinds) {
+TEST(Mechanochemistry, DepolymerizationReturnsOnlyTheElementsItUnbinds) {
   MechanicsParams mech;
   Network net = cqtest::parallel_pair();
   // One linker on the plus-end cylinder's last site, one on the first cylinder, one motor
@@ -250,7 +250,7 @@ TEST(Mechanochemistry, DepolymerisationReturnsOnlyTheElementsItUnbinds) {
   net.validate(mech);
 }
 
-TEST(Mechanochemistry, RatesFollowTheMinimisedTensionsAndLoads) {
+TEST(Mechanochemistry, RatesFollowTheMinimizedTensionsAndLoads) {
   MechanicsParams mech;
   ChemistryParams chem;
   chem.motor_concentration = 0.0;

@@ -15,7 +15,7 @@
 using namespace cytoquake::sim;
 using cqtest::random_two_cylinder_filaments;
 
-TEST(CylinderNeighborList, NeighbourListGivesAFunctionOfPositionsAlone) {
+TEST(CylinderNeighborList, NeighborListGivesAFunctionOfPositionsAlone) {
   // Energy after a random walk of the beads (with list rebuilds along the way) equals the
   // energy of a fresh term built at the final positions, bit for bit.
   MechanicsParams p;

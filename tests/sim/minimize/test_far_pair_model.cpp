@@ -116,7 +116,7 @@ TEST(FarPairModel, FarPartIsLinearAndRejectsPointsBeyondTheRoom) {
   EXPECT_TRUE(std::isinf(m(shifted, gg)));
 }
 
-TEST(FarPairModel, RelinearisingEveryPairGivesTheExactValueThere) {
+TEST(FarPairModel, RelinearizingEveryPairGivesTheExactValueThere) {
   const Network net = perturbed_network50(10, 1.0);
   ForceField ff(net, {});
   const auto x0 = net.positions();
@@ -130,9 +130,9 @@ TEST(FarPairModel, RelinearisingEveryPairGivesTheExactValueThere) {
   const double used = m.margin_used(x);
   ASSERT_GT(used, 0.0);
   // Above a fraction larger than any use, nothing changes; at 0 every far pair is redone.
-  EXPECT_EQ(m.relinearise(x, 2.0 * used), 0u);
+  EXPECT_EQ(m.relinearize(x, 2.0 * used), 0u);
   const std::size_t far_before = m.num_far_pairs();
-  EXPECT_EQ(m.relinearise(x, 0.0), far_before);
+  EXPECT_EQ(m.relinearize(x, 0.0), far_before);
   EXPECT_EQ(m.num_near_pairs() + m.num_far_pairs(), pairs);
   EXPECT_EQ(m.margin_used(x), 0.0);
   const double um = m(x, g);
@@ -141,8 +141,8 @@ TEST(FarPairModel, RelinearisingEveryPairGivesTheExactValueThere) {
   for (std::size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(-g[i], f[i], 1e-11 * fmax) << i;
 }
 
-TEST(FarPairModel, RelinearisationAdjustsACarriedValueAndGradient) {
-  // The value and gradient of the model at x, adjusted by relinearise, equal a fresh
+TEST(FarPairModel, RelinearizationAdjustsACarriedValueAndGradient) {
+  // The value and gradient of the model at x, adjusted by relinearize, equal a fresh
   // evaluation of the re-linearised model there (to rounding), also when pairs join the
   // exact set.
   const Network net = perturbed_network50(12, 1.0);
@@ -154,7 +154,7 @@ TEST(FarPairModel, RelinearisationAdjustsACarriedValueAndGradient) {
   double u = m(x, g);
   ASSERT_TRUE(std::isfinite(u));
   const std::size_t near_before = m.num_near_pairs();
-  const std::size_t redone = m.relinearise(x, 0.1, &u, g);
+  const std::size_t redone = m.relinearize(x, 0.1, &u, g);
   ASSERT_GT(redone, 0u);
   const double uf = m(x, fresh);
   EXPECT_NEAR(u, uf, 1e-12 * std::abs(uf));
@@ -163,5 +163,5 @@ TEST(FarPairModel, RelinearisationAdjustsACarriedValueAndGradient) {
   for (std::size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(g[i], fresh[i], 1e-12 * gmax) << i;
   EXPECT_GT(m.num_near_pairs(), near_before);  // some came closer than the far distance
   std::vector<double> wrong(x.size() + 3);
-  EXPECT_THROW(m.relinearise(x, 0.0, &u, wrong), std::invalid_argument);
+  EXPECT_THROW(m.relinearize(x, 0.0, &u, wrong), std::invalid_argument);
 }

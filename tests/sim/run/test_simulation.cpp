@@ -49,7 +49,7 @@ void expect_same(const CycleRecord& a, const CycleRecord& b) {
 
 }  // namespace
 
-TEST(Simulation, ObserversSeeEveryMinimisedCycle) {
+TEST(Simulation, ObserversSeeEveryMinimizedCycle) {
   Simulation s(small_run(), 7);
   Recorder rec;
   s.add_observer(rec);
