@@ -58,19 +58,14 @@ std::string utc_now() {
 // Snapshots and per-cycle rows into the trajectory.
 class TrajectoryObserver : public sim::Observer {
  public:
-  TrajectoryObserver(io::TrajectoryWriter& w, std::int64_t snapshot_every)
-      : w_(w),
-        cycles_(io::run_schema().index(io::kCyclesTable)),
-        snaps_(io::run_schema().index(io::kSnapshotsTable)),
-        every_(snapshot_every) {}
+  TrajectoryObserver(io::RunWriter& w, std::int64_t snapshot_every) : w_(w), every_(snapshot_every) {}
   void on_configuration(const sim::CycleRecord& r, const sim::Network& net, sim::ForceField& ff) override {
-    if (r.cycle % every_ == 0) w_.append(snaps_, io::snapshot_to_record(r, net, ff.params()));
+    if (r.cycle % every_ == 0) w_.append(io::kSnapshotsTable, io::snapshot_to_record(r, net, ff.params()));
   }
-  void on_cycle(const sim::CycleRecord& r) override { w_.append(cycles_, io::cycle_to_record(r)); }
+  void on_cycle(const sim::CycleRecord& r) override { w_.append(io::kCyclesTable, io::cycle_to_record(r)); }
 
  private:
-  io::TrajectoryWriter& w_;
-  std::size_t cycles_, snaps_;
+  io::RunWriter& w_;
   std::int64_t every_;
 };
 
@@ -78,8 +73,8 @@ class TrajectoryObserver : public sim::Observer {
 // cycle c + 1, whose motion it projects onto c's modes; then its record is written.
 class StabilityObserver : public sim::Observer {
  public:
-  StabilityObserver(io::TrajectoryWriter& w, const StabilitySpec& spec)
-      : w_(w), table_(io::run_schema().index(io::kStabilityTable)), every_(spec.every), options_(spec.analysis_options()) {
+  StabilityObserver(io::RunWriter& w, const StabilitySpec& spec)
+      : w_(w), every_(spec.every), options_(spec.analysis_options()) {
     options_.keep_vectors = true;
   }
   void on_configuration(const sim::CycleRecord& r, const sim::Network& net, sim::ForceField& ff) override {
@@ -122,13 +117,12 @@ class StabilityObserver : public sim::Observer {
   }
   void emit(const stability::MotionProjection* p) {
     io::Record rec = stability_record(pending_->a, pending_->cycle, pending_->t, p);
-    w_.append(table_, rec);
+    w_.append(io::kStabilityTable, rec);
     last_ = rec;
     if (p) last_projected_ = rec;
     pending_.reset();
   }
-  io::TrajectoryWriter& w_;
-  std::size_t table_;
+  io::RunWriter& w_;
   std::int64_t every_;
   stability::AnalysisOptions options_;
   std::optional<Pending> pending_;
@@ -245,18 +239,18 @@ int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc
               << " s); give a longer --duration to extend it\n";
     return 0;
   }
-  std::optional<io::TrajectoryWriter> writer;
+  std::optional<io::RunWriter> writer;
   if (resuming) {
-    writer.emplace(io::TrajectoryWriter::reopen(out, io::run_schema()));
+    writer.emplace(io::RunWriter::resume(out));
   } else {
-    std::map<std::string, std::string> attrs{{"config_toml", io::format_config(cfg)},
-                                             {"condition", condition},
-                                             {"seed", std::to_string(seed)},
-                                             {"program_version", std::string("cytoquake ") + kVersion},
-                                             {"units", kUnits},
-                                             {"created", utc_now()}};
+    io::Attributes attrs{{"config_toml", io::format_config(cfg)},
+                         {"condition", condition},
+                         {"seed", static_cast<std::int64_t>(seed)},
+                         {"program_version", std::string("cytoquake ") + kVersion},
+                         {"units", kUnits},
+                         {"created", utc_now()}};
     if (stab.every > 0) attrs["stability"] = stab.describe();
-    writer.emplace(out, io::run_schema(), attrs, o.force);
+    writer.emplace(io::RunWriter::create(out, std::move(attrs), o.force));
   }
   std::optional<stability::SlepcSession> session;
   if (stab.every > 0) session.emplace(petsc_args);

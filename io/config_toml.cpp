@@ -24,7 +24,7 @@ std::string at(const std::string& source, const toml::source_region& r) {
 
 template <class P>
 void read_section(const toml::table& tbl, const std::string& section, P& p, std::span<const sim::ParamField<P>> fields,
-                  const std::string& source) {
+                  const std::string& source, const ConfigOptions& options) {
   for (const auto& [key, node] : tbl) {
     const std::string k(key.str());
     const sim::ParamField<P>* field = nullptr;
@@ -35,6 +35,16 @@ void read_section(const toml::table& tbl, const std::string& section, P& p, std:
       std::string list;
       for (const auto& f : fields) list += std::string(list.empty() ? "" : ", ") + std::string(f.key);
       throw FormatError(where + ": unknown key (valid keys in [" + section + "]: " + list + ")");
+    }
+    if (auto* b = std::get_if<bool P::*>(&field->member)) {
+      if (auto v = node.as_boolean()) {
+        p.**b = v->get();
+      } else if (auto i = node.as_integer(); i && options.integer_booleans && (i->get() == 0 || i->get() == 1)) {
+        p.**b = i->get() == 1;
+      } else {
+        throw FormatError(where + ": must be a boolean (true or false), found " + type_name(node));
+      }
+      continue;
     }
     std::string range = field->range.describe();
     if (!field->unit.empty()) range.append(" ").append(field->unit);
@@ -66,7 +76,9 @@ void write_section(std::ostringstream& os, const std::string& section, const P& 
   os.precision(17);
   for (const auto& f : fields) {
     os << f.key << " = ";
-    if (auto* m = std::get_if<double P::*>(&f.member)) {
+    if (auto* b = std::get_if<bool P::*>(&f.member)) {
+      os << (p.**b ? "true" : "false");
+    } else if (auto* m = std::get_if<double P::*>(&f.member)) {
       const double v = p.**m;
       // Always a TOML float (with a '.' or exponent), printed to round-trip.
       std::ostringstream num;
@@ -85,7 +97,7 @@ void write_section(std::ostringstream& os, const std::string& section, const P& 
 
 }  // namespace
 
-Config parse_config(const std::string& text, const std::string& source) {
+Config parse_config(const std::string& text, const std::string& source, const ConfigOptions& options) {
   toml::table root;
   try {
     root = toml::parse(text, source);
@@ -101,13 +113,13 @@ Config parse_config(const std::string& text, const std::string& source) {
       throw FormatError(where + ": unknown section (valid sections: mechanics, minimizer, chemistry, run)");
     if (!tbl) throw FormatError(where + ": must be a table ([" + k + "])");
     if (k == "mechanics")
-      read_section<sim::MechanicsParams>(*tbl, k, c.mechanics, sim::MechanicsParams::fields(), source);
+      read_section<sim::MechanicsParams>(*tbl, k, c.mechanics, sim::MechanicsParams::fields(), source, options);
     else if (k == "minimizer")
-      read_section<sim::MinimizerParams>(*tbl, k, c.minimizer, sim::MinimizerParams::fields(), source);
+      read_section<sim::MinimizerParams>(*tbl, k, c.minimizer, sim::MinimizerParams::fields(), source, options);
     else if (k == "chemistry")
-      read_section<sim::ChemistryParams>(*tbl, k, c.chemistry, sim::ChemistryParams::fields(), source);
+      read_section<sim::ChemistryParams>(*tbl, k, c.chemistry, sim::ChemistryParams::fields(), source, options);
     else
-      read_section<sim::RunParams>(*tbl, k, c.run, sim::RunParams::fields(), source);
+      read_section<sim::RunParams>(*tbl, k, c.run, sim::RunParams::fields(), source, options);
   }
   // Relations between keys (min <= max windows), reported with the file name.
   try {

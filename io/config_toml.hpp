@@ -18,7 +18,14 @@ struct Config {
   sim::RunParams run;
 };
 
-Config parse_config(const std::string& text, const std::string& source);
+struct ConfigOptions {
+  /// Accept 0 and 1 for a boolean key: run files of format version 5 and older stored
+  /// minimizer.preconditioner_cross_links as an integer (io/run_file.hpp). Condition files
+  /// need true or false.
+  bool integer_booleans = false;
+};
+
+Config parse_config(const std::string& text, const std::string& source, const ConfigOptions& options = {});
 Config read_config(const std::string& path);
 /// The configuration as a TOML document (every key, full precision), for provenance.
 std::string format_config(const Config& c);

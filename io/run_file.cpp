@@ -44,7 +44,9 @@ std::vector<std::string> stability_float_arrays() {
   return {"eigenvalues", "ipr", "residuals", "dos", "spacing_histogram"};
 }
 
-TrajectorySchema run_schema() {
+TrajectorySchema run_schema(std::int64_t version) {
+  if (version < kOldestRunFormatVersion || version > kRunFormatVersion)
+    throw std::invalid_argument("run_schema: no run-file version " + std::to_string(version));
   TableSchema cycles{kCyclesTable, {}, {}};
   cycles.scalars = {f64("t", "s"), f64("U", "pN nm"), f64("dU", "pN nm")};
   for (const auto& n : term_names()) cycles.scalars.push_back(f64("U_" + n, "pN nm"));
@@ -76,9 +78,16 @@ TrajectorySchema run_schema() {
                   i64("motor_heads_total")};
 
   TableSchema stab{kStabilityTable, {}, {}};
-  for (const auto& n : stability_float_scalars()) stab.scalars.push_back(f64(n, ""));
+  // Version 1 had neither the density of states nor the spacing histogram.
+  auto in_version = [&](const std::string& n) {
+    return version >= 2 || (n != "dos_lo" && n != "dos_hi" && n != "spacing_histogram_max" && n != "dos" &&
+                            n != "spacing_histogram");
+  };
+  for (const auto& n : stability_float_scalars())
+    if (in_version(n)) stab.scalars.push_back(f64(n, ""));
   for (const auto& n : stability_int_scalars()) stab.scalars.push_back(i64(n));
-  for (const auto& n : stability_float_arrays()) stab.arrays.push_back(f64(n, ""));
+  for (const auto& n : stability_float_arrays())
+    if (in_version(n)) stab.arrays.push_back(f64(n, ""));
   // Units where they apply.
   for (auto& c : stab.scalars) {
     if (c.name == "t" || c.name.ends_with("_seconds")) c.unit = "s";
@@ -210,22 +219,84 @@ sim::Network read_snapshot(const TrajectoryReader& r, std::int64_t i, const sim:
   return net;
 }
 
-Config read_run_config(const TrajectoryReader& r) {
+namespace {
+
+// The version of a file written before run_format_version existed, from what changed:
+// 2 added the density of states to /stability, 3 minimizer.preconditioner_refresh, 4
+// minimizer.far_pair_distance, 5 minimizer.preconditioner_cross_links.
+std::int64_t legacy_run_format_version(const TrajectoryReader& r, const std::string& config_text) {
+  toml::table parsed;
+  try {
+    parsed = toml::parse(config_text);
+  } catch (const toml::parse_error& e) {
+    throw FormatError(r.path() + ": attribute config_toml is not valid TOML: " + std::string(e.description()));
+  }
+  if (parsed["minimizer"]["preconditioner_cross_links"]) return 5;
+  if (parsed["minimizer"]["far_pair_distance"]) return 4;
+  if (parsed["minimizer"]["preconditioner_refresh"]) return 3;
+  return r.has_column(kStabilityTable, "dos") ? 2 : 1;
+}
+
+}  // namespace
+
+std::int64_t run_format_version(const TrajectoryReader& r) {
   if (!r.has_attribute("config_toml")) throw FormatError(r.path() + ": missing root attribute 'config_toml'");
+  if (!r.has_attribute("run_format_version")) return legacy_run_format_version(r, r.attribute("config_toml"));
+  const auto v = r.int_attribute("run_format_version");
+  if (!v) throw FormatError(r.path() + ": root attribute 'run_format_version' is not an integer");
+  if (*v > kRunFormatVersion)
+    throw FormatError(r.path() + ": run-file format version " + std::to_string(*v) +
+                      " is newer than this cytoquake reads (versions " + std::to_string(kOldestRunFormatVersion) +
+                      " to " + std::to_string(kRunFormatVersion) + "); use a newer cytoquake");
+  if (*v < kOldestRunFormatVersion)
+    throw FormatError(r.path() + ": run-file format version " + std::to_string(*v) + " does not exist (valid: " +
+                      std::to_string(kOldestRunFormatVersion) + " to " + std::to_string(kRunFormatVersion) + ")");
+  return *v;
+}
+
+Config read_run_config(const TrajectoryReader& r) {
+  const std::int64_t version = run_format_version(r);
   const std::string text = r.attribute("config_toml");
-  Config c = parse_config(text, r.path() + " (attribute config_toml)");
-  // format_config stores every key, so a config without minimizer.preconditioner_refresh
-  // comes from a run written before the key existed, which minimised with plain CG: a
-  // resumed run must go on with the method it started with.
-  const auto parsed = toml::parse(text);
-  if (!parsed["minimizer"]["preconditioner_refresh"]) c.minimizer.preconditioner_refresh = 0;
-  // Likewise runs written before minimizer.far_pair_distance existed evaluated every pair
-  // exactly (and rebuilt the preconditioner every 3 iterations if the key above is there:
-  // it was always written, so it is read back).
-  if (!parsed["minimizer"]["far_pair_distance"]) c.minimizer.far_pair_distance = 0.0;
-  // And before minimizer.preconditioner_cross_links the preconditioner held them.
-  if (!parsed["minimizer"]["preconditioner_cross_links"]) c.minimizer.preconditioner_cross_links = 1;
+  ConfigOptions options;
+  options.integer_booleans = version <= 5;
+  Config c = parse_config(text, r.path() + " (attribute config_toml)", options);
+  // Keys a version's files lack: the minimiser its runs started with, so that a resumed run
+  // goes on with the same method.
+  if (version <= 2) c.minimizer.preconditioner_refresh = 0;
+  if (version <= 3) c.minimizer.far_pair_distance = 0.0;
+  if (version <= 4) c.minimizer.preconditioner_cross_links = true;
   return c;
+}
+
+RunWriter::RunWriter(TrajectoryWriter w, std::int64_t version)
+    : writer_(std::move(w)), version_(version), current_(run_schema()), stored_(run_schema(version)) {}
+
+RunWriter RunWriter::create(const std::string& path, Attributes attributes, bool overwrite) {
+  attributes["run_format_version"] = kRunFormatVersion;
+  return RunWriter(TrajectoryWriter(path, run_schema(), std::move(attributes), overwrite), kRunFormatVersion);
+}
+
+RunWriter RunWriter::resume(const std::string& path) {
+  std::int64_t version = 0;
+  bool explicit_version = false;
+  {
+    const TrajectoryReader r(path);
+    version = run_format_version(r);
+    explicit_version = r.has_attribute("run_format_version");
+  }
+  RunWriter w(TrajectoryWriter::reopen(path, run_schema(version)), version);
+  // From now on the file says which version it is (it keeps the one it was written in).
+  if (!explicit_version) w.writer_.set_attribute("run_format_version", version);
+  return w;
+}
+
+void RunWriter::append(const std::string& table, const Record& record) {
+  const std::size_t t = current_.index(table);
+  if (version_ == kRunFormatVersion) {
+    writer_.append(t, record);
+    return;
+  }
+  writer_.append(stored_.index(table), project_record(current_.tables[t], stored_.table(table), record));
 }
 
 // ---------------------------------------------------------------------------------------

@@ -2,6 +2,12 @@
 // The simulator's trajectory file: the tables and columns of a run (docs/trajectory-format.md),
 // conversions between simulator data and trajectory records, the snapshot that rebuilds a
 // network, and the checkpoint stored with every flush.
+//
+// Run files are versioned (the root attribute run_format_version; docs/trajectory-format.md,
+// "Versions"). This code reads and resumes every version from kOldestRunFormatVersion on: a
+// resumed file keeps its version (records go in with the columns it has), and a config of an
+// older version is read with the minimiser its run started with. A newer version is refused
+// with a message.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -18,13 +24,47 @@ inline constexpr const char* kCyclesTable = "cycles";
 inline constexpr const char* kSnapshotsTable = "snapshots";
 inline constexpr const char* kStabilityTable = "stability";
 
+/// The run-file format this code writes, and the oldest it reads and resumes.
+inline constexpr std::int64_t kRunFormatVersion = 6;
+inline constexpr std::int64_t kOldestRunFormatVersion = 1;
+
 /// Names of the scalar and array columns of the /stability table, in schema order (float
 /// scalars, then int scalars; float arrays). Their meaning: docs/trajectory-format.md.
 std::vector<std::string> stability_float_scalars();
 std::vector<std::string> stability_int_scalars();
 std::vector<std::string> stability_float_arrays();
 
-TrajectorySchema run_schema();
+/// The tables and columns of a run file of the given version (version 1 lacks the density
+/// of states and the spacing histogram of /stability).
+TrajectorySchema run_schema(std::int64_t version = kRunFormatVersion);
+
+/// The version of a run file: its run_format_version attribute, or for files written before
+/// the attribute existed (versions 1 to 5) the version their config and tables show. Throws
+/// FormatError naming the file for a version newer than kRunFormatVersion.
+std::int64_t run_format_version(const TrajectoryReader& r);
+
+/// A run file being written: a new one in the current version, or a resumed one in the
+/// version it was written with. Records are given in the current schema.
+class RunWriter {
+ public:
+  /// A new run file (TrajectoryWriter's rules for existing paths); `attributes` plus
+  /// run_format_version.
+  static RunWriter create(const std::string& path, Attributes attributes, bool overwrite);
+  /// Continues the run file at `path` as of its last flush; FormatError naming the file if
+  /// its version is not one this code resumes.
+  static RunWriter resume(const std::string& path);
+
+  void append(const std::string& table, const Record& record);
+  void flush(const std::optional<std::string>& checkpoint = std::nullopt) { writer_.flush(checkpoint); }
+  void discard_pending() { writer_.discard_pending(); }
+  std::int64_t version() const { return version_; }
+
+ private:
+  RunWriter(TrajectoryWriter w, std::int64_t version);
+  TrajectoryWriter writer_;
+  std::int64_t version_;
+  TrajectorySchema current_, stored_;
+};
 
 Record cycle_to_record(const sim::CycleRecord& r);
 /// A snapshot: everything that rebuilds the energy function (with the run's parameters),
@@ -37,7 +77,9 @@ sim::Network read_snapshot(const TrajectoryReader& r, std::int64_t i);
 sim::Network read_snapshot(const TrajectoryReader& r, std::int64_t i, const sim::MechanicsParams& mechanics);
 /// The cycle index of snapshot i.
 std::int64_t snapshot_cycle(const TrajectoryReader& r, std::int64_t i);
-/// The configuration a run file was written with (its "config_toml" attribute).
+/// The configuration a run file was written with (its "config_toml" attribute), with the
+/// minimiser of its version where its config lacks a key (version <= 2: plain CG; <= 3:
+/// every excluded-volume pair exact; <= 4: cross-links in the preconditioner).
 Config read_run_config(const TrajectoryReader& r);
 
 /// Checkpoints: the full simulation state as text (JSON; every double round-trips exactly).

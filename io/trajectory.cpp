@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <map>
 #include <filesystem>
 #include <limits>
 #include <set>
@@ -181,6 +182,12 @@ std::optional<std::int64_t> read_int_attribute(hid_t obj, const std::string& nam
   std::int64_t v = 0;
   if (H5Aread(a, H5T_NATIVE_INT64, &v) < 0) return std::nullopt;
   return v;
+}
+
+// The format's own root attributes (set by the writer, not by its users).
+bool reserved_attribute(const std::string& name) {
+  return name == "format" || name == "format_version" || name == "num_segments" || name == "next_segment" ||
+         name.rfind("num_", 0) == 0;
 }
 
 // A master dataset: the concatenation of the same dataset in every segment (a virtual
@@ -384,14 +391,47 @@ std::size_t TrajectorySchema::index(const std::string& name) const {
   throw std::invalid_argument("trajectory schema has no table '" + name + "'");
 }
 
+Record project_record(const TableSchema& from, const TableSchema& to, const Record& r) {
+  // Where each column of `from` sits in the record's vector of its type.
+  auto positions = [](const std::vector<Column>& cols) {
+    std::map<std::string, std::pair<ColumnType, std::size_t>> at;
+    std::size_t nf = 0, ni = 0;
+    for (const auto& c : cols) at[c.name] = {c.type, c.type == ColumnType::Float64 ? nf++ : ni++};
+    return at;
+  };
+  const auto scalars = positions(from.scalars), arrays = positions(from.arrays);
+  auto find = [&](const std::map<std::string, std::pair<ColumnType, std::size_t>>& at, const Column& c) {
+    const auto it = at.find(c.name);
+    if (it == at.end() || it->second.first != c.type)
+      throw std::invalid_argument("project_record: column " + to.name + "/" + c.name + " is not in " + from.name);
+    return it->second.second;
+  };
+  Record out;
+  for (const auto& c : to.scalars) {
+    const std::size_t k = find(scalars, c);
+    if (c.type == ColumnType::Float64) out.f.push_back(r.f.at(k));
+    else out.i.push_back(r.i.at(k));
+  }
+  for (const auto& c : to.arrays) {
+    const std::size_t k = find(arrays, c);
+    if (c.type == ColumnType::Float64) out.af.push_back(r.af.at(k));
+    else out.ai.push_back(r.ai.at(k));
+  }
+  return out;
+}
+
+void TrajectoryWriter::set_attribute(const std::string& name, AttributeValue value) {
+  if (reserved_attribute(name)) throw std::invalid_argument("attribute name '" + name + "' is reserved");
+  attrs_[name] = std::move(value);
+}
+
 std::size_t TrajectoryWriter::num_arrays() const {
   std::size_t n = 0;
   for (const auto& t : schema_.tables) n += t.arrays.size();
   return n;
 }
 
-TrajectoryWriter::TrajectoryWriter(std::string path, TrajectorySchema schema,
-                                   std::map<std::string, std::string> attributes, bool overwrite)
+TrajectoryWriter::TrajectoryWriter(std::string path, TrajectorySchema schema, Attributes attributes, bool overwrite)
     : path_(std::move(path)), schema_(std::move(schema)), attrs_(std::move(attributes)) {
   const fs::path p(path_);
   const fs::path seg = p.string() + ".seg";
@@ -399,8 +439,8 @@ TrajectoryWriter::TrajectoryWriter(std::string path, TrajectorySchema schema,
     throw std::runtime_error(path_ + ": output exists (use --force to overwrite)");
   if (p.has_parent_path() && !fs::is_directory(p.parent_path()))
     throw std::runtime_error(path_ + ": directory " + p.parent_path().string() + " does not exist");
-  for (const char* reserved : {"format", "format_version", "num_segments", "next_segment"})
-    if (attrs_.count(reserved)) throw std::invalid_argument(std::string("attribute name '") + reserved + "' is reserved");
+  for (const auto& [name, value] : attrs_)
+    if (reserved_attribute(name)) throw std::invalid_argument("attribute name '" + name + "' is reserved");
   if (fs::is_directory(seg)) ::close(lock_directory(seg.string(), path_));  // not in use: may go
   fs::remove(p);
   fs::remove_all(seg);
@@ -446,7 +486,7 @@ TrajectoryWriter TrajectoryWriter::reopen(std::string path, TrajectorySchema sch
     if (!file.ok()) throw FormatError(path + ": not an HDF5 file (or unreadable)");
     if (read_string_attribute(file, "format") != std::string(kFormat))
       throw FormatError(path + ": not a cytoquake trajectory (root attribute 'format')");
-    // User attributes: every string attribute except the format's own.
+    // User attributes: every attribute but the format's own.
     std::vector<std::string> names;
     hsize_t idx = 0;
     H5Aiterate2(
@@ -457,8 +497,9 @@ TrajectoryWriter TrajectoryWriter::reopen(std::string path, TrajectorySchema sch
         },
         &names);
     for (const auto& name : names) {
-      if (name == "format") continue;
+      if (reserved_attribute(name)) continue;
       if (auto v = read_string_attribute(file, name)) w.attrs_[name] = *v;
+      else if (auto i = read_int_attribute(file, name)) w.attrs_[name] = *i;
     }
     w.next_segment_ = read_int_attribute(file, "next_segment").value_or(0);
     const auto levels = read_all<std::int64_t>(file, "/_writer/level").value_or(std::vector<std::int64_t>{});
@@ -627,7 +668,10 @@ void TrajectoryWriter::write_master() {
   {
     H5 file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
     if (!file.ok()) h5fail("cannot create " + tmp);
-    for (const auto& [k, v] : attrs_) set_string_attribute(file, k, v);
+    for (const auto& [k, v] : attrs_) {
+      if (const auto* s = std::get_if<std::string>(&v)) set_string_attribute(file, k, *s);
+      else set_int_attribute(file, k, std::get<std::int64_t>(v));
+    }
     set_string_attribute(file, "format", kFormat);
     set_int_attribute(file, "format_version", kFormatVersion);
     set_int_attribute(file, "num_segments", static_cast<std::int64_t>(segments_.size()));
@@ -746,6 +790,18 @@ std::vector<std::int64_t> TrajectoryReader::int_array(const std::string& table, 
 }
 
 bool TrajectoryReader::has_attribute(const std::string& name) const { return H5Aexists(file_, name.c_str()) > 0; }
+
+std::optional<std::int64_t> TrajectoryReader::int_attribute(const std::string& name) const {
+  if (H5Aexists(file_, name.c_str()) <= 0) return std::nullopt;
+  H5 a(H5Aopen(file_, name.c_str(), H5P_DEFAULT), H5Aclose);
+  H5 type(H5Aget_type(a), H5Tclose);
+  if (H5Tget_class(type) != H5T_INTEGER) return std::nullopt;
+  return read_int_attribute(file_, name);
+}
+
+bool TrajectoryReader::has_column(const std::string& table, const std::string& name) const {
+  return has_table(table) && H5Lexists(file_, ("/" + table + "/" + name).c_str(), H5P_DEFAULT) > 0;
+}
 
 std::string TrajectoryReader::attribute(const std::string& name) const {
   if (auto v = read_string_attribute(file_, name)) return *v;

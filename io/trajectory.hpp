@@ -25,6 +25,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 namespace cytoquake::io {
@@ -49,6 +50,10 @@ struct TrajectorySchema {
   std::size_t index(const std::string& name) const;
 };
 
+/// A root attribute of a trajectory: text or an integer.
+using AttributeValue = std::variant<std::string, std::int64_t>;
+using Attributes = std::map<std::string, AttributeValue>;
+
 /// One record of a table: float scalars in `f` and int scalars in `i` (each in schema
 /// order among the scalars of that type); float arrays in `af`, int arrays in `ai`.
 struct Record {
@@ -61,14 +66,18 @@ struct Record {
 inline constexpr std::size_t kMergeFanIn = 8;
 inline constexpr double kRetireSeconds = 120.0;
 
+/// The record r of table `from` with only the columns of table `to` (matched by name and
+/// type; every column of `to` must be in `from`): for writing into a file of an older schema.
+Record project_record(const TableSchema& from, const TableSchema& to, const Record& r);
+
 class TrajectoryWriter {
  public:
   /// Creates RUN.h5 (an empty master) and RUN.h5.seg/. Refuses an existing path unless
   /// `overwrite`, and always a trajectory another process is writing (an exclusive flock on
   /// RUN.h5.seg/, released by the kernel when the writer dies). `attributes` become root
-  /// attributes (string values).
-  TrajectoryWriter(std::string path, TrajectorySchema schema, std::map<std::string, std::string> attributes,
-                   bool overwrite = false);
+  /// attributes (the format's own names are reserved: format, format_version, num_*,
+  /// next_segment).
+  TrajectoryWriter(std::string path, TrajectorySchema schema, Attributes attributes, bool overwrite = false);
   /// Continues the trajectory at `path` as of its last complete flush (after a crash or a
   /// normal end): the schema must be the one it was written with. Segment files that no
   /// master refers to (a flush cut short) are removed.
@@ -92,7 +101,9 @@ class TrajectoryWriter {
   std::int64_t rows_written(std::size_t table) const { return rows_flushed_.at(table); }
   std::int64_t rows_pending(std::size_t table) const;
   std::size_t segments() const { return segments_.size(); }
-  const std::map<std::string, std::string>& attributes() const { return attrs_; }
+  const Attributes& attributes() const { return attrs_; }
+  /// Adds or replaces a root attribute, stored with the next flush.
+  void set_attribute(const std::string& name, AttributeValue value);
 
  private:
   TrajectoryWriter() = default;
@@ -110,7 +121,7 @@ class TrajectoryWriter {
 
   std::string path_, seg_dir_;
   TrajectorySchema schema_;
-  std::map<std::string, std::string> attrs_;
+  Attributes attrs_;
   std::vector<Segment> segments_;
   std::vector<std::vector<Record>> pending_;
   std::vector<std::int64_t> rows_flushed_;
@@ -146,7 +157,13 @@ class TrajectoryReader {
   std::vector<double> array(const std::string& table, const std::string& name, std::int64_t record) const;
   std::vector<std::int64_t> int_array(const std::string& table, const std::string& name, std::int64_t record) const;
   bool has_attribute(const std::string& name) const;
+  /// A root attribute as text (an integer attribute in decimal); throws FormatError naming
+  /// the file if it is missing.
   std::string attribute(const std::string& name) const;
+  /// An integer root attribute, or nullopt if it is missing or not an integer.
+  std::optional<std::int64_t> int_attribute(const std::string& name) const;
+  /// Whether a table has this scalar or array column.
+  bool has_column(const std::string& table, const std::string& name) const;
   /// The checkpoint stored by the last flush that had one, or nullopt.
   std::optional<std::string> checkpoint() const;
 

@@ -6,6 +6,7 @@ set -euo pipefail
 
 # python3-h5py: the crash-safety tests open trajectories exactly as users do (h5py, in its
 # own process with its own HDF5; cytoquake itself links only the OpenMPI HDF5).
+# xz-utils: the stored run files of older format versions (tests/io/data/run_files) are .tar.xz.
 PACKAGES=(
   build-essential cmake pkg-config
   libpetsc-real-dev libslepc-real-dev
@@ -20,6 +21,7 @@ PACKAGES=(
   openmpi-bin
   python3
   python3-h5py
+  xz-utils
 )
 
 missing=()

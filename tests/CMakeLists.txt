@@ -7,6 +7,7 @@ add_library(cytoquake_test_support INTERFACE)
 target_include_directories(cytoquake_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(cytoquake_test_support INTERFACE
   CYTOQUAKE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+  CYTOQUAKE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/io/data"
   CYTOQUAKE_BINARY="$<TARGET_FILE:cytoquake>")
 
 # cytoquake_test_folder(NAME DIR LIBS...): every test_*.cpp of DIR in one program.

@@ -41,8 +41,8 @@ class ParamError : public std::invalid_argument {
 template <class P>
 struct ParamField {
   std::string_view key;
-  std::variant<double P::*, std::int64_t P::*> member;
-  Range range;
+  std::variant<double P::*, std::int64_t P::*, bool P::*> member;
+  Range range;            ///< not used for a boolean
   std::string_view unit;  ///< "" for dimensionless
 };
 
@@ -52,6 +52,7 @@ void validate_fields(const P& p, std::string_view section, std::span<const Param
   for (const auto& f : fields) {
     double v = 0.0;
     bool integral = false;
+    if (std::holds_alternative<bool P::*>(f.member)) continue;  // every value is valid
     if (auto* m = std::get_if<double P::*>(&f.member)) {
       v = p.**m;
     } else {

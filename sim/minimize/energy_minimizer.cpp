@@ -67,7 +67,7 @@ EnergyMinimizeResult minimize_with_far_pairs_linearized(ForceField& ff, std::spa
   std::unique_ptr<CurvaturePreconditioner> m;
   if (params.preconditioner_refresh > 0)
     m = std::make_unique<CurvaturePreconditioner>(ff, std::span<const double>(x), params.preconditioner_refresh,
-                                                  params.preconditioner_cross_links != 0);
+                                                  params.preconditioner_cross_links);
   for (;;) {
     if (exact && max_bead_norm(model->forces0()) <= params.force_tolerance) {
       res.reason = StopReason::ForceTolerance;
@@ -133,7 +133,7 @@ EnergyMinimizeResult minimize(ForceField& ff, std::span<double> x, const Minimiz
   } else {
     // The curvature terms' element lists are fixed for a ForceField, so one preconditioner
     // (one symbolic factorisation) serves the whole minimisation.
-    CurvaturePreconditioner m(ff, x, params.preconditioner_refresh, params.preconditioner_cross_links != 0);
+    CurvaturePreconditioner m(ff, x, params.preconditioner_refresh, params.preconditioner_cross_links);
     static_cast<MinimizeResult&>(res) = minimize_pcg(EnergyObjective(ff), x, params, m, hooks);
   }
   res.terms = ff.energy_by_term(x);

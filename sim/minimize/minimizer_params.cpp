@@ -16,7 +16,7 @@ std::span<const ParamField<MinimizerParams>> MinimizerParams::fields() {
       {"max_iterations", &P::max_iterations, Range::closed(1.0, kMaxIterations), ""},
       {"max_initial_displacement", &P::max_initial_displacement, Range::above(0.0), "nm"},
       {"preconditioner_refresh", &P::preconditioner_refresh, Range::closed(0.0, kMaxIterations), ""},
-      {"preconditioner_cross_links", &P::preconditioner_cross_links, Range::closed(0.0, 1.0), ""},
+      {"preconditioner_cross_links", &P::preconditioner_cross_links, Range{}, ""},
       {"far_pair_distance", &P::far_pair_distance, Range::at_least(0.0), "nm"},
       {"far_pair_min_distance", &P::far_pair_min_distance, Range::at_least(0.0), "nm"},
   }};

@@ -15,10 +15,11 @@ struct MinimizerParams {
   /// CG iterations between rebuilds of the curvature preconditioner at the current point;
   /// 0 = no preconditioner (plain Polak-Ribiere+ CG)
   std::int64_t preconditioner_refresh = 8;
-  /// 1: the preconditioner holds the couplings that linker and motor springs make between
-  /// their two filaments; 0: each filament sees its ends of the springs as anchored to fixed
-  /// points (a matrix block-diagonal by filament: a factorisation without cross-link fill)
-  std::int64_t preconditioner_cross_links = 0;
+  /// true: the preconditioner holds the couplings that linker and motor springs make
+  /// between their two filaments; false: each filament sees its ends of the springs as
+  /// anchored to fixed points (a matrix block-diagonal by filament: a factorisation without
+  /// cross-link fill)
+  bool preconditioner_cross_links = false;
   /// nm; excluded-volume pairs farther apart than this (segment distance) where a
   /// linearisation starts are taken to first order about that point, and the model is
   /// re-linearised until the exact forces meet the tolerance; 0 = every pair exact in every

@@ -23,6 +23,8 @@ C33 = os.path.join(DATA, "conditions", "C33.toml")
 # C33 keeps the default monomer length and k_B T (sim/core/mechanics_params.hpp)
 MONOMER_UM = 2.7e-3
 KT_PN_NM = 4.1
+LEGACY = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "io", "data", "run_files")
+RUN_FORMAT_VERSION = 6  # io/run_file.hpp kRunFormatVersion
 WALL_COLUMNS = {"wall_seconds", "chemistry_seconds", "minimization_seconds", "bookkeeping_seconds",
                 "hessian_seconds", "eigen_seconds"}
 
@@ -103,7 +105,8 @@ class Simulate(unittest.TestCase):
             self.assertEqual(c, 3 * nb)
             self.assertEqual(f["/snapshots/bead_ids_count"][i], nb)
             self.assertIn("config_toml", f.attrs)
-            self.assertEqual(f.attrs["seed"].decode(), "4")
+            self.assertEqual(int(f.attrs["seed"]), 4)
+            self.assertEqual(int(f.attrs["run_format_version"]), RUN_FORMAT_VERSION)
             # Energies are finite and the per-term columns add up.
             terms = sum(f["/cycles/" + k][:] for k in f["cycles"] if k.startswith("U_"))
             np.testing.assert_allclose(terms, f["/cycles/U"][:], rtol=1e-12, atol=1e-9)
@@ -268,6 +271,42 @@ class Simulate(unittest.TestCase):
                         continue
                     np.testing.assert_array_equal(sa[k][i], sb[k][j], err_msg=k)
                 self.assertEqual(sa["has_projection"][i], 1)
+
+
+class ResumeOlderVersions(unittest.TestCase):
+    """The stored run files of every older format version (tests/io/data/run_files) resume:
+    the run goes on from its checkpoint in the file's own format (its columns, its
+    minimiser), and the file says from then on which version it is."""
+
+    def test_every_version_resumes(self):
+        import tarfile
+        for v in range(1, RUN_FORMAT_VERSION):
+            with self.subTest(version=v), tempfile.TemporaryDirectory() as d:
+                with tarfile.open(os.path.join(LEGACY, f"run_v{v}.tar.xz")) as t:
+                    t.extractall(d)
+                path = os.path.join(d, f"run_v{v}.h5")
+                with h5py.File(path, "r") as f:
+                    self.assertNotIn("run_format_version", f.attrs)
+                    columns = {t: sorted(f[t]) for t in ("cycles", "snapshots", "stability")}
+                    u_before = f["/cycles/U"][:]
+                p = run("simulate", "--resume", path, "--duration", "0.75")
+                self.assertIn("finished", p.stdout)
+                with h5py.File(path, "r") as f:
+                    self.assertEqual(int(f.attrs["run_format_version"]), v)
+                    self.assertEqual({t: sorted(f[t]) for t in columns}, columns)
+                    self.assertEqual(int(f.attrs["num_cycles"]), 15)
+                    np.testing.assert_array_equal(f["/cycles/U"][:10], u_before)
+                    np.testing.assert_allclose(f["/cycles/t"][:], 0.05 * np.arange(1, 16), rtol=1e-12)
+                    U, dU = f["/cycles/U"][:], f["/cycles/dU"][:]
+                    np.testing.assert_allclose(dU[10:], U[10:] - U[9:-1], rtol=1e-9, atol=1e-9)
+                    self.assertTrue(np.all(f["/cycles/stop_reason"][:] == 0))  # force tolerance
+                    self.assertEqual(list(f["/stability/cycle"][:]), [0, 5, 10])
+                    self.assertEqual(list(f["/snapshots/cycle"][:]), list(range(0, 15, 2)))
+                # A second resume reads the version from the attribute now.
+                run("simulate", "--resume", path, "--duration", "0.85")
+                with h5py.File(path, "r") as f:
+                    self.assertEqual(int(f.attrs["num_cycles"]), 17)
+                    self.assertEqual(int(f.attrs["run_format_version"]), v)
 
 
 if __name__ == "__main__":

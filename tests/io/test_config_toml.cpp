@@ -116,3 +116,23 @@ TEST(ConfigToml, BundledConditionsParse) {
 }
 
 TEST(ConfigToml, MissingFileIsAFormatError) { EXPECT_THROW(read_config("/nonexistent/p.toml"), FormatError); }
+
+TEST(ConfigToml, BooleanKeysAreBooleans) {
+  EXPECT_TRUE(parse_config("[minimizer]\npreconditioner_cross_links = true\n", "p.toml").minimizer.preconditioner_cross_links);
+  EXPECT_FALSE(parse_config("[minimizer]\npreconditioner_cross_links = false\n", "p.toml").minimizer.preconditioner_cross_links);
+  // A condition file needs true or false ...
+  expect_error("[minimizer]\npreconditioner_cross_links = 1\n",
+               {"params.toml:2", "minimizer.preconditioner_cross_links", "must be a boolean (true or false)", "integer"});
+  expect_error("[minimizer]\npreconditioner_cross_links = \"yes\"\n", {"params.toml:2", "must be a boolean"});
+  // ... run files of format version 5 and older stored it as 0 or 1 (io/run_file.hpp).
+  ConfigOptions legacy;
+  legacy.integer_booleans = true;
+  EXPECT_TRUE(parse_config("[minimizer]\npreconditioner_cross_links = 1\n", "old", legacy).minimizer.preconditioner_cross_links);
+  EXPECT_FALSE(parse_config("[minimizer]\npreconditioner_cross_links = 0\n", "old", legacy).minimizer.preconditioner_cross_links);
+  EXPECT_THROW(parse_config("[minimizer]\npreconditioner_cross_links = 2\n", "old", legacy), FormatError);
+  // Written as TOML booleans.
+  Config c;
+  c.minimizer.preconditioner_cross_links = true;
+  EXPECT_NE(format_config(c).find("preconditioner_cross_links = true\n"), std::string::npos) << format_config(c);
+  EXPECT_TRUE(parse_config(format_config(c), "round trip").minimizer.preconditioner_cross_links);
+}

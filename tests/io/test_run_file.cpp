@@ -1,8 +1,10 @@
-// The simulator's run files: run configs of older files resume with the methods they were
-// written with, snapshots rebuild the energy function, snapshot selections.
+// The simulator's run files: every older format version reads (stored files of each) and
+// resumes in its own columns, new files carry the current version, a newer one is refused;
+// snapshots rebuild the energy function; snapshot selections.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 
 #include "io/format_error.hpp"
@@ -35,60 +37,127 @@ SimulationParams small_run() {
 }  // namespace
 
 namespace {
-// Writes run files with cfg's config and with `keys` removed from it; returns their configs
-// as read back.
-std::pair<io::Config, io::Config> run_configs_with_and_without(const io::Config& cfg,
-                                                                std::initializer_list<const char*> keys) {
-  const auto dir = fs::temp_directory_path() / ("cq_cfg_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  std::string text = io::format_config(cfg);
-  const std::string with = (dir / "with.h5").string(), without = (dir / "without.h5").string();
-  { io::TrajectoryWriter w(with, io::run_schema(), {{"config_toml", text}}); }
-  for (const char* key : keys) {
-    const auto at = text.find(std::string(key) + " ");
-    EXPECT_NE(at, std::string::npos) << key;
-    if (at != std::string::npos) text.erase(at, text.find('\n', at) - at + 1);
+
+// The stored run files of every older format version (tests/io/data/run_files/README.md):
+// tiny runs of tiny.toml written by the last commit of each version, unpacked into a fresh
+// temporary directory.
+struct LegacyRun {
+  fs::path dir;
+  std::string path;
+  explicit LegacyRun(int version) {
+    dir = fs::temp_directory_path() / ("cq_legacy_" + std::to_string(::getpid()) + "_" + std::to_string(version));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const std::string archive =
+        std::string(CYTOQUAKE_TEST_DATA_DIR) + "/run_files/run_v" + std::to_string(version) + ".tar.xz";
+    const std::string cmd = "tar -xJf '" + archive + "' -C '" + dir.string() + "'";
+    if (std::system(cmd.c_str()) != 0) throw std::runtime_error("cannot unpack " + archive);
+    path = (dir / ("run_v" + std::to_string(version) + ".h5")).string();
   }
-  { io::TrajectoryWriter w(without, io::run_schema(), {{"config_toml", text}}); }
-  auto out = std::make_pair(io::read_run_config(io::TrajectoryReader(with)),
-                            io::read_run_config(io::TrajectoryReader(without)));
-  fs::remove_all(dir);
-  return out;
-}
+  ~LegacyRun() { fs::remove_all(dir); }
+};
+
 }  // namespace
 
-// A run file written before minimizer.preconditioner_refresh existed minimised with plain
-// CG; read back, its config must say so (a resume goes on with the same method), while a
-// file that stores the key keeps its value.
-TEST(Simulation, RunConfigWithoutPreconditionerKeyMeansPlainCG) {
-  io::Config cfg;
-  cfg.minimizer.preconditioner_refresh = 7;
-  const auto [with, without] = run_configs_with_and_without(cfg, {"preconditioner_refresh"});
-  EXPECT_EQ(with.minimizer.preconditioner_refresh, 7);
-  EXPECT_EQ(without.minimizer.preconditioner_refresh, 0);
+TEST(RunFile, ReadsEveryOlderVersion) {
+  for (int v = 1; v <= 5; ++v) {
+    SCOPED_TRACE("version " + std::to_string(v));
+    const LegacyRun run(v);
+    const io::TrajectoryReader r(run.path);
+    EXPECT_FALSE(r.has_attribute("run_format_version"));
+    EXPECT_EQ(io::run_format_version(r), v);
+    const io::Config cfg = io::read_run_config(r);
+    // The minimiser each version's runs used (its config lacks the later keys).
+    const std::int64_t refresh[] = {0, 0, 0, 3, 5, 8};
+    EXPECT_EQ(cfg.minimizer.preconditioner_refresh, refresh[v]);
+    EXPECT_EQ(cfg.minimizer.far_pair_distance, v <= 3 ? 0.0 : 11.0);
+    EXPECT_EQ(cfg.minimizer.preconditioner_cross_links, v <= 4);
+    EXPECT_NO_THROW(cfg.minimizer.validate());
+    EXPECT_EQ(cfg.run.filaments, 6);
+    EXPECT_EQ(r.rows(io::kCyclesTable), 10);
+    ASSERT_EQ(r.rows(io::kSnapshotsTable), 5);
+    for (std::int64_t i = 0; i < 5; ++i) {
+      const Network net = io::read_snapshot(r, i, cfg.mechanics);
+      EXPECT_EQ(net.filaments.size(), 6u);
+      EXPECT_EQ(io::snapshot_cycle(r, i), 2 * i);
+    }
+    EXPECT_EQ(r.rows(io::kStabilityTable), 2);
+    EXPECT_EQ(r.has_column(io::kStabilityTable, "dos"), v >= 2);
+    const auto cp = r.checkpoint();
+    ASSERT_TRUE(cp.has_value());
+    const SimulationState s = io::parse_checkpoint(*cp, cfg.mechanics, run.path);
+    EXPECT_EQ(s.cycle, 10);
+  }
 }
 
-// Likewise a run file written before minimizer.far_pair_distance existed evaluated every pair
-// exactly: it resumes that way.
-TEST(Simulation, RunConfigWithoutFarPairKeyMeansEveryPairExact) {
-  io::Config cfg;
-  cfg.minimizer.far_pair_distance = 25.0;
-  const auto [with, without] = run_configs_with_and_without(cfg, {"far_pair_distance", "far_pair_min_distance"});
-  EXPECT_EQ(with.minimizer.far_pair_distance, 25.0);
-  EXPECT_EQ(without.minimizer.far_pair_distance, 0.0);
-  EXPECT_NO_THROW(without.minimizer.validate());
+TEST(RunFile, ResumedOlderVersionsKeepTheirColumns) {
+  // A record of the current schema goes into a version-1 file without the columns that
+  // version lacks; the file says from then on which version it is.
+  const LegacyRun run(1);
+  io::Record stability;
+  stability.f.assign(io::stability_float_scalars().size(), 0.5);
+  stability.i.assign(io::stability_int_scalars().size(), 7);
+  stability.af.assign(io::stability_float_arrays().size(), std::vector<double>{1.0, 2.0});
+  {
+    io::RunWriter w = io::RunWriter::resume(run.path);
+    EXPECT_EQ(w.version(), 1);
+    w.append(io::kStabilityTable, stability);
+    w.flush();
+  }
+  const io::TrajectoryReader r(run.path);
+  EXPECT_EQ(r.int_attribute("run_format_version"), 1);
+  EXPECT_EQ(io::run_format_version(r), 1);
+  ASSERT_EQ(r.rows(io::kStabilityTable), 3);
+  EXPECT_FALSE(r.has_column(io::kStabilityTable, "dos"));
+  EXPECT_EQ(r.int_value(io::kStabilityTable, "cycle", 2), 7);
+  EXPECT_EQ(r.value(io::kStabilityTable, "noise_floor", 2), 0.5);
+  EXPECT_EQ(r.array(io::kStabilityTable, "eigenvalues", 2), (std::vector<double>{1.0, 2.0}));
 }
 
-// And one written before minimizer.preconditioner_cross_links kept them in the preconditioner.
-TEST(Simulation, RunConfigWithoutCrossLinkKeyKeepsCrossLinks) {
-  io::Config cfg;
-  ASSERT_EQ(cfg.minimizer.preconditioner_cross_links, 0);  // the default
-  const auto [with, without] = run_configs_with_and_without(cfg, {"preconditioner_cross_links"});
-  EXPECT_EQ(with.minimizer.preconditioner_cross_links, 0);
-  EXPECT_EQ(without.minimizer.preconditioner_cross_links, 1);
+TEST(RunFile, NewFilesCarryTheCurrentVersion) {
+  const auto dir = fs::temp_directory_path() / ("cq_runv_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string path = (dir / "run.h5").string();
+  {
+    io::RunWriter w = io::RunWriter::create(path, {{"config_toml", io::format_config({})}, {"seed", std::int64_t{4}}},
+                                            false);
+    EXPECT_EQ(w.version(), io::kRunFormatVersion);
+  }
+  {
+    const io::TrajectoryReader r(path);
+    EXPECT_EQ(r.int_attribute("run_format_version"), io::kRunFormatVersion);
+    EXPECT_EQ(io::run_format_version(r), io::kRunFormatVersion);
+    EXPECT_EQ(r.int_attribute("seed"), 4);
+    EXPECT_EQ(r.attribute("seed"), "4");
+    // The current version stores every key: none is filled in from the version.
+    EXPECT_EQ(io::read_run_config(r).minimizer.preconditioner_cross_links, false);
+    EXPECT_EQ(io::read_run_config(r).minimizer.far_pair_distance, MinimizerParams{}.far_pair_distance);
+  }
+  fs::remove_all(dir);
 }
 
-TEST(Simulation, SnapshotRoundTripRebuildsTheEnergy) {
+TEST(RunFile, RefusesANewerOrUnknownVersion) {
+  const auto dir = fs::temp_directory_path() / ("cq_runnew_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  for (const std::int64_t v : {io::kRunFormatVersion + 1, std::int64_t{0}}) {
+    const std::string path = (dir / ("run" + std::to_string(v) + ".h5")).string();
+    { io::TrajectoryWriter w(path, io::run_schema(), {{"config_toml", io::format_config({})}, {"run_format_version", v}}); }
+    const io::TrajectoryReader r(path);
+    try {
+      io::read_run_config(r);
+      ADD_FAILURE() << "version " << v << " accepted";
+    } catch (const io::FormatError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find(path), std::string::npos) << m;
+      EXPECT_NE(m.find("version " + std::to_string(v)), std::string::npos) << m;
+      EXPECT_NE(m.find(v > 0 ? "newer" : "does not exist"), std::string::npos) << m;
+    }
+    EXPECT_THROW(io::RunWriter::resume(path), io::FormatError);
+  }
+  fs::remove_all(dir);
+}
+
+TEST(RunFile, SnapshotRoundTripRebuildsTheEnergy) {
   const auto dir = fs::temp_directory_path() / ("cq_sim_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const std::string path = (dir / "run.h5").string();
@@ -123,7 +192,7 @@ TEST(Simulation, SnapshotRoundTripRebuildsTheEnergy) {
   fs::remove_all(dir);
 }
 
-TEST(Simulation, SnapshotSpecs) {
+TEST(RunFile, SnapshotSpecs) {
   EXPECT_EQ(io::parse_snapshot_spec("all", 3, "f"), (std::vector<std::int64_t>{0, 1, 2}));
   EXPECT_EQ(io::parse_snapshot_spec("1:3", 4, "f"), (std::vector<std::int64_t>{1, 2}));
   EXPECT_EQ(io::parse_snapshot_spec("2", 4, "f"), (std::vector<std::int64_t>{2}));

@@ -153,7 +153,7 @@ TEST(Trajectory, ReopenContinuesFromTheLastFlush) {
   {
     TrajectoryWriter w = TrajectoryWriter::reopen(path, schema());
     EXPECT_EQ(w.rows_written(0), 100);
-    EXPECT_EQ(w.attributes().at("seed"), "3");
+    EXPECT_EQ(std::get<std::string>(w.attributes().at("seed")), "3");
     write_cycles(w, 100, 300, 10);
   }
   TrajectoryReader r(path);

@@ -42,8 +42,11 @@ TEST(CellList, FindsEveryPairCloserThanTheCellSize) {
   for (int k = 0; k < 2000; ++k) p.push_back({u(rng), u(rng), u(rng)});
   for (const double r : {37.0, 90.0, 333.0, 2000.0}) {
     const CellList cells({0.0, 0.0, 0.0}, {1000.0, 1000.0, 1000.0}, r, p);
-    for (int a = 0; a < 3; ++a)
-      if (cells.dims()[a] > 1) EXPECT_GE(1000.0 / static_cast<double>(cells.dims()[a]), r);
+    for (int a = 0; a < 3; ++a) {
+      if (cells.dims()[a] > 1) {
+        EXPECT_GE(1000.0 / static_cast<double>(cells.dims()[a]), r);
+      }
+    }
     const auto found = near_pairs(cells, p, r);
     EXPECT_EQ(found, brute_force(p, r)) << "cell size " << r;
   }

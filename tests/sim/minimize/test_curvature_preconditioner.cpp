@@ -103,18 +103,9 @@ TEST(Minimizer, PreconditionerWithoutCrossLinksKeepsFilamentsApart) {
     ForceField ff2(net, {});
     auto y = net.positions();
     MinimizerParams p;
-    p.preconditioner_cross_links = cross ? 1 : 0;
+    p.preconditioner_cross_links = cross;
     const auto r = minimize(ff2, std::span<double>(y), p);
     EXPECT_EQ(r.reason, StopReason::ForceTolerance) << cross;
-  }
-  MinimizerParams bad;
-  bad.preconditioner_cross_links = 2;
-  try {
-    bad.validate();
-    ADD_FAILURE() << "preconditioner_cross_links = 2 accepted";
-  } catch (const ParamError& e) {
-    EXPECT_EQ(e.key(), "preconditioner_cross_links");
-    EXPECT_NE(std::string(e.what()).find("[0, 1]"), std::string::npos) << e.what();
   }
 }
 

@@ -62,7 +62,7 @@ TEST(EnergyMinimizer, MeetsTheToleranceOnTheExactForces) {
     if (refresh == 0) continue;
     MinimizerParams tight = p;
     tight.force_tolerance = 0.03;
-    tight.preconditioner_cross_links = 1;
+    tight.preconditioner_cross_links = true;
     tight.max_iterations = 20000;
     MinimizerParams exact_p = tight;
     exact_p.far_pair_distance = 0.0;
