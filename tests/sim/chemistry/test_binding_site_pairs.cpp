@@ -74,7 +74,7 @@ std::vector<std::size_t> brute_force_pairs(const Network& net, const Compartment
 
 }  // namespace
 
-TEST(Mechanochemistry, PairsBuiltAfterAMinusEndCylinderChangeUseCurrentIndices) {
+TEST(BindingSitePairs, BuiltAfterAMinusEndCylinderChangeUseCurrentIndices) {
   MechanicsParams mech;
   ChemistryParams chem;
   chem.linker_concentration = 0.0;
@@ -115,7 +115,7 @@ TEST(Mechanochemistry, PairsBuiltAfterAMinusEndCylinderChangeUseCurrentIndices) 
 // The site-pair lists against a brute-force count: every pair of free sites on different
 // filaments whose distance is in the window, for linkers and for motors, with a few beads
 // pushed outside the walls (the cell list spans the sites, not the box).
-TEST(Mechanochemistry, SitePairsAreExactlyThePairsInTheWindow) {
+TEST(BindingSitePairs, AreExactlyThePairsInTheWindow) {
   MechanicsParams mech;
   std::mt19937_64 rng(21);
   Network net = random_bare_network(mech, rng);
@@ -147,7 +147,7 @@ TEST(Mechanochemistry, SitePairsAreExactlyThePairsInTheWindow) {
   }
 }
 
-TEST(Mechanochemistry, PairCountsFollowTheSitesTakenByBindings) {
+TEST(BindingSitePairs, CountsFollowTheSitesTakenByBindings) {
   // Linkers bind (and never unbind) on a random network; after each stretch the per-compartment
   // counts of free pairs are those of a brute-force search over the sites still free.
   MechanicsParams mech;

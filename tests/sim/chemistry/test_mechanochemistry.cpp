@@ -285,10 +285,6 @@ TEST(Mechanochemistry, RatesFollowTheMinimizedTensionsAndLoads) {
   EXPECT_NEAR(mc.linker_tensions()[0], 40.0, 1e-9);
 }
 
-// The site-pair lists against a brute-force count: every pair of free sites on different
-// filaments whose distance is in the window, for linkers and for motors, with a few beads
-// pushed outside the walls (the cell list spans the sites, not the box).
-
 namespace {
 
 // Mean time of the first binding of species s over many runs from net0 (one compartment)

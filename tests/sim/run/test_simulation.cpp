@@ -104,15 +104,6 @@ TEST(Simulation, ResumeFromACheckpointContinuesExactly) {
   EXPECT_THROW(io::parse_checkpoint("{}", p.mechanics, "cp"), io::FormatError);
 }
 
-// A run file written before minimizer.preconditioner_refresh existed minimised with plain
-// CG; read back, its config must say so (a resume goes on with the same method), while a
-// file that stores the key keeps its value.
-
-// Likewise a run file written before minimizer.far_pair_distance existed evaluated every pair
-// exactly: it resumes that way.
-
-// And one written before minimizer.preconditioner_cross_links kept them in the preconditioner.
-
 TEST(Simulation, RejectsInconsistentParameters) {
   SimulationParams p = small_run();
   p.run.box_size = 1200.0;  // not a whole number of 500 nm compartments
