@@ -45,6 +45,7 @@ add_subdirectory(sim)
 add_subdirectory(stability)
 add_subdirectory(io)
 add_subdirectory(apps)
+add_subdirectory(scripts/studies)
 
 if(CYTOQUAKE_BUILD_TESTS)
   enable_testing()

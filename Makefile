@@ -37,9 +37,10 @@ sanitize: deps
 	ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  ctest --test-dir $(SANITIZE_BUILD) --output-on-failure -j $(JOBS)
 
-# Google Benchmark programs (not part of `make test`); figures go to docs/performance.md.
+# Every Google Benchmark program (not part of `make test`); figures go to docs/performance.md.
+BENCHMARKS = bench_mechanics bench_stability bench_simulation bench_trajectory
 bench: build
-	$(BUILD)/bench/bench_mechanics --benchmark_counters_tabular=true
+	@for b in $(BENCHMARKS); do echo "== $$b"; $(BUILD)/bench/$$b --benchmark_counters_tabular=true || exit 1; done
 
 # Rewrites the stored reference outputs (tests/reference/data) from the current build: only in
 # a commit that changes the numbers on purpose and says why (tests/reference/README.md).

@@ -11,6 +11,7 @@ add_executable(cytoquake
   stability_spec.cpp
   work_sharing.cpp
   network_commands.cpp
+  params_command.cpp
   modes_command.cpp
   crosscheck_command.cpp
   export_command.cpp

@@ -20,6 +20,9 @@ inline constexpr int kExitFailure = 1;
 inline constexpr int kExitNotConverged = 3;
 inline constexpr int kExitInterrupted = 130;
 
+/// Prints every parameter key at its default with unit and valid values (a condition file).
+int cmd_params();
+
 struct EnergyOptions {
   std::string network, config;
   bool as_json = false;

@@ -27,6 +27,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("cytoquake ") + kVersion);
   app.require_subcommand(1);
 
+  auto* params = app.add_subcommand("params", "Print every parameter key at its default, with units and valid values");
+
   app::EnergyOptions eno;
   auto* energy = app.add_subcommand("energy", "Energy of a network, per term, and its largest bead force");
   energy->add_option("network", eno.network, "network JSON file")->required();
@@ -149,6 +151,7 @@ int main(int argc, char** argv) {
 
   CLI11_PARSE(app, argc, argv);
   try {
+    if (*params) return app::cmd_params();
     if (*energy) return app::cmd_energy(eno);
     if (*minimize) return app::cmd_minimize(mno);
     if (*modes) return app::cmd_modes(mo, petsc_args);

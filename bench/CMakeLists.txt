@@ -2,9 +2,6 @@ add_executable(bench_mechanics bench_mechanics.cpp)
 target_link_libraries(bench_mechanics PRIVATE cytoquake_sim cytoquake_io benchmark::benchmark)
 target_compile_definitions(bench_mechanics PRIVATE CYTOQUAKE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
-add_executable(hessian_step_study hessian_step_study.cpp)
-target_link_libraries(hessian_step_study PRIVATE cytoquake_sim cytoquake_io cytoquake_stability)
-
 add_executable(bench_stability bench_stability.cpp)
 target_link_libraries(bench_stability PRIVATE cytoquake_sim cytoquake_io cytoquake_stability benchmark::benchmark
                       PkgConfig::LAPACK)

@@ -2,6 +2,7 @@
 
 #include <toml++/toml.h>
 
+#include <charconv>
 #include <cmath>
 #include <sstream>
 
@@ -69,9 +70,10 @@ void read_section(const toml::table& tbl, const std::string& section, P& p, std:
   }
 }
 
+// Each key with its value; the unit as a comment, and with `ranges` the valid values too.
 template <class P>
 void write_section(std::ostringstream& os, const std::string& section, const P& p,
-                   std::span<const sim::ParamField<P>> fields) {
+                   std::span<const sim::ParamField<P>> fields, bool ranges = false) {
   os << "[" << section << "]\n";
   os.precision(17);
   for (const auto& f : fields) {
@@ -79,18 +81,25 @@ void write_section(std::ostringstream& os, const std::string& section, const P& 
     if (auto* b = std::get_if<bool P::*>(&f.member)) {
       os << (p.**b ? "true" : "false");
     } else if (auto* m = std::get_if<double P::*>(&f.member)) {
-      const double v = p.**m;
-      // Always a TOML float (with a '.' or exponent), printed to round-trip.
-      std::ostringstream num;
-      num.precision(17);
-      num << v;
-      std::string s = num.str();
+      // The shortest text that reads back as the same double, always a TOML float (with a
+      // '.' or an exponent).
+      char buf[32];
+      const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, p.**m);
+      std::string s(buf, ec == std::errc() ? end : buf);
       if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
       os << s;
     } else {
       os << p.*std::get<std::int64_t P::*>(f.member);
     }
-    if (!f.unit.empty()) os << "  # " << f.unit;
+    if (ranges) {
+      const bool boolean = std::holds_alternative<bool P::*>(f.member);
+      const bool integral = std::holds_alternative<std::int64_t P::*>(f.member);
+      os << "  # " << (f.unit.empty() ? "" : std::string(f.unit) + ", ");
+      if (boolean) os << "true or false";
+      else os << (integral ? "integer in " : "") << f.range.describe();
+    } else if (!f.unit.empty()) {
+      os << "  # " << f.unit;
+    }
     os << "\n";
   }
 }
@@ -138,6 +147,19 @@ Config read_config(const std::string& path) {
     throw FormatError(e.what());
   }
   return parse_config(text, path);
+}
+
+std::string describe_config_keys() {
+  const Config c;
+  std::ostringstream os;
+  write_section<sim::MechanicsParams>(os, "mechanics", c.mechanics, sim::MechanicsParams::fields(), true);
+  os << "\n";
+  write_section<sim::MinimizerParams>(os, "minimizer", c.minimizer, sim::MinimizerParams::fields(), true);
+  os << "\n";
+  write_section<sim::ChemistryParams>(os, "chemistry", c.chemistry, sim::ChemistryParams::fields(), true);
+  os << "\n";
+  write_section<sim::RunParams>(os, "run", c.run, sim::RunParams::fields(), true);
+  return os.str();
 }
 
 std::string format_config(const Config& c) {

@@ -29,5 +29,8 @@ Config parse_config(const std::string& text, const std::string& source, const Co
 Config read_config(const std::string& path);
 /// The configuration as a TOML document (every key, full precision), for provenance.
 std::string format_config(const Config& c);
+/// Every key at its default with its unit and valid values as comments: a condition file
+/// to start from (`cytoquake params`; docs/parameters.md quotes it).
+std::string describe_config_keys();
 
 }  // namespace cytoquake::io

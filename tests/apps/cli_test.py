@@ -47,6 +47,23 @@ class Cli(unittest.TestCase):
         self.assertAlmostEqual(j["terms"]["linker"], 36.0, places=9)
         self.assertAlmostEqual(j["total_pN_nm"], sum(j["terms"].values()), places=9)
 
+    def test_params_is_a_condition_file_of_every_default(self):
+        import tomllib
+        r = run("params")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        doc = tomllib.loads(r.stdout)
+        self.assertEqual(sorted(doc), ["chemistry", "mechanics", "minimizer", "run"])
+        self.assertEqual(doc["mechanics"]["filament_bending_eps"], 1344.0)
+        self.assertIs(doc["minimizer"]["preconditioner_cross_links"], False)
+        self.assertIn("# pN/nm, [0, inf)", r.stdout)
+        self.assertIn("cylinder_monomers = 20  # integer in [1, 1000]", r.stdout)
+        # The program reads it back: the same energy as with no parameter file.
+        cfg = self.write("all.toml", r.stdout)
+        net = os.path.join(NET, "two_filaments_linker.json")
+        a = json.loads(run("energy", net, "--json").stdout)
+        b = json.loads(run("energy", net, "--json", "--config", cfg).stdout)
+        self.assertEqual(a, b)
+
     def test_energy_text(self):
         r = run("energy", os.path.join(NET, "network50.json"))
         self.assertEqual(r.returncode, 0, r.stderr)
