@@ -4,7 +4,7 @@ SANITIZE_BUILD ?= build-sanitize
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CYTOQUAKE = $(BUILD)/apps/cytoquake
 
-.PHONY: all deps build test demo sanitize bench references clean
+.PHONY: all deps build test demo sanitize bench references doc-figures clean
 
 all: build
 
@@ -46,6 +46,11 @@ bench: build
 # a commit that changes the numbers on purpose and says why (tests/reference/README.md).
 references: build
 	/usr/bin/python3 tests/reference/check_references.py $(CYTOQUAKE) $(BUILD)/tests/reference_driver data --regenerate
+
+# Rewrites the figures docs/ quotes from commands (scripts/doc_figures.py); the test
+# doc_figures fails while a page differs from what the programs print.
+doc-figures: build
+	/usr/bin/python3 scripts/doc_figures.py $(BUILD) --update
 
 clean:
 	rm -rf $(BUILD) $(SANITIZE_BUILD)

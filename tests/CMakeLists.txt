@@ -61,3 +61,9 @@ set_tests_properties(reference PROPERTIES TIMEOUT 600)
 
 # The module map of docs/architecture.md on every #include of the sources.
 add_test(NAME layering COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/layering_test.py ${PROJECT_SOURCE_DIR})
+
+# The figures docs/ quotes from commands, rerun (scripts/doc_figures.py; `make doc-figures`
+# rewrites them).
+add_test(NAME doc_figures COMMAND ${DEBIAN_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/doc_figures.py ${CMAKE_BINARY_DIR}
+         --check)
+set_tests_properties(doc_figures PROPERTIES TIMEOUT 600)

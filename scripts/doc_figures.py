@@ -1,0 +1,174 @@
+#!/usr/bin/env python3
+"""The figures the docs quote from commands, regenerated from the programs.
+
+A doc marks each such figure as a block:
+
+    <!-- figure NAME: scripts/doc_figures.py regenerates this block; change its generator, not the text -->
+    ...
+    <!-- end figure -->
+
+and FIGURES below says which command produces NAME. `--check` (the ctest `doc_figures`) reruns
+every generator and fails, naming the doc and the figure, when a block differs from what the
+programs print now, so that a doc cannot go stale; `--update` (make doc-figures) rewrites the
+blocks. Measured timings and long runs are not figures of this kind: those pages give the
+command, the machine and the date instead.
+
+    doc_figures.py BUILD_DIR [--check | --update] [--only NAME ...]
+"""
+import argparse
+import json
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
+DOCS = os.path.join(ROOT, "docs")
+DATA = os.path.join(ROOT, "data")
+BLOCK = re.compile(r"(<!-- figure (?P<name>[a-z0-9-]+):[^\n]*-->\n)(?P<body>.*?)(<!-- end figure -->)", re.S)
+
+
+def environment():
+    env = dict(os.environ)
+    # One BLAS thread: the same numbers on every run (LAPACK reductions split by thread).
+    env["OPENBLAS_NUM_THREADS"] = "1"
+    env["OMP_NUM_THREADS"] = "1"
+    env.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
+    env.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+    return env
+
+
+def run(*cmd):
+    p = subprocess.run(list(cmd), capture_output=True, text=True, env=environment())
+    if p.returncode != 0:
+        raise RuntimeError("%s: exit %d\n%s" % (" ".join(cmd), p.returncode, p.stderr))
+    return p.stdout
+
+
+def fig_params(build):
+    return "```toml\n" + run(os.path.join(build, "apps", "cytoquake"), "params") + "```\n"
+
+
+def fig_bundled_networks(build):
+    rows = ["| file | filaments | beads | linkers | motors | U (pN nm) | largest bead force (pN) |",
+            "| --- | --- | --- | --- | --- | --- | --- |"]
+    for name in ("single_filament", "two_filaments_linker", "network50"):
+        path = os.path.join(DATA, "networks", name + ".json")
+        with open(path) as f:
+            net = json.load(f)
+        e = json.loads(run(os.path.join(build, "apps", "cytoquake"), "energy", path, "--json"))
+        beads = sum(len(fl["beads_nm"]) for fl in net["filaments"])
+        rows.append("| `%s.json` | %d | %d | %d | %d | %s | %s |" % (
+            name, len(net["filaments"]), beads, len(net.get("linkers", [])), len(net.get("motors", [])),
+            "%.5g" % e["total_pN_nm"], "%.4g" % e["max_force_pN"]))
+    return "\n".join(rows) + "\n"
+
+
+def sci(x, digits):
+    """x in scientific notation with `digits` decimals and no padded exponent: 7.3e-9."""
+    m, e = ("%.*e" % (digits, x)).split("e")
+    return "%se%d" % (m, int(e))
+
+
+def fig_hessian_step(build):
+    cq = os.path.join(build, "apps", "cytoquake")
+    with tempfile.TemporaryDirectory() as d:
+        minimized = os.path.join(d, "network50.min.json")
+        run(cq, "minimize", os.path.join(DATA, "networks", "network50.json"), "--out", minimized)
+        out = run(os.path.join(build, "scripts", "studies", "hessian_step_study"), minimized)
+    lines = out.strip().splitlines()
+    dofs = re.search(r"(\d+) dofs", lines[0]).group(1)
+    rows = ["Output of `hessian_step_study` on the minimised bundled network (`cytoquake minimize "
+            "data/networks/network50.json`, %s dofs):" % dofs, "",
+            "| h (nm) | ‖(H-Hᵀ)/2‖₂ (pN/nm) | ‖H_h - H_ref‖_F / ‖H_ref‖_F | max abs(Δλ) (pN/nm) |",
+            "| --- | --- | --- | --- |"]
+    for line in lines[2:]:
+        h, antisym, rel, dl, _ = line.split()
+        cells = [sci(float(h), 0), sci(float(antisym), 1), sci(float(rel), 1), sci(float(dl), 1)]
+        if abs(float(h) - 1e-4) < 1e-12:
+            cells = ["**%s**" % c for c in cells]
+        rows.append("| " + " | ".join(cells) + " |")
+    return "\n".join(rows) + "\n"
+
+
+def check_parameter_keys(build):
+    """Every key `cytoquake params` prints has a line in docs/parameters.md's table, and the
+    table names no key that does not exist."""
+    keys = set(re.findall(r"^([a-z_A-Z]+) = ", run(os.path.join(build, "apps", "cytoquake"), "params"), re.M))
+    with open(os.path.join(DOCS, "parameters.md")) as f:
+        text = f.read()
+    table = text[text.index("## What the keys mean"):]
+    named = set(re.findall(r"`([a-z_A-Z]+)`", table))
+    problems = ["docs/parameters.md: key '%s' has no meaning in the table" % k for k in sorted(keys - named)]
+    problems += ["docs/parameters.md: the table names '%s', which is no key" % k for k in sorted(named - keys)
+                 if re.match(r"^[a-z]+(_[a-z]+)+$", k) or k in ("kT", "dt", "seed", "filaments", "duration")]
+    return problems
+
+
+# Consistency checks of the docs against the programs (run with --check and --update alike).
+CHECKS = [check_parameter_keys]
+
+FIGURES = {
+    "params": fig_params,
+    "bundled-networks": fig_bundled_networks,
+    "hessian-step": fig_hessian_step,
+}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("build")
+    mode = ap.add_mutually_exclusive_group()
+    mode.add_argument("--check", action="store_true", help="fail if a block differs (default)")
+    mode.add_argument("--update", action="store_true", help="rewrite the blocks")
+    ap.add_argument("--only", nargs="+", choices=sorted(FIGURES))
+    args = ap.parse_args()
+    build = os.path.abspath(args.build)
+    wanted = set(args.only or FIGURES)
+    cache = {}
+    found, stale = set(), []
+    for doc in sorted(os.listdir(DOCS)):
+        if not doc.endswith(".md"):
+            continue
+        path = os.path.join(DOCS, doc)
+        with open(path) as f:
+            text = f.read()
+
+        def replace(m):
+            name = m.group("name")
+            if name not in FIGURES:
+                raise SystemExit("%s: figure '%s' has no generator in scripts/doc_figures.py" % (path, name))
+            found.add(name)
+            if name not in wanted:
+                return m.group(0)
+            if name not in cache:
+                cache[name] = FIGURES[name](build)
+            if m.group("body") != cache[name]:
+                stale.append("docs/%s: figure '%s'" % (doc, name))
+            return m.group(1) + cache[name] + m.group(4)
+
+        new = BLOCK.sub(replace, text)
+        if args.update and new != text:
+            with open(path, "w") as f:
+                f.write(new)
+            print("updated docs/%s" % doc)
+    problems = [] if args.only else [p for c in CHECKS for p in c(build)]
+    for p in problems:
+        print(p)
+    missing = wanted - found
+    if missing:
+        print("no block in docs/ for: %s" % ", ".join(sorted(missing)))
+        return 1
+    if stale and not args.update:
+        for s in stale:
+            print("%s differs from what the programs print now (make doc-figures rewrites it)" % s)
+        return 1
+    if problems:
+        return 1
+    print("%d figures %s" % (len(wanted), "updated" if args.update else "match the programs"))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
