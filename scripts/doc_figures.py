@@ -83,12 +83,16 @@ def fig_hessian_step(build):
             "data/networks/network50.json`, %s dofs):" % dofs, "",
             "| h (nm) | ‖(H-Hᵀ)/2‖₂ (pN/nm) | ‖H_h - H_ref‖_F / ‖H_ref‖_F | max abs(Δλ) (pN/nm) |",
             "| --- | --- | --- | --- |"]
+    ratios = []
     for line in lines[2:]:
         h, antisym, rel, dl, _ = line.split()
+        ratios.append(float(dl) / float(antisym))
         cells = [sci(float(h), 0), sci(float(antisym), 1), sci(float(rel), 1), sci(float(dl), 1)]
         if abs(float(h) - 1e-4) < 1e-12:
             cells = ["**%s**" % c for c in cells]
         rows.append("| " + " | ".join(cells) + " |")
+    rows += ["", "Across these steps the largest eigenvalue error max abs(Δλ) lies between %.2f and %.2f times "
+             "‖(H-Hᵀ)/2‖₂." % (min(ratios), max(ratios))]
     return "\n".join(rows) + "\n"
 
 
@@ -109,10 +113,81 @@ def check_parameter_keys(build):
 # Consistency checks of the docs against the programs (run with --check and --update alike).
 CHECKS = [check_parameter_keys]
 
+def minimized_network50(build, d):
+    out = os.path.join(d, "network50.min.json")
+    run(os.path.join(build, "apps", "cytoquake"), "minimize", os.path.join(DATA, "networks", "network50.json"),
+        "--out", out)
+    return out
+
+
+def fig_cutoff(build):
+    cq = os.path.join(build, "apps", "cytoquake")
+    cutoffs = [20, 30, 50, 100, 200, 400]
+    ev, force, pairs = [], [], []
+    with tempfile.TemporaryDirectory() as d:
+        net = minimized_network50(build, d)
+        for c in cutoffs:
+            cfg = os.path.join(d, "c%d.toml" % c)
+            with open(cfg, "w") as f:
+                f.write("[mechanics]\nexcluded_volume_cutoff = %d.0\n" % c)
+            e = json.loads(run(cq, "energy", net, "--config", cfg, "--json"))
+            ev.append("%.2f" % e["terms"]["excluded_volume"])
+            force.append("%.5f" % e["max_force_pN"])
+    return "\n".join([
+        "| cut-off (nm) | " + " | ".join(str(c) for c in cutoffs) + " |",
+        "| --- |" + " --- |" * len(cutoffs),
+        "| excluded volume (pN nm) | " + " | ".join(ev) + " |",
+        "| largest bead force (pN) | " + " | ".join(force) + " |"]) + "\n"
+
+
+def fig_minimizer_methods(build):
+    cq = os.path.join(build, "apps", "cytoquake")
+    methods = [("plain CG, every pair exact (the reference study's method)",
+                "preconditioner_refresh = 0\nfar_pair_distance = 0.0\n"),
+               ("preconditioned, filament-wise, distant pairs linearised (the defaults)", ""),
+               ("preconditioned with cross-links, distant pairs linearised", "preconditioner_cross_links = true\n")]
+    tolerances = [1.0, 0.1, 0.01]
+    rows = ["| method | " + " | ".join("F_T = %g pN" % t for t in tolerances) + " |",
+            "| --- |" + " --- |" * len(tolerances)]
+    net = os.path.join(DATA, "networks", "network50.json")
+    with tempfile.TemporaryDirectory() as d:
+        for name, keys in methods:
+            cfg = os.path.join(d, "m.toml")
+            with open(cfg, "w") as f:
+                f.write("[minimizer]\nmax_iterations = 20000\n" + keys)
+            cells = []
+            for t in tolerances:
+                p = subprocess.run([cq, "minimize", net, "--out", os.path.join(d, "o.json"), "--force", "--config", cfg,
+                                    "--ftol", str(t), "--json"], capture_output=True, text=True, env=environment())
+                if p.returncode not in (0, 3):
+                    raise RuntimeError("minimize: exit %d\n%s" % (p.returncode, p.stderr))
+                r = json.loads(p.stdout)
+                cell = "%.1f pN nm (%d evaluations)" % (r["energy_after_pN_nm"], r["evaluations"])
+                if r["stop_reason"] != "force_tolerance":
+                    cell += ", %s at %.2f pN" % (r["stop_reason"].replace("_", " "), r["max_force_pN"])
+                cells.append(cell)
+            rows.append("| %s | %s |" % (name, " | ".join(cells)))
+    return "\n".join(rows) + "\n"
+
+
+def fig_modes_network50(build):
+    cq = os.path.join(build, "apps", "cytoquake")
+    with tempfile.TemporaryDirectory() as d:
+        m = json.loads(run(cq, "modes", minimized_network50(build, d), "--json"))
+    return ("%d dofs, %d components, asymmetry %s, tau = %s pN/nm; %d unstable, %d soft and %d stiff modes; "
+            "lowest eigenvalue %s pN/nm, highest %s pN/nm; mean IPR of the stable modes %.1f.\n" % (
+                m["dofs"], m["components"], sci(m["asymmetry"], 1), sci(m["noise_floor"], 1), m["n_unstable"],
+                m["n_soft"], m["n_stiff"], sci(m["eigenvalues"][0], 1), "%.1f" % m["eigenvalues"][-1],
+                m["mean_ipr_stable"]))
+
+
 FIGURES = {
     "params": fig_params,
     "bundled-networks": fig_bundled_networks,
     "hessian-step": fig_hessian_step,
+    "cutoff": fig_cutoff,
+    "modes-network50": fig_modes_network50,
+    "minimizer-methods": fig_minimizer_methods,
 }
 
 
