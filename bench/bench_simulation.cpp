@@ -4,9 +4,8 @@
 // figures are reproducible.
 #include <benchmark/benchmark.h>
 
-#include <fstream>
-#include <sstream>
 
+#include "io/atomic_file.hpp"
 #include "io/config_toml.hpp"
 #include "io/run_file.hpp"
 #include "apps/allocator.hpp"
@@ -19,20 +18,12 @@ namespace {
 
 using namespace cytoquake;
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  if (!in) throw std::runtime_error(path + ": cannot read");
-  return ss.str();
-}
-
 const std::string kDir = std::string(CYTOQUAKE_DATA_DIR) + "/benchmarks/";
 
 // All states have the parameters of C33_seed1_config.toml (see BM_C33Cycle).
 io::Config bench_config() { return io::read_config(kDir + "C33_seed1_config.toml"); }
 sim::SimulationState bench_state(const io::Config& cfg, const std::string& checkpoint) {
-  return io::parse_checkpoint(slurp(kDir + checkpoint), cfg.mechanics, "bench");
+  return io::parse_checkpoint(io::read_file(kDir + checkpoint), cfg.mechanics, "bench");
 }
 // Consecutive cycles per iteration: the benchmark's argument (10 for the figures kept since
 // the first sessions; 100 averages over the long tail of the per-cycle cost, which ten

@@ -11,30 +11,12 @@
 #include "io/run_file.hpp"
 #include "io/trajectory.hpp"
 #include "sim/run/simulation.hpp"
+#include "support/simulation.hpp"
 
 using namespace cytoquake;
 using namespace cytoquake::sim;
 namespace fs = std::filesystem;
 
-namespace {
-
-struct Recorder : Observer {
-  std::vector<CycleRecord> cycles;
-  std::vector<Network> configurations;
-  std::vector<double> field_energies;
-  void on_cycle(const CycleRecord& r) override { cycles.push_back(r); }
-  void on_configuration(const CycleRecord&, const Network& net, ForceField& ff) override {
-    configurations.push_back(net);
-    field_energies.push_back(ff.energy(net.positions()));
-  }
-};
-
-SimulationParams small_run() {
-  SimulationParams p;  // C33 defaults: 1 um box, 50 seeds, dt = 0.05 s
-  return p;
-}
-
-}  // namespace
 
 namespace {
 
@@ -161,9 +143,9 @@ TEST(RunFile, SnapshotRoundTripRebuildsTheEnergy) {
   const auto dir = fs::temp_directory_path() / ("cq_sim_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const std::string path = (dir / "run.h5").string();
-  const SimulationParams p = small_run();
+  const SimulationParams p;  // C33 defaults: 1 um box, 50 seeds, dt = 0.05 s
   io::Config cfg{p.mechanics, p.minimizer, p.chemistry, p.run};
-  Recorder rec;
+  cqtest::Recorder rec;
   {
     io::TrajectoryWriter w(path, io::run_schema(), {{"config_toml", io::format_config(cfg)}});
     Simulation s(p, 5);

@@ -9,13 +9,12 @@
 //     evaluations and stop reason, the energy by term, dU, the largest force, the event counts
 //     and the element counts.
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "io/atomic_file.hpp"
 #include "io/config_toml.hpp"
 #include "io/network_json.hpp"
 #include "io/run_file.hpp"
@@ -26,14 +25,6 @@ namespace {
 
 using namespace cytoquake;
 using nlohmann::json;
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  if (!in) throw std::runtime_error(path + ": cannot read");
-  return ss.str();
-}
 
 json terms(const std::string& path) {
   const sim::MechanicsParams mech;
@@ -60,7 +51,7 @@ json terms(const std::string& path) {
 json cycles(const std::string& config, const std::string& checkpoint, long n) {
   const io::Config cfg = io::read_config(config);
   const sim::SimulationParams p{cfg.mechanics, cfg.minimizer, cfg.chemistry, cfg.run};
-  const sim::SimulationState s0 = io::parse_checkpoint(slurp(checkpoint), cfg.mechanics, checkpoint);
+  const sim::SimulationState s0 = io::parse_checkpoint(io::read_file(checkpoint), cfg.mechanics, checkpoint);
   sim::Simulation simulation(p, s0);
   json rows = json::array();
   for (long k = 0; k < n; ++k) {

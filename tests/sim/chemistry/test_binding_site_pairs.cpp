@@ -11,26 +11,12 @@
 #include "sim/mechanics/force_field.hpp"
 #include "sim/chemistry/mechanochemistry.hpp"
 #include "sim/core/network_builder.hpp"
+#include "support/chemistry.hpp"
 #include "support/networks.hpp"
 
 using namespace cytoquake::sim;
 
 namespace {
-
-constexpr double kFull = 54.0;  // nm, full cylinder at the default monomer length
-
-
-
-// Chemistry with only linkers (no actin turnover, no motors).
-ChemistryParams linkers_only(double concentration) {
-  ChemistryParams c;
-  c.actin_concentration = 0.0;
-  c.depolymerization_plus = 0.0;
-  c.depolymerization_minus = 0.0;
-  c.motor_concentration = 0.0;
-  c.linker_concentration = concentration;
-  return c;
-}
 
 // 40 random filaments of four full cylinders in the 1 um box, no linkers or motors.
 Network random_bare_network(const MechanicsParams& mech, std::mt19937_64& rng) {
@@ -153,13 +139,13 @@ TEST(BindingSitePairs, CountsFollowTheSitesTakenByBindings) {
   MechanicsParams mech;
   std::mt19937_64 rng(21);
   Network net = random_bare_network(mech, rng);
-  ChemistryParams chem = linkers_only(5.0);
+  ChemistryParams chem = cqtest::linkers_only(5.0);
   chem.linker_unbinding = 0.0;
   Mechanochemistry mc(net, mech, chem, rng);
   ForceField ff(net, mech);
   mc.update_mechanics(ff);  // builds the pairs of this configuration
   const std::int64_t per = chem.linker_sites_per_cylinder;
-  const double spacing = kFull / static_cast<double>(per);
+  const double spacing = cqtest::kFullCylinder / static_cast<double>(per);
   ASSERT_GT(mc.free_pairs(Species::Linker), 20u);
   NextReactionMethod nrm(mc, rng, 0.0);
   std::size_t checked = 0;
@@ -168,7 +154,7 @@ TEST(BindingSitePairs, CountsFollowTheSitesTakenByBindings) {
     auto taken = [&](std::size_t f, std::size_t c, double u) {
       for (const auto& l : net.linkers)
         for (const auto* s : {&l.a, &l.b})
-          if (s->filament == f && s->cylinder == c && std::abs(s->position - u) * kFull < 0.5 * spacing) return true;
+          if (s->filament == f && s->cylinder == c && std::abs(s->position - u) * cqtest::kFullCylinder < 0.5 * spacing) return true;
       return false;
     };
     const auto per_comp =

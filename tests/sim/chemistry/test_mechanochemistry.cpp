@@ -11,27 +11,12 @@
 #include "sim/mechanics/force_field.hpp"
 #include "sim/chemistry/mechanochemistry.hpp"
 #include "sim/core/network_builder.hpp"
+#include "support/chemistry.hpp"
 #include "support/networks.hpp"
 
 using namespace cytoquake::sim;
 
 namespace {
-
-constexpr double kFull = 54.0;  // nm, full cylinder at the default monomer length
-
-
-
-
-// Chemistry with only linkers (no actin turnover, no motors).
-ChemistryParams linkers_only(double concentration) {
-  ChemistryParams c;
-  c.actin_concentration = 0.0;
-  c.depolymerization_plus = 0.0;
-  c.depolymerization_minus = 0.0;
-  c.motor_concentration = 0.0;
-  c.linker_concentration = concentration;
-  return c;
-}
 
 void run_for(Mechanochemistry& chem, std::mt19937_64& rng, double t_end) {
   NextReactionMethod nrm(chem, rng, 0.0);
@@ -45,42 +30,12 @@ std::int64_t polymer_monomers(const Network& n) {
   return m;
 }
 
-// Brute force over the sites of full cylinders (`per` each, at (k + 1/2) / per of the way,
-// from either end alike) that `taken` leaves free: per compartment, the pairs on different
-// filaments whose distance is in [lo, hi], placed by their midpoint.
-template <class Taken>
-std::vector<std::size_t> brute_force_pairs(const Network& net, const CompartmentGrid& grid, std::int64_t per, double lo,
-                                           double hi, Taken taken) {
-  struct P {
-    std::size_t f;
-    Vec3 r;
-  };
-  std::vector<P> sites;
-  for (std::size_t f = 0; f < net.filaments.size(); ++f)
-    for (std::size_t c = 0; c < net.filaments[f].num_cylinders(); ++c)
-      for (std::int64_t k = 0; k < per; ++k) {
-        const double u = (static_cast<double>(k) + 0.5) / static_cast<double>(per);
-        if (taken(f, c, u)) continue;
-        const Vec3 a = net.filaments[f].beads[c], b = net.filaments[f].beads[c + 1];
-        sites.push_back({f, (1.0 - u) * a + u * b});
-      }
-  std::vector<std::size_t> per_comp(grid.size(), 0);
-  for (std::size_t i = 0; i < sites.size(); ++i)
-    for (std::size_t j = i + 1; j < sites.size(); ++j) {
-      if (sites[i].f == sites[j].f) continue;
-      const double d = norm(sites[j].r - sites[i].r);
-      if (d < lo || d > hi) continue;
-      ++per_comp[grid.index_of(0.5 * (sites[i].r + sites[j].r))];
-    }
-  return per_comp;
-}
-
 }  // namespace
 
 TEST(Mechanochemistry, LinkersBindOnlyInTheWindowAndOnePerSite) {
   MechanicsParams mech;
   Network net = cqtest::parallel_pair();
-  ChemistryParams chem = linkers_only(5.0);
+  ChemistryParams chem = cqtest::linkers_only(5.0);
   chem.linker_unbinding = 0.0;  // bindings are permanent: the pairs saturate
   std::mt19937_64 rng(11);
   Mechanochemistry mc(net, mech, chem, rng);
@@ -97,7 +52,7 @@ TEST(Mechanochemistry, LinkersBindOnlyInTheWindowAndOnePerSite) {
     EXPECT_GE(l.rest_length, chem.linker_min_distance);
     EXPECT_LE(l.rest_length, chem.linker_max_distance);
     for (const auto* s : {&l.a, &l.b}) {
-      for (double p : used[{s->filament, s->cylinder}]) EXPECT_GT(std::abs(p - s->position) * kFull, 1.0);
+      for (double p : used[{s->filament, s->cylinder}]) EXPECT_GT(std::abs(p - s->position) * cqtest::kFullCylinder, 1.0);
       used[{s->filament, s->cylinder}].push_back(s->position);
       // Sites sit at (k + 1/2) of the spacing of 4 per cylinder.
       const double k = s->position * 4.0 - 0.5;
@@ -112,7 +67,7 @@ TEST(Mechanochemistry, NoBindingOutsideTheWindow) {
   MechanicsParams mech;
   Network net = cqtest::parallel_pair(60.0);  // farther apart than 40 nm everywhere
   std::mt19937_64 rng(3);
-  Mechanochemistry mc(net, mech, linkers_only(5.0), rng);
+  Mechanochemistry mc(net, mech, cqtest::linkers_only(5.0), rng);
   EXPECT_EQ(mc.free_pairs(Species::Linker), 0u);
   run_for(mc, rng, 10.0);
   EXPECT_TRUE(net.linkers.empty());
@@ -121,7 +76,7 @@ TEST(Mechanochemistry, NoBindingOutsideTheWindow) {
 TEST(Mechanochemistry, SlipBondUnbindingFollowsItsRate) {
   // 12 bound linkers at zero tension, no rebinding: each survives to t with e^{-k0 t}.
   MechanicsParams mech;
-  ChemistryParams chem = linkers_only(1.0);
+  ChemistryParams chem = cqtest::linkers_only(1.0);
   chem.linker_binding = 0.0;
   chem.linker_unbinding = 0.3;
   const double t = 2.0;
@@ -196,7 +151,7 @@ TEST(Mechanochemistry, MotorsWalkOneSiteTowardsThePlusEnd) {
   Mechanochemistry mc(net, mech, chem, rng);
   ASSERT_EQ(mc.free_total(Species::Motor), 1);
   NextReactionMethod nrm(mc, rng, 0.0);
-  const double spacing = kFull / static_cast<double>(chem.motor_sites_per_cylinder);
+  const double spacing = cqtest::kFullCylinder / static_cast<double>(chem.motor_sites_per_cylinder);
   int walks = 0;
   for (int step = 0; step < 2000 && walks < 20; ++step) {
     const std::vector<Motor> before = net.motors;
@@ -223,7 +178,7 @@ TEST(Mechanochemistry, DepolymerizationReturnsOnlyTheElementsItUnbinds) {
   // whose end sits near the plus tip of filament 0.
   net.linkers.push_back({{0, 2, 0.875}, {1, 2, 0.875}, 35.0});
   net.linkers.push_back({{0, 0, 0.125}, {1, 0, 0.125}, 35.0});
-  ChemistryParams chem = linkers_only(1.0);
+  ChemistryParams chem = cqtest::linkers_only(1.0);
   std::mt19937_64 rng(2);
   Mechanochemistry mc(net, mech, chem, rng);
   const std::int64_t free0 = mc.free_total(Species::Linker);
@@ -259,8 +214,8 @@ TEST(Mechanochemistry, RatesFollowTheMinimizedTensionsAndLoads) {
   // 5 nm between them.
   Network net;
   net.box = {1000.0, 1000.0, 1000.0};
-  net.filaments.push_back(cqtest::straight_filament({1000.0 - 1.0 - 2 * kFull, 500.0, 500.0}, {1.0, 0.0, 0.0}, 2));
-  net.filaments.push_back(cqtest::straight_filament({1000.0 - 1.0 - 2 * kFull, 560.0, 500.0}, {1.0, 0.0, 0.0}, 2));
+  net.filaments.push_back(cqtest::straight_filament({1000.0 - 1.0 - 2 * cqtest::kFullCylinder, 500.0, 500.0}, {1.0, 0.0, 0.0}, 2));
+  net.filaments.push_back(cqtest::straight_filament({1000.0 - 1.0 - 2 * cqtest::kFullCylinder, 560.0, 500.0}, {1.0, 0.0, 0.0}, 2));
   net.assign_bead_ids();
   net.linkers.push_back({{0, 0, 0.125}, {1, 0, 0.125}, 55.0});  // sites 60 nm apart
   std::mt19937_64 rng(8);
@@ -332,12 +287,12 @@ TEST(Mechanochemistry, BindingRateIsPerValidPairDespiteTheCandidates) {
   // alpha-actinin (group pairs): two parallel filaments whose candidate pairs include pairs
   // outside the window.
   const Network net = cqtest::two_straight_filaments(500.0, {100.0, 200.0, 250.0}, {130.0, 232.0, 250.0});
-  ChemistryParams chem = linkers_only(0.05);
+  ChemistryParams chem = cqtest::linkers_only(0.05);
   chem.linker_unbinding = 0.0;
   check_first_binding_rate(Species::Linker, net, chem, chem.linker_binding);
   // NMIIA (ordered pairs of the sites near the compartment): filaments 200 nm apart.
   const Network mnet = cqtest::two_straight_filaments(500.0, {100.0, 150.0, 250.0}, {140.0, 350.0, 250.0});
-  ChemistryParams mchem = linkers_only(0.0);
+  ChemistryParams mchem = cqtest::linkers_only(0.0);
   mchem.motor_concentration = 0.05;
   check_first_binding_rate(Species::Motor, mnet, mchem,
                            0.5 * static_cast<double>(mchem.motor_heads_min + mchem.motor_heads_max) *
@@ -349,7 +304,7 @@ TEST(Mechanochemistry, BindingChoosesUniformlyAmongThePairs) {
   // the first binding of many independent runs is uniform over all pairs (chi-square).
   MechanicsParams mech;
   const Network net0 = cqtest::two_straight_filaments(1000.0, {420.0, 300.0, 300.0}, {420.0, 335.0, 300.0});
-  ChemistryParams chem = linkers_only(5.0);
+  ChemistryParams chem = cqtest::linkers_only(5.0);
   chem.linker_unbinding = 0.0;
   std::map<std::array<double, 4>, std::size_t> seen;
   std::size_t npairs = 0;

@@ -138,25 +138,3 @@ TEST(CylinderNeighborList, AdoptedCandidatesSurviveAddedAndRemovedCylinders) {
   EXPECT_FALSE(other.adopt_neighbors(before));
 }
 
-// Compares the accepted closed-form results with the certified quadrature: I and the three
-// gradient vectors to 1e-10 relative; keeps the count and the worst difference.
-struct QuadratureAgreement {
-  int accepted = 0;
-  double worst = 0.0;
-  void check(const Vec3& P, const Vec3& a, const Vec3& b, const CylinderPairIntegral& c, int which) {
-    ++accepted;
-    const CylinderPairIntegral q = cylinder_pair_integral_quadrature(P, a, b, true);
-    const double rel[] = {std::abs(c.I - q.I) / q.I, norm(c.dP - q.dP) / norm(q.dP), norm(c.da - q.da) / norm(q.da),
-                          norm(c.db - q.db) / norm(q.db)};
-    for (double r : rel) {
-      EXPECT_LT(r, 1e-10) << "pair " << which << ", P " << P.x << " " << P.y << " " << P.z;
-      worst = std::max(worst, r);
-    }
-  }
-  void record() const {
-    ::testing::Test::RecordProperty("accepted", std::to_string(accepted));
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.3e", worst);
-    ::testing::Test::RecordProperty("worst_relative_difference", buf);
-  }
-};

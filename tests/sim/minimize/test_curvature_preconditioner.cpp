@@ -20,36 +20,6 @@ using namespace cytoquake::sim;
 
 using cqtest::perturbed_network50;
 
-namespace {
-
-// U = sum_i c_i x_i^2 / 2 with condition number 1e4, and M = diag(c) (the exact Hessian).
-struct DiagonalQuadratic {
-  std::size_t n = 30;
-  double c(std::size_t i) const { return std::pow(10.0, 4.0 * static_cast<double>(i) / static_cast<double>(n - 1)); }
-  double operator()(std::span<const double> x, std::span<double> g) const {
-    double u = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      u += 0.5 * c(i) * x[i] * x[i];
-      g[i] = c(i) * x[i];
-    }
-    return u;
-  }
-};
-
-struct DiagonalPreconditioner {
-  const DiagonalQuadratic* q;
-  std::int64_t refresh_calls = 0, rebuild_every = 0;
-  void apply(std::span<const double> g, std::span<double> z) const {
-    for (std::size_t i = 0; i < g.size(); ++i) z[i] = g[i] / q->c(i);
-  }
-  bool refresh(std::span<const double>, std::int64_t iteration) {
-    ++refresh_calls;
-    return rebuild_every > 0 && iteration % rebuild_every == 0;
-  }
-};
-
-}  // namespace
-
 TEST(Minimizer, CurvaturePreconditionedNetworkReachesToleranceMonotonically) {
   const Network net = perturbed_network50(42, 2.0);
   ForceField ff(net, {});

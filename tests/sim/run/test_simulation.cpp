@@ -9,23 +9,13 @@
 #include "io/run_file.hpp"
 #include "io/trajectory.hpp"
 #include "sim/run/simulation.hpp"
+#include "support/simulation.hpp"
 
 using namespace cytoquake;
 using namespace cytoquake::sim;
 namespace fs = std::filesystem;
 
 namespace {
-
-struct Recorder : Observer {
-  std::vector<CycleRecord> cycles;
-  std::vector<Network> configurations;
-  std::vector<double> field_energies;
-  void on_cycle(const CycleRecord& r) override { cycles.push_back(r); }
-  void on_configuration(const CycleRecord&, const Network& net, ForceField& ff) override {
-    configurations.push_back(net);
-    field_energies.push_back(ff.energy(net.positions()));
-  }
-};
 
 SimulationParams small_run() {
   SimulationParams p;  // C33 defaults: 1 um box, 50 seeds, dt = 0.05 s
@@ -51,7 +41,7 @@ void expect_same(const CycleRecord& a, const CycleRecord& b) {
 
 TEST(Simulation, ObserversSeeEveryMinimizedCycle) {
   Simulation s(small_run(), 7);
-  Recorder rec;
+  cqtest::Recorder rec;
   s.add_observer(rec);
   double previous = s.energy();
   for (int c = 0; c < 8; ++c) s.run_cycle();
