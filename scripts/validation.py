@@ -87,7 +87,7 @@ def analyze(path, a):
             st = st[:ns]
         box = ragged(f, "box", 0) if ns else None
         print("\n   t (s)   U (kT)  Rg (nm)  L mean+-sd (um)  linkers  motors  largest cluster  spans box")
-        lengths_ss = []
+        lengths_ss, linkers_ss = [], []
         step = max(1, ns // 25)
         for i in range(ns):
             mono = ragged(f, "cylinder_monomers", i)
@@ -96,6 +96,7 @@ def analyze(path, a):
             per_fil = np.add.reduceat(mono, np.concatenate([[0], np.cumsum(ncyl)[:-1]])) * monomer_um
             if st[i] >= t_ss:
                 lengths_ss.extend(per_fil)
+                linkers_ss.append(int(f["/snapshots/linker_sites_count"][i]) // 4)
             if i % step and i != ns - 1:
                 continue
             x = ragged(f, "bead_positions", i).reshape(-1, 3)
@@ -139,9 +140,32 @@ def analyze(path, a):
               f"largest release {x.min():.1f} kT, largest gain {x.max():.1f} kT")
         print(f"non-Gaussian parameter eta: |dU-| {eta(neg):.2f} ({len(neg)} cycles), dU+ {eta(pos):.2f} "
               f"({len(pos)} cycles)")
+        # The streaming stability analysis over the steady state, if the run has one.
+        stab = {}
+        nst = int(f.attrs.get("num_stability", 0))
+        if nst:
+            ts = f["/stability/t"][:nst]
+            keep = ts >= t_ss
+            if a.until is not None:
+                keep &= ts <= a.until
+            if keep.any():
+                dofs = f["/stability/dofs"][:nst][keep].astype(float)
+                unstable = f["/stability/n_unstable"][:nst][keep] / dofs
+                soft = f["/stability/n_soft"][:nst][keep] / dofs
+                ipr = f["/stability/mean_ipr_stable"][:nst][keep]
+                lam_p = f["/stability/lambda_p"][:nst][keep]
+                stab = {"unstable_fraction": float(unstable.mean()), "soft_fraction": float(soft.mean()),
+                        "mean_ipr": float(ipr.mean()), "lambda_p_median": float(np.nanmedian(lam_p))}
+                print(f"stability over the steady state ({int(keep.sum())} analysed configurations, "
+                      f"{dofs.mean():.0f} dofs on average): unstable {100 * unstable.mean():.2f}% of the modes, soft "
+                      f"{100 * soft.mean():.1f}%, mean IPR of the stable modes {ipr.mean():.1f}, median lambda_P "
+                      f"{np.nanmedian(lam_p):.2f} pN/nm")
+        L = np.array(lengths_ss) if lengths_ss else np.array([np.nan])
         return {"run": path, "seconds": float(t[sel][-1] - t[sel][0]) if sel.any() else 0.0,
                 "releases": int((x < -a.threshold_kT).sum()), "gains": int((x > a.threshold_kT).sum()),
-                "eta_release": eta(neg), "eta_gain": eta(pos)}
+                "eta_release": eta(neg), "eta_gain": eta(pos), "length_mean": float(L.mean()),
+                "length_sd": float(L.std()), "linkers": float(np.mean(linkers_ss)) if linkers_ss else float("nan"),
+                "U_mean": float(U[sel].mean() / kT), **stab}
 
 
 def main():
@@ -164,10 +188,15 @@ def main():
         for s in stats:
             print(f"  {s['run']}: {s['seconds']:.0f} s, {s['releases']} releases and {s['gains']} gains beyond "
                   f"{a.threshold_kT:.0f} kT, eta |dU-| {s['eta_release']:.2f}, dU+ {s['eta_gain']:.2f}")
-        r = np.array([s["eta_release"] for s in stats])
-        g = np.array([s["eta_gain"] for s in stats])
-        print(f"  eta |dU-| {r.mean():.2f} +- {r.std(ddof=1):.2f}, eta dU+ {g.mean():.2f} +- {g.std(ddof=1):.2f} "
-              f"(mean +- sd over {len(stats)} runs)")
+        print(f"  mean +- sd over {len(stats)} runs:")
+        for key, label in (("eta_release", "eta |dU-|"), ("eta_gain", "eta dU+"), ("releases", "releases"),
+                           ("gains", "gains"), ("U_mean", "mean U (kT)"), ("length_mean", "filament length (um)"),
+                           ("linkers", "bound alpha-actinin"), ("unstable_fraction", "unstable fraction"),
+                           ("soft_fraction", "soft fraction"), ("mean_ipr", "mean IPR (stable)"),
+                           ("lambda_p_median", "median lambda_P (pN/nm)")):
+            v = np.array([s.get(key, np.nan) for s in stats], dtype=float)
+            if np.isfinite(v).any():
+                print(f"    {label:26s} {np.nanmean(v):10.4g} +- {np.nanstd(v, ddof=1):.3g}")
 
 
 if __name__ == "__main__":
