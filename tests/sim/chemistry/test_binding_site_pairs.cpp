@@ -1,4 +1,5 @@
-// The binding-site pairs: the candidates are exactly the free pairs in the window (against
+// The binding-site pairs: draws return only free pairs of their compartment and take their
+// sites; the candidates are exactly the free pairs in the window (against
 // brute force), they follow the sites taken by bindings, and pairs built in the middle of a
 // chemistry step see the current cylinder indices.
 #include <gtest/gtest.h>
@@ -6,7 +7,10 @@
 #include <cmath>
 #include <map>
 #include <random>
+#include <set>
+#include <utility>
 
+#include "sim/chemistry/binding_site_pairs.hpp"
 #include "sim/chemistry/next_reaction.hpp"
 #include "sim/mechanics/force_field.hpp"
 #include "sim/chemistry/mechanochemistry.hpp"
@@ -166,3 +170,47 @@ TEST(BindingSitePairs, CountsFollowTheSitesTakenByBindings) {
   EXPECT_GT(checked, 10u);  // the counts were checked after bindings, not only at the build
 }
 
+
+TEST(BindingSitePairs, DrawsOnlyFreePairsOfTheCompartmentAndTakesTheirSites) {
+  // Directly on the unit: every pair a draw returns lies on two filaments, in the window,
+  // with its midpoint in the compartment drawn for; its sites are taken (never returned
+  // again), and the free-pair counts drop by what the drawn sites held. Both modes: group
+  // pairs (alpha-actinin's window) and site lists (NMIIA's).
+  const MechanicsParams mech;
+  std::mt19937_64 net_rng(12);
+  const Network net = random_bare_network(mech, net_rng);
+  const CompartmentGrid grid(net.box, 500.0);
+  const std::vector<std::int32_t> shift(net.filaments.size(), 0);
+  const SiteContext ctx{net, mech, grid, shift};
+  for (const bool by_sites : {false, true}) {
+    SCOPED_TRACE(by_sites ? "site lists" : "group pairs");
+    const double lo = by_sites ? 175.0 : 30.0, hi = by_sites ? 225.0 : 40.0;
+    const std::int64_t per = by_sites ? 8 : 4;
+    BindingSitePairs pairs;
+    pairs.build(ctx, {per, cqtest::kFullCylinder / static_cast<double>(per), lo, hi, by_sites}, {});
+    ASSERT_TRUE(pairs.built());
+    std::mt19937_64 rng(5);
+    std::set<std::pair<std::size_t, long>> taken;
+    std::size_t bound = 0;
+    for (std::size_t c = 0; c < grid.size(); ++c) {
+      ASSERT_GE(pairs.rate_weight(c), static_cast<double>(pairs.free_pairs_by_compartment(ctx)[c]));
+      if (pairs.rate_weight(c) == 0.0) continue;
+      for (int k = 0; k < 400; ++k) {
+        const auto drawn = pairs.draw(ctx, rng, c);
+        if (!drawn) continue;
+        const auto [a, b] = *drawn;
+        EXPECT_NE(a.filament, b.filament);
+        const Vec3 pa = site_position(net, a), pb = site_position(net, b);
+        EXPECT_GE(norm(pa - pb), lo * (1.0 - 1e-12));
+        EXPECT_LE(norm(pa - pb), hi * (1.0 + 1e-12));
+        EXPECT_EQ(grid.index_of(0.5 * (pa + pb)), c);
+        for (const BindingSite& s : {a, b}) {
+          const auto key = std::make_pair(s.filament * 1000 + s.cylinder, std::lround(s.position * 1e6));
+          EXPECT_TRUE(taken.insert(key).second) << "a site drawn twice";
+        }
+        ++bound;
+      }
+    }
+    EXPECT_GT(bound, 10u);
+  }
+}
