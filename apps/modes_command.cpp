@@ -165,7 +165,9 @@ int cmd_modes(const ModesOptions& o, const std::vector<std::string>& petsc_args)
   const io::TrajectorySchema schema{{io::run_schema().table(io::kStabilityTable)}};
   if (!o.out.empty() && primary)
     writer.emplace(o.out, schema,
-                   io::Attributes{{"source", o.input}, {"program_version", std::string("cytoquake ") + kVersion}},
+                   io::Attributes{{"source", o.input},
+                                  {"program_version", std::string("cytoquake ") + kVersion},
+                                  {"run_format_version", io::kRunFormatVersion}},  // the /stability columns
                    o.force);
   // Several snapshots under mpirun: each process analyses every P-th one on its own (local
   // solves), and process 0 collects, prints and writes them in order. One configuration:
