@@ -8,15 +8,18 @@
 
 #include "apps/spectrum_choice.hpp"
 #include "apps/stability_spec.hpp"
+#include "apps/usage_error.hpp"
 #include "sim/core/network_builder.hpp"
 #include "stability/analysis.hpp"
 
 namespace cytoquake::app {
 
-// Exit statuses: 0 success, 1 bad input or failure, 2 usage error (CLI11), 3 a minimiser or
+// Exit statuses: 0 success, 1 bad input or failure, 2 usage error, 3 a minimiser or
 // eigensolver stopped without reaching its tolerance (its output is still written), 130 a
 // run stopped by SIGINT/SIGTERM after a final flush.
 inline constexpr int kExitFailure = 1;
+inline constexpr int kExitUsage = 2;
+
 inline constexpr int kExitNotConverged = 3;
 inline constexpr int kExitInterrupted = 130;
 

@@ -25,9 +25,9 @@ int cmd_crosscheck(const CrosscheckOptions& o, const std::vector<std::string>& p
     if (comma > start) solvers.push_back(list.substr(start, comma - start));
     start = comma + 1;
   }
-  if (solvers.size() < 2) throw std::runtime_error("--solvers '" + list + "': give at least two solvers");
+  if (solvers.size() < 2) throw UsageError("--solvers '" + list + "': give at least two solvers");
   const auto inputs = load_inputs(o.input, o.config, o.snapshot);
-  if (inputs.size() != 1) throw std::runtime_error("crosscheck compares solvers on one configuration (--snapshot I)");
+  if (inputs.size() != 1) throw UsageError("crosscheck compares solvers on one configuration (--snapshot I)");
   const auto& in = inputs.front();
   if (in.network.num_beads() == 0) throw std::runtime_error(in.label + ": the network has no beads");
   stability::SlepcSession session(petsc_args);

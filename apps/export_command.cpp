@@ -34,14 +34,14 @@ std::string numbered(const std::string& path, std::int64_t i) {
 }  // namespace
 
 int cmd_export(const ExportOptions& o, const std::vector<std::string>& petsc_args) {
-  if (o.format != "vtk" && o.format != "json") throw std::runtime_error("--format must be vtk or json");
+  if (o.format != "vtk" && o.format != "json") throw UsageError("--format must be vtk or json");
   if (o.format == "json" && (o.mode >= 0 || o.animate > 0))
-    throw std::runtime_error("--mode and --animate need --format vtk");
-  if (o.animate > 0 && o.mode < 0) throw std::runtime_error("--animate needs --mode K");
+    throw UsageError("--mode and --animate need --format vtk");
+  if (o.animate > 0 && o.mode < 0) throw UsageError("--animate needs --mode K");
   const auto inputs = load_inputs(o.input, o.cfg_path, o.snapshot);
   if (inputs.size() > 1 && o.format != "vtk")
-    throw std::runtime_error("--snapshot A:B writes a numbered VTK series; use --format vtk (or one snapshot)");
-  if (inputs.size() > 1 && o.mode >= 0) throw std::runtime_error("--mode needs one configuration (--snapshot I)");
+    throw UsageError("--snapshot A:B writes a numbered VTK series; use --format vtk (or one snapshot)");
+  if (inputs.size() > 1 && o.mode >= 0) throw UsageError("--mode needs one configuration (--snapshot I)");
   std::vector<std::string> outputs;
   const std::int64_t frames = o.animate > 0 ? o.animate : static_cast<std::int64_t>(inputs.size());
   if (frames > 1)

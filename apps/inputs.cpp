@@ -1,3 +1,4 @@
+#include "apps/usage_error.hpp"
 #include "apps/inputs.hpp"
 
 #include <algorithm>
@@ -26,13 +27,13 @@ std::vector<InputConfiguration> load_inputs(const std::string& input, const std:
   std::vector<InputConfiguration> out;
   if (!is_hdf5(input)) {
     if (!snapshot_spec.empty())
-      throw io::FormatError(input + ": --snapshot applies to HDF5 trajectories, and this is a network file");
+      throw UsageError(input + ": --snapshot applies to HDF5 trajectories, and this is a network file");
     const io::Config cfg = cfg_path.empty() ? io::Config{} : io::read_config(cfg_path);
     out.push_back({input, io::read_network(input, cfg.mechanics).network, cfg.mechanics, -1, -1, 0.0});
     return out;
   }
   if (!cfg_path.empty())
-    throw io::FormatError(input + ": a trajectory carries its own parameters; --config applies to network files only");
+    throw UsageError(input + ": a trajectory carries its own parameters; --config applies to network files only");
   io::TrajectoryReader r(input);
   const io::Config cfg = io::read_run_config(r);
   const std::int64_t n = r.rows(io::kSnapshotsTable);

@@ -24,7 +24,8 @@ struct InputConfiguration {
 bool is_hdf5(const std::string& path);
 /// Network JSON (with --config or the defaults) or an HDF5 trajectory with --snapshot SPEC
 /// (default: the last snapshot); a trajectory carries its own parameters, so --config is
-/// refused for it. Throws io::FormatError naming the file.
+/// refused for it. Throws io::FormatError naming the file, UsageError for an option that does
+/// not apply to the input.
 std::vector<InputConfiguration> load_inputs(const std::string& input, const std::string& cfg_path,
                                             const std::string& snapshot_spec);
 

@@ -149,7 +149,13 @@ int main(int argc, char** argv) {
   simulate->add_flag("--force", so.force, "overwrite an existing output trajectory");
   simulate->add_flag("--quiet", so.quiet, "no progress line");
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --version print and succeed; every other parse error is a usage error.
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : app::kExitUsage;
+  }
   try {
     if (*params) return app::cmd_params();
     if (*energy) return app::cmd_energy(eno);
@@ -170,6 +176,9 @@ int main(int argc, char** argv) {
       spec.box = {box_side, box_side, box_side};
       return app::cmd_generate(go);
     }
+  } catch (const app::UsageError& e) {
+    std::cerr << "cytoquake: usage error: " << e.what() << "\n";
+    return app::kExitUsage;
   } catch (const std::exception& e) {
     std::cerr << "cytoquake: error: " << e.what() << "\n";
     return app::kExitFailure;

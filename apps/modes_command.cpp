@@ -149,7 +149,7 @@ int cmd_modes(const ModesOptions& o, const std::vector<std::string>& petsc_args)
   if (!o.out.empty()) refuse_overwrite(o.out, o.force);
   const auto inputs = load_inputs(o.input, o.cfg_path, o.snapshot);
   if (!o.export_hessian.empty() && inputs.size() != 1)
-    throw std::runtime_error("--export-hessian needs exactly one configuration (--snapshot I)");
+    throw UsageError("--export-hessian needs exactly one configuration (--snapshot I)");
   for (const auto& in : inputs)
     if (in.network.num_beads() == 0) throw std::runtime_error(in.label + ": the network has no beads");
   // Consecutive cycles in the selection: the motion between them is projected on the modes.

@@ -192,9 +192,9 @@ double record_value(const io::Record& r, const std::string& name) {
 int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc_args) {
   const bool resuming = !o.resume.empty();
   if (resuming == !o.condition.empty())
-    throw std::invalid_argument("give either a condition file or --resume RUN.h5");
+    throw UsageError("give either a condition file or --resume RUN.h5");
   if (resuming && (!o.out.empty() || o.seed || o.snapshot_every || o.stability.every > 0))
-    throw std::invalid_argument("--resume continues a run with its own output, seed, snapshots and stability "
+    throw UsageError("--resume continues a run with its own output, seed, snapshots and stability "
                                 "settings; only --duration and --flush-interval may be given");
   io::Config cfg;
   std::uint64_t seed = 0;
@@ -217,7 +217,7 @@ int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc
       last_stability_written = cycles.back() == state->cycle - 1;
     }
   } else {
-    if (out.empty()) throw std::invalid_argument("--out RUN.h5 is required for a new run");
+    if (out.empty()) throw UsageError("--out RUN.h5 is required for a new run");
     cfg = io::read_config(condition);
     seed = o.seed ? *o.seed : static_cast<std::uint64_t>(cfg.run.seed);
     cfg.run.seed = static_cast<std::int64_t>(seed);

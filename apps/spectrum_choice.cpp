@@ -1,3 +1,4 @@
+#include "apps/usage_error.hpp"
 #include "apps/spectrum_choice.hpp"
 
 #include <stdexcept>
@@ -7,8 +8,8 @@ namespace cytoquake::app {
 std::optional<stability::SpectrumRequest> SpectrumChoice::request() const {
   using stability::SpectrumRequest;
   const int chosen = int(full) + int(nev > 0) + int(!interval.empty());
-  if (chosen > 1) throw std::invalid_argument("choose one of --full, --nev and --interval");
-  if (nev < 0) throw std::invalid_argument("--nev " + std::to_string(nev) + ": expected a positive number of modes");
+  if (chosen > 1) throw UsageError("choose one of --full, --nev and --interval");
+  if (nev < 0) throw UsageError("--nev " + std::to_string(nev) + ": expected a positive number of modes");
   if (full) return SpectrumRequest::full();
   if (!interval.empty()) {
     const auto colon = interval.find(':');
@@ -20,9 +21,9 @@ std::optional<stability::SpectrumRequest> SpectrumChoice::request() const {
       b = std::stod(interval.substr(colon + 1), &ib);
       if (ia != colon || ib != interval.size() - colon - 1) throw std::invalid_argument("trailing characters");
     } catch (const std::exception&) {
-      throw std::invalid_argument("--interval '" + interval + "': expected A:B with numbers A < B (pN/nm)");
+      throw UsageError("--interval '" + interval + "': expected A:B with numbers A < B (pN/nm)");
     }
-    if (!(a < b)) throw std::invalid_argument("--interval '" + interval + "': expected A < B");
+    if (!(a < b)) throw UsageError("--interval '" + interval + "': expected A < B");
     return SpectrumRequest::interval(a, b);
   }
   if (nev > 0) {
@@ -36,7 +37,7 @@ std::optional<stability::SpectrumRequest> SpectrumChoice::request() const {
       } catch (const std::exception&) {
       }
     }
-    throw std::invalid_argument("--which '" + which + "': expected smallest, largest or target:X (X in pN/nm)");
+    throw UsageError("--which '" + which + "': expected smallest, largest or target:X (X in pN/nm)");
   }
   return std::nullopt;
 }

@@ -1,3 +1,4 @@
+#include "apps/usage_error.hpp"
 #include "apps/stability_spec.hpp"
 
 #include <cmath>
@@ -20,7 +21,7 @@ std::int64_t StabilitySpec::parse_every(const std::string& s) {
     if (used != s.size() - key.size() || n < 1) throw std::invalid_argument("");
     return n;
   } catch (const std::exception&) {
-    throw std::invalid_argument("--stability '" + s + "': expected every=N with N >= 1 (analyse every N-th cycle)");
+    throw UsageError("--stability '" + s + "': expected every=N with N >= 1 (analyse every N-th cycle)");
   }
 }
 

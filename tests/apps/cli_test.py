@@ -64,6 +64,28 @@ class Cli(unittest.TestCase):
         b = json.loads(run("energy", net, "--json", "--config", cfg).stdout)
         self.assertEqual(a, b)
 
+    def test_usage_errors_exit_with_2(self):
+        net = os.path.join(NET, "single_filament.json")
+        for args, fragment in [((), "subcommand"),
+                               (("energy",), "network is required"),
+                               (("energy", net, "--bogus"), "--bogus"),
+                               (("modes", net, "--full", "--nev", "3"), "choose one of"),
+                               (("modes", net, "--interval", "1"), "--interval"),
+                               (("modes", net, "--which", "middle", "--nev", "2"), "--which"),
+                               (("modes", net, "--snapshot", "0"), "--snapshot applies to HDF5"),
+                               (("modes", net, "--hessian", "dense"), "dense"),
+                               (("export", net, "--out", self.path("o.vtk"), "--animate", "3"), "--animate needs --mode"),
+                               (("simulate", os.path.join(DATA, "conditions", "C33.toml")), "--out"),
+                               (("simulate", "--stability", "every=0", "--out", self.path("r.h5"),
+                                 os.path.join(DATA, "conditions", "C33.toml")), "every=N")]:
+            with self.subTest(args=args):
+                r = run(*args)
+                self.assertEqual(r.returncode, 2, r.stderr)
+                self.assertIn(fragment, r.stderr)
+        self.assertEqual(os.listdir(self.tmp), [])  # nothing written
+        self.assertEqual(run("--version").returncode, 0)
+        self.assertEqual(run("modes", "--help").returncode, 0)
+
     def test_energy_text(self):
         r = run("energy", os.path.join(NET, "network50.json"))
         self.assertEqual(r.returncode, 0, r.stderr)
@@ -189,7 +211,7 @@ class Cli(unittest.TestCase):
         self.assertEqual(j["pairs"][0]["compared"], 8)
         self.assertLess(j["pairs"][0]["max_rel_diff"], 1e-9)
         r = run("crosscheck", os.path.join(NET, "network50.json"), "--solvers", "lapack")
-        self.assertEqual(r.returncode, 1)
+        self.assertEqual(r.returncode, 2)
         self.assertIn("at least two", r.stderr)
 
     def read_vtk(self, path):

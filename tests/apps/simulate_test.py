@@ -147,7 +147,7 @@ class Simulate(unittest.TestCase):
         self.assertIn(":3", p.stderr)  # the line
         self.assertFalse(os.path.exists(out))
         p = run("simulate", C33, check=False)
-        self.assertEqual(p.returncode, 1)
+        self.assertEqual(p.returncode, 2)
         self.assertIn("--out", p.stderr)
         p = run("simulate", "--resume", os.path.join(self.d, "missing.h5"), check=False)
         self.assertEqual(p.returncode, 1)
@@ -156,14 +156,14 @@ class Simulate(unittest.TestCase):
         self.assertEqual(p.returncode, 1)
         self.assertIn("C33.toml", p.stderr)
         p = run("simulate", "--resume", self.ref, "--seed", "3", check=False)
-        self.assertEqual(p.returncode, 1)
+        self.assertEqual(p.returncode, 2)
         self.assertIn("--resume", p.stderr)
         p = run("simulate", "--resume", self.ref, "--duration", "1.0", check=False)
         self.assertEqual(p.returncode, 0)
         self.assertIn("already holds", p.stdout)
         p = run("export", self.ref, "--snapshot", "0:3", "--format", "json", "--out", os.path.join(self.d, "x.json"),
                 check=False)
-        self.assertEqual(p.returncode, 1)
+        self.assertEqual(p.returncode, 2)
         self.assertIn("vtk", p.stderr)
 
     def test_never_overwrites_without_force(self):
@@ -245,7 +245,7 @@ class Simulate(unittest.TestCase):
         self.assertEqual(p.returncode, 1)
         self.assertIn("out of range", p.stderr)
         p = run("modes", self.ref, "--config", C33, check=False)
-        self.assertEqual(p.returncode, 1)
+        self.assertEqual(p.returncode, 2)
         self.assertIn("--config", p.stderr)
 
     def test_streaming_equals_offline(self):
