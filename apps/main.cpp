@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
   modes->add_option("--config", mo.cfg_path, "parameter file (TOML)");
   modes->add_flag("--full", mo.spectrum.full, "full spectrum (the default up to 6000 dofs, else the 100 smallest)");
   modes->add_option("--nev", mo.spectrum.nev, "number of eigenpairs of a partial spectrum")->check(CLI::PositiveNumber);
-  modes->add_option("--which", mo.spectrum.which, "with --nev: smallest (default), largest or target:X");
+  modes->add_option("--which", mo.spectrum.which, "with --nev: smallest (the default), largest or target:X");
   modes->add_option("--interval", mo.spectrum.interval, "every eigenpair in A:B (pN/nm), by spectrum slicing");
   modes->add_option("--hessian", mo.hessian, "assembly: colored (default) or naive")
       ->check(CLI::IsMember({"colored", "naive"}));
@@ -167,6 +167,12 @@ int main(int argc, char** argv) {
       if (*snap_opt) so.snapshot_every = so_snap;
       if (*flush_opt) so.flush_interval = so_flush;
       if (!stability_every.empty()) so.stability.every = app::StabilitySpec::parse_every(stability_every);
+      // The analysis options mean nothing without the analysis: no option is silently ignored.
+      for (const char* name : {"--full", "--nev", "--which", "--interval", "--hessian", "--step", "--lambda-t"})
+        if (simulate->count(name) > 0 && stability_every.empty())
+          throw app::UsageError(std::string(name) + (so.resume.empty()
+                                                         ? " sets up the streaming stability analysis: give --stability every=N too"
+                                                         : ": --resume continues a run with its own stability settings"));
       so.stability.options.hessian.method = stability::hessian_method_from_string(so_hessian);
       return app::cmd_simulate(so, petsc_args);
     }

@@ -10,6 +10,7 @@ std::optional<stability::SpectrumRequest> SpectrumChoice::request() const {
   const int chosen = int(full) + int(nev > 0) + int(!interval.empty());
   if (chosen > 1) throw UsageError("choose one of --full, --nev and --interval");
   if (nev < 0) throw UsageError("--nev " + std::to_string(nev) + ": expected a positive number of modes");
+  if (!which.empty() && nev == 0) throw UsageError("--which '" + which + "' needs --nev K");
   if (full) return SpectrumRequest::full();
   if (!interval.empty()) {
     const auto colon = interval.find(':');
@@ -27,7 +28,7 @@ std::optional<stability::SpectrumRequest> SpectrumChoice::request() const {
     return SpectrumRequest::interval(a, b);
   }
   if (nev > 0) {
-    if (which == "smallest") return SpectrumRequest::smallest(nev);
+    if (which.empty() || which == "smallest") return SpectrumRequest::smallest(nev);
     if (which == "largest") return SpectrumRequest::largest(nev);
     if (which.rfind("target:", 0) == 0) {
       try {

@@ -13,7 +13,7 @@ namespace cytoquake::app {
 struct SpectrumChoice {
   bool full = false;
   std::int64_t nev = 0;
-  std::string which = "smallest";
+  std::string which;      ///< with nev: smallest (the default when empty), largest, target:X
   std::string interval;  ///< "A:B" in pN/nm, or empty
 
   /// The request, or none when nothing was asked for (stability::default_spectrum applies).

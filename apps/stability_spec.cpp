@@ -38,7 +38,7 @@ std::string StabilitySpec::describe() const {
               {"step_nm", o.hessian.step},
               {"full", spectrum.full},
               {"nev", spectrum.nev},
-              {"which", spectrum.which},
+              {"which", spectrum.which.empty() ? std::string("smallest") : spectrum.which},
               {"interval", spectrum.interval},
               {"lambda_T", o.lambda_t},
               {"spacing_lambda_max", o.spacing.lambda_max},
@@ -57,6 +57,7 @@ StabilitySpec StabilitySpec::from_description(const std::string& text, const std
     s.spectrum.full = j.at("full").get<bool>();
     s.spectrum.nev = j.at("nev").get<std::int64_t>();
     s.spectrum.which = j.at("which").get<std::string>();
+    if (s.spectrum.nev == 0) s.spectrum.which.clear();  // stored as the default it was
     s.spectrum.interval = j.at("interval").get<std::string>();
     s.options.lambda_t = j.at("lambda_T").get<double>();
     s.options.spacing.lambda_max = j.at("spacing_lambda_max").get<double>();

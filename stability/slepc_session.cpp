@@ -1,6 +1,7 @@
 #include "stability/slepc_session.hpp"
 
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 
 #include <slepcsys.h>
@@ -25,6 +26,8 @@ SlepcSession::SlepcSession(const std::vector<std::string>& petsc_args) {
   argv.clear();
   for (auto& s : storage) argv.push_back(s.data());
   argv.push_back(nullptr);
+  for (const auto& a : petsc_args)
+    if (a.size() > 1 && a[0] == '-' && !(a[1] >= '0' && a[1] <= '9') && a[1] != '.') user_options_.push_back(a.substr(1));
   int argc = static_cast<int>(storage.size());
   char** pargv = argv.data();
   throw_on_error(SlepcInitialize(&argc, &pargv, nullptr, nullptr), "SlepcInitialize");
@@ -40,6 +43,18 @@ SlepcSession::SlepcSession(const std::vector<std::string>& petsc_args) {
 }
 
 SlepcSession::~SlepcSession() {
+  // An option the user gave that no solver read is most likely a typo: say so (PETSc's
+  // own -options_left report, for the user's options only; ours may go unused by design).
+  PetscInt n = 0;
+  char** names = nullptr;
+  char** values = nullptr;
+  if (rank() == 0 && PetscOptionsLeftGet(nullptr, &n, &names, &values) == 0) {
+    for (PetscInt k = 0; k < n; ++k)
+      for (const auto& u : user_options_)
+        if (names[k] != nullptr && u == names[k])
+          std::fprintf(stderr, "cytoquake: warning: PETSc option -%s was given but no solver used it\n", names[k]);
+    PetscOptionsLeftRestore(nullptr, &n, &names, &values);
+  }
   SlepcFinalize();
   g_active = false;
 }

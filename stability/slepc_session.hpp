@@ -23,6 +23,11 @@ class SlepcSession {
   /// Collective: every process passes its strings; process 0 receives all of them, ordered
   /// by rank (others get an empty vector). For results computed on different processes.
   std::vector<std::string> gather(const std::vector<std::string>& mine) const;
+
+ private:
+  /// The option names the user gave (without the leading '-'): those that no solver used are
+  /// reported as a warning when the session ends.
+  std::vector<std::string> user_options_;
 };
 
 }  // namespace cytoquake::stability

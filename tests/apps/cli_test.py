@@ -77,7 +77,13 @@ class Cli(unittest.TestCase):
                                (("export", net, "--out", self.path("o.vtk"), "--animate", "3"), "--animate needs --mode"),
                                (("simulate", os.path.join(DATA, "conditions", "C33.toml")), "--out"),
                                (("simulate", "--stability", "every=0", "--out", self.path("r.h5"),
-                                 os.path.join(DATA, "conditions", "C33.toml")), "every=N")]:
+                                 os.path.join(DATA, "conditions", "C33.toml")), "every=N"),
+                               # no option is silently ignored
+                               (("modes", net, "--which", "largest"), "needs --nev"),
+                               (("simulate", "--full", "--out", self.path("r.h5"),
+                                 os.path.join(DATA, "conditions", "C33.toml")), "--stability every=N"),
+                               (("simulate", "--lambda-t", "30", "--out", self.path("r.h5"),
+                                 os.path.join(DATA, "conditions", "C33.toml")), "--stability every=N")]:
             with self.subTest(args=args):
                 r = run(*args)
                 self.assertEqual(r.returncode, 2, r.stderr)
@@ -85,6 +91,15 @@ class Cli(unittest.TestCase):
         self.assertEqual(os.listdir(self.tmp), [])  # nothing written
         self.assertEqual(run("--version").returncode, 0)
         self.assertEqual(run("modes", "--help").returncode, 0)
+
+    def test_unused_petsc_options_are_reported(self):
+        net = os.path.join(NET, "two_filaments_linker.json")
+        r = run("modes", net, "--json", "--", "-eps_tpye", "lapack")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("PETSc option -eps_tpye was given but no solver used it", r.stderr)
+        r = run("modes", net, "--json", "--", "-eps_type", "lapack")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertNotIn("warning", r.stderr)
 
     def test_energy_text(self):
         r = run("energy", os.path.join(NET, "network50.json"))
