@@ -167,7 +167,9 @@ int cmd_modes(const ModesOptions& o, const std::vector<std::string>& petsc_args)
     writer.emplace(o.out, schema,
                    io::Attributes{{"source", o.input},
                                   {"program_version", std::string("cytoquake ") + kVersion},
-                                  {"run_format_version", io::kRunFormatVersion}},  // the /stability columns
+                                  {"run_format_version", io::kRunFormatVersion},  // the /stability columns
+                                  {"stability", StabilitySpec{0, o.spectrum, ao}.describe()},
+                                  {"units", io::kUnitsAttribute}},
                    o.force);
   // Several snapshots under mpirun: each process analyses every P-th one on its own (local
   // solves), and process 0 collects, prints and writes them in order. One configuration:

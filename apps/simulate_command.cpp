@@ -33,7 +33,6 @@ using Clock = std::chrono::steady_clock;
 
 constexpr double kProgressRefreshSeconds = 0.25;  // terminal line refresh
 constexpr int kProgressPercentStep = 5;           // plain lines without a terminal
-constexpr const char* kUnits = "length nm, force pN, time s, energy pN nm, stiffness pN/nm";
 
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop = true; }
@@ -247,7 +246,7 @@ int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc
                          {"condition", condition},
                          {"seed", static_cast<std::int64_t>(seed)},
                          {"program_version", std::string("cytoquake ") + kVersion},
-                         {"units", kUnits},
+                         {"units", io::kUnitsAttribute},
                          {"created", utc_now()}};
     if (stab.every > 0) attrs["stability"] = stab.describe();
     writer.emplace(io::RunWriter::create(out, std::move(attrs), o.force));

@@ -92,10 +92,14 @@ TrajectorySchema run_schema(std::int64_t version) {
   for (auto& c : stab.scalars) {
     if (c.name == "t" || c.name.ends_with("_seconds")) c.unit = "s";
     if (c.name == "noise_floor" || c.name == "max_abs_eigenvalue" || c.name == "geometric_mean_stable" ||
-        c.name == "lambda_p" || c.name == "dHd" || c.name == "dos_lo" || c.name == "dos_hi")
+        c.name == "lambda_p" || c.name == "dHd" || c.name == "dos_lo" || c.name == "dos_hi" ||
+        c.name == "antisymmetric_norm")
       c.unit = "pN/nm";
   }
-  stab.arrays[0].unit = "pN/nm";
+  for (auto& c : stab.arrays) {
+    if (c.name == "eigenvalues") c.unit = "pN/nm";
+    if (c.name == "dos") c.unit = "nm/pN";  // modes per unit of eigenvalue
+  }
   return {{cycles, snaps, stab}};
 }
 

@@ -24,6 +24,9 @@ inline constexpr const char* kCyclesTable = "cycles";
 inline constexpr const char* kSnapshotsTable = "snapshots";
 inline constexpr const char* kStabilityTable = "stability";
 
+/// The "units" root attribute of run files and modes --out files.
+inline constexpr const char* kUnitsAttribute = "length nm, force pN, time s, energy pN nm, stiffness pN/nm";
+
 /// The run-file format this code writes, and the oldest it reads and resumes.
 inline constexpr std::int64_t kRunFormatVersion = 6;
 inline constexpr std::int64_t kOldestRunFormatVersion = 1;

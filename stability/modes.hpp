@@ -13,7 +13,7 @@ namespace cytoquake::stability {
 
 struct ModeSet {
   std::vector<double> eigenvalues;       ///< ascending, pN/nm
-  std::vector<double> ipr;               ///< inverse participation ratio of each unit mode
+  std::vector<double> ipr;               ///< r_k of each unit mode (the study's "IPR", 1 to 3N)
   std::vector<double> residuals;         ///< ||H v - lambda v|| / ||H||_F
   std::vector<std::uint32_t> component;  ///< connected component of each mode
   std::size_t num_components = 0;

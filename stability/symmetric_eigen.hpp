@@ -59,7 +59,9 @@ struct SpectrumRequest {
 struct Spectrum {
   std::vector<double> eigenvalues;  ///< ascending
   std::vector<double> residuals;    ///< ||H v - lambda v|| / ||H||_F, same order
-  std::vector<double> ipr;          ///< inverse participation ratio (sum v_i^4)^-1 of the unit eigenvector
+  /// r = (sum v_i^4)^-1 of the unit eigenvector, 1 to n: the reference study's "inverse
+  /// participation ratio" (a participation number; docs/stability.md keeps the study's name)
+  std::vector<double> ipr;
   std::vector<double> vectors;      ///< column-major n x size(), if requested
   std::int64_t requested = 0;       ///< eigenpairs asked for (for an interval: found by the inertia count)
   std::int64_t converged = 0;       ///< eigenpairs delivered

@@ -256,6 +256,15 @@ class Simulate(unittest.TestCase):
         run("modes", path, "--snapshot", "all", "--out", off)
         with h5py.File(path, "r") as a, h5py.File(off, "r") as b:
             sa, sb = a["stability"], b["stability"]
+            # The offline file says what it is, how it was analysed and in which units.
+            self.assertEqual(int(b.attrs["run_format_version"]), RUN_FORMAT_VERSION)
+            settings = json.loads(b.attrs["stability"])
+            self.assertEqual(settings["hessian"], "colored")
+            self.assertEqual(settings["lambda_T"], 40.0)
+            self.assertIn("stiffness pN/nm", b.attrs["units"].decode())
+            for k in ("eigenvalues", "noise_floor", "max_abs_eigenvalue", "antisymmetric_norm", "lambda_p"):
+                self.assertEqual(sb[k].attrs["unit"].decode(), "pN/nm", k)
+            self.assertEqual(sb["dos"].attrs["unit"].decode(), "nm/pN")
             self.assertEqual(list(sa["cycle"][:]), [0, 2, 4])
             where = {c: j for j, c in enumerate(sb["cycle"][:])}
             for i, c in enumerate(sa["cycle"][:]):
