@@ -49,11 +49,17 @@ io::CoordinateMatrix lower_triangle(const stability::BlockHessian& h) {
 
 stability::HessianMethod o_method(const ModesOptions& o) { return stability::hessian_method_from_string(o.hessian); }
 
-json analysis_json(const stability::ConfigurationAnalysis& a, const ModesOptions& o,
+// in: which configuration (snapshot index, cycle and time; null for a network file).
+json analysis_json(const InputConfiguration& in, const stability::ConfigurationAnalysis& a, const ModesOptions& o,
                    const stability::MotionProjection* p) {
   const auto& m = a.modes;
   const auto& sp = a.spacing;
-  json j{{"dofs", a.hessian.dofs()},
+  const bool snapshot = in.snapshot >= 0;
+  json j{{"input", in.label},
+         {"snapshot", snapshot ? json(in.snapshot) : json(nullptr)},
+         {"cycle", snapshot ? json(in.cycle) : json(nullptr)},
+         {"t", snapshot ? json(in.t) : json(nullptr)},
+         {"dofs", a.hessian.dofs()},
          {"eigenvalues", m.eigenvalues},
          {"ipr", m.ipr},
          {"residuals", m.residuals},
@@ -194,7 +200,7 @@ int cmd_modes(const ModesOptions& o, const std::vector<std::string>& petsc_args)
     }
     const stability::MotionProjection* p = has_proj ? &proj : nullptr;
     std::ostringstream text;
-    if (o.as_json) text << analysis_json(a, o, p).dump() << "\n";
+    if (o.as_json) text << analysis_json(in, a, o, p).dump() << "\n";
     else print_analysis(text, in.label, a, o, p);
     return json{{"converged", a.modes.converged == a.modes.requested},
                 {"record", record_json(stability_record(a, in.cycle, in.t, p))},

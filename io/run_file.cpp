@@ -367,8 +367,8 @@ sim::SimulationState parse_checkpoint(const std::string& text, const sim::Mechan
 
 std::vector<std::int64_t> parse_snapshot_spec(const std::string& spec, std::int64_t n, const std::string& source) {
   auto bad = [&](const std::string& why) {
-    return FormatError(source + ": --snapshot " + spec + ": " + why + " (valid: I, A:B half-open, or all, with 0 <= I < " +
-                       std::to_string(n) + ")");
+    return FormatError(source + ": --snapshot " + spec + ": " + why + " (valid: I, A:B half-open, or all, with " +
+                       std::to_string(-n) + " <= I < " + std::to_string(n) + "; negative counts from the end)");
   };
   if (n <= 0) throw FormatError(source + ": has no snapshots");
   auto number = [&](const std::string& s) {
@@ -387,13 +387,15 @@ std::vector<std::int64_t> parse_snapshot_spec(const std::string& spec, std::int6
     for (std::int64_t i = 0; i < n; ++i) out.push_back(i);
     return out;
   }
+  // A negative index counts from the end (-1 is the last snapshot).
+  auto from_end = [n](std::int64_t i) { return i < 0 ? i + n : i; };
   const auto colon = spec.find(':');
   if (colon == std::string::npos) {
-    const auto i = number(spec);
+    const auto i = from_end(number(spec));
     if (i < 0 || i >= n) throw bad("index out of range");
     return {i};
   }
-  const auto a = number(spec.substr(0, colon)), b = number(spec.substr(colon + 1));
+  const auto a = from_end(number(spec.substr(0, colon))), b = from_end(number(spec.substr(colon + 1)));
   if (a < 0 || b > n || a >= b) throw bad("range out of bounds or empty");
   for (std::int64_t i = a; i < b; ++i) out.push_back(i);
   return out;

@@ -91,7 +91,8 @@ sim::SimulationState parse_checkpoint(const std::string& text, const sim::Mechan
                                       const std::string& source);
 
 /// Snapshot selections of the command line: "I", "A:B" (half-open) or "all", indices from
-/// 0, checked against n. Throws FormatError naming the flag value and the valid range.
+/// 0, a negative one counted from the end (-1 the last), checked against n. Throws
+/// FormatError naming the flag value and the valid range.
 std::vector<std::int64_t> parse_snapshot_spec(const std::string& spec, std::int64_t n, const std::string& source);
 
 }  // namespace cytoquake::io

@@ -241,6 +241,12 @@ class Simulate(unittest.TestCase):
             self.assertTrue(os.path.exists(os.path.join(self.d, f"series_{i:04d}.vtk")))
         m = json.loads(run("modes", self.ref, "--snapshot", "2", "--json").stdout)
         self.assertEqual(len(m["eigenvalues"]), m["dofs"])
+        # Every record says which configuration it is; -1 is the last snapshot.
+        self.assertEqual((m["snapshot"], m["cycle"]), (2, 6))
+        with h5py.File(self.ref, "r") as f:
+            self.assertEqual(m["t"], f["/snapshots/t"][2])
+        last = json.loads(run("modes", self.ref, "--snapshot", "-1", "--json").stdout)
+        self.assertEqual((last["snapshot"], last["cycle"]), (9, 27))
         p = run("modes", self.ref, "--snapshot", "10", check=False)
         self.assertEqual(p.returncode, 1)
         self.assertIn("out of range", p.stderr)

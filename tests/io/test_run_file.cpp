@@ -178,7 +178,12 @@ TEST(RunFile, SnapshotSpecs) {
   EXPECT_EQ(io::parse_snapshot_spec("all", 3, "f"), (std::vector<std::int64_t>{0, 1, 2}));
   EXPECT_EQ(io::parse_snapshot_spec("1:3", 4, "f"), (std::vector<std::int64_t>{1, 2}));
   EXPECT_EQ(io::parse_snapshot_spec("2", 4, "f"), (std::vector<std::int64_t>{2}));
-  for (const char* bad : {"4", "-1", "3:2", "0:5", "x", "1:", "1.5"})
+  // Negative indices count from the end.
+  EXPECT_EQ(io::parse_snapshot_spec("-1", 4, "f"), (std::vector<std::int64_t>{3}));
+  EXPECT_EQ(io::parse_snapshot_spec("-4", 4, "f"), (std::vector<std::int64_t>{0}));
+  EXPECT_EQ(io::parse_snapshot_spec("-2:4", 4, "f"), (std::vector<std::int64_t>{2, 3}));
+  EXPECT_EQ(io::parse_snapshot_spec("0:-1", 4, "f"), (std::vector<std::int64_t>{0, 1, 2}));
+  for (const char* bad : {"4", "-5", "3:2", "0:5", "x", "1:", "1.5", "-1:-2"})
     EXPECT_THROW(io::parse_snapshot_spec(bad, 4, "f"), io::FormatError) << bad;
   EXPECT_THROW(io::parse_snapshot_spec("0", 0, "f"), io::FormatError);
 }
