@@ -1,5 +1,6 @@
 #include "apps/command_support.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 #include <stdexcept>
@@ -17,6 +18,7 @@ void refuse_overwrite(const std::string& path, bool force) {
 }
 
 std::string fixed(double v, int prec) {
+  if (std::isnan(v)) return "n/a";
   std::ostringstream os;
   os.setf(std::ios::fixed);
   os.precision(prec);

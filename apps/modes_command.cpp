@@ -116,28 +116,38 @@ void print_analysis(std::ostream& os, const std::string& label, const stability:
      << "  noise floor tau = " << a.noise_floor << " pN/nm, lambda_T = " << o.lambda_t << " pN/nm\n"
      << "  unstable " << c.unstable << ", soft " << c.soft << ", stiff " << c.stiff << "\n"
      << "  mean IPR of stable modes " << fixed(c.mean_ipr_stable, 3) << ", geometric mean of stable eigenvalues "
-     << c.geometric_mean_stable << " pN/nm\n"
-     << "  level spacings of " << sp.levels << " soft delocalised modes: mean ratio " << sp.mean_ratio << " (Poisson "
-     << stability::kPoissonMeanRatio << ", GOE " << stability::kGoeMeanRatio << "), KS distance to Poisson "
-     << sp.ks_poisson << ", to Wigner-Dyson " << sp.ks_wigner << "\n";
+     << or_na(c.geometric_mean_stable) << " pN/nm\n"
+     << "  level spacings of " << sp.levels << " soft delocalised modes: mean ratio " << or_na(sp.mean_ratio)
+     << " (Poisson " << stability::kPoissonMeanRatio << ", GOE " << stability::kGoeMeanRatio
+     << "), KS distance to Poisson " << or_na(sp.ks_poisson) << ", to Wigner-Dyson " << or_na(sp.ks_wigner) << "\n";
   if (!m.eigenvalues.empty())
     os << "  lowest eigenvalue " << m.eigenvalues.front() << ", highest " << m.eigenvalues.back() << " pN/nm\n";
   if (p)
-    os << "  motion to the next cycle: lambda_P = " << p->lambda_p << " pN/nm, d^T H d = " << p->dHd
-       << ", captured weight " << p->captured_weight << ", n_soft/n_stiff = " << p->soft_stiff_ratio << "\n";
+    os << "  motion to the next cycle: lambda_P = " << or_na(p->lambda_p) << " pN/nm, d^T H d = " << p->dHd
+       << ", captured weight " << p->captured_weight << ", n_soft/n_stiff = " << or_na(p->soft_stiff_ratio) << "\n";
 }
 
-// Records travel between processes as JSON; NaN (no projection) as null.
+// Records travel between processes as JSON (doubles round-trip exactly); NaN as null.
+json doubles_json(const std::vector<double>& values) {
+  json a = json::array();
+  for (double v : values) a.push_back(std::isnan(v) ? json(nullptr) : json(v));
+  return a;
+}
+std::vector<double> doubles_from_json(const json& a) {
+  std::vector<double> values;
+  for (const auto& v : a) values.push_back(v.is_null() ? std::numeric_limits<double>::quiet_NaN() : v.get<double>());
+  return values;
+}
 json record_json(const io::Record& r) {
-  json f = json::array();
-  for (double v : r.f) f.push_back(std::isnan(v) ? json(nullptr) : json(v));
-  return {{"f", f}, {"i", r.i}, {"af", r.af}, {"ai", r.ai}};
+  json af = json::array();
+  for (const auto& a : r.af) af.push_back(doubles_json(a));
+  return {{"f", doubles_json(r.f)}, {"i", r.i}, {"af", af}, {"ai", r.ai}};
 }
 io::Record record_from_json(const json& j) {
   io::Record r;
-  for (const auto& v : j["f"]) r.f.push_back(v.is_null() ? std::numeric_limits<double>::quiet_NaN() : v.get<double>());
+  r.f = doubles_from_json(j["f"]);
   r.i = j["i"].get<std::vector<std::int64_t>>();
-  r.af = j["af"].get<std::vector<std::vector<double>>>();
+  for (const auto& a : j["af"]) r.af.push_back(doubles_from_json(a));
   r.ai = j["ai"].get<std::vector<std::vector<std::int64_t>>>();
   return r;
 }

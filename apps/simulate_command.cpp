@@ -15,6 +15,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "apps/command_support.hpp"
 #include "apps/commands.hpp"
 #include "apps/stability_spec.hpp"
 #include "cytoquake/version.hpp"
@@ -333,12 +334,12 @@ int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc
                 << static_cast<std::int64_t>(record_value(*r, "n_unstable")) << ", soft "
                 << static_cast<std::int64_t>(record_value(*r, "n_soft")) << ", stiff "
                 << static_cast<std::int64_t>(record_value(*r, "n_stiff")) << ", mean IPR of stable modes "
-                << record_value(*r, "mean_ipr_stable") << ", noise floor " << std::scientific << std::setprecision(2)
+                << or_na(record_value(*r, "mean_ipr_stable")) << ", noise floor " << std::scientific << std::setprecision(2)
                 << record_value(*r, "noise_floor") << " pN/nm" << std::fixed << std::setprecision(4);
     }
     if (const auto& r = stab_obs->last_projected())
       std::cout << "\n  lambda_P of the last projected cycle (" << static_cast<std::int64_t>(record_value(*r, "cycle"))
-                << " -> next): " << record_value(*r, "lambda_p") << " pN/nm (d^T H d " << record_value(*r, "dHd")
+                << " -> next): " << or_na(record_value(*r, "lambda_p")) << " pN/nm (d^T H d " << record_value(*r, "dHd")
                 << ", captured weight " << record_value(*r, "captured_weight") << ")";
     std::cout << "\n";
   }

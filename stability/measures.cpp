@@ -1,6 +1,7 @@
 #include "stability/measures.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace cytoquake::stability {
@@ -30,8 +31,9 @@ ModeCounts classify_modes(std::span<const double> eigenvalues, std::span<const d
     }
   }
   const std::size_t stable = c.soft + c.stiff;
-  c.mean_ipr_stable = stable ? ipr_sum / static_cast<double>(stable) : 0.0;
-  c.geometric_mean_stable = above ? std::exp(log_sum / static_cast<double>(above)) : 0.0;
+  const double undefined = std::numeric_limits<double>::quiet_NaN();
+  c.mean_ipr_stable = stable ? ipr_sum / static_cast<double>(stable) : undefined;
+  c.geometric_mean_stable = above ? std::exp(log_sum / static_cast<double>(above)) : undefined;
   return c;
 }
 

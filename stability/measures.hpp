@@ -1,7 +1,7 @@
 #pragma once
 // Per-snapshot mode measures (reference study, main text and SI): counts of unstable,
 // soft and stiff modes, mean IPR of the stable modes, geometric mean of the stable
-// eigenvalues above the noise floor.
+// eigenvalues above the noise floor. A mean over no mode is undefined: NaN, never 0.
 #include <cstddef>
 #include <span>
 
@@ -17,8 +17,8 @@ struct ModeCounts {
   std::size_t unstable = 0;            ///< lambda < -tau
   std::size_t soft = 0;                ///< -tau <= lambda < lambda_T
   std::size_t stiff = 0;               ///< lambda >= lambda_T
-  double mean_ipr_stable = 0.0;        ///< mean r_k over lambda >= -tau
-  double geometric_mean_stable = 0.0;  ///< exp(mean ln lambda) over lambda > tau, pN/nm (0 if none)
+  double mean_ipr_stable = 0.0;        ///< mean r_k over lambda >= -tau; NaN without a stable mode
+  double geometric_mean_stable = 0.0;  ///< exp(mean ln lambda) over lambda > tau, pN/nm; NaN without one
 };
 
 /// eigenvalues and ipr in the same order; tau >= 0 the noise floor, lambda_t the stiff threshold.

@@ -1,6 +1,7 @@
 #include "stability/projection.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace cytoquake::stability {
@@ -42,9 +43,12 @@ MotionProjection project_motion(std::span<const double> d_in, const BlockHessian
       ++soft;
     }
   }
-  p.n_soft = soft ? soft_sum / static_cast<double>(soft) : 0.0;
-  p.n_stiff = stiff ? stiff_sum / static_cast<double>(stiff) : 0.0;
-  p.soft_stiff_ratio = p.n_stiff > 0.0 ? p.n_soft / p.n_stiff : 0.0;
+  const double undefined = std::numeric_limits<double>::quiet_NaN();
+  const bool full = p.captured_weight >= 1.0 - kFullCapture;
+  p.n_soft = full && soft ? soft_sum / static_cast<double>(soft) : undefined;
+  p.n_stiff = full && stiff ? stiff_sum / static_cast<double>(stiff) : undefined;
+  p.soft_stiff_ratio = p.n_stiff > 0.0 ? p.n_soft / p.n_stiff : undefined;  // NaN compares false
+  if (!full) p.lambda_p = undefined;
   return p;
 }
 

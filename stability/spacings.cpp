@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -38,38 +39,38 @@ std::vector<double> density_histogram(std::span<const double> values, double lo,
 }
 
 SpacingStats spacing_statistics(std::span<const double> omega, std::size_t bins, double histogram_max) {
+  const double undefined = std::numeric_limits<double>::quiet_NaN();
   SpacingStats st;
   st.levels = omega.size();
   st.histogram_max = histogram_max;
-  st.histogram.assign(bins, 0.0);
-  if (omega.size() < 2) return st;
+  st.histogram.assign(bins, undefined);
+  st.ks_poisson = st.ks_wigner = st.mean_ratio = undefined;
   for (std::size_t k = 0; k + 1 < omega.size(); ++k) {
     const double s = omega[k + 1] - omega[k];
     if (s < 0.0) throw std::invalid_argument("spacing_statistics: levels are not sorted");
     st.spacings.push_back(s);
   }
+  if (st.spacings.size() < 2) return st;  // a distribution needs two spacings
   double mean = 0.0;
   for (double s : st.spacings) mean += s;
   mean /= static_cast<double>(st.spacings.size());
-  if (mean <= 0.0) return st;  // all levels degenerate
+  if (!(mean > 0.0)) return st;  // all levels degenerate: no scale to normalise by
   for (double& s : st.spacings) s /= mean;
   std::vector<double> sorted = st.spacings;
   std::sort(sorted.begin(), sorted.end());
   st.ks_poisson = ks_distance(sorted, [](double s) { return 1.0 - std::exp(-s); });
   st.ks_wigner = ks_distance(sorted, [](double s) { return 1.0 - std::exp(-std::numbers::pi * s * s / 4.0); });
-  if (st.spacings.size() >= 2) {
-    double r = 0.0;
-    std::size_t n = 0;
-    for (std::size_t k = 0; k + 1 < st.spacings.size(); ++k) {
-      const double a = st.spacings[k], b = st.spacings[k + 1];
-      const double hi = std::max(a, b);
-      if (hi > 0.0) {
-        r += std::min(a, b) / hi;
-        ++n;
-      }
+  double r = 0.0;
+  std::size_t n = 0;
+  for (std::size_t k = 0; k + 1 < st.spacings.size(); ++k) {
+    const double a = st.spacings[k], b = st.spacings[k + 1];
+    const double hi = std::max(a, b);
+    if (hi > 0.0) {
+      r += std::min(a, b) / hi;
+      ++n;
     }
-    st.mean_ratio = n ? r / static_cast<double>(n) : 0.0;
   }
+  if (n > 0) st.mean_ratio = r / static_cast<double>(n);
   st.histogram = density_histogram(st.spacings, 0.0, histogram_max, bins);
   return st;
 }

@@ -19,17 +19,20 @@ struct SpacingSelection {
   double ipr_min = 100.0;    ///< modes with r > ipr_min (delocalised)
 };
 
+/// Undefined statistics are NaN, never 0: the distances and the histogram need two spacings
+/// (three levels), the mean ratio two consecutive spacings of which one is not zero, and all
+/// of them spacings that are not all zero (degenerate levels).
 struct SpacingStats {
   std::size_t levels = 0;         ///< selected modes
-  std::vector<double> spacings;   ///< normalised to mean 1, in order of omega
+  std::vector<double> spacings;   ///< normalised to mean 1, in order of omega (levels - 1 of them)
   double ks_poisson = 0.0;        ///< Kolmogorov-Smirnov distance to 1 - e^-s
   double ks_wigner = 0.0;         ///< ... to 1 - e^{-pi s^2 / 4}
   double mean_ratio = 0.0;        ///< < min(s_k, s_k+1) / max(s_k, s_k+1) >
-  std::vector<double> histogram;  ///< density per bin over [0, histogram_max)
+  std::vector<double> histogram;  ///< density per bin over [0, histogram_max) (NaN bins when undefined)
   double histogram_max = 0.0;
 };
 
-/// Statistics of already sorted levels `omega` (at least 3 for a ratio; fewer give zeros).
+/// Statistics of already sorted levels `omega`.
 SpacingStats spacing_statistics(std::span<const double> omega, std::size_t bins = 30, double histogram_max = 4.0);
 
 /// Selects modes by eigenvalue and IPR, takes omega = sqrt(lambda) and calls the above.

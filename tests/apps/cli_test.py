@@ -198,6 +198,24 @@ class Cli(unittest.TestCase):
         trace = sum(float(v) for a, b, v in entries if a == b)
         self.assertAlmostEqual(trace, sum(ev), delta=1e-9 * max(abs(x) for x in ev) * 24)
 
+    def test_undefined_values_are_null_in_json_and_na_in_text(self):
+        # A single filament has no soft delocalised mode: no level statistics, never 0.
+        net = os.path.join(NET, "single_filament.json")
+        j = json.loads(run("modes", net, "--json").stdout)
+        sp = j["level_spacing"]
+        for key in ("ks_poisson", "ks_wigner", "mean_ratio"):
+            self.assertIsNone(sp[key], key)
+        self.assertTrue(sp["histogram"] and all(h is None for h in sp["histogram"]))
+        text = run("modes", net).stdout
+        self.assertIn("mean ratio n/a", text)
+        self.assertIn("KS distance to Poisson n/a, to Wigner-Dyson n/a", text)
+        # The two lowest modes of the (unminimised) bundled network are unstable: no stable mode
+        # among the computed pairs to average over.
+        j = json.loads(run("modes", os.path.join(NET, "network50.json"), "--nev", "2", "--json").stdout)
+        self.assertTrue(all(ev < -j["noise_floor"] for ev in j["eigenvalues"]), j["eigenvalues"])
+        self.assertIsNone(j["mean_ipr_stable"])
+        self.assertIsNone(j["geometric_mean_stable_pN_per_nm"])
+
     def test_modes_naive_and_petsc_options(self):
         net = os.path.join(NET, "single_filament.json")
         a = json.loads(run("modes", net, "--json").stdout)

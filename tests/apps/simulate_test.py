@@ -254,6 +254,21 @@ class Simulate(unittest.TestCase):
         self.assertEqual(p.returncode, 2)
         self.assertIn("--config", p.stderr)
 
+    def test_sums_over_modes_of_a_partial_spectrum_are_nan(self):
+        path = os.path.join(self.d, "partial.h5")
+        out = run("simulate", C33, "--out", path, "--duration", "0.3", "--snapshot-every", "1", "--stability",
+                  "every=1", "--nev", "6", "--quiet").stdout
+        with h5py.File(path, "r") as f:
+            s = f["stability"]
+            projected = s["has_projection"][:] == 1
+            self.assertTrue(projected.any())
+            self.assertTrue((s["captured_weight"][:][projected] < 0.5).all())
+            for k in ("lambda_p", "n_soft_projection", "n_stiff_projection", "soft_stiff_ratio"):
+                self.assertTrue(np.isnan(s[k][:]).all(), k)
+            self.assertTrue(np.isfinite(s["dHd"][:][projected]).all())  # exact whatever the modes
+        self.assertIn("lambda_P of the last projected cycle", out)
+        self.assertIn("n/a pN/nm", out)
+
     def test_streaming_equals_offline(self):
         path = os.path.join(self.d, "stream.h5")
         run("simulate", C33, "--out", path, "--duration", "0.3", "--snapshot-every", "1", "--stability", "every=2",

@@ -32,6 +32,18 @@ TEST(ClassifyModes, CountsAndMeans) {
   EXPECT_THROW(classify_modes(ev, std::vector<double>(3), 0.0), std::invalid_argument);
 }
 
+TEST(ClassifyModes, MeansOverNoModeAreNaN) {
+  // Every mode unstable: no stable mode to average over.
+  const ModeCounts none = classify_modes(std::vector<double>{-3.0, -2.0}, std::vector<double>{4, 5}, 1e-8, 40.0);
+  EXPECT_EQ(none.unstable, 2u);
+  EXPECT_TRUE(std::isnan(none.mean_ipr_stable));
+  EXPECT_TRUE(std::isnan(none.geometric_mean_stable));
+  // Stable modes, all within the noise floor: the IPR mean exists, the geometric mean does not.
+  const ModeCounts floppy = classify_modes(std::vector<double>{-1e-9, 1e-9}, std::vector<double>{4, 6}, 1e-8, 40.0);
+  EXPECT_DOUBLE_EQ(floppy.mean_ipr_stable, 5.0);
+  EXPECT_TRUE(std::isnan(floppy.geometric_mean_stable));
+}
+
 TEST(DensityHistogram, NormalizedCounts) {
   const std::vector<double> v{0.1, 0.2, 0.3, 1.5, 2.5, 2.6, -1.0};
   const auto h = density_histogram(v, 0.0, 3.0, 3);

@@ -50,3 +50,32 @@ TEST(Projection, DisplacementAlongOneModeGivesItsEigenvalue) {
   EXPECT_THROW(project_motion(std::vector<double>(n, 0.0), h, m.eigenvalues, m.ipr, m.vectors, 0, 40),
                std::invalid_argument);
 }
+
+TEST(Projection, SumsOverModesAreUndefinedForAPartialSpectrum) {
+  sim::Network net;
+  net.box = {1000, 1000, 1000};
+  net.filaments.push_back({{{400, 400, 400}, {454, 405, 401}, {505, 420, 398}, {560, 418, 405}}, {20, 20, 20}, {}});
+  sim::ForceField ff(net, {});
+  const BlockHessian h = assemble_hessian(ff, net.positions());
+  const ModeSet m = full_modes(h, true);
+  const std::size_t n = h.dofs(), kept = 5;
+  std::mt19937_64 rng(8);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<double> d(n);
+  for (double& v : d) v = g(rng);
+  const std::span<const double> ev(m.eigenvalues.data(), kept), ipr(m.ipr.data(), kept),
+      vec(m.vectors.data(), kept * n);
+  const MotionProjection part = project_motion(d, h, ev, ipr, vec, 1e-8, 40.0);
+  EXPECT_LT(part.captured_weight, 1.0 - 1e-6);
+  EXPECT_TRUE(std::isnan(part.lambda_p));
+  EXPECT_TRUE(std::isnan(part.n_soft));
+  EXPECT_TRUE(std::isnan(part.n_stiff));
+  EXPECT_TRUE(std::isnan(part.soft_stiff_ratio));
+  EXPECT_GT(part.dHd, 0.0);  // exact whatever the modes
+  // The full spectrum with a stiff threshold above every mode: no stiff mode, so no ratio.
+  const MotionProjection full = project_motion(d, h, m.eigenvalues, m.ipr, m.vectors, 1e-8, 1e30);
+  EXPECT_FALSE(std::isnan(full.lambda_p));
+  EXPECT_FALSE(std::isnan(full.n_soft));
+  EXPECT_TRUE(std::isnan(full.n_stiff));
+  EXPECT_TRUE(std::isnan(full.soft_stiff_ratio));
+}

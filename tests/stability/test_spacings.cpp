@@ -70,3 +70,26 @@ TEST(Spacings, ModeSelection) {
   const double mean = (g[0] + g[1] + g[2]) / 3.0;
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(s.spacings[k], g[k] / mean, 1e-12);
 }
+
+TEST(Spacings, UndefinedWithoutTwoSpacingsOrWithDegenerateLevels) {
+  auto undefined = [](const SpacingStats& s) {
+    EXPECT_TRUE(std::isnan(s.ks_poisson));
+    EXPECT_TRUE(std::isnan(s.ks_wigner));
+    EXPECT_TRUE(std::isnan(s.mean_ratio));
+    ASSERT_FALSE(s.histogram.empty());
+    for (double h : s.histogram) EXPECT_TRUE(std::isnan(h));
+  };
+  for (const std::vector<double>& omega : {std::vector<double>{}, {1.0}, {1.0, 2.0}, {2.0, 2.0, 2.0}}) {
+    SCOPED_TRACE(omega.size());
+    const SpacingStats s = spacing_statistics(omega);
+    EXPECT_EQ(s.levels, omega.size());
+    EXPECT_EQ(s.spacings.size(), omega.empty() ? 0u : omega.size() - 1);
+    undefined(s);
+  }
+  // Three levels, two spacings: every statistic is defined.
+  const SpacingStats s = spacing_statistics(std::vector<double>{1.0, 2.0, 4.0});
+  EXPECT_DOUBLE_EQ(s.mean_ratio, 0.5);
+  EXPECT_FALSE(std::isnan(s.ks_poisson));
+  EXPECT_FALSE(std::isnan(s.ks_wigner));
+  for (double h : s.histogram) EXPECT_FALSE(std::isnan(h));
+}
