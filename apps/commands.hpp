@@ -53,6 +53,7 @@ struct ModesOptions {
   double step = stability::kDefaultHessianStep;
   double lambda_t = stability::kDefaultStiffThreshold;
   stability::SpacingSelection spacing;
+  stability::ComponentSpacingOptions component_spacing;
   std::size_t dos_bins = stability::kDosBins;
   SpectrumChoice spectrum;
   bool as_json = false, force = false;

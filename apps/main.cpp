@@ -86,6 +86,18 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   modes->add_option("--spacing-ipr-min", mo.spacing.ipr_min, "level spacings: modes with IPR above this")
       ->capture_default_str();
+  modes->add_option("--spacing-floppy-fraction", mo.component_spacing.floppy_fraction,
+                    "level spacings per component: modes below this fraction of lambda_T are floppy, left out")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  modes->add_option("--spacing-window", mo.component_spacing.unfolding_window,
+                    "level spacings per component: spacings in the local mean that unfolds each")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  modes->add_option("--spacing-min-levels", mo.component_spacing.min_levels,
+                    "level spacings per component: components with fewer levels are not pooled")
+      ->capture_default_str()
+      ->check(CLI::Range(3, 1000000));
   modes->add_option("--dos-bins", mo.dos_bins, "density-of-states bins")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);

@@ -49,56 +49,45 @@ io::CoordinateMatrix lower_triangle(const stability::BlockHessian& h) {
 
 stability::HessianMethod o_method(const ModesOptions& o) { return stability::hessian_method_from_string(o.hessian); }
 
-// in: which configuration (snapshot index, cycle and time; null for a network file).
+// Records travel between processes as JSON (doubles round-trip exactly); NaN as null.
+json doubles_json(const std::vector<double>& values) {
+  json a = json::array();
+  for (double v : values) a.push_back(std::isnan(v) ? json(nullptr) : json(v));
+  return a;
+}
+std::vector<double> doubles_from_json(const json& a) {
+  std::vector<double> values;
+  for (const auto& v : a) values.push_back(v.is_null() ? std::numeric_limits<double>::quiet_NaN() : v.get<double>());
+  return values;
+}
+// One JSON object per configuration: every column of its /stability record under the same
+// name (one vocabulary; NaN as null), the ragged arrays too, and what only the command
+// knows (which input, how it was solved).
 json analysis_json(const InputConfiguration& in, const stability::ConfigurationAnalysis& a, const ModesOptions& o,
-                   const stability::MotionProjection* p) {
-  const auto& m = a.modes;
-  const auto& sp = a.spacing;
+                   const io::Record& rec) {
+  static const io::TableSchema table = io::run_schema().table(io::kStabilityTable);
+  auto number = [](double v) { return std::isnan(v) ? json(nullptr) : json(v); };
   const bool snapshot = in.snapshot >= 0;
-  json j{{"input", in.label},
-         {"snapshot", snapshot ? json(in.snapshot) : json(nullptr)},
-         {"cycle", snapshot ? json(in.cycle) : json(nullptr)},
-         {"t", snapshot ? json(in.t) : json(nullptr)},
-         {"dofs", a.hessian.dofs()},
-         {"eigenvalues", m.eigenvalues},
-         {"ipr", m.ipr},
-         {"residuals", m.residuals},
-         {"spectrum", a.request.describe()},
-         {"solver", m.solver},
-         {"requested", m.requested},
-         {"converged", m.converged},
-         {"n_unstable", a.counts.unstable},
-         {"n_soft", a.counts.soft},
-         {"n_stiff", a.counts.stiff},
-         {"mean_ipr_stable", a.counts.mean_ipr_stable},
-         {"geometric_mean_stable_pN_per_nm", a.counts.geometric_mean_stable},
-         {"noise_floor", a.noise_floor},
-         {"dos", {{"lo_pN_per_nm", a.dos_lo}, {"hi_pN_per_nm", a.dos_hi}, {"density", a.dos}}},
-         {"level_spacing",
-          {{"levels", sp.levels},
-           {"lambda_min", a.spacing_selection.lambda_min},
-           {"lambda_max", a.spacing_selection.lambda_max},
-           {"ipr_min", a.spacing_selection.ipr_min},
-           {"ks_poisson", sp.ks_poisson},
-           {"ks_wigner", sp.ks_wigner},
-           {"mean_ratio", sp.mean_ratio},
-           {"histogram", sp.histogram},
-           {"histogram_max", sp.histogram_max}}},
-         {"lambda_T", o.lambda_t},
-         {"asymmetry", a.hessian.asymmetry},
-         {"components", m.num_components},
-         {"hessian_method", std::string(stability::to_string(o_method(o)))},
-         {"hessian_step_nm", o.step},
-         {"hessian_colors", a.hessian.colors},
-         {"hessian_seconds", a.hessian.seconds},
-         {"eigen_seconds", m.seconds}};
-  if (p)
-    j["projection"] = json{{"lambda_p", p->lambda_p},
-                           {"dHd", p->dHd},
-                           {"captured_weight", p->captured_weight},
-                           {"n_soft", p->n_soft},
-                           {"n_stiff", p->n_stiff},
-                           {"soft_stiff_ratio", p->soft_stiff_ratio}};
+  json j{{"input", in.label}, {"snapshot", snapshot ? json(in.snapshot) : json(nullptr)}};
+  std::size_t nf = 0, ni = 0, naf = 0, nai = 0;
+  for (const auto& c : table.scalars) {
+    if (c.type == io::ColumnType::Float64) j[c.name] = number(rec.f.at(nf++));
+    else j[c.name] = rec.i.at(ni++);
+  }
+  for (const auto& c : table.arrays) {
+    if (c.type == io::ColumnType::Float64) j[c.name] = doubles_json(rec.af.at(naf++));
+    else j[c.name] = rec.ai.at(nai++);
+  }
+  // A network file has no cycle or time.
+  if (!snapshot) j["cycle"] = j["t"] = nullptr;
+  j["spectrum"] = a.request.describe();
+  j["solver"] = a.modes.solver;
+  j["lambda_T"] = o.lambda_t;
+  j["spacing_lambda_max"] = a.spacing_selection.lambda_max;
+  j["spacing_ipr_min"] = a.spacing_selection.ipr_min;
+  j["hessian_method"] = std::string(stability::to_string(o_method(o)));
+  j["hessian_step_nm"] = o.step;
+  j["hessian_colors"] = a.hessian.colors;
   return j;
 }
 
@@ -114,12 +103,24 @@ void print_analysis(std::ostream& os, const std::string& label, const stability:
      << "  spectrum (" << a.request.describe() << ", " << m.solver << "): " << m.converged << " of " << m.requested
      << " eigenpairs converged, worst residual " << a.max_residual << ", " << fixed(m.seconds, 3) << " s\n"
      << "  noise floor tau = " << a.noise_floor << " pN/nm, lambda_T = " << o.lambda_t << " pN/nm\n"
-     << "  unstable " << c.unstable << ", soft " << c.soft << ", stiff " << c.stiff << "\n"
-     << "  mean IPR of stable modes " << fixed(c.mean_ipr_stable, 3) << ", geometric mean of stable eigenvalues "
-     << or_na(c.geometric_mean_stable) << " pN/nm\n"
-     << "  level spacings of " << sp.levels << " soft delocalised modes: mean ratio " << or_na(sp.mean_ratio)
-     << " (Poisson " << stability::kPoissonMeanRatio << ", GOE " << stability::kGoeMeanRatio
-     << "), KS distance to Poisson " << or_na(sp.ks_poisson) << ", to Wigner-Dyson " << or_na(sp.ks_wigner) << "\n";
+     << "  unstable " << c.unstable << ", soft " << c.soft << ", stiff " << c.stiff;
+  if (m.eigenvalues.size() < h.dofs())
+    os << " (whole spectrum, by inertia; among the " << m.eigenvalues.size() << " computed pairs " << c.computed_unstable
+       << ", " << c.computed_soft << ", " << c.computed_stiff << ")";
+  const auto& pooled = sp.pooled;
+  const auto& largest = sp.largest;
+  const auto& study = a.study_spacing;
+  os << "\n  mean IPR of stable modes " << fixed(c.mean_ipr_stable, 3) << ", geometric mean of stable eigenvalues "
+     << or_na(c.geometric_mean_stable) << " pN/nm" << (m.eigenvalues.size() < h.dofs() ? " (computed pairs)" : "")
+     << "\n  level spacings (Poisson: mean ratio " << stability::kPoissonMeanRatio << "; GOE: "
+     << stability::kGoeMeanRatio << "), soft delocalised modes above " << sp.lambda_floor << " pN/nm:\n"
+     << "    pooled over " << sp.pooled_components << " components: " << pooled.spacings.size()
+     << " unfolded spacings, mean ratio " << or_na(pooled.mean_ratio) << ", KS distance to Poisson "
+     << or_na(pooled.ks_poisson) << ", to Wigner-Dyson " << or_na(pooled.ks_wigner) << "\n"
+     << "    largest component: " << largest.spacings.size() << " spacings, mean ratio " << or_na(largest.mean_ratio)
+     << ", KS " << or_na(largest.ks_poisson) << " / " << or_na(largest.ks_wigner) << "\n"
+     << "    the study's recipe (whole network, global mean): " << study.spacings.size() << " spacings, mean ratio "
+     << or_na(study.mean_ratio) << ", KS " << or_na(study.ks_poisson) << " / " << or_na(study.ks_wigner) << "\n";
   if (!m.eigenvalues.empty())
     os << "  lowest eigenvalue " << m.eigenvalues.front() << ", highest " << m.eigenvalues.back() << " pN/nm\n";
   if (p)
@@ -127,17 +128,6 @@ void print_analysis(std::ostream& os, const std::string& label, const stability:
        << ", captured weight " << p->captured_weight << ", n_soft/n_stiff = " << or_na(p->soft_stiff_ratio) << "\n";
 }
 
-// Records travel between processes as JSON (doubles round-trip exactly); NaN as null.
-json doubles_json(const std::vector<double>& values) {
-  json a = json::array();
-  for (double v : values) a.push_back(std::isnan(v) ? json(nullptr) : json(v));
-  return a;
-}
-std::vector<double> doubles_from_json(const json& a) {
-  std::vector<double> values;
-  for (const auto& v : a) values.push_back(v.is_null() ? std::numeric_limits<double>::quiet_NaN() : v.get<double>());
-  return values;
-}
 json record_json(const io::Record& r) {
   json af = json::array();
   for (const auto& a : r.af) af.push_back(doubles_json(a));
@@ -160,6 +150,7 @@ int cmd_modes(const ModesOptions& o, const std::vector<std::string>& petsc_args)
   ao.spectrum = o.spectrum.request();
   ao.lambda_t = o.lambda_t;
   ao.spacing = o.spacing;
+  ao.component_spacing = o.component_spacing;
   ao.dos_bins = o.dos_bins;
   if (!o.export_hessian.empty()) refuse_overwrite(o.export_hessian, o.force);
   if (!o.out.empty()) refuse_overwrite(o.out, o.force);
@@ -209,12 +200,11 @@ int cmd_modes(const ModesOptions& o, const std::vector<std::string>& petsc_args)
                                              proj);
     }
     const stability::MotionProjection* p = has_proj ? &proj : nullptr;
+    const io::Record rec = stability_record(a, in.cycle, in.t, p);
     std::ostringstream text;
-    if (o.as_json) text << analysis_json(in, a, o, p).dump() << "\n";
+    if (o.as_json) text << analysis_json(in, a, o, rec).dump() << "\n";
     else print_analysis(text, in.label, a, o, p);
-    return json{{"converged", a.modes.converged == a.modes.requested},
-                {"record", record_json(stability_record(a, in.cycle, in.t, p))},
-                {"text", text.str()}}
+    return json{{"converged", a.modes.converged == a.modes.requested}, {"record", record_json(rec)}, {"text", text.str()}}
         .dump();
   });
   bool all_converged = true;

@@ -21,6 +21,7 @@
 #include "cytoquake/version.hpp"
 #include "io/format_error.hpp"
 #include "io/network_json.hpp"
+#include "io/record_fields.hpp"
 #include "io/run_file.hpp"
 #include "sim/run/simulation.hpp"
 #include "stability/slepc_session.hpp"
@@ -56,17 +57,23 @@ std::string utc_now() {
 }
 
 // Snapshots and per-cycle rows into the trajectory.
+// Snapshots and /cycles; a cycle's record books the stability analysis's time (from `seconds`,
+// the time the analysis spent in the cycle, when there is one) in its own column.
 class TrajectoryObserver : public sim::Observer {
  public:
   TrajectoryObserver(io::RunWriter& w, std::int64_t snapshot_every) : w_(w), every_(snapshot_every) {}
   void on_configuration(const sim::CycleRecord& r, const sim::Network& net, sim::ForceField& ff) override {
     if (r.cycle % every_ == 0) w_.append(io::kSnapshotsTable, io::snapshot_to_record(r, net, ff.params()));
   }
-  void on_cycle(const sim::CycleRecord& r) override { w_.append(io::kCyclesTable, io::cycle_to_record(r)); }
+  void on_cycle(const sim::CycleRecord& r) override {
+    w_.append(io::kCyclesTable, io::cycle_to_record(r, stability_seconds_ ? *stability_seconds_ : 0.0));
+  }
+  void book_stability_time(const double* seconds) { stability_seconds_ = seconds; }
 
  private:
   io::RunWriter& w_;
   std::int64_t every_;
+  const double* stability_seconds_ = nullptr;
 };
 
 // The stability module as an observer. The analysis of cycle c waits for the configuration of
@@ -78,6 +85,7 @@ class StabilityObserver : public sim::Observer {
     options_.keep_vectors = true;
   }
   void on_configuration(const sim::CycleRecord& r, const sim::Network& net, sim::ForceField& ff) override {
+    const auto t0 = Clock::now();
     if (pending_) {
       const auto ids = net.bead_id_list();
       const auto x = net.positions();
@@ -87,7 +95,10 @@ class StabilityObserver : public sim::Observer {
       emit(moved ? &p : nullptr);
     }
     if (r.cycle % every_ == 0) analyze(net, ff.params(), r.cycle, r.t);
+    seconds_ = since(t0);
   }
+  /// Time of the last on_configuration, s.
+  const double* seconds() const { return &seconds_; }
   // The configuration of the cycle a checkpoint ended with, when its record is still due.
   void resume(const sim::Network& net, const sim::MechanicsParams& p, std::int64_t cycle, double t) {
     if (cycle >= 0 && cycle % every_ == 0) analyze(net, p, cycle, t);
@@ -127,6 +138,7 @@ class StabilityObserver : public sim::Observer {
   stability::AnalysisOptions options_;
   std::optional<Pending> pending_;
   std::int64_t analyzed_ = 0;
+  double seconds_ = 0.0;
   std::optional<io::Record> last_, last_projected_;
 };
 
@@ -174,13 +186,8 @@ class Progress {
 sim::SimulationParams params_of(const io::Config& c) { return {c.mechanics, c.minimizer, c.chemistry, c.run}; }
 
 double record_value(const io::Record& r, const std::string& name) {
-  const auto names = io::stability_float_scalars();
-  for (std::size_t k = 0; k < names.size(); ++k)
-    if (names[k] == name) return r.f[k];
-  const auto inames = io::stability_int_scalars();
-  for (std::size_t k = 0; k < inames.size(); ++k)
-    if (inames[k] == name) return static_cast<double>(r.i[k]);
-  throw std::logic_error("no stability column " + name);
+  static const io::TableSchema table = io::run_schema().table(io::kStabilityTable);
+  return io::scalar_field(table, r, name);
 }
 
 }  // namespace
@@ -263,6 +270,7 @@ int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc
   if (stab.every > 0) {
     stab_obs.emplace(*writer, stab);
     simulation->add_observer(*stab_obs);
+    traj.book_stability_time(stab_obs->seconds());
     if (state && !last_stability_written)
       stab_obs->resume(simulation->last_configuration(), params.mechanics, state->cycle - 1, state->time);
   }

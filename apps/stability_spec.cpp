@@ -1,4 +1,3 @@
-#include "apps/usage_error.hpp"
 #include "apps/stability_spec.hpp"
 
 #include <cmath>
@@ -6,7 +5,10 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "apps/usage_error.hpp"
 #include "io/format_error.hpp"
+#include "io/record_fields.hpp"
+#include "io/run_file.hpp"
 
 namespace cytoquake::app {
 
@@ -43,6 +45,9 @@ std::string StabilitySpec::describe() const {
               {"lambda_T", o.lambda_t},
               {"spacing_lambda_max", o.spacing.lambda_max},
               {"spacing_ipr_min", o.spacing.ipr_min},
+              {"spacing_floppy_fraction", o.component_spacing.floppy_fraction},
+              {"spacing_window", o.component_spacing.unfolding_window},
+              {"spacing_min_levels", o.component_spacing.min_levels},
               {"dos_bins", o.dos_bins}}
       .dump();
 }
@@ -63,6 +68,11 @@ StabilitySpec StabilitySpec::from_description(const std::string& text, const std
     s.options.spacing.lambda_max = j.at("spacing_lambda_max").get<double>();
     s.options.spacing.ipr_min = j.at("spacing_ipr_min").get<double>();
     s.options.dos_bins = j.at("dos_bins").get<std::size_t>();
+    // Absent before run-file version 7 (which had no per-component spacings): the defaults.
+    auto& cs = s.options.component_spacing;
+    cs.floppy_fraction = j.value("spacing_floppy_fraction", cs.floppy_fraction);
+    cs.unfolding_window = j.value("spacing_window", cs.unfolding_window);
+    cs.min_levels = j.value("spacing_min_levels", cs.min_levels);
     return s;
   } catch (const std::exception& e) {
     throw io::FormatError(source + ": malformed 'stability' attribute: " + e.what());
@@ -72,41 +82,67 @@ StabilitySpec StabilitySpec::from_description(const std::string& text, const std
 io::Record stability_record(const stability::ConfigurationAnalysis& a, std::int64_t cycle, double t,
                             const stability::MotionProjection* p) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  io::Record r;
-  r.f = {t,
-         a.noise_floor,
-         a.hessian.asymmetry,
-         a.hessian.antisymmetric_norm,
-         a.max_abs_eigenvalue,
-         a.counts.mean_ipr_stable,
-         a.counts.geometric_mean_stable,
-         p ? p->lambda_p : nan,
-         p ? p->dHd : nan,
-         p ? p->captured_weight : nan,
-         p ? p->n_soft : nan,
-         p ? p->n_stiff : nan,
-         p ? p->soft_stiff_ratio : nan,
-         a.spacing.ks_poisson,
-         a.spacing.ks_wigner,
-         a.spacing.mean_ratio,
-         a.hessian.seconds,
-         a.modes.seconds,
-         a.max_residual,
-         a.dos_lo,
-         a.dos_hi,
-         a.spacing.histogram_max};
-  r.i = {cycle,
-         static_cast<std::int64_t>(a.hessian.dofs()),
-         static_cast<std::int64_t>(a.modes.num_components),
-         a.modes.requested,
-         a.modes.converged,
-         static_cast<std::int64_t>(a.counts.unstable),
-         static_cast<std::int64_t>(a.counts.soft),
-         static_cast<std::int64_t>(a.counts.stiff),
-         static_cast<std::int64_t>(a.spacing.levels),
-         p ? 1 : 0};
-  r.af = {a.modes.eigenvalues, a.modes.ipr, a.modes.residuals, a.dos, a.spacing.histogram};
-  return r;
+  static const io::TableSchema table = io::run_schema().table(io::kStabilityTable);
+  auto count = [](std::size_t n) { return static_cast<std::int64_t>(n); };
+  const auto& pooled = a.spacing.pooled;
+  const auto& largest = a.spacing.largest;
+  const auto& study = a.study_spacing;
+  io::RecordBuilder b(table);
+  b.f64("t", t)
+      .f64("noise_floor", a.noise_floor)
+      .f64("asymmetry", a.hessian.asymmetry)
+      .f64("antisymmetric_norm", a.hessian.antisymmetric_norm)
+      .f64("max_abs_eigenvalue", a.max_abs_eigenvalue)
+      .f64("mean_ipr_stable", a.counts.mean_ipr_stable)
+      .f64("geometric_mean_stable", a.counts.geometric_mean_stable)
+      .f64("lambda_p", p ? p->lambda_p : nan)
+      .f64("dHd", p ? p->dHd : nan)
+      .f64("captured_weight", p ? p->captured_weight : nan)
+      .f64("n_soft_projection", p ? p->n_soft : nan)
+      .f64("n_stiff_projection", p ? p->n_stiff : nan)
+      .f64("soft_stiff_ratio", p ? p->soft_stiff_ratio : nan)
+      .f64("ks_poisson", pooled.ks_poisson)
+      .f64("ks_wigner", pooled.ks_wigner)
+      .f64("mean_spacing_ratio", pooled.mean_ratio)
+      .f64("spacing_floor", a.spacing.lambda_floor)
+      .f64("largest_ks_poisson", largest.ks_poisson)
+      .f64("largest_ks_wigner", largest.ks_wigner)
+      .f64("largest_mean_spacing_ratio", largest.mean_ratio)
+      .f64("study_ks_poisson", study.ks_poisson)
+      .f64("study_ks_wigner", study.ks_wigner)
+      .f64("study_mean_spacing_ratio", study.mean_ratio)
+      .f64("hessian_seconds", a.hessian.seconds)
+      .f64("eigen_seconds", a.modes.seconds)
+      .f64("max_residual", a.max_residual)
+      .f64("dos_lo", a.dos_lo)
+      .f64("dos_hi", a.dos_hi)
+      .f64("spacing_histogram_max", pooled.histogram_max)
+      .i64("cycle", cycle)
+      .i64("dofs", count(a.hessian.dofs()))
+      .i64("components", count(a.modes.num_components))
+      .i64("n_requested", a.modes.requested)
+      .i64("n_converged", a.modes.converged)
+      .i64("n_unstable", count(a.counts.unstable))
+      .i64("n_soft", count(a.counts.soft))
+      .i64("n_stiff", count(a.counts.stiff))
+      .i64("n_unstable_computed", count(a.counts.computed_unstable))
+      .i64("n_soft_computed", count(a.counts.computed_soft))
+      .i64("n_stiff_computed", count(a.counts.computed_stiff))
+      .i64("n_levels", count(pooled.levels))
+      .i64("n_spacings", count(pooled.spacings.size()))
+      .i64("spacing_components", count(a.spacing.pooled_components))
+      .i64("largest_n_levels", count(largest.levels))
+      .i64("largest_n_spacings", count(largest.spacings.size()))
+      .i64("study_n_levels", count(study.levels))
+      .i64("study_n_spacings", count(study.spacings.size()))
+      .i64("has_projection", p ? 1 : 0)
+      .f64_array("eigenvalues", a.modes.eigenvalues)
+      .f64_array("ipr", a.modes.ipr)
+      .f64_array("residuals", a.modes.residuals)
+      .f64_array("dos", a.dos)
+      .f64_array("spacing_histogram", pooled.histogram)
+      .f64_array("study_spacing_histogram", study.histogram);
+  return b.build();
 }
 
 }  // namespace cytoquake::app

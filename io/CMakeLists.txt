@@ -1,10 +1,11 @@
-# File formats: network JSON, parameter TOML (and, later, HDF5 trajectories).
+# File formats: network JSON, parameter TOML, HDF5 trajectories and run files, Matrix Market, VTK.
 add_library(cytoquake_io
   atomic_file.cpp
   network_json.cpp
   config_toml.cpp
   matrix_market.cpp
   vtk.cpp
+  record_fields.cpp
   trajectory.cpp
   run_file.cpp
 )

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
 #include <stdexcept>
 
 #include "io/format_error.hpp"
@@ -29,19 +30,95 @@ Column i64(std::string name) { return {std::move(name), ColumnType::Int64, ""}; 
 
 }  // namespace
 
-std::vector<std::string> stability_float_scalars() {
-  return {"t",           "noise_floor",    "asymmetry",         "antisymmetric_norm", "max_abs_eigenvalue",
-          "mean_ipr_stable", "geometric_mean_stable", "lambda_p", "dHd",              "captured_weight",
-          "n_soft_projection", "n_stiff_projection", "soft_stiff_ratio", "ks_poisson", "ks_wigner",
-          "mean_spacing_ratio", "hessian_seconds", "eigen_seconds", "max_residual", "dos_lo", "dos_hi",
-          "spacing_histogram_max"};
+namespace {
+
+// One column of /stability: its type, unit and the first version that has it.
+struct StabilityColumn {
+  const char* name;
+  ColumnType type;
+  const char* unit;
+  std::int64_t since;
+  bool array;
+};
+
+constexpr ColumnType F = ColumnType::Float64, I = ColumnType::Int64;
+
+// In schema order. Version 7 made n_unstable/n_soft/n_stiff whole-spectrum counts and the
+// spacing statistics per component, keeping the earlier meanings under new names
+// (stability_renamed_before_v7).
+const std::vector<StabilityColumn>& stability_columns() {
+  static const std::vector<StabilityColumn> c{
+      {"t", F, "s", 1, false},
+      {"noise_floor", F, "pN/nm", 1, false},
+      {"asymmetry", F, "", 1, false},
+      {"antisymmetric_norm", F, "pN/nm", 1, false},
+      {"max_abs_eigenvalue", F, "pN/nm", 1, false},
+      {"mean_ipr_stable", F, "", 1, false},
+      {"geometric_mean_stable", F, "pN/nm", 1, false},
+      {"lambda_p", F, "pN/nm", 1, false},
+      {"dHd", F, "pN/nm", 1, false},
+      {"captured_weight", F, "", 1, false},
+      {"n_soft_projection", F, "", 1, false},
+      {"n_stiff_projection", F, "", 1, false},
+      {"soft_stiff_ratio", F, "", 1, false},
+      {"ks_poisson", F, "", 1, false},
+      {"ks_wigner", F, "", 1, false},
+      {"mean_spacing_ratio", F, "", 1, false},
+      {"spacing_floor", F, "pN/nm", 7, false},
+      {"largest_ks_poisson", F, "", 7, false},
+      {"largest_ks_wigner", F, "", 7, false},
+      {"largest_mean_spacing_ratio", F, "", 7, false},
+      {"study_ks_poisson", F, "", 7, false},
+      {"study_ks_wigner", F, "", 7, false},
+      {"study_mean_spacing_ratio", F, "", 7, false},
+      {"hessian_seconds", F, "s", 1, false},
+      {"eigen_seconds", F, "s", 1, false},
+      {"max_residual", F, "", 1, false},
+      {"dos_lo", F, "pN/nm", 2, false},
+      {"dos_hi", F, "pN/nm", 2, false},
+      {"spacing_histogram_max", F, "", 2, false},
+      {"cycle", I, "", 1, false},
+      {"dofs", I, "", 1, false},
+      {"components", I, "", 1, false},
+      {"n_requested", I, "", 1, false},
+      {"n_converged", I, "", 1, false},
+      {"n_unstable", I, "", 1, false},
+      {"n_soft", I, "", 1, false},
+      {"n_stiff", I, "", 1, false},
+      {"n_unstable_computed", I, "", 7, false},
+      {"n_soft_computed", I, "", 7, false},
+      {"n_stiff_computed", I, "", 7, false},
+      {"n_levels", I, "", 7, false},
+      {"n_spacings", I, "", 1, false},
+      {"spacing_components", I, "", 7, false},
+      {"largest_n_levels", I, "", 7, false},
+      {"largest_n_spacings", I, "", 7, false},
+      {"study_n_levels", I, "", 7, false},
+      {"study_n_spacings", I, "", 7, false},
+      {"has_projection", I, "", 1, false},
+      {"eigenvalues", F, "pN/nm", 1, true},
+      {"ipr", F, "", 1, true},
+      {"residuals", F, "", 1, true},
+      {"dos", F, "nm/pN", 2, true},  // modes per unit of eigenvalue
+      {"spacing_histogram", F, "", 2, true},
+      {"study_spacing_histogram", F, "", 7, true},
+  };
+  return c;
 }
-std::vector<std::string> stability_int_scalars() {
-  return {"cycle", "dofs", "components", "n_requested", "n_converged", "n_unstable", "n_soft", "n_stiff", "n_spacings",
-          "has_projection"};
-}
-std::vector<std::string> stability_float_arrays() {
-  return {"eigenvalues", "ipr", "residuals", "dos", "spacing_histogram"};
+
+}  // namespace
+
+const std::map<std::string, std::string>& stability_renamed_before_v7() {
+  // column of a version <= 6 file <- the version-7 column with its meaning
+  static const std::map<std::string, std::string> m{{"n_unstable", "n_unstable_computed"},
+                                                    {"n_soft", "n_soft_computed"},
+                                                    {"n_stiff", "n_stiff_computed"},
+                                                    {"ks_poisson", "study_ks_poisson"},
+                                                    {"ks_wigner", "study_ks_wigner"},
+                                                    {"mean_spacing_ratio", "study_mean_spacing_ratio"},
+                                                    {"n_spacings", "study_n_levels"},
+                                                    {"spacing_histogram", "study_spacing_histogram"}};
+  return m;
 }
 
 TrajectorySchema run_schema(std::int64_t version) {
@@ -53,6 +130,7 @@ TrajectorySchema run_schema(std::int64_t version) {
   cycles.scalars.push_back(f64("max_force", "pN"));
   for (const char* w : {"wall_seconds", "chemistry_seconds", "minimization_seconds", "bookkeeping_seconds"})
     cycles.scalars.push_back(f64(w, "s"));
+  if (version >= 7) cycles.scalars.push_back(f64("stability_seconds", "s"));
   for (std::size_t k = 0; k < sim::kNumReactionKinds; ++k)
     cycles.scalars.push_back(i64("n_" + std::string(sim::to_string(static_cast<sim::ReactionKind>(k)))));
   for (const char* n : {"minimizer_iterations", "minimizer_evaluations", "stop_reason", "beads", "cylinders", "filaments", "linkers", "motors",
@@ -78,32 +156,14 @@ TrajectorySchema run_schema(std::int64_t version) {
                   i64("motor_heads_total")};
 
   TableSchema stab{kStabilityTable, {}, {}};
-  // Version 1 had neither the density of states nor the spacing histogram.
-  auto in_version = [&](const std::string& n) {
-    return version >= 2 || (n != "dos_lo" && n != "dos_hi" && n != "spacing_histogram_max" && n != "dos" &&
-                            n != "spacing_histogram");
-  };
-  for (const auto& n : stability_float_scalars())
-    if (in_version(n)) stab.scalars.push_back(f64(n, ""));
-  for (const auto& n : stability_int_scalars()) stab.scalars.push_back(i64(n));
-  for (const auto& n : stability_float_arrays())
-    if (in_version(n)) stab.arrays.push_back(f64(n, ""));
-  // Units where they apply.
-  for (auto& c : stab.scalars) {
-    if (c.name == "t" || c.name.ends_with("_seconds")) c.unit = "s";
-    if (c.name == "noise_floor" || c.name == "max_abs_eigenvalue" || c.name == "geometric_mean_stable" ||
-        c.name == "lambda_p" || c.name == "dHd" || c.name == "dos_lo" || c.name == "dos_hi" ||
-        c.name == "antisymmetric_norm")
-      c.unit = "pN/nm";
-  }
-  for (auto& c : stab.arrays) {
-    if (c.name == "eigenvalues") c.unit = "pN/nm";
-    if (c.name == "dos") c.unit = "nm/pN";  // modes per unit of eigenvalue
+  for (const auto& c : stability_columns()) {
+    if (c.since > version) continue;
+    (c.array ? stab.arrays : stab.scalars).push_back({c.name, c.type, c.unit});
   }
   return {{cycles, snaps, stab}};
 }
 
-Record cycle_to_record(const sim::CycleRecord& r) {
+Record cycle_to_record(const sim::CycleRecord& r, double stability_seconds) {
   Record rec;
   rec.f = {r.t, r.energy, r.energy_change};
   for (const auto& n : term_names()) {
@@ -113,7 +173,9 @@ Record cycle_to_record(const sim::CycleRecord& r) {
     rec.f.push_back(u);
   }
   rec.f.push_back(r.max_force);
-  rec.f.insert(rec.f.end(), {r.wall_seconds, r.chemistry_seconds, r.minimization_seconds, r.bookkeeping_seconds});
+  // The observers' time is bookkeeping but for the stability analysis, which has its own column.
+  rec.f.insert(rec.f.end(), {r.wall_seconds, r.chemistry_seconds, r.minimization_seconds,
+                             r.bookkeeping_seconds + r.observer_seconds - stability_seconds, stability_seconds});
   rec.i.assign(r.events.begin(), r.events.end());
   rec.i.insert(rec.i.end(), {r.minimizer_iterations, r.minimizer_evaluations, static_cast<std::int64_t>(r.stop_reason), r.beads, r.cylinders,
                              r.filaments, r.linkers, r.motors, r.free_actin});
@@ -300,7 +362,24 @@ void RunWriter::append(const std::string& table, const Record& record) {
     writer_.append(t, record);
     return;
   }
-  writer_.append(stored_.index(table), project_record(current_.tables[t], stored_.table(table), record));
+  // An older file keeps its columns' meanings: before version 7, /stability's counts were of
+  // the computed pairs and its spacing statistics the study's, and the stability analysis was
+  // booked under bookkeeping_seconds.
+  std::map<std::string, std::string> source;
+  Record adapted = record;
+  if (version_ <= 6 && table == kStabilityTable) source = stability_renamed_before_v7();
+  if (version_ <= 6 && table == kCyclesTable) {
+    const TableSchema& c = current_.tables[t];
+    std::size_t book = 0, stab = 0, k = 0;
+    for (const auto& col : c.scalars) {
+      if (col.type != ColumnType::Float64) continue;
+      if (col.name == "bookkeeping_seconds") book = k;
+      if (col.name == "stability_seconds") stab = k;
+      ++k;
+    }
+    adapted.f.at(book) += adapted.f.at(stab);
+  }
+  writer_.append(stored_.index(table), project_record(current_.tables[t], stored_.table(table), adapted, source));
 }
 
 // ---------------------------------------------------------------------------------------

@@ -9,6 +9,7 @@
 // older version is read with the minimiser its run started with. A newer version is refused
 // with a message.
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -28,18 +29,16 @@ inline constexpr const char* kStabilityTable = "stability";
 inline constexpr const char* kUnitsAttribute = "length nm, force pN, time s, energy pN nm, stiffness pN/nm";
 
 /// The run-file format this code writes, and the oldest it reads and resumes.
-inline constexpr std::int64_t kRunFormatVersion = 6;
+inline constexpr std::int64_t kRunFormatVersion = 7;
 inline constexpr std::int64_t kOldestRunFormatVersion = 1;
 
-/// Names of the scalar and array columns of the /stability table, in schema order (float
-/// scalars, then int scalars; float arrays). Their meaning: docs/trajectory-format.md.
-std::vector<std::string> stability_float_scalars();
-std::vector<std::string> stability_int_scalars();
-std::vector<std::string> stability_float_arrays();
-
-/// The tables and columns of a run file of the given version (version 1 lacks the density
-/// of states and the spacing histogram of /stability).
+/// The tables and columns of a run file of the given version (docs/trajectory-format.md,
+/// "Versions", says what each version added).
 TrajectorySchema run_schema(std::int64_t version = kRunFormatVersion);
+
+/// The /stability columns whose meaning moved in version 7: for each name as a file of
+/// version <= 6 has it, the version-7 column that carries that meaning now.
+const std::map<std::string, std::string>& stability_renamed_before_v7();
 
 /// The version of a run file: its run_format_version attribute, or for files written before
 /// the attribute existed (versions 1 to 5) the version their config and tables show. Throws
@@ -69,7 +68,9 @@ class RunWriter {
   TrajectorySchema current_, stored_;
 };
 
-Record cycle_to_record(const sim::CycleRecord& r);
+/// A /cycles record; stability_seconds is the streaming analysis's share of the record's
+/// observer time (0 when nothing was analysed).
+Record cycle_to_record(const sim::CycleRecord& r, double stability_seconds = 0.0);
 /// A snapshot: everything that rebuilds the energy function (with the run's parameters),
 /// the tension of every element, and stable bead ids.
 Record snapshot_to_record(const sim::CycleRecord& r, const sim::Network& net, const sim::MechanicsParams& p);

@@ -391,7 +391,8 @@ std::size_t TrajectorySchema::index(const std::string& name) const {
   throw std::invalid_argument("trajectory schema has no table '" + name + "'");
 }
 
-Record project_record(const TableSchema& from, const TableSchema& to, const Record& r) {
+Record project_record(const TableSchema& from, const TableSchema& to, const Record& r,
+                      const std::map<std::string, std::string>& source) {
   // Where each column of `from` sits in the record's vector of its type.
   auto positions = [](const std::vector<Column>& cols) {
     std::map<std::string, std::pair<ColumnType, std::size_t>> at;
@@ -401,9 +402,11 @@ Record project_record(const TableSchema& from, const TableSchema& to, const Reco
   };
   const auto scalars = positions(from.scalars), arrays = positions(from.arrays);
   auto find = [&](const std::map<std::string, std::pair<ColumnType, std::size_t>>& at, const Column& c) {
-    const auto it = at.find(c.name);
+    const auto renamed = source.find(c.name);
+    const std::string& name = renamed == source.end() ? c.name : renamed->second;
+    const auto it = at.find(name);
     if (it == at.end() || it->second.first != c.type)
-      throw std::invalid_argument("project_record: column " + to.name + "/" + c.name + " is not in " + from.name);
+      throw std::invalid_argument("project_record: column " + to.name + "/" + name + " is not in " + from.name);
     return it->second.second;
   };
   Record out;

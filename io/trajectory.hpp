@@ -68,7 +68,9 @@ inline constexpr double kRetireSeconds = 120.0;
 
 /// The record r of table `from` with only the columns of table `to` (matched by name and
 /// type; every column of `to` must be in `from`): for writing into a file of an older schema.
-Record project_record(const TableSchema& from, const TableSchema& to, const Record& r);
+/// `source` maps a column of `to` to the column of `from` that fills it when the names differ.
+Record project_record(const TableSchema& from, const TableSchema& to, const Record& r,
+                      const std::map<std::string, std::string>& source = {});
 
 class TrajectoryWriter {
  public:

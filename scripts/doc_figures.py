@@ -181,12 +181,44 @@ def fig_modes_network50(build):
                 m["mean_ipr_stable"]))
 
 
+def fig_spacings_network50(build):
+    cq = os.path.join(build, "apps", "cytoquake")
+    with tempfile.TemporaryDirectory() as d:
+        net = minimized_network50(build, d)
+        m = json.loads(run(cq, "modes", net, "--json"))
+        a = json.loads(run(cq, "modes", net, "--json", "--spacing-ipr-min", "0"))
+    ev = sorted(e for e, r in zip(m["eigenvalues"], m["ipr"])
+                if m["noise_floor"] < e < m["spacing_lambda_max"] and r > m["spacing_ipr_min"])
+
+    def na(v, fmt="%.3f"):
+        return "n/a" if v is None else fmt % v
+
+    rows = ["| selection | recipe | levels | spacings | mean ratio | KS to Poisson | KS to Wigner-Dyson |",
+            "| --- | --- | --- | --- | --- | --- | --- |"]
+    for sel, j in (("r > 100 (default)", m), ("`--spacing-ipr-min 0`", a)):
+        rows.append("| %s | per component, pooled over %d | %d | %d | %s | %s | %s |" % (
+            sel, j["spacing_components"], j["n_levels"], j["n_spacings"], na(j["mean_spacing_ratio"]),
+            na(j["ks_poisson"]), na(j["ks_wigner"])))
+        rows.append("| %s | largest component | %d | %d | %s | %s | %s |" % (
+            sel, j["largest_n_levels"], j["largest_n_spacings"], na(j["largest_mean_spacing_ratio"]),
+            na(j["largest_ks_poisson"]), na(j["largest_ks_wigner"])))
+        rows.append("| %s | the study's | %d | %d | %s | %s | %s |" % (
+            sel, j["study_n_levels"], j["study_n_spacings"], na(j["study_mean_spacing_ratio"]),
+            na(j["study_ks_poisson"]), na(j["study_ks_wigner"])))
+    rows += ["", "With r > 100 the study's recipe takes %d levels between %s and %s pN/nm, all below the "
+             "floppy threshold of %s pN/nm (`cytoquake modes MIN.json --json`, and with "
+             "`--spacing-ipr-min 0`)." % (len(ev), sci(ev[0], 1), sci(ev[-1], 1), sci(m["spacing_floor"], 1))
+             if ev else ""]
+    return "\n".join(rows) + "\n"
+
+
 FIGURES = {
     "params": fig_params,
     "bundled-networks": fig_bundled_networks,
     "hessian-step": fig_hessian_step,
     "cutoff": fig_cutoff,
     "modes-network50": fig_modes_network50,
+    "spacings-network50": fig_spacings_network50,
     "minimizer-methods": fig_minimizer_methods,
 }
 

@@ -79,6 +79,14 @@ def analyze(path, a):
               f"{1e3 * wall[-max(1, n // 10):].mean():.1f} ms/cycle, minimisation "
               f"{1e3 * f['/cycles/minimization_seconds'][n - max(1, n // 10):n].mean():.1f} ms, chemistry "
               f"{1e3 * f['/cycles/chemistry_seconds'][n - max(1, n // 10):n].mean():.1f} ms)")
+        # The streaming stability analysis has its own column from run-file version 7 on
+        # (before, it was booked under bookkeeping_seconds).
+        if "stability_seconds" in f["/cycles"]:
+            stab = f["/cycles/stability_seconds"][:n]
+            busy = stab > 0
+            if busy.any():
+                print(f"stability analysis {stab.sum():.0f} s of the wall time ({busy.sum()} cycles, "
+                      f"{1e3 * stab[busy].mean():.1f} ms each)")
         # Snapshots: lengths, Rg, clusters.
         ns = int(f.attrs["num_snapshots"])
         st = f["/snapshots/t"][:ns]

@@ -20,12 +20,17 @@ ConfigurationAnalysis analyze_configuration(sim::ForceField& ff, std::span<const
   a.request = opt.spectrum ? *opt.spectrum : default_spectrum(a.hessian.dofs());
   a.request.vectors = opt.keep_vectors;
   a.request.local = opt.local;
-  a.modes = solve_modes(a.hessian, a.request);
   a.noise_floor = kNoiseFloorFactor * a.hessian.antisymmetric_norm;
+  const double count_shifts[] = {-a.noise_floor, opt.lambda_t};
+  a.modes = solve_modes(a.hessian, a.request, count_shifts);
   a.counts = classify_modes(a.modes.eigenvalues, a.modes.ipr, a.noise_floor, opt.lambda_t);
+  set_exact_counts(a.counts, a.modes.below[0], a.modes.below[1], static_cast<std::int64_t>(a.hessian.dofs()));
   a.spacing_selection = opt.spacing;
   a.spacing_selection.lambda_min = std::max(a.spacing_selection.lambda_min, a.noise_floor);
-  a.spacing = mode_spacing_statistics(a.modes.eigenvalues, a.modes.ipr, a.spacing_selection);
+  a.study_spacing = mode_spacing_statistics(a.modes.eigenvalues, a.modes.ipr, a.spacing_selection);
+  a.spacing = component_spacing_statistics(a.modes.eigenvalues, a.modes.ipr, a.modes.component,
+                                           a.modes.component_dofs, a.spacing_selection, opt.lambda_t,
+                                           opt.component_spacing);
   const auto& ev = a.modes.eigenvalues;
   a.dos_lo = ev.empty() ? 0.0 : ev.front();
   a.dos_hi = ev.empty() ? 1.0 : std::nextafter(ev.back(), INFINITY);

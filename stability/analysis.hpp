@@ -34,6 +34,7 @@ struct AnalysisOptions {
   std::optional<SpectrumRequest> spectrum;  ///< none: default_spectrum of the matrix
   double lambda_t = kDefaultStiffThreshold;  ///< pN/nm
   SpacingSelection spacing;                  ///< lambda_min is raised to the noise floor
+  ComponentSpacingOptions component_spacing;
   std::size_t dos_bins = kDosBins;
   bool keep_vectors = false;  ///< needed for projections
   /// Solve on this process alone, whatever the session's size (snapshots spread over
@@ -48,7 +49,8 @@ struct ConfigurationAnalysis {
   double noise_floor = 0.0;  ///< tau, pN/nm
   ModeCounts counts;
   SpacingSelection spacing_selection;
-  SpacingStats spacing;
+  ComponentSpacingStats spacing;  ///< per component (the default recipe)
+  SpacingStats study_spacing;     ///< the study's recipe
   double dos_lo = 0.0, dos_hi = 0.0;
   std::vector<double> dos;
   double max_residual = 0.0;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace cytoquake::stability {
 
@@ -30,11 +31,23 @@ ModeCounts classify_modes(std::span<const double> eigenvalues, std::span<const d
       ++above;
     }
   }
+  c.computed_unstable = c.unstable;
+  c.computed_soft = c.soft;
+  c.computed_stiff = c.stiff;
   const std::size_t stable = c.soft + c.stiff;
   const double undefined = std::numeric_limits<double>::quiet_NaN();
   c.mean_ipr_stable = stable ? ipr_sum / static_cast<double>(stable) : undefined;
   c.geometric_mean_stable = above ? std::exp(log_sum / static_cast<double>(above)) : undefined;
   return c;
+}
+
+void set_exact_counts(ModeCounts& c, std::int64_t below_minus_tau, std::int64_t below_lambda_t, std::int64_t dofs) {
+  if (below_minus_tau < 0 || below_lambda_t < below_minus_tau || below_lambda_t > dofs)
+    throw std::invalid_argument("set_exact_counts: inconsistent inertia counts " + std::to_string(below_minus_tau) +
+                                " <= " + std::to_string(below_lambda_t) + " <= " + std::to_string(dofs));
+  c.unstable = static_cast<std::size_t>(below_minus_tau);
+  c.soft = static_cast<std::size_t>(below_lambda_t - below_minus_tau);
+  c.stiff = static_cast<std::size_t>(dofs - below_lambda_t);
 }
 
 }  // namespace cytoquake::stability

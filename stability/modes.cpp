@@ -14,13 +14,14 @@ ModeSet full_modes(const BlockHessian& h, bool keep_vectors) {
   return solve_modes(h, r);
 }
 
-ModeSet solve_modes(const BlockHessian& h, const SpectrumRequest& req) {
+ModeSet solve_modes(const BlockHessian& h, const SpectrumRequest& req, std::span<const double> count_below) {
   const bool keep_vectors = req.vectors;
   const auto t0 = std::chrono::steady_clock::now();
   ModeSet out;
   const auto comp = connected_components(h, &out.num_components);
   std::vector<std::vector<std::uint32_t>> beads(out.num_components);
   for (std::size_t i = 0; i < h.num_beads; ++i) beads[comp[i]].push_back(static_cast<std::uint32_t>(i));
+  for (const auto& b : beads) out.component_dofs.push_back(3 * b.size());
   std::vector<std::uint32_t> local(h.num_beads);
 
   struct Mode {
@@ -31,6 +32,11 @@ ModeSet solve_modes(const BlockHessian& h, const SpectrumRequest& req) {
   std::vector<Mode> modes;
   std::vector<double> vecs;
   std::int64_t shortfall = 0;
+  out.below.assign(count_below.size(), 0);
+  auto count_in = [&](const std::vector<double>& ascending) {
+    for (std::size_t k = 0; k < count_below.size(); ++k)
+      out.below[k] += std::lower_bound(ascending.begin(), ascending.end(), count_below[k]) - ascending.begin();
+  };
   // The block of component c with local indices, and its Frobenius norm squared.
   auto component_entries = [&](std::size_t c, double& norm2) {
     const auto& members = beads[c];
@@ -83,7 +89,9 @@ ModeSet solve_modes(const BlockHessian& h, const SpectrumRequest& req) {
     SpectrumRequest creq = SpectrumRequest::full();
     creq.vectors = keep_vectors;
     creq.local = req.local || n <= kDenseComponentDofs;
-    keep(c, solve_spectrum(n, entries, creq), norm2);
+    const Spectrum s = solve_spectrum(n, entries, creq);
+    count_in(s.eigenvalues);
+    keep(c, s, norm2);
   }
   // The K smallest overall lie below sigma = the K-th smallest dense eigenvalue (nudged up):
   // a large component then needs only its eigenpairs below sigma, an interval that inertia
@@ -103,8 +111,15 @@ ModeSet solve_modes(const BlockHessian& h, const SpectrumRequest& req) {
     const std::int64_t n = 3 * static_cast<std::int64_t>(beads[c].size());
     double norm2 = 0.0;
     const auto entries = component_entries(c, norm2);
+    // One factorisation per shift; the counting shifts come after sigma.
+    std::vector<double> shifts;
+    if (sigma) shifts.push_back(*sigma);
+    shifts.insert(shifts.end(), count_below.begin(), count_below.end());
+    InertiaProbe probe;
+    if (!shifts.empty()) probe = probe_inertia(n, entries, shifts, req.local);
+    const std::size_t first_count = sigma ? 1 : 0;
+    for (std::size_t k = 0; k < count_below.size(); ++k) out.below[k] += probe.counts[first_count + k];
     if (sigma) {
-      const InertiaProbe probe = probe_inertia(n, entries, {*sigma}, req.local);
       if (probe.counts[0] == 0) continue;
       SpectrumRequest creq = SpectrumRequest::interval(probe.below_spectrum, *sigma);
       creq.vectors = keep_vectors;

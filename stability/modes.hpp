@@ -3,6 +3,7 @@
 // components of the bead interaction graph (H is block diagonal over them), merged in
 // ascending order.
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -17,10 +18,15 @@ struct ModeSet {
   std::vector<double> residuals;         ///< ||H v - lambda v|| / ||H||_F
   std::vector<std::uint32_t> component;  ///< connected component of each mode
   std::size_t num_components = 0;
+  std::vector<std::size_t> component_dofs;  ///< size of each component (3 x its beads)
   std::int64_t requested = 0, converged = 0;  ///< unconverged pairs are reported, not dropped
   std::string solver;                         ///< solver(s) used, e.g. "krylovschur/sinvert"
   double seconds = 0.0;
   std::vector<double> vectors;  ///< optional: column-major dofs x modes, global dofs
+  /// Exact number of eigenvalues of the whole matrix below each shift asked for
+  /// (count_below), whatever part of the spectrum was computed: counted from the spectrum of
+  /// every component solved whole, by inertia (Sylvester) for the others.
+  std::vector<std::int64_t> below;
 };
 
 /// Components up to this many dofs are always solved densely (then the request's part is
@@ -29,8 +35,9 @@ inline constexpr std::int64_t kDenseComponentDofs = 600;
 
 /// The requested part of the spectrum of h (requires an active SlepcSession): each
 /// component is solved on its own and the parts are merged, e.g. the K smallest overall.
+/// ModeSet::below gets the exact count of eigenvalues below each of `count_below` (pN/nm).
 /// Throws SolverError.
-ModeSet solve_modes(const BlockHessian& h, const SpectrumRequest& req);
+ModeSet solve_modes(const BlockHessian& h, const SpectrumRequest& req, std::span<const double> count_below = {});
 
 /// All 3N eigenpairs of h.
 ModeSet full_modes(const BlockHessian& h, bool keep_vectors = false);

@@ -27,8 +27,11 @@ struct CycleRecord {
   double max_force = 0.0;          ///< pN, largest bead force after minimisation
   std::int64_t beads = 0, cylinders = 0, filaments = 0, linkers = 0, motors = 0;
   std::int64_t free_actin = 0;     ///< G-actin copies in the whole box
-  // Wall-clock seconds spent in this cycle and its parts (not reproducible; never compared).
+  // Wall-clock seconds spent in this cycle and its parts (not reproducible; never compared):
+  // bookkeeping is the simulator's own work after minimisation, observer the time in the
+  // observers' on_configuration (analyses, snapshot output).
   double wall_seconds = 0.0, chemistry_seconds = 0.0, minimization_seconds = 0.0, bookkeeping_seconds = 0.0;
+  double observer_seconds = 0.0;
 };
 
 class Observer {

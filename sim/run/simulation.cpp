@@ -136,14 +136,16 @@ CycleRecord Simulation::run_cycle() {
   energy_ = rec.energy;
   ++cycle_;
   rec.wall_seconds = seconds_since(t0);
+  const auto t_observers = clock::now();
   for (Observer* o : observers_) o->on_configuration(rec, *net_, ff);
+  rec.observer_seconds = seconds_since(t_observers);
   // (4) force-sensitive rates from the new tensions and loads.
   configuration_heads_bound_.clear();
   for (const auto& mo : net_->motors) configuration_heads_bound_.push_back(mo.heads_bound);
   chem_->update_mechanics(ff);
   refresh_rates();
   last_ff_ = std::move(ffp);
-  rec.bookkeeping_seconds = seconds_since(t2);
+  rec.bookkeeping_seconds = seconds_since(t2) - rec.observer_seconds;
   rec.wall_seconds = seconds_since(t0);
   for (Observer* o : observers_) o->on_cycle(rec);
   return rec;

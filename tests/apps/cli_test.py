@@ -202,10 +202,11 @@ class Cli(unittest.TestCase):
         # A single filament has no soft delocalised mode: no level statistics, never 0.
         net = os.path.join(NET, "single_filament.json")
         j = json.loads(run("modes", net, "--json").stdout)
-        sp = j["level_spacing"]
-        for key in ("ks_poisson", "ks_wigner", "mean_ratio"):
-            self.assertIsNone(sp[key], key)
-        self.assertTrue(sp["histogram"] and all(h is None for h in sp["histogram"]))
+        for prefix in ("", "largest_", "study_"):
+            for key in ("ks_poisson", "ks_wigner", "mean_spacing_ratio"):
+                self.assertIsNone(j[prefix + key], prefix + key)
+        for key in ("spacing_histogram", "study_spacing_histogram"):
+            self.assertTrue(j[key] and all(h is None for h in j[key]), key)
         text = run("modes", net).stdout
         self.assertIn("mean ratio n/a", text)
         self.assertIn("KS distance to Poisson n/a, to Wigner-Dyson n/a", text)
@@ -214,7 +215,26 @@ class Cli(unittest.TestCase):
         j = json.loads(run("modes", os.path.join(NET, "network50.json"), "--nev", "2", "--json").stdout)
         self.assertTrue(all(ev < -j["noise_floor"] for ev in j["eigenvalues"]), j["eigenvalues"])
         self.assertIsNone(j["mean_ipr_stable"])
-        self.assertIsNone(j["geometric_mean_stable_pN_per_nm"])
+        self.assertIsNone(j["geometric_mean_stable"])
+
+    def test_counts_of_a_partial_spectrum_are_those_of_the_whole_spectrum(self):
+        # The 10 lowest modes of the bundled network are all unstable; the counts are still
+        # the whole spectrum's (by inertia), the computed pairs' counts have their own names.
+        net = os.path.join(NET, "network50.json")
+        full = json.loads(run("modes", net, "--json").stdout)
+        part = json.loads(run("modes", net, "--nev", "10", "--json").stdout)
+        self.assertEqual(len(part["eigenvalues"]), 10)
+        for key in ("n_unstable", "n_soft", "n_stiff"):
+            self.assertEqual(part[key], full[key], key)
+            self.assertEqual(full[key + "_computed"], full[key], key)
+        self.assertEqual(full["n_unstable"] + full["n_soft"] + full["n_stiff"], full["dofs"])
+        tau = part["noise_floor"]
+        self.assertEqual(part["n_unstable_computed"], sum(1 for e in part["eigenvalues"] if e < -tau))
+        self.assertEqual(part["n_unstable_computed"] + part["n_soft_computed"] + part["n_stiff_computed"], 10)
+        self.assertGreater(part["n_unstable"], part["n_unstable_computed"])
+        text = run("modes", net, "--nev", "10").stdout
+        self.assertIn(f"unstable {full['n_unstable']}, soft {full['n_soft']}, stiff {full['n_stiff']} "
+                      f"(whole spectrum, by inertia; among the 10 computed pairs", text)
 
     def test_modes_naive_and_petsc_options(self):
         net = os.path.join(NET, "single_filament.json")

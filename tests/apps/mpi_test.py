@@ -30,7 +30,7 @@ class Mpi(unittest.TestCase):
         scale = max(abs(x) for x in a["eigenvalues"])
         for x, y in zip(a["eigenvalues"], b["eigenvalues"]):
             self.assertLess(abs(x - y), 1e-9 * scale)
-        for key in ("n_unstable", "n_soft", "n_stiff", "components", "converged", "requested", "dofs"):
+        for key in ("n_unstable", "n_soft", "n_stiff", "components", "n_converged", "n_requested", "dofs"):
             self.assertEqual(a[key], b[key], key)
         self.assertEqual(a["noise_floor"], b["noise_floor"])  # the Hessian is assembled identically
         return a, b

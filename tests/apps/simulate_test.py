@@ -24,9 +24,10 @@ C33 = os.path.join(DATA, "conditions", "C33.toml")
 MONOMER_UM = 2.7e-3
 KT_PN_NM = 4.1
 LEGACY = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "io", "data", "run_files")
-RUN_FORMAT_VERSION = 6  # io/run_file.hpp kRunFormatVersion
+RUN_FORMAT_VERSION = 7  # io/run_file.hpp kRunFormatVersion
 WALL_COLUMNS = {"wall_seconds", "chemistry_seconds", "minimization_seconds", "bookkeeping_seconds",
-                "hessian_seconds", "eigen_seconds"}
+                "stability_seconds", "hessian_seconds", "eigen_seconds"}
+NET = os.path.join(DATA, "networks")
 
 
 def run(*args, check=True):
@@ -268,6 +269,62 @@ class Simulate(unittest.TestCase):
             self.assertTrue(np.isfinite(s["dHd"][:][projected]).all())  # exact whatever the modes
         self.assertIn("lambda_P of the last projected cycle", out)
         self.assertIn("n/a pN/nm", out)
+        # The counts are the whole spectrum's (equal to a full analysis of the same snapshot),
+        # the computed pairs' are apart.
+        with h5py.File(path, "r") as f:
+            s = f["stability"]
+            self.assertTrue((s["n_converged"][:] == 6).all())
+            self.assertTrue((s["n_unstable_computed"][:] + s["n_soft_computed"][:] + s["n_stiff_computed"][:] == 6).all())
+            self.assertTrue((s["n_unstable"][:] + s["n_soft"][:] + s["n_stiff"][:] == s["dofs"][:]).all())
+            last = int(f.attrs["num_snapshots"]) - 2  # analysed with a successor
+        full = json.loads(run("modes", path, "--snapshot", str(last), "--json").stdout)
+        with h5py.File(path, "r") as f:
+            s = f["stability"]
+            i = list(s["cycle"][:]).index(full["cycle"])
+            for k in ("n_unstable", "n_soft", "n_stiff"):
+                self.assertEqual(int(s[k][i]), full[k], k)
+
+    def test_stability_time_is_its_own_column(self):
+        path = os.path.join(self.d, "timed.h5")
+        run("simulate", C33, "--out", path, "--duration", "0.3", "--stability", "every=2", "--quiet")
+        with h5py.File(path, "r") as f:
+            c, s = f["cycles"], f["stability"]
+            self.assertEqual(c["stability_seconds"].attrs["unit"].decode(), "s")
+            stab = c["stability_seconds"][:]
+            analysed = s["cycle"][:]
+            # Cycle k's analysis (Hessian and spectrum) ran within cycle k and is booked there.
+            for i, k in enumerate(analysed):
+                self.assertGreaterEqual(stab[k], s["hessian_seconds"][i] + s["eigen_seconds"][i])
+            others = np.setdiff1d(np.arange(len(stab)), np.concatenate([analysed, analysed + 1]))
+            self.assertTrue((stab[others] == 0).all())
+            parts = (c["chemistry_seconds"][:] + c["minimization_seconds"][:] + c["bookkeeping_seconds"][:] + stab)
+            self.assertTrue((parts <= c["wall_seconds"][:] + 1e-6).all())
+            self.assertTrue((c["bookkeeping_seconds"][:] >= 0).all())
+
+    def test_json_and_hdf5_share_one_vocabulary(self):
+        # Every /stability column of modes --out is a key of modes --json, with the same value.
+        out = os.path.join(self.d, "vocabulary.h5")
+        j = json.loads(run("modes", os.path.join(NET, "two_filaments_linker.json"), "--json", "--out", out,
+                           "--force").stdout)
+        with h5py.File(out, "r") as f:
+            st = f["stability"]
+            ragged = {k[:-len("_start")] for k in st if k.endswith("_start")}
+            columns = [k for k in st if not k.endswith(("_start", "_count"))]
+            self.assertGreater(len(columns), 40)
+            for k in columns:
+                self.assertIn(k, j, k)
+                if k in WALL_COLUMNS:
+                    continue
+                if k in ragged:
+                    stored = st[k][int(st[k + "_start"][0]):][:int(st[k + "_count"][0])]
+                    mine = np.array([np.nan if v is None else v for v in j[k]], dtype=float)
+                    np.testing.assert_array_equal(mine, stored, err_msg=k)
+                elif k in ("cycle", "t"):
+                    self.assertIsNone(j[k])  # a network file: no cycle, no time
+                elif np.isnan(st[k][0]):
+                    self.assertIsNone(j[k], k)
+                else:
+                    self.assertEqual(j[k], st[k][0].item(), k)
 
     def test_streaming_equals_offline(self):
         path = os.path.join(self.d, "stream.h5")
@@ -316,7 +373,7 @@ class ResumeOlderVersions(unittest.TestCase):
                     t.extractall(d)
                 path = os.path.join(d, f"run_v{v}.h5")
                 with h5py.File(path, "r") as f:
-                    self.assertNotIn("run_format_version", f.attrs)
+                    self.assertEqual("run_format_version" in f.attrs, v >= 6)
                     columns = {t: sorted(f[t]) for t in ("cycles", "snapshots", "stability")}
                     u_before = f["/cycles/U"][:]
                 p = run("simulate", "--resume", path, "--duration", "0.75")
@@ -332,6 +389,14 @@ class ResumeOlderVersions(unittest.TestCase):
                     self.assertTrue(np.all(f["/cycles/stop_reason"][:] == 0))  # force tolerance
                     self.assertEqual(list(f["/stability/cycle"][:]), [0, 5, 10])
                     self.assertEqual(list(f["/snapshots/cycle"][:]), list(range(0, 15, 2)))
+                    # The new record keeps the columns' old meanings: n_spacings counted the
+                    # levels of the study's selection (lambda in (tau, 10), IPR > 100).
+                    st = f["stability"]
+                    a, n = int(st["eigenvalues_start"][2]), int(st["eigenvalues_count"][2])
+                    ev, ipr = st["eigenvalues"][a:a + n], st["ipr"][a:a + n]
+                    tau = st["noise_floor"][2]
+                    self.assertEqual(int(st["n_spacings"][2]), int(((ev > tau) & (ev < 10) & (ipr > 100)).sum()))
+                    self.assertEqual(int(st["n_unstable"][2]), int((ev < -tau).sum()))
                 # A second resume reads the version from the attribute now.
                 run("simulate", "--resume", path, "--duration", "0.85")
                 with h5py.File(path, "r") as f:

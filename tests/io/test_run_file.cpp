@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "io/format_error.hpp"
+#include "io/record_fields.hpp"
 #include "io/run_file.hpp"
 #include "io/trajectory.hpp"
 #include "sim/run/simulation.hpp"
@@ -42,15 +43,15 @@ struct LegacyRun {
 }  // namespace
 
 TEST(RunFile, ReadsEveryOlderVersion) {
-  for (int v = 1; v <= 5; ++v) {
+  for (int v = 1; v < io::kRunFormatVersion; ++v) {
     SCOPED_TRACE("version " + std::to_string(v));
     const LegacyRun run(v);
     const io::TrajectoryReader r(run.path);
-    EXPECT_FALSE(r.has_attribute("run_format_version"));
+    EXPECT_EQ(r.has_attribute("run_format_version"), v >= 6);
     EXPECT_EQ(io::run_format_version(r), v);
     const io::Config cfg = io::read_run_config(r);
     // The minimiser each version's runs used (its config lacks the later keys).
-    const std::int64_t refresh[] = {0, 0, 0, 3, 5, 8};
+    const std::int64_t refresh[] = {0, 0, 0, 3, 5, 8, 8};
     EXPECT_EQ(cfg.minimizer.preconditioner_refresh, refresh[v]);
     EXPECT_EQ(cfg.minimizer.far_pair_distance, v <= 3 ? 0.0 : 11.0);
     EXPECT_EQ(cfg.minimizer.preconditioner_cross_links, v <= 4);
@@ -72,28 +73,94 @@ TEST(RunFile, ReadsEveryOlderVersion) {
   }
 }
 
+namespace {
+
+// A record of the current schema with a different value in every scalar (float k: k + 0.5,
+// int k: 100 + k) and [1, 2] in every array.
+io::Record distinct_record(const io::TableSchema& t) {
+  io::RecordBuilder b(t);
+  std::int64_t k = 0;
+  for (const auto& c : t.scalars) {
+    if (c.type == io::ColumnType::Float64) b.f64(c.name, static_cast<double>(k) + 0.5);
+    else b.i64(c.name, 100 + k);
+    ++k;
+  }
+  for (const auto& c : t.arrays) {
+    if (c.type == io::ColumnType::Float64) b.f64_array(c.name, {1.0, 2.0});
+    else b.i64_array(c.name, {1, 2});
+  }
+  return b.build();
+}
+
+}  // namespace
+
 TEST(RunFile, ResumedOlderVersionsKeepTheirColumns) {
-  // A record of the current schema goes into a version-1 file without the columns that
+  // A record of the current schema goes into an older file without the columns that
   // version lacks; the file says from then on which version it is.
-  const LegacyRun run(1);
-  io::Record stability;
-  stability.f.assign(io::stability_float_scalars().size(), 0.5);
-  stability.i.assign(io::stability_int_scalars().size(), 7);
-  stability.af.assign(io::stability_float_arrays().size(), std::vector<double>{1.0, 2.0});
+  const io::TrajectorySchema current = io::run_schema();
+  const io::TableSchema& stab_table = current.table(io::kStabilityTable);
+  const io::Record stability = distinct_record(stab_table);
+  for (const int v : {1, 6}) {
+    SCOPED_TRACE("version " + std::to_string(v));
+    const LegacyRun run(v);
+    {
+      io::RunWriter w = io::RunWriter::resume(run.path);
+      EXPECT_EQ(w.version(), v);
+      w.append(io::kStabilityTable, stability);
+      w.flush();
+    }
+    const io::TrajectoryReader r(run.path);
+    EXPECT_EQ(r.int_attribute("run_format_version"), v);
+    EXPECT_EQ(io::run_format_version(r), v);
+    ASSERT_EQ(r.rows(io::kStabilityTable), 3);
+    EXPECT_EQ(r.has_column(io::kStabilityTable, "dos"), v >= 2);
+    EXPECT_FALSE(r.has_column(io::kStabilityTable, "n_levels"));
+    EXPECT_EQ(r.int_value(io::kStabilityTable, "cycle", 2), io::scalar_field(stab_table, stability, "cycle"));
+    EXPECT_EQ(r.value(io::kStabilityTable, "noise_floor", 2), io::scalar_field(stab_table, stability, "noise_floor"));
+    EXPECT_EQ(r.array(io::kStabilityTable, "eigenvalues", 2), (std::vector<double>{1.0, 2.0}));
+    // Columns whose meaning moved in version 7 get the values of their old meaning.
+    for (const auto& [old_name, now] : io::stability_renamed_before_v7()) {
+      if (!r.has_column(io::kStabilityTable, old_name)) continue;
+      const bool is_array = old_name == "spacing_histogram";
+      if (is_array) continue;
+      const double stored = old_name.starts_with("n_")
+                                ? static_cast<double>(r.int_value(io::kStabilityTable, old_name, 2))
+                                : r.value(io::kStabilityTable, old_name, 2);
+      EXPECT_EQ(stored, io::scalar_field(stab_table, stability, now)) << old_name << " <- " << now;
+      EXPECT_NE(stored, io::scalar_field(stab_table, stability, old_name)) << old_name;
+    }
+  }
+}
+
+TEST(RunFile, ResumedOlderVersionsBookTheStabilityTimeAsBefore) {
+  // Before version 7, /cycles had no stability_seconds: the analysis was bookkeeping.
+  const io::TableSchema cycles = io::run_schema().table(io::kCyclesTable);
+  const io::Record r7 = distinct_record(cycles);
+  const double book = io::scalar_field(cycles, r7, "bookkeeping_seconds");
+  const double stab = io::scalar_field(cycles, r7, "stability_seconds");
+  const LegacyRun run(6);
   {
     io::RunWriter w = io::RunWriter::resume(run.path);
-    EXPECT_EQ(w.version(), 1);
-    w.append(io::kStabilityTable, stability);
+    w.append(io::kCyclesTable, r7);
     w.flush();
   }
   const io::TrajectoryReader r(run.path);
-  EXPECT_EQ(r.int_attribute("run_format_version"), 1);
-  EXPECT_EQ(io::run_format_version(r), 1);
-  ASSERT_EQ(r.rows(io::kStabilityTable), 3);
-  EXPECT_FALSE(r.has_column(io::kStabilityTable, "dos"));
-  EXPECT_EQ(r.int_value(io::kStabilityTable, "cycle", 2), 7);
-  EXPECT_EQ(r.value(io::kStabilityTable, "noise_floor", 2), 0.5);
-  EXPECT_EQ(r.array(io::kStabilityTable, "eigenvalues", 2), (std::vector<double>{1.0, 2.0}));
+  EXPECT_FALSE(r.has_column(io::kCyclesTable, "stability_seconds"));
+  ASSERT_EQ(r.rows(io::kCyclesTable), 11);
+  EXPECT_EQ(r.value(io::kCyclesTable, "bookkeeping_seconds", 10), book + stab);
+  EXPECT_EQ(r.value(io::kCyclesTable, "wall_seconds", 10), io::scalar_field(cycles, r7, "wall_seconds"));
+}
+
+TEST(RunFile, CycleRecordsBookTheObserversAsBookkeepingButTheStabilityAnalysis) {
+  CycleRecord c;
+  c.wall_seconds = 10.0;
+  c.bookkeeping_seconds = 1.0;
+  c.observer_seconds = 4.0;
+  const io::TableSchema cycles = io::run_schema().table(io::kCyclesTable);
+  const io::Record r = io::cycle_to_record(c, 3.0);
+  EXPECT_EQ(io::scalar_field(cycles, r, "stability_seconds"), 3.0);
+  EXPECT_EQ(io::scalar_field(cycles, r, "bookkeeping_seconds"), 2.0);
+  EXPECT_EQ(io::scalar_field(cycles, r, "wall_seconds"), 10.0);
 }
 
 TEST(RunFile, NewFilesCarryTheCurrentVersion) {

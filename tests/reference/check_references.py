@@ -32,7 +32,7 @@ FULL_ARRAY_LIMIT = 2000
 # Wall-clock columns and attributes: not reproducible, never compared; and the input's path
 # (`modes --json` prints it), which depends on where the checkout is.
 NOT_COMPARED = {"wall_seconds", "chemistry_seconds", "minimization_seconds", "bookkeeping_seconds",
-                "hessian_seconds", "eigen_seconds", "seconds", "input"}
+                "stability_seconds", "hessian_seconds", "eigen_seconds", "seconds", "input"}
 NETWORKS = ["single_filament", "two_filaments_linker", "network50"]
 CHECKPOINTS = ["C33_seed1_checkpoint", "C33_seed3_checkpoint", "C33_seed3_t1208_checkpoint",
                "C33_seed11_t2000_checkpoint"]

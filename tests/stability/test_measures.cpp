@@ -52,3 +52,20 @@ TEST(DensityHistogram, NormalizedCounts) {
   EXPECT_DOUBLE_EQ(h[2], 2.0 / 7.0);
   EXPECT_THROW(density_histogram(v, 1.0, 1.0, 3), std::invalid_argument);
 }
+
+TEST(ClassifyModes, ExactCountsFromInertiaKeepTheComputedOnesApart) {
+  // Three computed pairs of a 10-dof matrix with 4 eigenvalues below -tau and 7 below lambda_T.
+  ModeCounts c = classify_modes(std::vector<double>{-2.0, -1.5, 0.5}, std::vector<double>{3.0, 3.0, 3.0}, 0.1, 40.0);
+  EXPECT_EQ(c.unstable, 2u);
+  EXPECT_EQ(c.computed_unstable, 2u);
+  set_exact_counts(c, 4, 7, 10);
+  EXPECT_EQ(c.unstable, 4u);
+  EXPECT_EQ(c.soft, 3u);
+  EXPECT_EQ(c.stiff, 3u);
+  EXPECT_EQ(c.computed_unstable, 2u);
+  EXPECT_EQ(c.computed_soft, 1u);
+  EXPECT_EQ(c.computed_stiff, 0u);
+  EXPECT_THROW(set_exact_counts(c, 5, 4, 10), std::invalid_argument);
+  EXPECT_THROW(set_exact_counts(c, 1, 11, 10), std::invalid_argument);
+  EXPECT_THROW(set_exact_counts(c, -1, 4, 10), std::invalid_argument);
+}

@@ -68,3 +68,28 @@ TEST(PartialSpectra, AgreeWithTheFullSpectrum) {
   }
   for (double r : solve_modes(H, SpectrumRequest::smallest(10)).residuals) EXPECT_LT(r, 1e-8);
 }
+
+TEST(PartialSpectra, CountTheWholeSpectrumBelowEachShift) {
+  // The network's largest component (over 600 dofs) is solved iteratively for a partial
+  // request, so its counts come from inertia; they equal those of the full spectrum.
+  const auto doc = io::read_network(std::string(CYTOQUAKE_DATA_DIR) + "/networks/network50.json", {});
+  ForceField ff(doc.network, {});
+  const BlockHessian H = assemble_hessian(ff, doc.network.positions());
+  const std::vector<double> shifts{-1e-3, 0.5, 40.0};
+  const ModeSet full = solve_modes(H, SpectrumRequest::full(), shifts);
+  ASSERT_EQ(full.below.size(), shifts.size());
+  for (std::size_t k = 0; k < shifts.size(); ++k) {
+    const auto n = std::lower_bound(full.eigenvalues.begin(), full.eigenvalues.end(), shifts[k]) - full.eigenvalues.begin();
+    EXPECT_EQ(full.below[k], n) << shifts[k];
+  }
+  ASSERT_GT(*std::max_element(full.component_dofs.begin(), full.component_dofs.end()),
+            static_cast<std::size_t>(kDenseComponentDofs));
+  for (const SpectrumRequest& req : {SpectrumRequest::smallest(10), SpectrumRequest::largest(5),
+                                     SpectrumRequest::nearest(4, 2.0), SpectrumRequest::interval(0.3, 0.4)}) {
+    SCOPED_TRACE(req.describe());
+    const ModeSet m = solve_modes(H, req, shifts);
+    ASSERT_LT(m.eigenvalues.size(), full.eigenvalues.size());
+    EXPECT_EQ(m.below, full.below);
+  }
+  EXPECT_TRUE(solve_modes(H, SpectrumRequest::smallest(3)).below.empty());
+}
