@@ -4,6 +4,7 @@
 add_library(cytoquake_stability
   petsc_error.cpp
   slepc_session.cpp
+  blas_threads.cpp
   symmetric_eigen.cpp
   hessian.cpp
   modes.cpp
@@ -13,4 +14,4 @@ add_library(cytoquake_stability
   analysis.cpp
   crosscheck.cpp
 )
-target_link_libraries(cytoquake_stability PUBLIC cytoquake_sim PRIVATE PkgConfig::SLEPC PkgConfig::PETSC MPI::MPI_CXX)
+target_link_libraries(cytoquake_stability PUBLIC cytoquake_sim PRIVATE PkgConfig::SLEPC PkgConfig::PETSC PkgConfig::OPENBLAS MPI::MPI_CXX)

@@ -21,6 +21,8 @@ ConfigurationAnalysis analyze_configuration(sim::ForceField& ff, std::span<const
   a.request.vectors = opt.keep_vectors;
   a.request.local = opt.local;
   a.noise_floor = kNoiseFloorFactor * a.hessian.antisymmetric_norm;
+  // Eigenvalues closer than the Hessian's accuracy are degenerate.
+  a.request.degenerate_gap = a.noise_floor;
   const double count_shifts[] = {-a.noise_floor, opt.lambda_t};
   a.modes = solve_modes(a.hessian, a.request, count_shifts);
   a.counts = classify_modes(a.modes.eigenvalues, a.modes.ipr, a.noise_floor, opt.lambda_t);

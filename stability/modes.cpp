@@ -89,6 +89,7 @@ ModeSet solve_modes(const BlockHessian& h, const SpectrumRequest& req, std::span
     SpectrumRequest creq = SpectrumRequest::full();
     creq.vectors = keep_vectors;
     creq.local = req.local || n <= kDenseComponentDofs;
+    creq.degenerate_gap = req.degenerate_gap;
     const Spectrum s = solve_spectrum(n, entries, creq);
     count_in(s.eigenvalues);
     keep(c, s, norm2);
@@ -124,6 +125,7 @@ ModeSet solve_modes(const BlockHessian& h, const SpectrumRequest& req, std::span
       SpectrumRequest creq = SpectrumRequest::interval(probe.below_spectrum, *sigma);
       creq.vectors = keep_vectors;
       creq.local = req.local;
+      creq.degenerate_gap = req.degenerate_gap;
       keep(c, solve_spectrum(n, entries, creq), norm2);
       continue;
     }

@@ -8,6 +8,7 @@
 
 #include <stdexcept>
 
+#include "stability/blas_threads.hpp"
 #include "stability/petsc_error.hpp"
 
 namespace cytoquake::stability {
@@ -32,6 +33,8 @@ SlepcSession::SlepcSession(const std::vector<std::string>& petsc_args) {
   char** pargv = argv.data();
   throw_on_error(SlepcInitialize(&argc, &pargv, nullptr, nullptr), "SlepcInitialize");
   g_active = true;
+  // Results independent of the machine's cores and of the number of processes.
+  use_reproducible_blas_threads();
   // Spectrum slicing needs exact inertia from MUMPS, which in parallel requires the root
   // front factored without ScaLAPACK (ICNTL(13) = 1); a user's own value wins.
   // (The spectral transform's solver reads its options with the prefix "st_".)

@@ -2,7 +2,8 @@
 // Process-wide SLEPc (and PETSc, MPI) initialisation. Create exactly one SlepcSession in
 // main() before any stability work; it finalises on destruction. The arguments given to
 // it (everything after `--` on the cytoquake command line) go to the PETSc options
-// database, so `-eps_type lobpcg` and friends select solvers at run time.
+// database, so `-eps_type lobpcg` and friends select solvers at run time. It also sets
+// LAPACK to one thread unless the environment says otherwise (stability/blas_threads.hpp).
 // No PETSc type appears in this header.
 #include <string>
 #include <vector>

@@ -353,6 +353,34 @@ PetscErrorCode solve(Mat A, std::int64_t n, const SpectrumRequest& req, Spectrum
     pairs.resize(nev);
     std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.value < b.value; });
   }
+  // Degenerate eigenvalues (closer than the gap) span a subspace in which the solver's basis
+  // is arbitrary, and so is each vector's r: every mode of the cluster gets the subspace's
+  // participation per mode, m / sum_d P_dd^2 with P the projector on the subspace (r for m = 1).
+  const double gap = std::max(req.degenerate_gap, kRoundingGap * anorm);
+  for (std::size_t first = 0; first < pairs.size();) {
+    std::size_t last = first + 1;
+    while (last < pairs.size() && pairs[last].value - pairs[last - 1].value <= gap) ++last;
+    if (last - first >= 2) {
+      Vec p, q;
+      PetscCall(VecDuplicate(v, &p));
+      PetscCall(VecDuplicate(v, &q));
+      PetscCall(VecSet(p, 0.0));
+      for (std::size_t k = first; k < last; ++k) {
+        PetscScalar kr, ki;
+        PetscCall(EPSGetEigenpair(eps, pairs[k].index, &kr, &ki, v, nullptr));
+        PetscCall(VecNormalize(v, nullptr));
+        PetscCall(VecPointwiseMult(q, v, v));
+        PetscCall(VecAXPY(p, 1.0, q));
+      }
+      PetscScalar sum_p2 = 0.0;
+      PetscCall(VecDot(p, p, &sum_p2));
+      const double m = static_cast<double>(last - first);
+      for (std::size_t k = first; k < last; ++k) pairs[k].ipr = sum_p2 > 0.0 ? m / PetscRealPart(sum_p2) : 0.0;
+      PetscCall(VecDestroy(&p));
+      PetscCall(VecDestroy(&q));
+    }
+    first = last;
+  }
   out->converged = static_cast<std::int64_t>(pairs.size());
   if (req.vectors) out->vectors.resize(static_cast<std::size_t>(n) * pairs.size());
   VecScatter to_all = nullptr;

@@ -30,6 +30,9 @@ struct SpectrumRequest {
   /// Solve on this process alone (PETSC_COMM_SELF) instead of all processes of the session;
   /// every process then computes the same result redundantly (small problems).
   bool local = false;
+  /// pN/nm: consecutive eigenvalues closer than this, or than kRoundingGap ||A||_F, form one
+  /// degenerate cluster, whose modes get the participation of their subspace (Spectrum::ipr).
+  double degenerate_gap = 0.0;
 
   static SpectrumRequest full() { return {}; }
   static SpectrumRequest smallest(std::int64_t k) { return make(Kind::Smallest, k); }
@@ -56,11 +59,18 @@ struct SpectrumRequest {
   }
 };
 
+/// Eigenvalues closer than this times ||A||_F are degenerate to rounding whatever
+/// SpectrumRequest::degenerate_gap says (dense solvers resolve eigenvalues to about
+/// n eps ||A||; this is a few thousand eps).
+inline constexpr double kRoundingGap = 1e-12;
+
 struct Spectrum {
   std::vector<double> eigenvalues;  ///< ascending
   std::vector<double> residuals;    ///< ||H v - lambda v|| / ||H||_F, same order
   /// r = (sum v_i^4)^-1 of the unit eigenvector, 1 to n: the reference study's "inverse
-  /// participation ratio" (a participation number; docs/stability.md keeps the study's name)
+  /// participation ratio" (a participation number; docs/stability.md keeps the study's name).
+  /// For the m modes of a degenerate cluster, m / sum_i P_ii^2 with P the projector on their
+  /// subspace: the same for any basis of it, and r itself for m = 1.
   std::vector<double> ipr;
   std::vector<double> vectors;      ///< column-major n x size(), if requested
   std::int64_t requested = 0;       ///< eigenpairs asked for (for an interval: found by the inertia count)

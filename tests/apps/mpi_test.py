@@ -70,15 +70,13 @@ class MpiTrajectory(unittest.TestCase):
                 a, b = fa["stability"], fb["stability"]
                 self.assertEqual(int(fa.attrs["num_stability"]), 5)
                 self.assertEqual(int(fb.attrs["num_stability"]), 5)
-                for key in ("cycle", "dofs", "components", "n_requested", "n_converged", "n_unstable", "n_soft",
-                            "n_stiff", "has_projection"):
+                # Every stored field is the serial run's, bit for bit (each snapshot is solved
+                # whole on one process, with the same number of BLAS threads as a serial run).
+                columns = [k for k in a if not k.endswith("_seconds")]
+                self.assertGreater(len(columns), 50)
+                self.assertEqual(sorted(columns), sorted(k for k in b if not k.endswith("_seconds")))
+                for key in columns:
                     np.testing.assert_array_equal(a[key][:], b[key][:], err_msg=key)
-                np.testing.assert_array_equal(a["noise_floor"][:], b["noise_floor"][:])
-                ea, eb = a["eigenvalues"][:], b["eigenvalues"][:]
-                self.assertEqual(len(ea), len(eb))
-                self.assertLess(np.max(np.abs(ea - eb)), 1e-8 * np.max(np.abs(ea)))
-                la, lb = a["lambda_p"][:], b["lambda_p"][:]
-                np.testing.assert_allclose(la, lb, rtol=1e-8, equal_nan=True)
 
 
 if __name__ == "__main__":

@@ -154,13 +154,39 @@ TEST(Hessian, ComponentsAndIpr) {
   const ModeSet m = full_modes(H, true);
   EXPECT_EQ(m.num_components, 2u);
   ASSERT_EQ(m.eigenvalues.size(), 27u);
+  // The stored vectors give the same IPRs: each mode's own, or for the modes of a degenerate
+  // cluster of one component (here the free transverse motions, all at 0) the participation
+  // of their subspace per mode, m / sum_d P_dd^2.
+  const double gap = kRoundingGap * H.frobenius;
+  std::size_t clustered = 0;
   for (std::size_t k = 0; k < m.eigenvalues.size(); ++k) {
-    // IPR lies between 1 and the component's dofs; the stored vector gives the same IPR.
     EXPECT_GE(m.ipr[k], 1.0 - 1e-12);
     EXPECT_LE(m.ipr[k], 15.0 + 1e-9);
-    EXPECT_NEAR(inverse_participation_ratio(&m.vectors[k * 27], 27), m.ipr[k], 1e-9 * m.ipr[k]);
     EXPECT_LT(m.residuals[k], 1e-12);
+    std::vector<double> p(27, 0.0);
+    double size = 0.0;
+    for (std::size_t j = 0; j < m.eigenvalues.size(); ++j) {
+      if (m.component[j] != m.component[k]) continue;
+      // j is in k's cluster when a chain of same-component gaps below `gap` joins them.
+      const double lo = std::min(m.eigenvalues[j], m.eigenvalues[k]), hi = std::max(m.eigenvalues[j], m.eigenvalues[k]);
+      bool joined = true;
+      double prev = lo;
+      for (std::size_t i = 0; i < m.eigenvalues.size(); ++i) {
+        if (m.component[i] != m.component[k] || m.eigenvalues[i] < lo || m.eigenvalues[i] > hi) continue;
+        if (m.eigenvalues[i] - prev > gap) joined = false;
+        prev = m.eigenvalues[i];
+      }
+      if (!joined) continue;
+      size += 1.0;
+      for (std::size_t d = 0; d < 27; ++d) p[d] += m.vectors[j * 27 + d] * m.vectors[j * 27 + d];
+    }
+    double sum_p2 = 0.0;
+    for (double x : p) sum_p2 += x * x;
+    if (size > 1.0) ++clustered;
+    EXPECT_NEAR(size / sum_p2, m.ipr[k], 1e-9 * m.ipr[k]) << k;
+    if (size == 1.0) EXPECT_NEAR(inverse_participation_ratio(&m.vectors[k * 27], 27), m.ipr[k], 1e-9 * m.ipr[k]);
   }
+  EXPECT_GT(clustered, 0u);
 }
 
 TEST(Hessian, BadInputs) {

@@ -35,6 +35,55 @@ TEST(Spectrum, PathGraphLaplacian) {
   }
 }
 
+namespace {
+
+// I + u u^T with u = (1, 1, 1) in the first three coordinates (eigenvalues 1, 1, 4), plus
+// `eps` diag(1, 0, -1) there, and a diagonal 10, 20, ... on `extra` more coordinates.
+std::vector<MatrixEntry> degenerate_pair_matrix(double eps, int extra) {
+  std::vector<MatrixEntry> e;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) e.push_back({i, j, (i == j ? 2.0 : 1.0) + (i == j ? eps * (1 - i) : 0.0)});
+  for (int k = 0; k < extra; ++k) e.push_back({3 + k, 3 + k, 10.0 * (k + 1)});
+  return e;
+}
+
+}  // namespace
+
+TEST(Spectrum, DegenerateModesGetTheParticipationOfTheirSubspace) {
+  // The eigenvalue 1 has the plane orthogonal to u: its projector P = I - u u^T / 3 has
+  // P_ii = 2/3, so m / sum P_ii^2 = 2 / (4/3) = 1.5 for each of the two modes, whatever basis
+  // the solver picks (single vectors of that plane have other r: the basis (1,-1,0)/sqrt2,
+  // (1,1,-2)/sqrt6 has 2 and 2).
+  for (const double eps : {0.0, 1e-14}) {
+    SCOPED_TRACE(eps);
+    for (const SpectrumRequest& req : {SpectrumRequest::full(), SpectrumRequest::smallest(2),
+                                       SpectrumRequest::nearest(2, 0.9)}) {
+      SCOPED_TRACE(req.describe());
+      const Spectrum s = solve_spectrum(3 + 5, degenerate_pair_matrix(eps, 5), req);
+      ASSERT_GE(s.eigenvalues.size(), 2u);
+      EXPECT_NEAR(s.eigenvalues[0], 1.0, 1e-12);
+      EXPECT_NEAR(s.eigenvalues[1], 1.0, 1e-12);
+      EXPECT_NEAR(s.ipr[0], 1.5, 1e-12);
+      EXPECT_NEAR(s.ipr[1], 1.5, 1e-12);
+      if (s.eigenvalues.size() > 2) {
+        EXPECT_NEAR(s.eigenvalues[2], 4.0, 1e-12);
+        EXPECT_NEAR(s.ipr[2], 3.0, 1e-12);  // u / sqrt 3: uniform on three coordinates
+        EXPECT_NEAR(s.ipr[3], 1.0, 1e-12);  // a single coordinate
+      }
+    }
+  }
+  // Split by more than the gap, each vector is its own mode again: (1,-1,0)/sqrt2 has r = 2.
+  SpectrumRequest split = SpectrumRequest::full();
+  const Spectrum s = solve_spectrum(3, degenerate_pair_matrix(1e-3, 0), split);
+  EXPECT_NEAR(s.ipr[0] + s.ipr[1], 2.0 + 2.0, 0.05);
+  // A gap wider than the split joins them (the perturbation tilts their plane by O(eps), so
+  // its participation moves by O(eps^2)).
+  split.degenerate_gap = 1e-2;
+  const Spectrum joined = solve_spectrum(3, degenerate_pair_matrix(1e-3, 0), split);
+  EXPECT_NEAR(joined.ipr[0], 1.5, 1e-6);
+  EXPECT_EQ(joined.ipr[1], joined.ipr[0]);
+}
+
 TEST(Spectrum, BadInputIsAnError) {
   EXPECT_THROW(full_spectrum(0, {}), SolverError);
   EXPECT_THROW(full_spectrum(2, {{0, 2, 1.0}}), SolverError);
