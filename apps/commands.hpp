@@ -61,9 +61,12 @@ struct ModesOptions {
 int cmd_modes(const ModesOptions& o, const std::vector<std::string>& petsc_args);
 
 struct CrosscheckOptions {
-  std::string input, config, snapshot, solvers = "slicing,krylovschur,lobpcg,lapack";
+  /// lobpcg is not in the default set: without a preconditioner it does not converge on the
+  /// soft-mode cluster of a network (docs/stability.md).
+  std::string input, config, snapshot, solvers = "slicing,krylovschur,lapack";
   std::int64_t nev = 20;
   bool as_json = false;
+  bool quiet = false;
 };
 int cmd_crosscheck(const CrosscheckOptions& o, const std::vector<std::string>& petsc_args);
 

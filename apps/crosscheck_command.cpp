@@ -1,11 +1,14 @@
 // `cytoquake crosscheck`: the smallest eigenpairs of one Hessian from several eigensolvers,
 // and how far they agree.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "apps/commands.hpp"
 #include "apps/inputs.hpp"
+#include "apps/usage_error.hpp"
 #include "sim/mechanics/force_field.hpp"
 #include "stability/crosscheck.hpp"
 #include "stability/hessian.hpp"
@@ -14,6 +17,19 @@
 namespace cytoquake::app {
 
 using nlohmann::json;
+
+namespace {
+
+json number_or_null(double v) { return std::isnan(v) ? json(nullptr) : json(v); }
+
+std::string sci_or_na(double v) {
+  if (std::isnan(v)) return "n/a";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3e", v);
+  return buf;
+}
+
+}  // namespace
 
 int cmd_crosscheck(const CrosscheckOptions& o, const std::vector<std::string>& petsc_args) {
   const std::string& list = o.solvers;
@@ -26,6 +42,13 @@ int cmd_crosscheck(const CrosscheckOptions& o, const std::vector<std::string>& p
     start = comma + 1;
   }
   if (solvers.size() < 2) throw UsageError("--solvers '" + list + "': give at least two solvers");
+  const auto& known = stability::crosscheck_solvers();
+  for (const auto& s : solvers) {
+    if (std::find(known.begin(), known.end(), s) != known.end()) continue;
+    std::string names;
+    for (const auto& k : known) names += (names.empty() ? "" : ", ") + k;
+    throw UsageError("--solvers: unknown solver '" + s + "' (known: " + names + ")");
+  }
   const auto inputs = load_inputs(o.input, o.config, o.snapshot);
   if (inputs.size() != 1) throw UsageError("crosscheck compares solvers on one configuration (--snapshot I)");
   const auto& in = inputs.front();
@@ -35,44 +58,66 @@ int cmd_crosscheck(const CrosscheckOptions& o, const std::vector<std::string>& p
   if (!primary) std::cout.setstate(std::ios::failbit);
   sim::ForceField ff(in.network, in.mechanics);
   const stability::BlockHessian h = stability::assemble_hessian(ff, in.network.positions());
-  const stability::Crosscheck cc = stability::crosscheck(h, nev, solvers);
+  // One line per solver and component as they finish (stderr, so that --json stays clean).
+  const auto progress = [&](const stability::SolverRun& run, const stability::ComponentRun& c, std::size_t n) {
+    if (o.quiet || !primary) return;
+    std::fprintf(stderr, "crosscheck: %s, component %zu of %zu (%lld dofs): %lld/%lld converged, %.3f s%s%s\n",
+                 run.name.c_str(), c.component + 1, n, static_cast<long long>(c.dofs),
+                 static_cast<long long>(c.converged), static_cast<long long>(c.requested), c.seconds,
+                 c.error.empty() ? "" : ", failed: ", c.error.c_str());
+  };
+  const stability::Crosscheck cc = stability::crosscheck(h, nev, solvers, progress);
   bool all_ok = true;
   for (const auto& r : cc.runs) all_ok = all_ok && r.error.empty() && r.converged == r.requested;
   if (!primary) return all_ok ? 0 : kExitNotConverged;
   if (as_json) {
     json runs = json::array(), pairs = json::array();
-    for (const auto& r : cc.runs)
+    for (const auto& r : cc.runs) {
+      json comps = json::array();
+      for (const auto& c : r.components)
+        comps.push_back({{"component", c.component},
+                         {"dofs", c.dofs},
+                         {"solver", c.solver},
+                         {"n_requested", c.requested},
+                         {"n_converged", c.converged},
+                         {"worst_residual", c.worst_residual},
+                         {"seconds", c.seconds},
+                         {"error", c.error}});
       runs.push_back({{"name", r.name},
                       {"solver", r.solver},
-                      {"requested", r.requested},
-                      {"converged", r.converged},
+                      {"n_requested", r.requested},
+                      {"n_converged", r.converged},
                       {"worst_residual", r.worst_residual},
                       {"seconds", r.seconds},
                       {"eigenvalues", r.eigenvalues},
-                      {"error", r.error}});
+                      {"error", r.error},
+                      {"components", comps}});
+    }
     for (const auto& p : cc.pairs)
       pairs.push_back({{"a", cc.runs[p.a].name},
                        {"b", cc.runs[p.b].name},
                        {"compared", p.compared},
-                       {"max_abs_diff_pN_per_nm", p.max_abs_diff},
-                       {"max_rel_diff", p.max_rel_diff}});
-    std::cout << json{{"dofs", h.dofs()}, {"nev", nev}, {"runs", runs}, {"pairs", pairs}}.dump() << "\n";
+                       {"max_abs_diff", number_or_null(p.max_abs_diff)},
+                       {"max_rel_diff", number_or_null(p.max_rel_diff)}});
+    std::cout << json{{"dofs", h.dofs()}, {"components", cc.num_components}, {"nev", nev}, {"runs", runs},
+                      {"pairs", pairs}}
+                     .dump()
+              << "\n";
   } else {
-    std::cout << in.label << ": " << h.dofs() << " dofs, the " << nev << " smallest eigenpairs\n";
+    std::cout << in.label << ": " << h.dofs() << " dofs in " << cc.num_components << " connected components, the "
+              << nev << " smallest eigenpairs (each solver on every component)\n";
     std::printf("  %-12s %-34s %9s %12s %10s\n", "solver", "ran", "converged", "worst resid", "time (s)");
     for (const auto& r : cc.runs) {
-      if (!r.error.empty()) {
-        std::printf("  %-12s failed: %s\n", r.name.c_str(), r.error.c_str());
-        continue;
-      }
+      if (!r.error.empty()) std::printf("  %-12s failed on %s\n", r.name.c_str(), r.error.c_str());
       std::printf("  %-12s %-34s %4lld/%-4lld %12.3e %10.3f\n", r.name.c_str(), r.solver.c_str(),
                   static_cast<long long>(r.converged), static_cast<long long>(r.requested), r.worst_residual,
                   r.seconds);
     }
     std::printf("  %-12s %-12s %8s %16s %14s\n", "solver a", "solver b", "compared", "max |dlambda|", "relative");
     for (const auto& p : cc.pairs)
-      std::printf("  %-12s %-12s %8zu %16.3e %14.3e\n", cc.runs[p.a].name.c_str(), cc.runs[p.b].name.c_str(),
-                  p.compared, p.max_abs_diff, p.max_rel_diff);
+      std::printf("  %-12s %-12s %8s %16s %14s\n", cc.runs[p.a].name.c_str(), cc.runs[p.b].name.c_str(),
+                  p.compared ? std::to_string(p.compared).c_str() : "n/a", sci_or_na(p.max_abs_diff).c_str(),
+                  sci_or_na(p.max_rel_diff).c_str());
   }
   return all_ok ? 0 : kExitNotConverged;
 }

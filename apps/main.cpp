@@ -111,9 +111,11 @@ int main(int argc, char** argv) {
   cross->add_option("--snapshot", co.snapshot, "trajectory snapshot I (default: the last)");
   cross->add_option("--config", co.config, "parameter file (TOML)");
   cross->add_option("--nev", co.nev, "number of smallest eigenpairs")->capture_default_str()->check(CLI::PositiveNumber);
-  cross->add_option("--solvers", co.solvers, "comma-separated: lapack, slicing, or SLEPc EPS types")
+  cross->add_option("--solvers", co.solvers,
+                    "comma-separated: lapack, slicing, krylovschur, lanczos, arnoldi, lobpcg, rqcg, gd, jd")
       ->capture_default_str();
   cross->add_flag("--json", co.as_json, "print one JSON object");
+  cross->add_flag("--quiet", co.quiet, "no progress lines");
 
   app::ExportOptions eo;
   auto* exporter = app.add_subcommand("export", "Write a network as VTK (ParaView) or JSON, optionally with a mode");

@@ -212,6 +212,20 @@ def fig_spacings_network50(build):
     return "\n".join(rows) + "\n"
 
 
+def fig_crosscheck_network50(build):
+    cq = os.path.join(build, "apps", "cytoquake")
+    with tempfile.TemporaryDirectory() as d:
+        j = json.loads(run(cq, "crosscheck", minimized_network50(build, d), "--json", "--quiet"))
+    rows = ["| solver | ran | converged | worst residual |", "| --- | --- | --- | --- |"]
+    for r in j["runs"]:
+        rows.append("| `%s` | %s | %d/%d | %s |" % (r["name"], r["solver"], r["n_converged"], r["n_requested"],
+                                                   sci(r["worst_residual"], 1)))
+    worst = max(p["max_rel_diff"] for p in j["pairs"])
+    rows += ["", "%d dofs in %d components; every pair of solvers agrees to %s relative (`cytoquake crosscheck "
+             "MIN.json --json`)." % (j["dofs"], j["components"], sci(worst, 0))]
+    return "\n".join(rows) + "\n"
+
+
 FIGURES = {
     "params": fig_params,
     "bundled-networks": fig_bundled_networks,
@@ -219,6 +233,7 @@ FIGURES = {
     "cutoff": fig_cutoff,
     "modes-network50": fig_modes_network50,
     "spacings-network50": fig_spacings_network50,
+    "crosscheck-network50": fig_crosscheck_network50,
     "minimizer-methods": fig_minimizer_methods,
 }
 

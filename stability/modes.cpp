@@ -5,8 +5,42 @@
 #include <cmath>
 #include <numeric>
 #include <optional>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
 
 namespace cytoquake::stability {
+
+std::vector<std::vector<std::uint32_t>> component_beads(const BlockHessian& h) {
+  std::size_t count = 0;
+  const auto comp = connected_components(h, &count);
+  std::vector<std::vector<std::uint32_t>> beads(count);
+  for (std::size_t i = 0; i < h.num_beads; ++i) beads[comp[i]].push_back(static_cast<std::uint32_t>(i));
+  return beads;
+}
+
+ComponentBlock component_block(const BlockHessian& h, std::span<const std::uint32_t> members) {
+  std::unordered_map<std::uint32_t, std::uint32_t> local;
+  local.reserve(members.size());
+  for (std::size_t k = 0; k < members.size(); ++k) local.emplace(members[k], static_cast<std::uint32_t>(k));
+  ComponentBlock b;
+  b.dofs = 3 * static_cast<std::int64_t>(members.size());
+  for (auto i : members)
+    for (std::size_t k = h.row_start[i]; k < h.row_start[i + 1]; ++k) {
+      const auto it = local.find(h.col[k]);
+      if (it == local.end()) throw std::invalid_argument("component_block: bead " + std::to_string(i) +
+                                                         " couples to a bead outside the component");
+      for (int mu = 0; mu < 3; ++mu)
+        for (int nu = 0; nu < 3; ++nu) {
+          const double v = h.blocks[9 * k + 3 * mu + nu];
+          if (v == 0.0) continue;
+          b.entries.push_back({3 * static_cast<std::int64_t>(local.at(i)) + mu,
+                               3 * static_cast<std::int64_t>(it->second) + nu, v});
+          b.frobenius2 += v * v;
+        }
+    }
+  return b;
+}
 
 ModeSet full_modes(const BlockHessian& h, bool keep_vectors) {
   SpectrumRequest r = SpectrumRequest::full();
@@ -18,11 +52,9 @@ ModeSet solve_modes(const BlockHessian& h, const SpectrumRequest& req, std::span
   const bool keep_vectors = req.vectors;
   const auto t0 = std::chrono::steady_clock::now();
   ModeSet out;
-  const auto comp = connected_components(h, &out.num_components);
-  std::vector<std::vector<std::uint32_t>> beads(out.num_components);
-  for (std::size_t i = 0; i < h.num_beads; ++i) beads[comp[i]].push_back(static_cast<std::uint32_t>(i));
+  const auto beads = component_beads(h);
+  out.num_components = beads.size();
   for (const auto& b : beads) out.component_dofs.push_back(3 * b.size());
-  std::vector<std::uint32_t> local(h.num_beads);
 
   struct Mode {
     double value, ipr, residual;
@@ -37,25 +69,10 @@ ModeSet solve_modes(const BlockHessian& h, const SpectrumRequest& req, std::span
     for (std::size_t k = 0; k < count_below.size(); ++k)
       out.below[k] += std::lower_bound(ascending.begin(), ascending.end(), count_below[k]) - ascending.begin();
   };
-  // The block of component c with local indices, and its Frobenius norm squared.
   auto component_entries = [&](std::size_t c, double& norm2) {
-    const auto& members = beads[c];
-    for (std::size_t k = 0; k < members.size(); ++k) local[members[k]] = static_cast<std::uint32_t>(k);
-    std::vector<MatrixEntry> entries;
-    norm2 = 0.0;
-    for (auto i : members)
-      for (std::size_t k = h.row_start[i]; k < h.row_start[i + 1]; ++k) {
-        const auto j = h.col[k];
-        for (int mu = 0; mu < 3; ++mu)
-          for (int nu = 0; nu < 3; ++nu) {
-            const double v = h.blocks[9 * k + 3 * mu + nu];
-            if (v == 0.0) continue;
-            entries.push_back(
-                {3 * static_cast<std::int64_t>(local[i]) + mu, 3 * static_cast<std::int64_t>(local[j]) + nu, v});
-            norm2 += v * v;
-          }
-      }
-    return entries;
+    ComponentBlock b = component_block(h, beads[c]);
+    norm2 = b.frobenius2;
+    return std::move(b.entries);
   };
   auto keep = [&](std::size_t c, const Spectrum& s, double norm2) {
     // Pairs a component owed but did not deliver make the merged selection incomplete.

@@ -33,6 +33,19 @@ struct ModeSet {
 /// selected): an iterative solver's set-up costs more than a dense solve there.
 inline constexpr std::int64_t kDenseComponentDofs = 600;
 
+/// The beads of each connected component of h, in increasing order (components numbered as
+/// connected_components numbers them).
+std::vector<std::vector<std::uint32_t>> component_beads(const BlockHessian& h);
+
+/// The block of h on one component in its own numbering (bead k of `beads` has dofs 3k..3k+2),
+/// and its squared Frobenius norm. Throws std::invalid_argument if a bead couples outside.
+struct ComponentBlock {
+  std::int64_t dofs = 0;
+  std::vector<MatrixEntry> entries;
+  double frobenius2 = 0.0;
+};
+ComponentBlock component_block(const BlockHessian& h, std::span<const std::uint32_t> beads);
+
 /// The requested part of the spectrum of h (requires an active SlepcSession): each
 /// component is solved on its own and the parts are merged, e.g. the K smallest overall.
 /// ModeSet::below gets the exact count of eigenvalues below each of `count_below` (pN/nm).

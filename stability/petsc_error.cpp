@@ -7,9 +7,12 @@ namespace cytoquake::stability {
 void throw_on_error(PetscErrorCode ierr, const char* what) {
   if (ierr == 0) return;
   const char* text = nullptr;
-  PetscErrorMessage(ierr, &text, nullptr);
-  throw SolverError(std::string(what) + ": PETSc error " + std::to_string(static_cast<int>(ierr)) +
-                    (text ? std::string(" (") + text + ")" : std::string()));
+  char* specific = nullptr;
+  PetscErrorMessage(ierr, &text, &specific);
+  std::string detail = text ? std::string(" (") + text : std::string();
+  if (specific && *specific) detail += (detail.empty() ? " (" : ": ") + std::string(specific);
+  if (!detail.empty()) detail += ")";
+  throw SolverError(std::string(what) + ": PETSc error " + std::to_string(static_cast<int>(ierr)) + detail);
 }
 
 }  // namespace cytoquake::stability

@@ -33,6 +33,10 @@ SlepcSession::SlepcSession(const std::vector<std::string>& petsc_args) {
   char** pargv = argv.data();
   throw_on_error(SlepcInitialize(&argc, &pargv, nullptr, nullptr), "SlepcInitialize");
   g_active = true;
+  // Errors come back as codes and become SolverError with PETSc's message (petsc_error.cpp);
+  // PETSc's own handler would print a traceback for every error a caller handles, such as a
+  // solver that fails in a cross-check.
+  throw_on_error(PetscPushErrorHandler(PetscReturnErrorHandler, nullptr), "PetscPushErrorHandler");
   // Results independent of the machine's cores and of the number of processes.
   use_reproducible_blas_threads();
   // Spectrum slicing needs exact inertia from MUMPS, which in parallel requires the root

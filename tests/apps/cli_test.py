@@ -267,6 +267,42 @@ class Cli(unittest.TestCase):
         self.assertEqual(r.returncode, 2)
         self.assertIn("at least two", r.stderr)
 
+    def test_crosscheck_runs_each_solver_on_each_component(self):
+        # The default set: every solver converged on every component, each component solved by
+        # the solver named (not by LAPACK for the small ones), a progress line per component.
+        r = run("crosscheck", os.path.join(NET, "network50.json"), "--json")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        j = json.loads(r.stdout)
+        self.assertEqual([x["name"] for x in j["runs"]], ["slicing", "krylovschur", "lapack"])
+        self.assertGreater(j["components"], 1)
+        for run_ in j["runs"]:
+            self.assertEqual(run_["n_converged"], run_["n_requested"], run_["name"])
+            self.assertEqual(len(run_["components"]), j["components"])
+            for c in run_["components"]:
+                self.assertEqual(c["n_converged"], c["n_requested"])
+                self.assertEqual(c["solver"].split("/")[0], "lapack" if run_["name"] == "lapack" else "krylovschur",
+                                 (run_["name"], c))
+        self.assertEqual(r.stderr.count("crosscheck: "), 3 * j["components"])
+        for p in j["pairs"]:
+            self.assertEqual(p["compared"], 20)
+            self.assertLess(p["max_rel_diff"], 1e-9)
+
+    def test_crosscheck_unknown_solvers_and_pairs_not_compared(self):
+        net = os.path.join(NET, "network50.json")
+        r = run("crosscheck", net, "--solvers", "slicing,foo")
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("unknown solver 'foo'", r.stderr)
+        self.assertIn("krylovschur", r.stderr)  # the known ones are listed
+        # lobpcg without a preconditioner does not converge here: its pairs are not compared.
+        r = run("crosscheck", net, "--solvers", "slicing,lobpcg", "--nev", "3", "--quiet")
+        self.assertEqual(r.returncode, 3)
+        line = next(l for l in r.stdout.splitlines() if l.split()[:2] == ["slicing", "lobpcg"])
+        self.assertEqual(line.split()[2:], ["n/a", "n/a", "n/a"])
+        self.assertEqual(r.stderr, "")
+        j = json.loads(run("crosscheck", net, "--solvers", "slicing,lobpcg", "--nev", "3", "--json", "--quiet").stdout)
+        self.assertEqual(j["pairs"][0]["compared"], 0)
+        self.assertIsNone(j["pairs"][0]["max_rel_diff"])
+
     def read_vtk(self, path):
         with open(path) as f:
             lines = f.read().splitlines()

@@ -23,20 +23,38 @@ TEST(Crosscheck, SolversAgreeWithDenseLapack) {
   const auto doc = io::read_network(std::string(CYTOQUAKE_DATA_DIR) + "/networks/network50.json", {});
   ForceField ff(doc.network, {});
   const BlockHessian H = assemble_hessian(ff, doc.network.positions());
-  const Crosscheck cc = crosscheck(H, 12, {"slicing", "krylovschur", "lapack", "no_such_solver"});
-  ASSERT_EQ(cc.runs.size(), 4u);
-  for (int r = 0; r < 3; ++r) {
-    EXPECT_TRUE(cc.runs[r].error.empty()) << cc.runs[r].name << ": " << cc.runs[r].error;
-    EXPECT_EQ(cc.runs[r].converged, 12) << cc.runs[r].name;
-  }
-  EXPECT_FALSE(cc.runs[3].error.empty());  // reported, not dropped
-  ASSERT_EQ(cc.pairs.size(), 6u);
-  for (const auto& p : cc.pairs) {
-    if (p.b == 3) {
-      EXPECT_EQ(p.compared, 0u);
-      continue;
+  EXPECT_THROW(crosscheck(H, 12, {"slicing", "no_such_solver"}), std::invalid_argument);
+  const Crosscheck cc = crosscheck(H, 12, {"slicing", "krylovschur", "lapack"});
+  ASSERT_EQ(cc.runs.size(), 3u);
+  ASSERT_GT(cc.num_components, 1u);
+  for (const auto& run : cc.runs) {
+    EXPECT_TRUE(run.error.empty()) << run.name << ": " << run.error;
+    EXPECT_EQ(run.converged, 12) << run.name;
+    // The solver named ran on every component, the small ones included.
+    ASSERT_EQ(run.components.size(), cc.num_components);
+    for (const auto& c : run.components) {
+      EXPECT_EQ(c.converged, std::min<std::int64_t>(12, c.dofs));
+      EXPECT_EQ(c.solver.substr(0, c.solver.find('/')), run.name == "lapack" ? "lapack" : "krylovschur") << c.solver;
     }
+  }
+  ASSERT_EQ(cc.pairs.size(), 3u);
+  for (const auto& p : cc.pairs) {
     EXPECT_EQ(p.compared, 12u);
     EXPECT_LT(p.max_rel_diff, 1e-9) << cc.runs[p.a].name << " vs " << cc.runs[p.b].name;
   }
+  // The merged 12 smallest are the full spectrum's.
+  const ModeSet full = full_modes(H);
+  for (std::size_t k = 0; k < 12; ++k) EXPECT_NEAR(cc.runs[1].eigenvalues[k], full.eigenvalues[k], 1e-9);
+}
+
+TEST(Crosscheck, AFailingSolverIsReportedAndNotCompared) {
+  const auto doc = io::read_network(std::string(CYTOQUAKE_DATA_DIR) + "/networks/network50.json", {});
+  ForceField ff(doc.network, {});
+  const BlockHessian H = assemble_hessian(ff, doc.network.positions());
+  const Crosscheck cc = crosscheck(H, 3, {"slicing", "lobpcg"});
+  ASSERT_EQ(cc.runs.size(), 2u);
+  EXPECT_LT(cc.runs[1].converged, cc.runs[1].requested);
+  EXPECT_EQ(cc.pairs[0].compared, 0u);
+  EXPECT_TRUE(std::isnan(cc.pairs[0].max_abs_diff));
+  EXPECT_TRUE(std::isnan(cc.pairs[0].max_rel_diff));
 }
