@@ -56,6 +56,8 @@ struct ModesOptions {
   stability::ComponentSpacingOptions component_spacing;
   std::size_t dos_bins = stability::kDosBins;
   SpectrumChoice spectrum;
+  std::int64_t distributed_dofs = 0;  ///< 0: the defaults (stability/symmetric_eigen.hpp)
+  bool distributed_dofs_given = false;
   bool as_json = false, force = false;
 };
 int cmd_modes(const ModesOptions& o, const std::vector<std::string>& petsc_args);

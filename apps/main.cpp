@@ -101,6 +101,11 @@ int main(int argc, char** argv) {
   modes->add_option("--dos-bins", mo.dos_bins, "density-of-states bins")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  auto* distributed_opt =
+      modes->add_option("--distributed-dofs", mo.distributed_dofs,
+                        "under mpirun: components from this many dofs on are solved by all processes together "
+                        "(default 4000 for partial spectra, 20000 for dense ones)")
+          ->check(CLI::PositiveNumber);
   modes->add_option("--export-hessian", mo.export_hessian, "write the symmetrised Hessian (Matrix Market)");
   modes->add_flag("--force", mo.force, "overwrite an existing --export-hessian or --out file");
   modes->add_flag("--json", mo.as_json, "print one JSON object");
@@ -174,7 +179,10 @@ int main(int argc, char** argv) {
     if (*params) return app::cmd_params();
     if (*energy) return app::cmd_energy(eno);
     if (*minimize) return app::cmd_minimize(mno);
-    if (*modes) return app::cmd_modes(mo, petsc_args);
+    if (*modes) {
+      mo.distributed_dofs_given = distributed_opt->count() > 0;
+      return app::cmd_modes(mo, petsc_args);
+    }
     if (*simulate) {
       if (*seed_opt) so.seed = so_seed;
       if (*dur_opt) so.duration = so_duration;

@@ -151,6 +151,7 @@ int cmd_modes(const ModesOptions& o, const std::vector<std::string>& petsc_args)
   ao.lambda_t = o.lambda_t;
   ao.spacing = o.spacing;
   ao.component_spacing = o.component_spacing;
+  ao.distributed_dofs = o.distributed_dofs;
   ao.dos_bins = o.dos_bins;
   if (!o.export_hessian.empty()) refuse_overwrite(o.export_hessian, o.force);
   if (!o.out.empty()) refuse_overwrite(o.out, o.force);
@@ -167,6 +168,10 @@ int cmd_modes(const ModesOptions& o, const std::vector<std::string>& petsc_args)
   stability::SlepcSession session(petsc_args);
   // Under mpirun every process computes; only the first one writes files and prints.
   const bool primary = session.rank() == 0;
+  if (o.distributed_dofs_given && primary && (session.size() == 1 || inputs.size() > 1))
+    std::cerr << "cytoquake: warning: --distributed-dofs has no effect "
+              << (session.size() == 1 ? "on one process" : "when several snapshots are spread over the processes")
+              << "\n";
   if (!primary) std::cout.setstate(std::ios::failbit);
   std::optional<io::TrajectoryWriter> writer;
   const io::TrajectorySchema schema{{io::run_schema().table(io::kStabilityTable)}};
@@ -179,12 +184,14 @@ int cmd_modes(const ModesOptions& o, const std::vector<std::string>& petsc_args)
                                   {"units", io::kUnitsAttribute}},
                    o.force);
   // Several snapshots under mpirun: each process analyses every P-th one on its own (local
-  // solves), and process 0 collects, prints and writes them in order. One configuration:
-  // every process works on it together (distributed matrix and solvers).
+  // solves), and process 0 collects, prints and writes them in order as they complete. One
+  // configuration: its components are shared out among the processes (the largest solved by
+  // all together from --distributed-dofs on).
   const bool spread = session.size() > 1 && inputs.size() > 1;
   ao.local = spread;
+  bool all_converged = true;
   // Per input: JSON {converged, record, text}.
-  const std::vector<std::string> results = run_items(session, inputs.size(), spread, [&](std::size_t k) {
+  const auto work = [&](std::size_t k) {
     const auto& in = inputs[k];
     sim::ForceField ff(in.network, in.mechanics);
     const auto x = in.network.positions();
@@ -206,14 +213,14 @@ int cmd_modes(const ModesOptions& o, const std::vector<std::string>& petsc_args)
     else print_analysis(text, in.label, a, o, p);
     return json{{"converged", a.modes.converged == a.modes.requested}, {"record", record_json(rec)}, {"text", text.str()}}
         .dump();
-  });
-  bool all_converged = true;
-  for (const auto& text : results) {
-    const json r = json::parse(text);
-    std::cout << r["text"].get<std::string>();
+  };
+  const auto deliver = [&](std::size_t, const std::string& result) {
+    const json r = json::parse(result);
+    std::cout << r["text"].get<std::string>() << std::flush;
     if (writer) writer->append(0, record_from_json(r["record"]));
     all_converged = all_converged && r["converged"].get<bool>();
-  }
+  };
+  run_items(session, inputs.size(), spread, work, deliver);
   if (writer) {
     writer->flush();
     std::cout.clear();

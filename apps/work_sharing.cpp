@@ -1,25 +1,51 @@
 #include "apps/work_sharing.hpp"
 
+#include <map>
+
 namespace cytoquake::app {
 
-std::vector<std::string> run_items(const stability::SlepcSession& session, std::size_t n, bool spread,
-                                   const std::function<std::string(std::size_t)>& work) {
-  std::vector<std::string> mine;
+void run_items(stability::SlepcSession& session, std::size_t n, bool spread,
+               const std::function<std::string(std::size_t)>& work,
+               const std::function<void(std::size_t, const std::string&)>& deliver) {
   const auto nproc = static_cast<std::size_t>(session.size());
   const auto me = static_cast<std::size_t>(session.rank());
   if (!spread || nproc == 1) {
-    for (std::size_t k = 0; k < n; ++k) mine.push_back(work(k));
-    return mine;
+    for (std::size_t k = 0; k < n; ++k) deliver(k, work(k));
+    return;
   }
-  for (std::size_t k = me; k < n; k += nproc) mine.push_back(work(k));
-  // gather() orders by process: process r's items r, r + P, ... follow those of 0 .. r-1.
-  const std::vector<std::string> all = session.gather(mine);
-  if (me != 0) return {};
-  std::vector<std::size_t> first(nproc + 1, 0);
-  for (std::size_t r = 0; r < nproc; ++r) first[r + 1] = first[r] + (r < n ? (n - r + nproc - 1) / nproc : 0);
-  std::vector<std::string> ordered(n);
-  for (std::size_t k = 0; k < n; ++k) ordered[k] = all.at(first[k % nproc] + k / nproc);
-  return ordered;
+  if (me != 0) {
+    for (std::size_t k = me; k < n; k += nproc) session.send(k, work(k));
+    session.finish_sends();
+    return;
+  }
+  // Process 0 works on its own items and, between them, takes what the others sent; it
+  // delivers the longest run of finished items from the next one due.
+  std::map<std::size_t, std::string> done;
+  std::size_t next = 0;
+  auto deliver_ready = [&] {
+    for (auto it = done.find(next); it != done.end(); it = done.find(next)) {
+      deliver(next, it->second);
+      done.erase(it);
+      ++next;
+    }
+  };
+  auto take_arrived = [&] {
+    std::uint64_t item = 0;
+    std::string text;
+    while (session.poll(item, text)) done.emplace(static_cast<std::size_t>(item), std::move(text));
+  };
+  for (std::size_t k = 0; k < n; k += nproc) {
+    done.emplace(k, work(k));
+    take_arrived();
+    deliver_ready();
+  }
+  while (next < n) {
+    std::uint64_t item = 0;
+    std::string text;
+    session.receive(item, text);
+    done.emplace(static_cast<std::size_t>(item), std::move(text));
+    deliver_ready();
+  }
 }
 
 }  // namespace cytoquake::app

@@ -6,6 +6,7 @@ add_library(cytoquake_stability
   slepc_session.cpp
   blas_threads.cpp
   symmetric_eigen.cpp
+  process_share.cpp
   hessian.cpp
   modes.cpp
   measures.cpp

@@ -20,6 +20,7 @@ ConfigurationAnalysis analyze_configuration(sim::ForceField& ff, std::span<const
   a.request = opt.spectrum ? *opt.spectrum : default_spectrum(a.hessian.dofs());
   a.request.vectors = opt.keep_vectors;
   a.request.local = opt.local;
+  a.request.distributed_dofs = opt.distributed_dofs;
   a.noise_floor = kNoiseFloorFactor * a.hessian.antisymmetric_norm;
   // Eigenvalues closer than the Hessian's accuracy are degenerate.
   a.request.degenerate_gap = a.noise_floor;

@@ -38,8 +38,12 @@ struct AnalysisOptions {
   std::size_t dos_bins = kDosBins;
   bool keep_vectors = false;  ///< needed for projections
   /// Solve on this process alone, whatever the session's size (snapshots spread over
-  /// processes); otherwise large components are distributed over all processes.
+  /// processes); otherwise the components are shared out among the processes, and those
+  /// from distributed_dofs on solved by all of them together.
   bool local = false;
+  /// Under MPI: components from this many dofs on are solved by all processes together
+  /// (0: SpectrumRequest's defaults).
+  std::int64_t distributed_dofs = 0;
 };
 
 struct ConfigurationAnalysis {

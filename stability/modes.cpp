@@ -3,11 +3,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <numeric>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
+
+#include "stability/process_share.hpp"
 
 namespace cytoquake::stability {
 
@@ -93,23 +96,69 @@ ModeSet solve_modes(const BlockHessian& h, const SpectrumRequest& req, std::span
     return req.kind == SpectrumRequest::Kind::Full || n <= kDenseComponentDofs ||
            (req.kind != SpectrumRequest::Kind::Interval && req.nev >= n);
   };
-  // Dense components first: every eigenpair, each process on its own (same result everywhere).
-  std::vector<std::size_t> large;
-  for (std::size_t c = 0; c < out.num_components; ++c) {
-    const std::int64_t n = 3 * static_cast<std::int64_t>(beads[c].size());
-    if (!is_dense(n)) {
-      large.push_back(c);
-      continue;
+  // Under MPI, a component below req.distributed_dofs is solved by one process on its
+  // own and its result sent to all (components shared out by cost); a larger one by all
+  // processes together. Either way every process ends with the same ModeSet, and each
+  // component's result is the one a serial run computes (the same solver on one process).
+  const int nproc = req.local ? 1 : process_count();
+  const int me = process_rank();
+  auto distributed = [&](std::int64_t n, bool dense_solve) {
+    const std::int64_t from =
+        req.distributed_dofs > 0 ? req.distributed_dofs : (dense_solve ? kDistributedDenseDofs : kDistributedSparseDofs);
+    return nproc > 1 && n >= from;
+  };
+  // Solves `solve(c)` for every component of `comps`: this process's own ones first, then the
+  // distributed ones together, then every owner's results to all.
+  auto solve_shared = [&](const std::vector<std::size_t>& comps, bool dense_solve, auto cost,
+                          const std::function<ComponentResult(std::size_t, bool)>& solve) {
+    std::vector<double> costs;
+    for (const std::size_t c : comps) costs.push_back(cost(3.0 * static_cast<double>(beads[c].size())));
+    const std::vector<int> owner = share_by_cost(costs, nproc);
+    std::vector<ComponentResult> results(comps.size());
+    for (std::size_t k = 0; k < comps.size(); ++k) {
+      const auto n = 3 * static_cast<std::int64_t>(beads[comps[k]].size());
+      if (!distributed(n, dense_solve) && (nproc == 1 || owner[k] == me)) results[k] = solve(comps[k], true);
     }
-    double norm2 = 0.0;
-    const auto entries = component_entries(c, norm2);
-    SpectrumRequest creq = SpectrumRequest::full();
-    creq.vectors = keep_vectors;
-    creq.local = req.local || n <= kDenseComponentDofs;
-    creq.degenerate_gap = req.degenerate_gap;
-    const Spectrum s = solve_spectrum(n, entries, creq);
-    count_in(s.eigenvalues);
-    keep(c, s, norm2);
+    for (std::size_t k = 0; k < comps.size(); ++k) {
+      const auto n = 3 * static_cast<std::int64_t>(beads[comps[k]].size());
+      if (distributed(n, dense_solve)) results[k] = solve(comps[k], false);
+    }
+    if (nproc > 1)
+      for (std::size_t k = 0; k < comps.size(); ++k) {
+        const auto n = 3 * static_cast<std::int64_t>(beads[comps[k]].size());
+        if (!distributed(n, dense_solve)) broadcast(results[k], owner[k]);
+      }
+    return results;
+  };
+  // Dense components first: every eigenpair.
+  std::vector<std::size_t> dense, large;
+  for (std::size_t c = 0; c < out.num_components; ++c)
+    (is_dense(3 * static_cast<std::int64_t>(beads[c].size())) ? dense : large).push_back(c);
+  const auto dense_results = solve_shared(
+      dense, true, [](double n) { return n * n * n; },
+      [&](std::size_t c, bool local) {
+        double norm2 = 0.0;
+        const auto entries = component_entries(c, norm2);
+        SpectrumRequest creq = SpectrumRequest::full();
+        creq.vectors = keep_vectors;
+        creq.local = local || req.local || 3 * static_cast<std::int64_t>(beads[c].size()) <= kDenseComponentDofs;
+        creq.degenerate_gap = req.degenerate_gap;
+        ComponentResult r;
+        r.spectrum = solve_spectrum(3 * static_cast<std::int64_t>(beads[c].size()), entries, creq);
+        r.solved = true;
+        return r;
+      });
+  std::vector<double> norms(out.num_components, 0.0);
+  for (std::size_t c = 0; c < out.num_components; ++c) {
+    double f2 = 0.0;
+    for (auto i : beads[c])
+      for (std::size_t k = h.row_start[i]; k < h.row_start[i + 1]; ++k)
+        for (int e = 0; e < 9; ++e) f2 += h.blocks[9 * k + e] * h.blocks[9 * k + e];
+    norms[c] = f2;
+  }
+  for (std::size_t k = 0; k < dense.size(); ++k) {
+    count_in(dense_results[k].spectrum.eigenvalues);
+    keep(dense[k], dense_results[k].spectrum, norms[dense[k]]);
   }
   // The K smallest overall lie below sigma = the K-th smallest dense eigenvalue (nudged up):
   // a large component then needs only its eigenpairs below sigma, an interval that inertia
@@ -125,30 +174,44 @@ ModeSet solve_modes(const BlockHessian& h, const SpectrumRequest& req, std::span
     std::nth_element(dense_values.begin(), dense_values.begin() + static_cast<std::ptrdiff_t>(K - 1), dense_values.end());
     sigma = std::nextafter(dense_values[K - 1], INFINITY);
   }
-  for (const std::size_t c : large) {
-    const std::int64_t n = 3 * static_cast<std::int64_t>(beads[c].size());
-    double norm2 = 0.0;
-    const auto entries = component_entries(c, norm2);
-    // One factorisation per shift; the counting shifts come after sigma.
-    std::vector<double> shifts;
-    if (sigma) shifts.push_back(*sigma);
-    shifts.insert(shifts.end(), count_below.begin(), count_below.end());
-    InertiaProbe probe;
-    if (!shifts.empty()) probe = probe_inertia(n, entries, shifts, req.local);
-    const std::size_t first_count = sigma ? 1 : 0;
-    for (std::size_t k = 0; k < count_below.size(); ++k) out.below[k] += probe.counts[first_count + k];
-    if (sigma) {
-      if (probe.counts[0] == 0) continue;
-      SpectrumRequest creq = SpectrumRequest::interval(probe.below_spectrum, *sigma);
-      creq.vectors = keep_vectors;
-      creq.local = req.local;
-      creq.degenerate_gap = req.degenerate_gap;
-      keep(c, solve_spectrum(n, entries, creq), norm2);
-      continue;
-    }
-    SpectrumRequest creq = req;
-    creq.vectors = keep_vectors;
-    keep(c, solve_spectrum(n, entries, creq), norm2);
+  // One factorisation per shift; the counting shifts come after sigma.
+  std::vector<double> shifts;
+  if (sigma) shifts.push_back(*sigma);
+  shifts.insert(shifts.end(), count_below.begin(), count_below.end());
+  const std::size_t first_count = sigma ? 1 : 0;
+  const auto large_results = solve_shared(
+      large, false, [](double n) { return n * n; },
+      [&](std::size_t c, bool local) {
+        const std::int64_t n = 3 * static_cast<std::int64_t>(beads[c].size());
+        double norm2 = 0.0;
+        const auto entries = component_entries(c, norm2);
+        ComponentResult r;
+        if (!shifts.empty()) {
+          const InertiaProbe probe = probe_inertia(n, entries, shifts, local || req.local);
+          r.counts = probe.counts;
+          r.below_spectrum = probe.below_spectrum;
+        }
+        if (sigma) {
+          if (r.counts[0] == 0) return r;
+          SpectrumRequest creq = SpectrumRequest::interval(r.below_spectrum, *sigma);
+          creq.vectors = keep_vectors;
+          creq.local = local || req.local;
+          creq.degenerate_gap = req.degenerate_gap;
+          r.spectrum = solve_spectrum(n, entries, creq);
+          r.solved = true;
+          return r;
+        }
+        SpectrumRequest creq = req;
+        creq.vectors = keep_vectors;
+        creq.local = local || req.local;
+        r.spectrum = solve_spectrum(n, entries, creq);
+        r.solved = true;
+        return r;
+      });
+  for (std::size_t k = 0; k < large.size(); ++k) {
+    const ComponentResult& r = large_results[k];
+    for (std::size_t j = 0; j < count_below.size(); ++j) out.below[j] += r.counts[first_count + j];
+    if (r.solved) keep(large[k], r.spectrum, norms[large[k]]);
   }
   std::stable_sort(modes.begin(), modes.end(), [](const Mode& a, const Mode& b) { return a.value < b.value; });
   // Select the request's part of the merged spectrum.

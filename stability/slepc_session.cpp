@@ -62,6 +62,7 @@ SlepcSession::~SlepcSession() {
           std::fprintf(stderr, "cytoquake: warning: PETSc option -%s was given but no solver used it\n", names[k]);
     PetscOptionsLeftRestore(nullptr, &n, &names, &values);
   }
+  finish_sends();
   SlepcFinalize();
   g_active = false;
 }
@@ -74,33 +75,55 @@ int SlepcSession::rank() const {
   return r;
 }
 
-std::vector<std::string> SlepcSession::gather(const std::vector<std::string>& mine) const {
-  // One message per process: the strings joined, each preceded by its length.
-  std::string packed;
-  for (const auto& m : mine) {
-    const std::uint64_t n = m.size();
-    packed.append(reinterpret_cast<const char*>(&n), sizeof n);
-    packed += m;
-  }
-  const int p = size(), me = rank();
-  const int len = static_cast<int>(packed.size());
-  std::vector<int> lens(static_cast<std::size_t>(p)), offsets(static_cast<std::size_t>(p), 0);
-  MPI_Gather(&len, 1, MPI_INT, lens.data(), 1, MPI_INT, 0, PETSC_COMM_WORLD);
-  std::string all;
-  if (me == 0) {
-    for (int r = 1; r < p; ++r) offsets[r] = offsets[r - 1] + lens[r - 1];
-    all.resize(static_cast<std::size_t>(offsets[p - 1] + lens[p - 1]));
-  }
-  MPI_Gatherv(packed.data(), len, MPI_CHAR, all.data(), lens.data(), offsets.data(), MPI_CHAR, 0, PETSC_COMM_WORLD);
-  std::vector<std::string> out;
-  for (std::size_t pos = 0; me == 0 && pos < all.size();) {
-    std::uint64_t n = 0;
-    std::memcpy(&n, all.data() + pos, sizeof n);
-    pos += sizeof n;
-    out.push_back(all.substr(pos, n));
-    pos += n;
-  }
-  return out;
+struct SlepcSession::Pending {
+  std::string message;  // item number, then the text
+  MPI_Request request = MPI_REQUEST_NULL;
+};
+
+namespace {
+constexpr int kResultTag = 7;
+
+void unpack(const std::string& message, std::uint64_t& item, std::string& text) {
+  std::memcpy(&item, message.data(), sizeof item);
+  text = message.substr(sizeof item);
+}
+
+std::string take_message(const MPI_Status& status) {
+  int len = 0;
+  MPI_Get_count(&status, MPI_CHAR, &len);
+  std::string message(static_cast<std::size_t>(len), '\0');
+  MPI_Recv(message.data(), len, MPI_CHAR, status.MPI_SOURCE, kResultTag, PETSC_COMM_WORLD, MPI_STATUS_IGNORE);
+  return message;
+}
+}  // namespace
+
+void SlepcSession::send(std::uint64_t item, std::string text) {
+  auto p = std::make_shared<Pending>();
+  p->message.assign(reinterpret_cast<const char*>(&item), sizeof item);
+  p->message += text;
+  MPI_Isend(p->message.data(), static_cast<int>(p->message.size()), MPI_CHAR, 0, kResultTag, PETSC_COMM_WORLD,
+            &p->request);
+  sends_.push_back(std::move(p));
+}
+
+bool SlepcSession::poll(std::uint64_t& item, std::string& text) const {
+  int flag = 0;
+  MPI_Status status;
+  MPI_Iprobe(MPI_ANY_SOURCE, kResultTag, PETSC_COMM_WORLD, &flag, &status);
+  if (!flag) return false;
+  unpack(take_message(status), item, text);
+  return true;
+}
+
+void SlepcSession::receive(std::uint64_t& item, std::string& text) const {
+  MPI_Status status;
+  MPI_Probe(MPI_ANY_SOURCE, kResultTag, PETSC_COMM_WORLD, &status);
+  unpack(take_message(status), item, text);
+}
+
+void SlepcSession::finish_sends() {
+  for (auto& p : sends_) MPI_Wait(&p->request, MPI_STATUS_IGNORE);
+  sends_.clear();
 }
 
 int SlepcSession::size() const {

@@ -5,6 +5,8 @@
 // database, so `-eps_type lobpcg` and friends select solvers at run time. It also sets
 // LAPACK to one thread unless the environment says otherwise (stability/blas_threads.hpp).
 // No PETSc type appears in this header.
+#include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -21,14 +23,21 @@ class SlepcSession {
   static bool active();
   int rank() const;
   int size() const;
-  /// Collective: every process passes its strings; process 0 receives all of them, ordered
-  /// by rank (others get an empty vector). For results computed on different processes.
-  std::vector<std::string> gather(const std::vector<std::string>& mine) const;
+  /// Messages to process 0, for results computed on different processes: send() does not
+  /// wait for process 0 (the text is kept until finish_sends(), which waits until every
+  /// message sent is received); process 0 takes them with poll() (returns false when none has
+  /// arrived) or receive() (waits for one). Each message carries an item number.
+  void send(std::uint64_t item, std::string text);
+  bool poll(std::uint64_t& item, std::string& text) const;
+  void receive(std::uint64_t& item, std::string& text) const;
+  void finish_sends();
 
  private:
   /// The option names the user gave (without the leading '-'): those that no solver used are
   /// reported as a warning when the session ends.
   std::vector<std::string> user_options_;
+  struct Pending;
+  std::vector<std::shared_ptr<Pending>> sends_;
 };
 
 }  // namespace cytoquake::stability

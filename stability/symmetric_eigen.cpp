@@ -47,7 +47,9 @@ PetscErrorCode assemble(MPI_Comm comm, std::int64_t n, const std::vector<MatrixE
   for (auto& c : o_nnz) c = std::min(c, N - nlocal);
   PetscCall(MatCreate(comm, A));
   PetscCall(MatSetSizes(*A, nlocal, nlocal, N, N));
-  PetscCall(MatSetType(*A, MATAIJ));
+  // MPIAIJ also on one process: PETSc 3.18 converts SEQAIJ for MUMPS's symmetric
+  // factorisation several times slower (docs/stability.md, "MPI").
+  PetscCall(MatSetType(*A, MATMPIAIJ));
   PetscCall(MatSeqAIJSetPreallocation(*A, 0, d_nnz.data()));
   PetscCall(MatMPIAIJSetPreallocation(*A, 0, d_nnz.data(), 0, o_nnz.data()));
   PetscCall(MatSetOption(*A, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_FALSE));

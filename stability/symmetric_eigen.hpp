@@ -16,6 +16,14 @@ struct MatrixEntry {
   double value;
 };
 
+/// Under MPI, solve_modes solves a component from this many dofs on with all processes
+/// together and a smaller one on one process (components shared out among the processes):
+/// partial spectra (parallel MUMPS) pay from a few thousand dofs, dense ones (ScaLAPACK) lose
+/// to one process's LAPACK at every size a dense solve fits one process (docs/stability.md,
+/// "MPI", has the measurements).
+inline constexpr std::int64_t kDistributedSparseDofs = 4000;
+inline constexpr std::int64_t kDistributedDenseDofs = 20000;
+
 struct SpectrumRequest {
   enum class Kind { Full, Smallest, Largest, Target, Interval };
   Kind kind = Kind::Full;
@@ -33,6 +41,9 @@ struct SpectrumRequest {
   /// pN/nm: consecutive eigenvalues closer than this, or than kRoundingGap ||A||_F, form one
   /// degenerate cluster, whose modes get the participation of their subspace (Spectrum::ipr).
   double degenerate_gap = 0.0;
+  /// solve_modes under MPI: components from this many dofs on are solved by all processes;
+  /// 0: kDistributedSparseDofs for partial solves, kDistributedDenseDofs for dense ones.
+  std::int64_t distributed_dofs = 0;
 
   static SpectrumRequest full() { return {}; }
   static SpectrumRequest smallest(std::int64_t k) { return make(Kind::Smallest, k); }

@@ -35,15 +35,29 @@ class Mpi(unittest.TestCase):
         self.assertEqual(a["noise_floor"], b["noise_floor"])  # the Hessian is assembled identically
         return a, b
 
-    def test_smallest(self):
-        self.compare("--nev", "20")
+    def test_components_shared_out_give_the_serial_result(self):
+        # Below --distributed-dofs each component is solved by one process: every field but
+        # the wall times is the serial run's, bit for bit.
+        for args in (("--nev", "20"), ("--full",), ("--interval", "0.5:0.9")):
+            with self.subTest(args=args):
+                a, b = modes(*args), modes(*args, nproc=2)
+                for key in a:
+                    if key.endswith("_seconds"):
+                        continue
+                    self.assertEqual(a[key], b[key], key)
 
-    def test_full_spectrum_scalapack(self):
-        _, b = self.compare("--full")
+    def test_distributed_solves(self):
+        # Forced to distribute the large component: ScaLAPACK and parallel MUMPS, eigenvalues to
+        # 1e-9 of the largest (another algorithm), counts exactly. The serial run warns that the
+        # option does nothing there.
+        force = ("--distributed-dofs", "600")
+        _, b = self.compare("--full", *force)
         self.assertIn("scalapack", b["solver"])
-
-    def test_interval(self):
-        self.compare("--interval", "0.5:0.9")
+        self.compare("--nev", "20", *force)
+        self.compare("--interval", "0.5:0.9", *force)
+        r = subprocess.run([BIN, "modes", NET, "--nev", "3", *force], capture_output=True, text=True, env=ENV)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("--distributed-dofs has no effect on one process", r.stderr)
 
 
 class MpiTrajectory(unittest.TestCase):
