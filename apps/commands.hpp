@@ -73,7 +73,8 @@ struct CrosscheckOptions {
 int cmd_crosscheck(const CrosscheckOptions& o, const std::vector<std::string>& petsc_args);
 
 struct ExportOptions {
-  std::string input, out, format = "vtk", cfg_path, snapshot;
+  std::string input, out, cfg_path, snapshot;
+  std::string format;  ///< vtk or json; empty: from the extension of `out`
   std::int64_t mode = -1;    ///< mode index in ascending order of eigenvalue, or -1
   std::int64_t animate = 0;  ///< frames of the oscillation along the mode
   double amplitude = 10.0;   ///< nm, largest bead displacement of the animation

@@ -31,10 +31,26 @@ std::string numbered(const std::string& path, std::int64_t i) {
   return (p.parent_path() / (p.stem().string() + idx + p.extension().string())).string();
 }
 
+// The format: --format, else the extension of --out.
+std::string output_format(const ExportOptions& o) {
+  if (!o.format.empty()) {
+    if (o.format != "vtk" && o.format != "json") throw UsageError("--format must be vtk or json");
+    return o.format;
+  }
+  const std::string ext = std::filesystem::path(o.out).extension().string();
+  if (ext == ".vtk") return "vtk";
+  if (ext == ".json") return "json";
+  throw UsageError("--out " + o.out + ": the extension does not say the format (.vtk or .json); give --format vtk|json");
+}
+
+// ParaView's series file of numbered frames "out_0000.vtk" ...: "out.vtk.series" beside them.
+std::string series_path(const std::string& out) { return out + ".series"; }
+
 }  // namespace
 
-int cmd_export(const ExportOptions& o, const std::vector<std::string>& petsc_args) {
-  if (o.format != "vtk" && o.format != "json") throw UsageError("--format must be vtk or json");
+int cmd_export(const ExportOptions& eo, const std::vector<std::string>& petsc_args) {
+  ExportOptions o = eo;
+  o.format = output_format(eo);
   if (o.format == "json" && (o.mode >= 0 || o.animate > 0))
     throw UsageError("--mode and --animate need --format vtk");
   if (o.animate > 0 && o.mode < 0) throw UsageError("--animate needs --mode K");
@@ -48,19 +64,40 @@ int cmd_export(const ExportOptions& o, const std::vector<std::string>& petsc_arg
     for (std::int64_t i = 0; i < frames; ++i) outputs.push_back(numbered(o.out, i));
   else
     outputs.push_back(o.out);
+  if (frames > 1) outputs.push_back(series_path(o.out));
   for (const auto& p : outputs) refuse_overwrite(p, o.force);
+  if (frames > 1) outputs.pop_back();
   if (o.format == "json") {
-    io::write_network(o.out, {inputs.front().network, json{{"source", inputs.front().label}}});
+    // The input's meta goes through unchanged; export adds what it wrote from.
+    const auto& in = inputs.front();
+    json meta = in.meta;
+    meta["export"] = {{"source", in.label}};
+    if (in.snapshot >= 0) {
+      meta["export"]["cycle"] = in.cycle;
+      meta["export"]["t_s"] = in.t;
+    }
+    io::write_network(o.out, {in.network, meta});
     std::cout << "wrote " << o.out << "\n";
     return 0;
   }
+  // Frames of a series, named relative to the series file beside them.
+  auto write_series = [&](const std::vector<double>& times) {
+    std::vector<io::SeriesFrame> frames_out;
+    for (std::size_t i = 0; i < outputs.size(); ++i)
+      frames_out.push_back({std::filesystem::path(outputs[i]).filename().string(), times[i]});
+    io::write_vtk_series(series_path(o.out), frames_out);
+    std::cout << "wrote " << outputs.size() << " frames " << outputs.front() << " ... " << outputs.back() << " and "
+              << series_path(o.out) << "\n";
+  };
   io::VtkOptions vo;
   if (inputs.size() > 1) {
+    std::vector<double> times;
     for (std::size_t i = 0; i < inputs.size(); ++i) {
       vo.title = "cytoquake " + inputs[i].label;
       io::write_vtk(outputs[i], inputs[i].network, inputs[i].mechanics, vo);
+      times.push_back(inputs[i].t);
     }
-    std::cout << "wrote " << outputs.size() << " frames " << outputs.front() << " ... " << outputs.back() << "\n";
+    write_series(times);
     return 0;
   }
   const auto& in = inputs.front();
@@ -95,7 +132,9 @@ int cmd_export(const ExportOptions& o, const std::vector<std::string>& petsc_arg
         vmax, std::sqrt(vo.bead_vectors[i] * vo.bead_vectors[i] + vo.bead_vectors[i + 1] * vo.bead_vectors[i + 1] +
                         vo.bead_vectors[i + 2] * vo.bead_vectors[i + 2]));
   const auto x0 = in.network.positions();
+  std::vector<double> phases;  // the series' times: the frame's phase in periods
   for (std::int64_t i = 0; i < o.animate; ++i) {
+    phases.push_back(static_cast<double>(i) / static_cast<double>(o.animate));
     const double s =
         o.amplitude / vmax * std::sin(2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(o.animate));
     std::vector<double> x(x0);
@@ -104,7 +143,7 @@ int cmd_export(const ExportOptions& o, const std::vector<std::string>& petsc_arg
     frame.set_positions(x);
     io::write_vtk(outputs[static_cast<std::size_t>(i)], frame, in.mechanics, vo);
   }
-  std::cout << "wrote " << outputs.size() << " frames " << outputs.front() << " ... " << outputs.back() << "\n";
+  write_series(phases);
   return 0;
 }
 

@@ -29,7 +29,8 @@ std::vector<InputConfiguration> load_inputs(const std::string& input, const std:
     if (!snapshot_spec.empty())
       throw UsageError(input + ": --snapshot applies to HDF5 trajectories, and this is a network file");
     const io::Config cfg = cfg_path.empty() ? io::Config{} : io::read_config(cfg_path);
-    out.push_back({input, io::read_network(input, cfg.mechanics).network, cfg.mechanics, -1, -1, 0.0});
+    io::NetworkDocument doc = io::read_network(input, cfg.mechanics);
+    out.push_back({input, std::move(doc.network), cfg.mechanics, -1, -1, 0.0, std::move(doc.meta)});
     return out;
   }
   if (!cfg_path.empty())
@@ -40,7 +41,7 @@ std::vector<InputConfiguration> load_inputs(const std::string& input, const std:
   const std::string spec = snapshot_spec.empty() ? std::to_string(n - 1) : snapshot_spec;
   for (const std::int64_t i : io::parse_snapshot_spec(spec, n, input))
     out.push_back({input + "#snapshot " + std::to_string(i), io::read_snapshot(r, i, cfg.mechanics), cfg.mechanics, i,
-                   io::snapshot_cycle(r, i), r.value(io::kSnapshotsTable, "t", i)});
+                   io::snapshot_cycle(r, i), r.value(io::kSnapshotsTable, "t", i), nlohmann::json::object()});
   return out;
 }
 

@@ -2,6 +2,7 @@
 // The configurations `modes`, `export` and `crosscheck` work on: a network file, or
 // snapshots of a trajectory.
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,7 @@ struct InputConfiguration {
   std::int64_t snapshot = -1;  ///< -1 for a network file
   std::int64_t cycle = -1;     ///< the snapshot's cycle
   double t = 0.0;              ///< s, the snapshot's time
+  nlohmann::json meta = nlohmann::json::object();  ///< a network file's `meta` (empty for a snapshot)
 };
 
 /// True if the file starts with the HDF5 signature.

@@ -127,7 +127,8 @@ int main(int argc, char** argv) {
   exporter->add_option("input", eo.input, "network JSON file or HDF5 trajectory")->required();
   exporter->add_option("--snapshot", eo.snapshot, "trajectory snapshots: I, or A:B for a VTK series (default: the last)");
   exporter->add_option("--out", eo.out, "output file (numbered with --animate)")->required();
-  exporter->add_option("--format", eo.format, "vtk or json")->capture_default_str();
+  exporter->add_option("--format", eo.format, "vtk or json (default: from the extension of --out)")
+      ->check(CLI::IsMember({"vtk", "json"}));
   exporter->add_option("--mode", eo.mode, "add mode K (0 = lowest eigenvalue) as point vectors");
   exporter->add_option("--animate", eo.animate, "write N frames oscillating along the mode")
       ->check(CLI::PositiveNumber);

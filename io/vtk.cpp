@@ -1,5 +1,7 @@
 #include "io/vtk.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <cstdio>
 #include <stdexcept>
 
@@ -100,6 +102,16 @@ std::string format_vtk(const sim::Network& net, const sim::MechanicsParams& para
 void write_vtk(const std::string& path, const sim::Network& net, const sim::MechanicsParams& params,
                const VtkOptions& opt) {
   write_file_atomic(path, format_vtk(net, params, opt));
+}
+
+std::string format_vtk_series(const std::vector<SeriesFrame>& frames) {
+  nlohmann::json files = nlohmann::json::array();
+  for (const auto& f : frames) files.push_back({{"name", f.file}, {"time", f.time}});
+  return nlohmann::json{{"file-series-version", "1.0"}, {"files", files}}.dump(1) + "\n";
+}
+
+void write_vtk_series(const std::string& path, const std::vector<SeriesFrame>& frames) {
+  write_file_atomic(path, format_vtk_series(frames));
 }
 
 }  // namespace cytoquake::io

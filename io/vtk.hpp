@@ -26,4 +26,16 @@ std::string format_vtk(const sim::Network& net, const sim::MechanicsParams& para
 void write_vtk(const std::string& path, const sim::Network& net, const sim::MechanicsParams& params,
                const VtkOptions& opt = {});
 
+/// One frame of a series: its file (named relative to the series file) and its time.
+struct SeriesFrame {
+  std::string file;
+  double time = 0.0;
+};
+
+/// ParaView's file-series description of legacy VTK frames, `NAME.vtk.series` (JSON:
+/// {"file-series-version": "1.0", "files": [{"name": ..., "time": ...}]}), which gives a
+/// series its times; a .pvd collection lists XML datasets only. Atomic write.
+std::string format_vtk_series(const std::vector<SeriesFrame>& frames);
+void write_vtk_series(const std::string& path, const std::vector<SeriesFrame>& frames);
+
 }  // namespace cytoquake::io

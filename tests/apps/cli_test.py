@@ -338,12 +338,42 @@ class Cli(unittest.TestCase):
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertEqual(sorted(f for f in os.listdir(self.tmp) if f.startswith("anim_")),
                          ["anim_0000.vtk", "anim_0001.vtk", "anim_0002.vtk", "anim_0003.vtk"])
+        # ParaView's series file beside the frames: their names and phases (in periods).
+        with open(self.path("anim.vtk.series")) as f:
+            series = json.load(f)
+        self.assertEqual(series["file-series-version"], "1.0")
+        self.assertEqual([x["name"] for x in series["files"]], [f"anim_{i:04d}.vtk" for i in range(4)])
+        self.assertEqual([x["time"] for x in series["files"]], [0.0, 0.25, 0.5, 0.75])
         r = run("export", net, "--out", self.path("no/such/dir/x.vtk"))
         self.assertEqual(r.returncode, 1)
         self.assertIn("does not exist", r.stderr)
         r = run("export", net, "--out", self.path("y.vtk"), "--mode", "99")
         self.assertEqual(r.returncode, 1)
         self.assertIn("out of range", r.stderr)
+
+    def test_export_format_follows_the_extension_and_meta_goes_through(self):
+        net = os.path.join(NET, "two_filaments_linker.json")
+        with open(net) as f:
+            meta = json.load(f).get("meta", {})
+        self.assertTrue(meta)  # the bundled file has a description to carry
+        out = self.path("copy.json")
+        r = run("export", net, "--out", out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(out) as f:
+            doc = json.load(f)  # JSON, not VTK
+        self.assertEqual({k: v for k, v in doc["meta"].items() if k != "export"}, meta)
+        self.assertEqual(doc["meta"]["export"]["source"], net)
+        # --format wins over the extension; an extension that says nothing needs --format.
+        r = run("export", net, "--out", self.path("copy.txt"), "--format", "vtk")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(self.path("copy.txt")) as f:
+            self.assertEqual(f.readline().strip(), "# vtk DataFile Version 3.0")
+        r = run("export", net, "--out", self.path("copy.dat"))
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("--format vtk|json", r.stderr)
+        self.assertFalse(os.path.exists(self.path("copy.dat")))
+        r = run("export", net, "--out", self.path("c.json"), "--format", "xml")
+        self.assertEqual(r.returncode, 2)
 
     def test_generate_is_reproducible(self):
         a, b = self.path("a.json"), self.path("b.json")

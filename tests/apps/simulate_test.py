@@ -240,6 +240,18 @@ class Simulate(unittest.TestCase):
         self.assertIn("3 frames", out)
         for i in range(3):
             self.assertTrue(os.path.exists(os.path.join(self.d, f"series_{i:04d}.vtk")))
+        # The series file gives ParaView each frame's time (s).
+        with open(vtk + ".series") as f:
+            series = json.load(f)
+        with h5py.File(self.ref, "r") as f:
+            t = f["/snapshots/t"][:3]
+        self.assertEqual([x["name"] for x in series["files"]], [f"series_{i:04d}.vtk" for i in range(3)])
+        self.assertEqual([x["time"] for x in series["files"]], list(t))
+        # A snapshot exported as JSON says where it came from.
+        with open(js) as f:
+            meta = json.load(f)["meta"]["export"]
+        self.assertEqual(meta["source"], self.ref + "#snapshot 9")
+        self.assertEqual(meta["cycle"], 27)
         m = json.loads(run("modes", self.ref, "--snapshot", "2", "--json").stdout)
         self.assertEqual(len(m["eigenvalues"]), m["dofs"])
         # Every record says which configuration it is; -1 is the last snapshot.
