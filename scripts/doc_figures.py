@@ -147,9 +147,11 @@ def fig_minimizer_methods(build):
                ("preconditioned, filament-wise, distant pairs linearised (the defaults)", ""),
                ("preconditioned with cross-links, distant pairs linearised", "preconditioner_cross_links = true\n")]
     tolerances = [1.0, 0.1, 0.01]
-    rows = ["| method | " + " | ".join("F_T = %g pN" % t for t in tolerances) + " |",
-            "| --- |" + " --- |" * len(tolerances)]
     net = os.path.join(DATA, "networks", "network50.json")
+    start = json.loads(run(cq, "energy", net, "--json"))["total_pN_nm"]
+    rows = ["Starting from U = %s pN nm (`cytoquake energy data/networks/network50.json`):" % "{:,.0f}".format(start), "",
+            "| method | " + " | ".join("F_T = %g pN" % t for t in tolerances) + " |",
+            "| --- |" + " --- |" * len(tolerances)]
     with tempfile.TemporaryDirectory() as d:
         for name, keys in methods:
             cfg = os.path.join(d, "m.toml")
@@ -226,6 +228,23 @@ def fig_crosscheck_network50(build):
     return "\n".join(rows) + "\n"
 
 
+def fig_colours_network50(build):
+    cq = os.path.join(build, "apps", "cytoquake")
+    m = json.loads(run(cq, "modes", os.path.join(DATA, "networks", "network50.json"), "--nev", "1", "--json"))
+    return ("The bundled 50-filament network needs %d colours (`cytoquake modes data/networks/network50.json "
+            "--json`: `hessian_colors`).\n" % m["hessian_colors"])
+
+
+def fig_floor_single_filament(build):
+    cq = os.path.join(build, "apps", "cytoquake")
+    m = json.loads(run(cq, "modes", os.path.join(DATA, "networks", "single_filament.json"), "--json"))
+    tau = m["noise_floor"]
+    zero = [e for e in m["eigenvalues"] if abs(e) <= 10 * tau]
+    return ("On the single free filament (`cytoquake modes data/networks/single_filament.json --json`), "
+            "tau = %s pN/nm, and its %d modes within 10 tau of 0 lie between %s and %s pN/nm.\n" % (
+                sci(tau, 1), len(zero), sci(min(zero), 1), sci(max(zero), 1)))
+
+
 FIGURES = {
     "params": fig_params,
     "bundled-networks": fig_bundled_networks,
@@ -234,6 +253,8 @@ FIGURES = {
     "modes-network50": fig_modes_network50,
     "spacings-network50": fig_spacings_network50,
     "crosscheck-network50": fig_crosscheck_network50,
+    "colours-network50": fig_colours_network50,
+    "floor-single-filament": fig_floor_single_filament,
     "minimizer-methods": fig_minimizer_methods,
 }
 
