@@ -1,11 +1,14 @@
 #pragma once
 // Helpers the commands share: the parameter file, output files that must not be clobbered,
-// and number formatting.
+// number formatting, and errors that name their input.
 #include <cmath>
 #include <ostream>
 #include <string>
 
+#include <stdexcept>
+
 #include "io/config_toml.hpp"
+#include "sim/mechanics/force_field.hpp"
 
 namespace cytoquake::app {
 
@@ -25,5 +28,16 @@ inline std::ostream& operator<<(std::ostream& os, OrNa x) {
   return os << x.v;
 }
 inline OrNa or_na(double v) { return {v}; }
+
+/// Runs f(); a non-finite energy or force (overlapping cylinders, say) is reported with the
+/// input it came from.
+template <class F>
+auto naming_input(const std::string& input, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const sim::NonFiniteEnergy& e) {
+    throw std::runtime_error(input + ": " + e.what());
+  }
+}
 
 }  // namespace cytoquake::app

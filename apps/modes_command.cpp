@@ -195,7 +195,8 @@ int cmd_modes(const ModesOptions& o, const std::vector<std::string>& petsc_args)
     const auto& in = inputs[k];
     sim::ForceField ff(in.network, in.mechanics);
     const auto x = in.network.positions();
-    const stability::ConfigurationAnalysis a = stability::analyze_configuration(ff, x, ao);
+    const stability::ConfigurationAnalysis a =
+        naming_input(in.label, [&] { return stability::analyze_configuration(ff, x, ao); });
     if (!o.export_hessian.empty() && primary)
       io::write_matrix_market(o.export_hessian, lower_triangle(a.hessian),
                               "cytoquake symmetrised Hessian (pN/nm) of " + in.label + ", dofs x0 y0 z0 x1 ...");

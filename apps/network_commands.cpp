@@ -59,7 +59,7 @@ int cmd_energy(const EnergyOptions& o) {
   const io::NetworkDocument doc = io::read_network(net_path, cfg.mechanics);
   sim::ForceField ff(doc.network, cfg.mechanics);
   const auto x = doc.network.positions();
-  const EnergyReport r = evaluate(ff, x);
+  const EnergyReport r = naming_input(net_path, [&] { return evaluate(ff, x); });
   if (as_json) {
     std::cout << json{{"total_pN_nm", r.total}, {"terms", terms_json(r)}, {"max_force_pN", r.max_force}}.dump() << "\n";
   } else {
@@ -83,8 +83,8 @@ int cmd_minimize(const MinimizeOptions& o) {
   io::NetworkDocument doc = io::read_network(net_path, cfg.mechanics);
   sim::ForceField ff(doc.network, cfg.mechanics);
   auto x = doc.network.positions();
-  const EnergyReport before = evaluate(ff, x);
-  const sim::MinimizeResult res = sim::minimize(ff, x, cfg.minimizer);
+  const EnergyReport before = naming_input(net_path, [&] { return evaluate(ff, x); });
+  const sim::MinimizeResult res = naming_input(net_path, [&] { return sim::minimize(ff, x, cfg.minimizer); });
   const EnergyReport after = evaluate(ff, x);
   doc.network.set_positions(x);
   doc.meta["minimize"] = {{"stop_reason", std::string(sim::to_string(res.reason))},

@@ -1,6 +1,7 @@
 # File formats: network JSON, parameter TOML, HDF5 trajectories and run files, Matrix Market, VTK.
 add_library(cytoquake_io
   atomic_file.cpp
+  bounded_json.cpp
   network_json.cpp
   config_toml.cpp
   matrix_market.cpp

@@ -5,6 +5,7 @@
 #include <set>
 
 #include "io/atomic_file.hpp"
+#include "io/bounded_json.hpp"
 #include "io/format_error.hpp"
 
 namespace cytoquake::io {
@@ -80,12 +81,7 @@ class Reader {
 
 NetworkDocument parse_network(const std::string& text, const sim::MechanicsParams& params, const std::string& source) {
   const Reader r(source);
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::exception& e) {  // syntax errors and number overflow
-    r.fail("", std::string("invalid JSON: ") + e.what());
-  }
+  const json j = parse_json(text, source);
   r.object(j, "top level");
   r.allow_keys(j, "top level", {"box_nm", "filaments", "linkers", "motors", "next_bead_id", "meta"});
 
@@ -135,8 +131,11 @@ NetworkDocument parse_network(const std::string& text, const sim::MechanicsParam
   if (with_ids == 0) {
     net.assign_bead_ids();
   } else if (with_ids != net.filaments.size()) {
+    std::size_t first_without = 0;
+    while (!net.filaments[first_without].bead_ids.empty()) ++first_without;
     r.fail("filaments", "bead_ids are given for " + std::to_string(with_ids) + " of " +
-                            std::to_string(net.filaments.size()) + " filaments; give them for all or none");
+                            std::to_string(net.filaments.size()) + " filaments (filaments[" +
+                            std::to_string(first_without) + "] has none); give them for all or none");
   } else {
     std::uint64_t next = 0;
     for (const auto& f : net.filaments)
@@ -174,7 +173,11 @@ NetworkDocument parse_network(const std::string& text, const sim::MechanicsParam
       net.motors.push_back(m);
     }
   }
-  if (auto it = j.find("meta"); it != j.end()) doc.meta = *it;
+  if (auto it = j.find("meta"); it != j.end()) {
+    // An object, so that commands can add their own key beside the user's (minimize, export).
+    if (!it->is_object()) r.fail("meta", std::string("must be a JSON object, not ") + it->type_name());
+    doc.meta = *it;
+  }
 
   try {
     net.validate(params);

@@ -8,6 +8,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "io/bounded_json.hpp"
 #include "io/format_error.hpp"
 #include "io/network_json.hpp"
 #include "sim/core/tensions.hpp"
@@ -415,7 +416,7 @@ std::string format_checkpoint(const sim::SimulationState& s, const sim::Mechanic
 sim::SimulationState parse_checkpoint(const std::string& text, const sim::MechanicsParams& p,
                                       const std::string& source) {
   try {
-    const json j = json::parse(text);
+    const json j = parse_json(text, source + " (checkpoint)");
     if (j.at("version").get<std::int64_t>() != kCheckpointVersion)
       throw FormatError(source + ": checkpoint version " + j.at("version").dump() + " is not supported (expected " +
                         std::to_string(kCheckpointVersion) + ")");

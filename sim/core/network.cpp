@@ -79,13 +79,23 @@ void check_site(const Network& net, const BindingSite& s, const std::string& whe
     throw NetworkError(where + ".position = " + fmt(s.position) + " is outside [0, 1]");
 }
 
+// A spring from a site to itself has no direction (its force divides by its length), and no
+// binding reaction makes one: the two ends must be different sites.
+void check_distinct(const BindingSite& a, const BindingSite& b, const std::string& where) {
+  if (a.filament == b.filament && a.cylinder == b.cylinder && a.position == b.position)
+    throw NetworkError(where + ": both ends are on the same site (filament " + std::to_string(a.filament) +
+                       ", cylinder " + std::to_string(a.cylinder) + ", position " + fmt(a.position) +
+                       "); the ends must be different sites");
+}
+
 }  // namespace
 
 void Network::validate(const MechanicsParams& params) const {
   const double slack = kWallPenetrationLengths * params.boundary_screening_length;
   for (int d = 0; d < 3; ++d)
-    if (!(std::isfinite(box[d]) && box[d] > 0.0))
-      throw NetworkError("box_nm[" + std::to_string(d) + "] = " + fmt(box[d]) + " must be finite and > 0");
+    if (!(std::isfinite(box[d]) && box[d] > 0.0 && box[d] <= kMaxBoxSide))
+      throw NetworkError("box_nm[" + std::to_string(d) + "] = " + fmt(box[d]) + " is outside (0, " + fmt(kMaxBoxSide) +
+                         "] nm");
   for (std::size_t fi = 0; fi < filaments.size(); ++fi) {
     const auto& f = filaments[fi];
     const std::string where = "filaments[" + std::to_string(fi) + "]";
@@ -101,6 +111,13 @@ void Network::validate(const MechanicsParams& params) const {
           throw NetworkError(bw + " = (" + fmt(p.x) + ", " + fmt(p.y) + ", " + fmt(p.z) +
                              ") lies outside the box [0, " + fmt(box[0]) + "] x [0, " + fmt(box[1]) + "] x [0, " +
                              fmt(box[2]) + "] (beyond the soft wall's " + fmt(slack) + " nm)");
+    }
+    for (std::size_t c = 0; c + 1 < f.beads.size(); ++c) {
+      const double len = norm(f.beads[c + 1] - f.beads[c]);
+      if (!(len >= kMinCylinderLength))
+        throw NetworkError(where + ": cylinder " + std::to_string(c) + " is " + fmt(len) + " nm long (beads " +
+                           std::to_string(c) + " and " + std::to_string(c + 1) + " coincide; at least " +
+                           fmt(kMinCylinderLength) + " nm)");
     }
     if (f.cylinder_monomers.size() != f.num_cylinders())
       throw NetworkError(where + ".cylinder_monomers has " + std::to_string(f.cylinder_monomers.size()) +
@@ -135,6 +152,7 @@ void Network::validate(const MechanicsParams& params) const {
     const std::string where = "linkers[" + std::to_string(i) + "]";
     check_site(*this, linkers[i].a, where + ".a");
     check_site(*this, linkers[i].b, where + ".b");
+    check_distinct(linkers[i].a, linkers[i].b, where);
     if (!(std::isfinite(linkers[i].rest_length) && linkers[i].rest_length >= 0.0))
       throw NetworkError(where + ".rest_length_nm = " + fmt(linkers[i].rest_length) + " must be finite and >= 0");
   }
@@ -143,6 +161,7 @@ void Network::validate(const MechanicsParams& params) const {
     const std::string where = "motors[" + std::to_string(i) + "]";
     check_site(*this, m.a, where + ".a");
     check_site(*this, m.b, where + ".b");
+    check_distinct(m.a, m.b, where);
     if (!(std::isfinite(m.rest_length) && m.rest_length >= 0.0))
       throw NetworkError(where + ".rest_length_nm = " + fmt(m.rest_length) + " must be finite and >= 0");
     if (m.heads_total < 1)

@@ -60,6 +60,13 @@ class NetworkError : public std::invalid_argument {
 /// defaults; holding a bead there takes eps_b/lambda e^10 ~ 3e5 pN); beyond is an error.
 inline constexpr double kWallPenetrationLengths = 10.0;
 
+/// Largest box side accepted, nm (1 mm): far beyond any cell, and it keeps the grids that
+/// scale with the box (the excluded-volume cell list, compartments) within memory.
+inline constexpr double kMaxBoxSide = 1e6;
+/// Cylinders shorter than this (nm) are coincident beads: their direction is undefined and
+/// every bending and excluded-volume term divides by the length.
+inline constexpr double kMinCylinderLength = 1e-6;
+
 struct Network {
   std::array<double, 3> box{0.0, 0.0, 0.0};  ///< nm; the box spans [0, L] on each axis
   std::vector<Filament> filaments;

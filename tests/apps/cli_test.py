@@ -351,6 +351,18 @@ class Cli(unittest.TestCase):
         self.assertEqual(r.returncode, 1)
         self.assertIn("out of range", r.stderr)
 
+    def test_non_finite_energies_name_the_input(self):
+        # Two cylinders through one point: the excluded volume diverges; the error names the file.
+        net = self.write("overlap.json", json.dumps({
+            "box_nm": [1000, 1000, 1000],
+            "filaments": [{"beads_nm": [[473, 500, 500], [527, 500, 500]]},
+                          {"beads_nm": [[500, 473, 500], [500, 527, 500]]}]}))
+        for args in (("energy", net), ("minimize", net, "--out", self.path("o.json")), ("modes", net)):
+            r = run(*args)
+            self.assertEqual(r.returncode, 1, (args, r.stderr))
+            self.assertIn(net + ": non-finite", r.stderr)
+        self.assertFalse(os.path.exists(self.path("o.json")))
+
     def test_export_format_follows_the_extension_and_meta_goes_through(self):
         net = os.path.join(NET, "two_filaments_linker.json")
         with open(net) as f:

@@ -95,7 +95,7 @@ TEST(NetworkJson, BeadIds) {
   const auto back = parse_network(format_network(d2), {}, "rt");
   EXPECT_TRUE(back.network == d2.network);
   // Errors.
-  expect_error(ids, {"bead_ids are given for 1 of 2 filaments"});
+  expect_error(ids, {"bead_ids are given for 1 of 2 filaments", "filaments[1] has none"});
   std::string dup = both;
   dup.replace(dup.find("[40, 2]"), 7, "[40, 3]");
   expect_error(dup, {"filaments[1].bead_ids[1] = 3", "repeats filaments[0].bead_ids[1]"});
@@ -167,6 +167,27 @@ TEST(NetworkJson, MalformedInputsNameTheElement) {
   expect_error(variant("\"a\": {\"filament\": 0, \"cylinder\": 1, \"position\": 0.25}",
                        "\"a\": {\"filament\": 0, \"cylinder\": 1, \"position\": 0.25, \"x\": 1}"),
                {"linkers[0].a", "unknown key 'x'"});
+}
+
+TEST(NetworkJson, NestingIsBoundedAndMetaIsAnObject) {
+  // 200,000 levels overflowed the stack when the value was destroyed; the reader stops at 256.
+  const std::string deep = std::string(200000, '[') + std::string(200000, ']');
+  expect_error(variant("{\"note\": \"anything goes here\", \"n\": [1, 2]}", deep), {"nested deeper than 256"});
+  const std::string ok = std::string(200, '[') + std::string(200, ']');
+  EXPECT_EQ(error_of(variant("\"n\": [1, 2]", "\"n\": " + ok)), "");
+  expect_error(variant("{\"note\": \"anything goes here\", \"n\": [1, 2]}", "[1, 2]"),
+               {"meta", "must be a JSON object", "array"});
+}
+
+TEST(NetworkJson, CoincidentBeadsAndHugeBoxesAreRejectedAtInput) {
+  // Both gave "non-finite energy ... element N" only at the first evaluation.
+  expect_error(variant("[[100, 100, 100], [154, 100, 100]", "[[100, 100, 100], [100, 100, 100]"),
+               {"filaments[0]", "cylinder 0", "beads 0 and 1 coincide"});
+  expect_error(variant("[1000, 1000, 1000]", "[1e308, 1000, 1000]"), {"box_nm[0]", "outside (0, 1000000] nm"});
+  // A linker from a site to itself has no direction.
+  expect_error(variant("\"b\": {\"filament\": 1, \"cylinder\": 0, \"position\": 0.75}",
+                       "\"b\": {\"filament\": 0, \"cylinder\": 1, \"position\": 0.25}"),
+               {"linkers[0]", "both ends are on the same site"});
 }
 
 TEST(NetworkJson, UnreadableFileIsAFormatError) {
