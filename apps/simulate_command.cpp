@@ -241,6 +241,10 @@ int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc
   }
   if (stab.every > 0) (void)stab.analysis_options();  // a malformed spectrum choice fails here
   const auto total_cycles = static_cast<std::int64_t>(std::llround(cfg.run.duration / cfg.run.dt));
+  if (!state && total_cycles < 1)
+    throw io::FormatError(condition + ": run.duration = " + std::to_string(cfg.run.duration) +
+                          " s is shorter than half a cycle (run.dt = " + std::to_string(cfg.run.dt) +
+                          " s): the run would have no cycle");
   if (state && state->cycle >= total_cycles) {
     std::cout << out << ": already holds " << state->cycle << " cycles (" << state->time
               << " s); give a longer --duration to extend it\n";
@@ -326,7 +330,9 @@ int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc
   if (ran > 0) {
     std::cout << "  U = " << last.energy << " pN nm = " << last.energy / cfg.mechanics.kT << " kT; bound linkers "
               << last.linkers << ", motors " << last.motors << "; " << net.filaments.size()
-              << " filaments, mean length " << filament_length / static_cast<double>(net.filaments.size()) / 1000.0
+              << " filaments, mean length "
+              << (net.filaments.empty() ? std::string("n/a")
+                                        : fixed(filament_length / static_cast<double>(net.filaments.size()) / 1000.0, 2))
               << " um\n  events:";
     for (std::size_t k = 0; k < events.size(); ++k)
       if (static_cast<sim::ReactionKind>(k) != sim::ReactionKind::Diffusion)

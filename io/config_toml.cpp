@@ -58,12 +58,12 @@ void read_section(const toml::table& tbl, const std::string& section, P& p, std:
       else
         throw FormatError(where + ": must be a number in " + range + ", found " + type_name(node));
       if (!field->range.contains(value))
-        throw FormatError(where + " = " + std::to_string(value) + " is outside its valid range " + range);
+        throw FormatError(where + " = " + sim::shortest(value) + " is outside its valid range " + range);
       p.** m = value;
     } else {
       auto* i = node.as_integer();
       if (!i) throw FormatError(where + ": must be an integer in " + range + ", found " + type_name(node));
-      if (!field->range.contains(static_cast<double>(i->get())))
+      if (!field->range.contains_integer(i->get()))
         throw FormatError(where + " = " + std::to_string(i->get()) + " is outside its valid range " + range);
       p.*std::get<std::int64_t P::*>(field->member) = i->get();
     }

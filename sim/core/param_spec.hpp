@@ -24,6 +24,8 @@ struct Range {
   static Range closed(double a, double b) { return {a, b, false, false}; }
 
   bool contains(double v) const;
+  /// The same for an integer, compared exactly (bounds are integers or infinite).
+  bool contains_integer(std::int64_t v) const;
   /// e.g. "[0, inf)" or "(0, 1]"
   std::string describe() const;
 };
@@ -46,22 +48,31 @@ struct ParamField {
   std::string_view unit;  ///< "" for dimensionless
 };
 
+/// v with 6 significant digits (1e-300 stays 1e-300, where std::to_string gives 0.000000).
+std::string shortest(double v);
+
 /// Checks every field of `p` against its range; throws ParamError naming section.key.
 template <class P>
 void validate_fields(const P& p, std::string_view section, std::span<const ParamField<P>> fields) {
   for (const auto& f : fields) {
     double v = 0.0;
     bool integral = false;
+    bool inside = true;
+    std::int64_t iv = 0;
     if (std::holds_alternative<bool P::*>(f.member)) continue;  // every value is valid
     if (auto* m = std::get_if<double P::*>(&f.member)) {
       v = p.**m;
+      inside = f.range.contains(v);
     } else {
-      v = static_cast<double>(p.*std::get<std::int64_t P::*>(f.member));
+      iv = p.*std::get<std::int64_t P::*>(f.member);
+      v = static_cast<double>(iv);
       integral = true;
+      // Compared as integers: 2^53 + 1 rounds to 2^53 as a double.
+      inside = f.range.contains_integer(iv);
     }
-    if (!f.range.contains(v)) {
+    if (!inside) {
       std::string msg = std::string(section) + "." + std::string(f.key) + " = " +
-                        (integral ? std::to_string(static_cast<std::int64_t>(v)) : std::to_string(v)) +
+                        (integral ? std::to_string(iv) : shortest(v)) +
                         " is outside its valid range " + f.range.describe();
       if (!f.unit.empty()) msg += " " + std::string(f.unit);
       throw ParamError(std::string(f.key), msg);

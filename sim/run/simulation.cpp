@@ -36,11 +36,19 @@ Network seed_network(const SimulationParams& p, std::mt19937_64& rng) {
 }  // namespace
 
 void SimulationParams::validate() const {
+  constexpr double kMaxCompartmentsPerSide = 100.0;
   mechanics.validate();
   minimizer.validate();
   chemistry.validate();
   run.validate();
   const double n = run.box_size / chemistry.compartment_size;
+  // Checked before anything is allocated: each compartment holds its copy numbers and
+  // reactions, so the grid's size bounds the memory.
+  if (!(n <= kMaxCompartmentsPerSide))
+    throw ParamError("run.box_size", "run.box_size / chemistry.compartment_size = " + std::to_string(n) +
+                                         " compartments per side is above " +
+                                         std::to_string(static_cast<int>(kMaxCompartmentsPerSide)) +
+                                         " (the compartment grid would not fit in memory)");
   if (std::abs(n - std::round(n)) > 1e-9 * n)
     throw ParamError("run.box_size", "run.box_size = " + std::to_string(run.box_size) +
                                          " nm is not a whole number of compartments of chemistry.compartment_size = " +

@@ -167,6 +167,36 @@ class Simulate(unittest.TestCase):
         self.assertEqual(p.returncode, 2)
         self.assertIn("vtk", p.stderr)
 
+    def test_condition_values_out_of_range_fail_before_any_output(self):
+        # Each of these once crashed, ran with defaults or ran zero cycles with exit 0.
+        cases = [("[run]\nbox_size = 1e300\n", "run.box_size"),
+                 ("[run]\nseed = 9007199254740993\n", "run.seed = 9007199254740993"),
+                 ("[run]\ndt = 1e-300\n", "run.dt"),
+                 ("[run]\nduration = 0.01\n", "shorter than half a cycle"),
+                 ("[run]\nbox_size = 100000.0\n", "compartments per side")]
+        for text, fragment in cases:
+            with self.subTest(text=text):
+                cond = os.path.join(self.d, "bad_range.toml")
+                out = os.path.join(self.d, "never_range.h5")
+                with open(cond, "w") as fh:
+                    fh.write(text)
+                p = run("simulate", cond, "--out", out, "--quiet", check=False)
+                self.assertEqual(p.returncode, 1, p.stderr)
+                self.assertIn(fragment, p.stderr)
+                self.assertIn("bad_range.toml", p.stderr)
+                self.assertFalse(os.path.exists(out))
+        # A directory is not a condition file.
+        p = run("simulate", self.d, "--out", os.path.join(self.d, "never_dir.h5"), check=False)
+        self.assertEqual(p.returncode, 1)
+        self.assertIn("is a directory", p.stderr)
+        # No filaments: the summary's mean length is n/a, not nan.
+        cond = os.path.join(self.d, "empty.toml")
+        with open(cond, "w") as fh:
+            fh.write("[run]\nfilaments = 0\nduration = 0.1\n")
+        p = run("simulate", cond, "--out", os.path.join(self.d, "empty.h5"), "--quiet")
+        self.assertIn("mean length n/a", p.stdout)
+        self.assertNotIn("nan", p.stdout)
+
     def test_never_overwrites_without_force(self):
         before = os.stat(self.ref)
         p = run("simulate", C33, "--out", self.ref, "--duration", "0.1", check=False)

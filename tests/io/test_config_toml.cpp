@@ -86,7 +86,8 @@ TEST(ConfigToml, ErrorsNameKeyLineAndRange) {
   expect_error("[minimiser]\nforce_tolerance = 1.0\n", {"params.toml:1", "unknown section", "minimizer"});
   expect_error("[chemistry]\nlinker_min_distance = 45.0\n",
                {"params.toml", "linker_min_distance", "linker_max_distance"});
-  expect_error("[run]\ndt = 0\n", {"params.toml:2", "run.dt", "(0, inf) s"});
+  expect_error("[run]\ndt = 0\n", {"params.toml:2", "run.dt = 0 ", "[1e-06, 100] s"});
+  expect_error("[run]\ndt = 1e-300\n", {"params.toml:2", "run.dt = 1e-300 "});
   expect_error("[chemistry]\nmotor_sites_per_cylinder = 0\n", {"params.toml:2", "motor_sites_per_cylinder"});
   expect_error("mechanics = 3\n", {"params.toml:1", "must be a table"});
   expect_error("[mechanics]\nkT = = 4\n", {"params.toml:2", "invalid TOML"});

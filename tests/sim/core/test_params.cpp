@@ -3,6 +3,7 @@
 
 #include "sim/core/mechanics_params.hpp"
 #include "sim/minimize/minimizer_params.hpp"
+#include "sim/run/run_params.hpp"
 
 using namespace cytoquake::sim;
 
@@ -68,4 +69,21 @@ TEST(Params, RangeDescriptions) {
   EXPECT_EQ(Range::closed(1, 1000).describe(), "[1, 1000]");
   EXPECT_TRUE(Range::closed(1, 2).contains(2));
   EXPECT_FALSE(Range::above(0).contains(0));
+}
+
+TEST(Params, IntegerRangesCompareExactly) {
+  // 2^53 + 1 rounds to 2^53 as a double; as an integer it is outside [0, 2^53].
+  const Range seed = Range::closed(0.0, 9007199254740992.0);
+  EXPECT_TRUE(seed.contains_integer(9007199254740992));
+  EXPECT_FALSE(seed.contains_integer(9007199254740993));
+  EXPECT_FALSE(seed.contains_integer(-1));
+  EXPECT_TRUE(Range::above(0).contains_integer(1));
+  EXPECT_FALSE(Range::above(0).contains_integer(0));
+  EXPECT_TRUE(Range::at_least(0).contains_integer(std::numeric_limits<std::int64_t>::max()));
+  EXPECT_FALSE(Range::closed(0.5, 2.5).contains_integer(0));
+  EXPECT_TRUE(Range::closed(0.5, 2.5).contains_integer(1));
+  EXPECT_FALSE(Range::closed(0.5, 2.5).contains_integer(3));
+  RunParams r;
+  r.seed = 9007199254740993;
+  EXPECT_THROW(r.validate(), ParamError);
 }
