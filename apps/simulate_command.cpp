@@ -37,6 +37,7 @@ constexpr double kProgressRefreshSeconds = 0.25;  // terminal line refresh
 constexpr int kProgressPercentStep = 5;           // plain lines without a terminal
 
 std::atomic<bool> g_stop{false};
+constexpr double kCancelGraceSeconds = 2.0;
 extern "C" void on_signal(int) { g_stop = true; }
 
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
@@ -282,6 +283,14 @@ int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc
   if (!state) writer->flush(checkpoint());  // a resumable file from the first moment
 
   g_stop = false;
+  // A signal lets the current cycle finish (it is saved with the checkpoint) unless its
+  // chemistry step is still running kCancelGraceSeconds later: then the step is abandoned.
+  std::optional<Clock::time_point> stop_seen;
+  simulation->set_cancel_check([&] {
+    if (!g_stop) return false;
+    if (!stop_seen) stop_seen = Clock::now();
+    return since(*stop_seen) > kCancelGraceSeconds;
+  });
   struct sigaction sa {};
   sa.sa_handler = on_signal;
   sigaction(SIGINT, &sa, nullptr);
@@ -304,6 +313,14 @@ int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc
         last_flush = Clock::now();
       }
     }
+  } catch (const sim::CycleCancelled& e) {
+    // A signal inside a long chemistry step: the cycle cannot be finished or saved; the file
+    // keeps its last checkpoint, which --resume continues.
+    writer->discard_pending();
+    progress.end_line();
+    std::cerr << "cytoquake: interrupted: " << e.what() << "; " << out
+              << " keeps the run as of its last flush (--resume continues from there)\n";
+    return kExitInterrupted;
   } catch (...) {
     // The file keeps what the last checkpoint covers: records after it would not match the
     // state a --resume starts from.

@@ -112,7 +112,12 @@ CycleRecord Simulation::run_cycle() {
   // (1)-(2) chemistry for dt; every event changes the network at once.
   // The end time is a multiple of dt from 0, so that resumed runs hit the same times.
   const double t_end = static_cast<double>(cycle_ + 1) * p_.run.dt;
-  nrm_->run_until(t_end);
+  std::size_t fired = 0;
+  nrm_->run_until(t_end, [&](std::size_t, double) {
+    if (++fired % kCancelPollEvents == 0 && cancelled_ && cancelled_())
+      throw CycleCancelled("cancelled during the chemistry of cycle " + std::to_string(cycle_) + " after " +
+                           std::to_string(fired) + " events");
+  });
   rec.events = chem_->take_counts();
   rec.chemistry_seconds = seconds_since(t0);
   // (3) minimisation of the new mechanical state.

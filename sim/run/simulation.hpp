@@ -9,8 +9,10 @@
 // Everything random comes from one std::mt19937_64 seeded once, so a seed fixes the whole
 // trajectory, and state() captures everything needed to continue it bit for bit.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -51,6 +53,17 @@ struct SimulationState {
   std::vector<double> configuration_heads_bound;
 };
 
+/// Thrown by Simulation::run_cycle when its cancel check asks to stop inside the chemistry
+/// step. The simulation is then in the middle of a cycle and must not be used further; its
+/// last complete state is the one saved before (a checkpoint).
+class CycleCancelled : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The chemistry step polls the cancel check once per this many events.
+inline constexpr std::size_t kCancelPollEvents = 64;
+
 class Simulation {
  public:
   /// A fresh run: seed filaments of one full cylinder at random non-overlapping positions
@@ -62,6 +75,10 @@ class Simulation {
   Simulation& operator=(const Simulation&) = delete;
 
   void add_observer(Observer& o) { observers_.push_back(&o); }
+  /// A check polled during the chemistry step (every kCancelPollEvents events); when it returns
+  /// true, run_cycle throws CycleCancelled. A step with a huge number of events then stays
+  /// interruptible (a signal handler sets a flag the check reads).
+  void set_cancel_check(std::function<bool()> cancelled) { cancelled_ = std::move(cancelled); }
   /// Runs one cycle and passes its record and configuration to every observer.
   CycleRecord run_cycle();
 
@@ -88,6 +105,7 @@ class Simulation {
   double energy_ = 0.0;
   std::vector<double> configuration_heads_bound_;
   std::vector<Observer*> observers_;
+  std::function<bool()> cancelled_;
   /// Excluded-volume pair results of the last exact evaluation, for the next cycle's first
   /// (a cache of numbers the evaluation would recompute bit for bit: not part of the state).
   PairMemo pair_memo_;

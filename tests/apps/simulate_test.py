@@ -243,6 +243,31 @@ class Simulate(unittest.TestCase):
         run("simulate", "--resume", path, "--quiet")
         assert_same_tables(self, self.ref, path)
 
+    def test_sigterm_inside_a_huge_chemistry_step(self):
+        # linker_binding = 1e12 makes one step hold ~10^8 events; the run once ignored SIGTERM
+        # for minutes. Now the step polls the signal and is abandoned 2 s after it: exit 130,
+        # the file as of its last flush, and it opens.
+        for key in ("linker_binding = 1e12", "actin_diffusion = 1e300"):
+            with self.subTest(key=key):
+                cond = os.path.join(self.d, "huge.toml")
+                with open(cond, "w") as fh:
+                    fh.write("[chemistry]\n%s\n" % key)
+                path = os.path.join(self.d, "huge.h5")
+                p = subprocess.Popen([BIN, "simulate", cond, "--out", path, "--quiet", "--force"],
+                                     stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                while not os.path.exists(path):
+                    time.sleep(0.01)
+                time.sleep(1.0)
+                sent = time.monotonic()
+                p.send_signal(signal.SIGTERM)
+                out, err = p.communicate(timeout=60)
+                waited = time.monotonic() - sent
+                self.assertEqual(p.returncode, 130, err)
+                self.assertIn("cancelled during the chemistry of cycle", err)
+                self.assertLess(waited, 6.0)  # the 2 s grace and the exit
+                with h5py.File(path, "r") as f:
+                    self.assertGreaterEqual(int(f.attrs["num_cycles"]), 0)
+
     def test_readers_while_the_run_writes(self):
         path = os.path.join(self.d, "live.h5")
         p = subprocess.Popen([BIN, "simulate", C33, "--out", path, "--duration", "1.0", "--flush-interval", "0.05",
