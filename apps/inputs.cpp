@@ -24,6 +24,9 @@ bool is_hdf5(const std::string& path) {
 std::vector<InputConfiguration> load_inputs(const std::string& input, const std::string& cfg_path,
                                             const std::string& snapshot_spec) {
   if (!std::filesystem::exists(input)) throw io::FormatError(input + ": no such file");
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(input, ec) && std::filesystem::file_size(input, ec) == 0)
+    throw io::FormatError(input + ": is empty (0 bytes): neither a network file nor an HDF5 trajectory");
   std::vector<InputConfiguration> out;
   if (!is_hdf5(input)) {
     if (!snapshot_spec.empty())

@@ -125,7 +125,7 @@ void write_dataset(hid_t file, const std::string& path, const std::vector<T>& da
 
 // Reads a whole 1-D (or flattened 2-D) dataset; nullopt if it does not exist.
 template <class T>
-std::optional<std::vector<T>> read_all(hid_t file, const std::string& dset) {
+std::optional<std::vector<T>> read_all(hid_t file, const std::string& path, const std::string& dset) {
   if (H5Lexists(file, dset.c_str(), H5P_DEFAULT) <= 0) return std::nullopt;
   H5 d(H5Dopen2(file, dset.c_str(), H5P_DEFAULT), H5Dclose);
   if (!d.ok()) return std::nullopt;
@@ -133,7 +133,7 @@ std::optional<std::vector<T>> read_all(hid_t file, const std::string& dset) {
   const hssize_t n = H5Sget_simple_extent_npoints(space);
   std::vector<T> out(static_cast<std::size_t>(std::max<hssize_t>(n, 0)));
   if (!out.empty() && H5Dread(d, h5type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
-    h5fail("cannot read " + dset);
+    throw FormatError(path + ": cannot read " + dset + " (the file is damaged or a segment is missing)");
   return out;
 }
 
@@ -505,9 +505,9 @@ TrajectoryWriter TrajectoryWriter::reopen(std::string path, TrajectorySchema sch
       else if (auto i = read_int_attribute(file, name)) w.attrs_[name] = *i;
     }
     w.next_segment_ = read_int_attribute(file, "next_segment").value_or(0);
-    const auto levels = read_all<std::int64_t>(file, "/_writer/level").value_or(std::vector<std::int64_t>{});
-    const auto rows = read_all<std::int64_t>(file, "/_writer/rows").value_or(std::vector<std::int64_t>{});
-    const auto values = read_all<std::int64_t>(file, "/_writer/values").value_or(std::vector<std::int64_t>{});
+    const auto levels = read_all<std::int64_t>(file, path, "/_writer/level").value_or(std::vector<std::int64_t>{});
+    const auto rows = read_all<std::int64_t>(file, path, "/_writer/rows").value_or(std::vector<std::int64_t>{});
+    const auto values = read_all<std::int64_t>(file, path, "/_writer/values").value_or(std::vector<std::int64_t>{});
     const std::size_t nseg = levels.size();
     if (rows.size() != nseg * nt || values.size() != nseg * na)
       throw FormatError(path + ": writer state does not match this program's trajectory schema");
@@ -519,10 +519,10 @@ TrajectoryWriter TrajectoryWriter::reopen(std::string path, TrajectorySchema sch
       seg.values.assign(values.begin() + s * na, values.begin() + (s + 1) * na);
       w.segments_.push_back(seg);
     }
-    const auto ids = read_all<std::int64_t>(file, "/_writer/segment").value_or(std::vector<std::int64_t>{});
+    const auto ids = read_all<std::int64_t>(file, path, "/_writer/segment").value_or(std::vector<std::int64_t>{});
     if (ids.size() != nseg) throw FormatError(path + ": writer state lacks /_writer/segment");
     for (std::size_t s = 0; s < nseg; ++s) w.segments_[s].file = segment_name(ids[s]);
-    if (auto cp = read_all<std::uint8_t>(file, "/_checkpoint/state")) w.checkpoint_.assign(cp->begin(), cp->end());
+    if (auto cp = read_all<std::uint8_t>(file, path, "/_checkpoint/state")) w.checkpoint_.assign(cp->begin(), cp->end());
   }
   w.pending_.resize(nt);
   w.rows_flushed_.assign(nt, 0);
@@ -728,6 +728,9 @@ void TrajectoryWriter::write_master() {
 TrajectoryReader::TrajectoryReader(const std::string& path) : path_(path) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   if (!fs::exists(path)) throw FormatError(path + ": no such trajectory");
+  std::error_code ec;
+  if (fs::is_regular_file(path, ec) && fs::file_size(path, ec) == 0)
+    throw FormatError(path + ": is empty (0 bytes), not an HDF5 trajectory");
   file_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (file_ < 0) throw FormatError(path + ": not an HDF5 file (or unreadable)");
   if (read_string_attribute(file_, "format") != std::string(kFormat)) {
@@ -813,7 +816,7 @@ std::string TrajectoryReader::attribute(const std::string& name) const {
 }
 
 std::optional<std::string> TrajectoryReader::checkpoint() const {
-  auto v = read_all<std::uint8_t>(file_, "/_checkpoint/state");
+  auto v = read_all<std::uint8_t>(file_, path_, "/_checkpoint/state");
   if (!v) return std::nullopt;
   return std::string(v->begin(), v->end());
 }

@@ -185,6 +185,15 @@ class Simulate(unittest.TestCase):
                 self.assertIn(fragment, p.stderr)
                 self.assertIn("bad_range.toml", p.stderr)
                 self.assertFalse(os.path.exists(out))
+        # An empty file is reported as empty, not as invalid JSON.
+        empty = os.path.join(self.d, "zero_bytes.h5")
+        open(empty, "w").close()
+        for args in (("modes", empty), ("export", empty, "--out", os.path.join(self.d, "e.vtk")),
+                     ("simulate", "--resume", empty)):
+            p = run(*args, check=False)
+            self.assertEqual(p.returncode, 1, args)
+            self.assertIn("zero_bytes.h5: is empty (0 bytes)", p.stderr)
+            self.assertNotIn("JSON", p.stderr)
         # A directory is not a condition file.
         p = run("simulate", self.d, "--out", os.path.join(self.d, "never_dir.h5"), check=False)
         self.assertEqual(p.returncode, 1)
