@@ -9,10 +9,12 @@
 #include "apps/allocator.hpp"
 #include "apps/commands.hpp"
 #include "cytoquake/version.hpp"
+#include "io/trajectory.hpp"
 
 using namespace cytoquake;
 
 int main(int argc, char** argv) {
+  cytoquake::io::hdf5_no_cleanup_at_exit();
   app::configure_allocator();
   // Everything after a bare `--` goes to the PETSc/SLEPc options database.
   std::vector<std::string> petsc_args;

@@ -278,11 +278,17 @@ void write_segment_file(const std::string& dir, const std::string& name, const T
                         const std::vector<TableData>& data) {
   const std::string final_path = (fs::path(dir) / name).string();
   const std::string tmp = final_path + ".tmp";
-  {
+  try {
     H5 file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
     if (!file.ok()) h5fail("cannot create segment " + tmp);
     for (std::size_t t = 0; t < s.tables.size(); ++t) write_table(file, s.tables[t], data[t]);
-    if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) h5fail("cannot flush segment " + tmp);
+    if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0)
+      h5fail("cannot flush segment " + tmp + " (is the disk full?)");
+  } catch (...) {
+    // A half-written temporary is no segment: nothing refers to it; remove it.
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw;
   }
   fsync_path(tmp, false);
   fs::rename(tmp, final_path);
@@ -724,6 +730,8 @@ void TrajectoryWriter::write_master() {
 }
 
 // ---------------------------------------------------------------------------------------
+
+void hdf5_no_cleanup_at_exit() { H5dont_atexit(); }
 
 TrajectoryReader::TrajectoryReader(const std::string& path) : path_(path) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);

@@ -63,6 +63,11 @@ struct Record {
   std::vector<std::vector<std::int64_t>> ai;
 };
 
+/// Call first in main(): HDF5 then skips its own clean-up at exit. Every file is closed by
+/// its owner before; after a write failure (a full disk) HDF5 1.10 keeps a file it could not
+/// close, and closing it again at exit crashes inside the library (H5F__close_cb).
+void hdf5_no_cleanup_at_exit();
+
 inline constexpr std::size_t kMergeFanIn = 8;
 inline constexpr double kRetireSeconds = 120.0;
 

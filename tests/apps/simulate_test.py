@@ -277,6 +277,30 @@ class Simulate(unittest.TestCase):
                 with h5py.File(path, "r") as f:
                     self.assertGreaterEqual(int(f.attrs["num_cycles"]), 0)
 
+    def test_full_disk_stops_cleanly_and_resumes(self):
+        # A file-size limit stands in for a full disk (writes fail with EFBIG; SIGXFSZ
+        # ignored). The run once segfaulted after "cannot flush segment"; now it exits 1 with
+        # the message, leaves no temporary, keeps its last complete state and resumes.
+        import resource
+        path = os.path.join(self.d, "full.h5")
+
+        def limit():
+            signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+            resource.setrlimit(resource.RLIMIT_FSIZE, (200 * 1024, 200 * 1024))
+        p = subprocess.run([BIN, "simulate", C33, "--out", path, "--duration", "2", "--snapshot-every", "1",
+                            "--flush-interval", "0.01", "--quiet"], capture_output=True, text=True,
+                           preexec_fn=limit)
+        self.assertEqual(p.returncode, 1, p.stderr)
+        self.assertIn("cannot flush segment", p.stderr)
+        self.assertIn("disk full", p.stderr)
+        self.assertEqual([f for f in os.listdir(path + ".seg") if f.endswith(".tmp")], [])
+        with h5py.File(path, "r") as f:
+            kept = int(f.attrs["num_cycles"])
+        self.assertLess(kept, 40)
+        run("simulate", "--resume", path, "--quiet")
+        with h5py.File(path, "r") as f:
+            self.assertEqual(int(f.attrs["num_cycles"]), 40)
+
     def test_readers_while_the_run_writes(self):
         path = os.path.join(self.d, "live.h5")
         p = subprocess.Popen([BIN, "simulate", C33, "--out", path, "--duration", "1.0", "--flush-interval", "0.05",
