@@ -8,7 +8,6 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
-#include <unordered_map>
 
 #include "stability/process_share.hpp"
 
@@ -23,25 +22,29 @@ std::vector<std::vector<std::uint32_t>> component_beads(const BlockHessian& h) {
 }
 
 ComponentBlock component_block(const BlockHessian& h, std::span<const std::uint32_t> members) {
-  std::unordered_map<std::uint32_t, std::uint32_t> local;
-  local.reserve(members.size());
-  for (std::size_t k = 0; k < members.size(); ++k) local.emplace(members[k], static_cast<std::uint32_t>(k));
+  // members is sorted: a bead's local index is its position there.
+  auto local = [&](std::uint32_t bead) -> std::int64_t {
+    const auto it = std::lower_bound(members.begin(), members.end(), bead);
+    return it != members.end() && *it == bead ? it - members.begin() : -1;
+  };
   ComponentBlock b;
   b.dofs = 3 * static_cast<std::int64_t>(members.size());
-  for (auto i : members)
+  for (std::size_t li = 0; li < members.size(); ++li) {
+    const auto i = members[li];
     for (std::size_t k = h.row_start[i]; k < h.row_start[i + 1]; ++k) {
-      const auto it = local.find(h.col[k]);
-      if (it == local.end()) throw std::invalid_argument("component_block: bead " + std::to_string(i) +
-                                                         " couples to a bead outside the component");
+      const std::int64_t lj = local(h.col[k]);
+      if (lj < 0)
+        throw std::invalid_argument("component_block: bead " + std::to_string(i) +
+                                    " couples to a bead outside the component");
       for (int mu = 0; mu < 3; ++mu)
         for (int nu = 0; nu < 3; ++nu) {
           const double v = h.blocks[9 * k + 3 * mu + nu];
           if (v == 0.0) continue;
-          b.entries.push_back({3 * static_cast<std::int64_t>(local.at(i)) + mu,
-                               3 * static_cast<std::int64_t>(it->second) + nu, v});
+          b.entries.push_back({3 * static_cast<std::int64_t>(li) + mu, 3 * lj + nu, v});
           b.frobenius2 += v * v;
         }
     }
+  }
   return b;
 }
 
@@ -72,11 +75,7 @@ ModeSet solve_modes(const BlockHessian& h, const SpectrumRequest& req, std::span
     for (std::size_t k = 0; k < count_below.size(); ++k)
       out.below[k] += std::lower_bound(ascending.begin(), ascending.end(), count_below[k]) - ascending.begin();
   };
-  auto component_entries = [&](std::size_t c, double& norm2) {
-    ComponentBlock b = component_block(h, beads[c]);
-    norm2 = b.frobenius2;
-    return std::move(b.entries);
-  };
+  auto component_entries = [&](std::size_t c) { return std::move(component_block(h, beads[c]).entries); };
   auto keep = [&](std::size_t c, const Spectrum& s, double norm2) {
     // Pairs a component owed but did not deliver make the merged selection incomplete.
     shortfall += std::max<std::int64_t>(0, s.requested - s.converged);
@@ -137,8 +136,7 @@ ModeSet solve_modes(const BlockHessian& h, const SpectrumRequest& req, std::span
   const auto dense_results = solve_shared(
       dense, true, [](double n) { return n * n * n; },
       [&](std::size_t c, bool local) {
-        double norm2 = 0.0;
-        const auto entries = component_entries(c, norm2);
+        const auto entries = component_entries(c);
         SpectrumRequest creq = SpectrumRequest::full();
         creq.vectors = keep_vectors;
         creq.local = local || req.local || 3 * static_cast<std::int64_t>(beads[c].size()) <= kDenseComponentDofs;
@@ -148,6 +146,8 @@ ModeSet solve_modes(const BlockHessian& h, const SpectrumRequest& req, std::span
         r.solved = true;
         return r;
       });
+  // ||H_c||_F^2 of every component, for residuals relative to the whole matrix (every process
+  // needs it, also for the components another one solved).
   std::vector<double> norms(out.num_components, 0.0);
   for (std::size_t c = 0; c < out.num_components; ++c) {
     double f2 = 0.0;
@@ -183,8 +183,7 @@ ModeSet solve_modes(const BlockHessian& h, const SpectrumRequest& req, std::span
       large, false, [](double n) { return n * n; },
       [&](std::size_t c, bool local) {
         const std::int64_t n = 3 * static_cast<std::int64_t>(beads[c].size());
-        double norm2 = 0.0;
-        const auto entries = component_entries(c, norm2);
+        const auto entries = component_entries(c);
         ComponentResult r;
         if (!shifts.empty()) {
           const InertiaProbe probe = probe_inertia(n, entries, shifts, local || req.local);

@@ -37,7 +37,8 @@ inline constexpr std::int64_t kDenseComponentDofs = 600;
 /// connected_components numbers them).
 std::vector<std::vector<std::uint32_t>> component_beads(const BlockHessian& h);
 
-/// The block of h on one component in its own numbering (bead k of `beads` has dofs 3k..3k+2),
+/// The block of h on one component in its own numbering (bead k of `beads`, which is sorted,
+/// has dofs 3k..3k+2),
 /// and its squared Frobenius norm. Throws std::invalid_argument if a bead couples outside.
 struct ComponentBlock {
   std::int64_t dofs = 0;

@@ -184,7 +184,9 @@ TEST(Hessian, ComponentsAndIpr) {
     for (double x : p) sum_p2 += x * x;
     if (size > 1.0) ++clustered;
     EXPECT_NEAR(size / sum_p2, m.ipr[k], 1e-9 * m.ipr[k]) << k;
-    if (size == 1.0) EXPECT_NEAR(inverse_participation_ratio(&m.vectors[k * 27], 27), m.ipr[k], 1e-9 * m.ipr[k]);
+    if (size == 1.0) {
+      EXPECT_NEAR(inverse_participation_ratio(&m.vectors[k * 27], 27), m.ipr[k], 1e-9 * m.ipr[k]);
+    }
   }
   EXPECT_GT(clustered, 0u);
 }
