@@ -24,7 +24,7 @@ inline constexpr int kExitNotConverged = 3;
 inline constexpr int kExitInterrupted = 130;
 
 /// Prints every parameter key at its default with unit and valid values (a condition file).
-int cmd_params();
+int cmd_params(bool bounds);
 
 struct EnergyOptions {
   std::string network, config;
@@ -88,6 +88,8 @@ struct SimulateOptions {
   std::optional<double> duration;
   std::optional<std::int64_t> snapshot_every;
   std::optional<double> flush_interval;
+  std::optional<double> memory_limit_gib;  ///< default: the machine's memory
+  double cycle_time_limit = 3600.0;        ///< wall seconds of one cycle's chemistry and minimisation
   bool force = false;
   bool quiet = false;
   StabilitySpec stability;

@@ -3,6 +3,7 @@
 // stability libraries.
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   auto* params = app.add_subcommand("params", "Print every parameter key at its default, with units and valid values");
+  bool params_bounds = false;
+  params->add_flag("--bounds", params_bounds, "print each key's valid range and why it ends there (Markdown table)");
 
   app::EnergyOptions eno;
   auto* energy = app.add_subcommand("energy", "Energy of a network, per term, and its largest bead force");
@@ -168,6 +171,13 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   simulate->add_option("--lambda-t", so.stability.options.lambda_t, "stability: soft/stiff threshold, pN/nm")
       ->check(CLI::PositiveNumber);
+  double so_memory = 0.0;
+  auto* memory_opt = simulate->add_option("--memory-limit", so_memory,
+                                          "GiB the run's memory estimate may reach (default: the machine's memory)")
+                         ->check(CLI::PositiveNumber);
+  simulate->add_option("--cycle-time-limit", so.cycle_time_limit,
+                       "wall seconds one cycle's chemistry and minimisation may take (default 3600)")
+      ->check(CLI::PositiveNumber);
   simulate->add_flag("--force", so.force, "overwrite an existing output trajectory");
   simulate->add_flag("--quiet", so.quiet, "no progress line");
 
@@ -179,7 +189,7 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : app::kExitUsage;
   }
   try {
-    if (*params) return app::cmd_params();
+    if (*params) return app::cmd_params(params_bounds);
     if (*energy) return app::cmd_energy(eno);
     if (*minimize) return app::cmd_minimize(mno);
     if (*modes) {
@@ -191,6 +201,7 @@ int main(int argc, char** argv) {
       if (*dur_opt) so.duration = so_duration;
       if (*snap_opt) so.snapshot_every = so_snap;
       if (*flush_opt) so.flush_interval = so_flush;
+      if (*memory_opt) so.memory_limit_gib = so_memory;
       if (!stability_every.empty()) so.stability.every = app::StabilitySpec::parse_every(stability_every);
       // The analysis options mean nothing without the analysis: no option is silently ignored.
       for (const char* name : {"--full", "--nev", "--which", "--interval", "--hessian", "--step", "--lambda-t"})
@@ -210,6 +221,10 @@ int main(int argc, char** argv) {
   } catch (const app::UsageError& e) {
     std::cerr << "cytoquake: usage error: " << e.what() << "\n";
     return app::kExitUsage;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "cytoquake: error: out of memory (an allocation failed); outputs already written are complete "
+                 "as of their last flush\n";
+    return app::kExitFailure;
   } catch (const std::exception& e) {
     std::cerr << "cytoquake: error: " << e.what() << "\n";
     return app::kExitFailure;

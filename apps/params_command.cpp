@@ -6,7 +6,11 @@
 
 namespace cytoquake::app {
 
-int cmd_params() {
+int cmd_params(bool bounds) {
+  if (bounds) {
+    std::cout << io::describe_config_bounds();
+    return 0;
+  }
   std::cout << "# cytoquake parameters: every key of a condition or parameter file at its default\n"
                "# (docs/parameters.md); a file may list any subset of them.\n"
             << io::describe_config_keys();

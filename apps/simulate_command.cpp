@@ -23,6 +23,7 @@
 #include "io/network_json.hpp"
 #include "io/record_fields.hpp"
 #include "io/run_file.hpp"
+#include "sim/run/memory_estimate.hpp"
 #include "sim/run/simulation.hpp"
 #include "stability/slepc_session.hpp"
 
@@ -203,7 +204,7 @@ int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc
     throw UsageError("give either a condition file or --resume RUN.h5");
   if (resuming && (!o.out.empty() || o.seed || o.snapshot_every || o.stability.every > 0))
     throw UsageError("--resume continues a run with its own output, seed, snapshots and stability "
-                                "settings; only --duration and --flush-interval may be given");
+                     "settings; only --duration, --flush-interval, --memory-limit and --cycle-time-limit may be given");
   io::Config cfg;
   std::uint64_t seed = 0;
   std::optional<sim::SimulationState> state;
@@ -240,7 +241,16 @@ int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc
   } catch (const sim::ParamError& e) {
     throw io::FormatError((resuming ? out : condition) + ": " + e.what());
   }
+  const std::string input = resuming ? out : condition;
   if (stab.every > 0) (void)stab.analysis_options();  // a malformed spectrum choice fails here
+  const sim::MemoryEstimate memory = sim::estimate_memory(params);
+  const double memory_limit = o.memory_limit_gib ? *o.memory_limit_gib * 1024.0 * 1024.0 * 1024.0
+                                                 : sim::available_memory_bytes();
+  if (memory_limit > 0.0 && !(memory.bytes <= memory_limit))
+    throw io::FormatError(input + ": the run needs an estimated " + sim::format_bytes(memory.bytes) + " (" +
+                          memory.breakdown() + "), above the memory limit of " + sim::format_bytes(memory_limit) +
+                          (o.memory_limit_gib ? " (--memory-limit)" : " (this machine's memory; --memory-limit GIB)") +
+                          "; a smaller run.box_size, lower concentrations or a larger chemistry.compartment_size need less");
   const auto total_cycles = static_cast<std::int64_t>(std::llround(cfg.run.duration / cfg.run.dt));
   if (!state && total_cycles < 1)
     throw io::FormatError(condition + ": run.duration = " + std::to_string(cfg.run.duration) +
@@ -251,6 +261,50 @@ int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc
               << " s); give a longer --duration to extend it\n";
     return 0;
   }
+  g_stop = false;
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  // A signal lets the current cycle finish (it is saved with the checkpoint) unless its
+  // chemistry step or minimisation is still running kCancelGraceSeconds later: then the cycle
+  // is abandoned. A cycle that outlasts --cycle-time-limit is abandoned too.
+  std::optional<Clock::time_point> stop_seen;
+  auto cycle_start = Clock::now();
+  bool over_time = false;
+  auto cancelled = [&] {
+    if (since(cycle_start) > o.cycle_time_limit) return over_time = true;
+    if (!g_stop) return false;
+    if (!stop_seen) stop_seen = Clock::now();
+    return since(*stop_seen) > kCancelGraceSeconds;
+  };
+  auto abandoned = [&](const sim::CycleCancelled& e, bool file) {
+    std::cerr << "cytoquake: " << (over_time ? "error" : "interrupted") << ": " << e.what();
+    if (over_time)
+      std::cerr << ", beyond the wall-time limit of " << o.cycle_time_limit
+                << " s per cycle (--cycle-time-limit; docs/parameters.md lists what makes a cycle slow)";
+    if (file) std::cerr << "; " << out << " keeps the run as of its last flush (--resume continues from there)";
+    else std::cerr << "; nothing was written";
+    std::cerr << "\n";
+    return over_time ? kExitFailure : kExitInterrupted;
+  };
+
+  // The simulation is built (and its seed network minimised) before any output exists, so
+  // that a failure there leaves nothing behind.
+  std::unique_ptr<sim::Simulation> simulation;
+  try {
+    simulation = state ? std::make_unique<sim::Simulation>(params, *state)
+                       : std::make_unique<sim::Simulation>(params, seed, cancelled);
+  } catch (const sim::CycleCancelled& e) {
+    return abandoned(e, false);
+  } catch (const std::bad_alloc&) {
+    throw;
+  } catch (const std::exception& e) {
+    // e.g. more seed filaments than the box holds (run.filaments)
+    throw io::FormatError(input + ": " + e.what());
+  }
+  simulation->set_cancel_check(cancelled);
+
   std::optional<io::RunWriter> writer;
   if (resuming) {
     writer.emplace(io::RunWriter::resume(out));
@@ -267,8 +321,6 @@ int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc
   std::optional<stability::SlepcSession> session;
   if (stab.every > 0) session.emplace(petsc_args);
 
-  std::unique_ptr<sim::Simulation> simulation = state ? std::make_unique<sim::Simulation>(params, *state)
-                                                      : std::make_unique<sim::Simulation>(params, seed);
   TrajectoryObserver traj(*writer, cfg.run.snapshot_every);
   simulation->add_observer(traj);
   std::optional<StabilityObserver> stab_obs;
@@ -282,20 +334,6 @@ int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc
   auto checkpoint = [&] { return io::format_checkpoint(simulation->state(), params.mechanics); };
   if (!state) writer->flush(checkpoint());  // a resumable file from the first moment
 
-  g_stop = false;
-  // A signal lets the current cycle finish (it is saved with the checkpoint) unless its
-  // chemistry step is still running kCancelGraceSeconds later: then the step is abandoned.
-  std::optional<Clock::time_point> stop_seen;
-  simulation->set_cancel_check([&] {
-    if (!g_stop) return false;
-    if (!stop_seen) stop_seen = Clock::now();
-    return since(*stop_seen) > kCancelGraceSeconds;
-  });
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-
   const std::int64_t first = simulation->cycles();
   Progress progress(first, total_cycles, cfg.run.dt, cfg.mechanics.kT, o.quiet);
   auto last_flush = Clock::now();
@@ -304,6 +342,7 @@ int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc
   sim::CycleRecord last;
   try {
     while (simulation->cycles() < total_cycles && !g_stop) {
+      cycle_start = Clock::now();
       last = simulation->run_cycle();
       for (std::size_t k = 0; k < events.size(); ++k) events[k] += last.events[k];
       if (last.stop_reason != sim::StopReason::ForceTolerance) ++not_converged;
@@ -314,13 +353,11 @@ int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc
       }
     }
   } catch (const sim::CycleCancelled& e) {
-    // A signal inside a long chemistry step: the cycle cannot be finished or saved; the file
-    // keeps its last checkpoint, which --resume continues.
+    // A signal inside a long cycle, or a cycle beyond its time limit: it cannot be finished
+    // or saved; the file keeps its last checkpoint, which --resume continues.
     writer->discard_pending();
     progress.end_line();
-    std::cerr << "cytoquake: interrupted: " << e.what() << "; " << out
-              << " keeps the run as of its last flush (--resume continues from there)\n";
-    return kExitInterrupted;
+    return abandoned(e, true);
   } catch (...) {
     // The file keeps what the last checkpoint covers: records after it would not match the
     // state a --resume starts from.

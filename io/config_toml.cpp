@@ -162,6 +162,28 @@ std::string describe_config_keys() {
   return os.str();
 }
 
+namespace {
+template <class P>
+void write_bounds(std::ostringstream& os, const std::string& section, std::span<const sim::ParamField<P>> fields) {
+  for (const auto& f : fields) {
+    if (std::holds_alternative<bool P::*>(f.member)) continue;
+    const bool integral = std::holds_alternative<std::int64_t P::*>(f.member);
+    os << "| `" << section << "." << f.key << "` | " << (integral ? "integer in " : "") << f.range.describe()
+       << (f.unit.empty() ? "" : " " + std::string(f.unit)) << " | " << f.bound_reason << " |\n";
+  }
+}
+}  // namespace
+
+std::string describe_config_bounds() {
+  std::ostringstream os;
+  os << "| key | valid values | why the range ends there |\n| --- | --- | --- |\n";
+  write_bounds<sim::MechanicsParams>(os, "mechanics", sim::MechanicsParams::fields());
+  write_bounds<sim::MinimizerParams>(os, "minimizer", sim::MinimizerParams::fields());
+  write_bounds<sim::ChemistryParams>(os, "chemistry", sim::ChemistryParams::fields());
+  write_bounds<sim::RunParams>(os, "run", sim::RunParams::fields());
+  return os.str();
+}
+
 std::string format_config(const Config& c) {
   std::ostringstream os;
   write_section<sim::MechanicsParams>(os, "mechanics", c.mechanics, sim::MechanicsParams::fields());

@@ -32,5 +32,7 @@ std::string format_config(const Config& c);
 /// Every key at its default with its unit and valid values as comments: a condition file
 /// to start from (`cytoquake params`; docs/parameters.md quotes it).
 std::string describe_config_keys();
+/// A Markdown table of every numeric key: its valid range, unit and why the range ends there.
+std::string describe_config_bounds();
 
 }  // namespace cytoquake::io

@@ -50,6 +50,10 @@ def fig_params(build):
     return "```toml\n" + run(os.path.join(build, "apps", "cytoquake"), "params") + "```\n"
 
 
+def fig_param_bounds(build):
+    return run(os.path.join(build, "apps", "cytoquake"), "params", "--bounds")
+
+
 def fig_bundled_networks(build):
     rows = ["| file | filaments | beads | linkers | motors | U (pN nm) | largest bead force (pN) |",
             "| --- | --- | --- | --- | --- | --- | --- |"]
@@ -247,6 +251,7 @@ def fig_floor_single_filament(build):
 
 FIGURES = {
     "params": fig_params,
+    "param-bounds": fig_param_bounds,
     "bundled-networks": fig_bundled_networks,
     "hessian-step": fig_hessian_step,
     "cutoff": fig_cutoff,

@@ -34,6 +34,7 @@ add_library(cytoquake_sim
   chemistry/mechanochemistry.cpp
   run/run_params.cpp
   run/simulation.cpp
+  run/memory_estimate.cpp
 )
 target_include_directories(cytoquake_sim PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_compile_features(cytoquake_sim PUBLIC cxx_std_20)

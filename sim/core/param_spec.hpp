@@ -22,6 +22,8 @@ struct Range {
   static Range at_least(double v) { return {v, std::numeric_limits<double>::infinity(), false, true}; }
   static Range above(double v) { return {v, std::numeric_limits<double>::infinity(), true, true}; }
   static Range closed(double a, double b) { return {a, b, false, false}; }
+  /// (a, b]
+  static Range above_to(double a, double b) { return {a, b, true, false}; }
 
   bool contains(double v) const;
   /// The same for an integer, compared exactly (bounds are integers or infinite).
@@ -46,6 +48,8 @@ struct ParamField {
   std::variant<double P::*, std::int64_t P::*, bool P::*> member;
   Range range;            ///< not used for a boolean
   std::string_view unit;  ///< "" for dimensionless
+  /// Why the range ends where it does (docs/parameters.md prints it, `cytoquake params --bounds`).
+  std::string_view bound_reason = {};
 };
 
 /// v with 6 significant digits (1e-300 stays 1e-300, where std::to_string gives 0.000000).

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 #include "sim/core/network_builder.hpp"
 #include "sim/mechanics/force_field.hpp"
@@ -41,6 +43,14 @@ void SimulationParams::validate() const {
   minimizer.validate();
   chemistry.validate();
   run.validate();
+  // A binding site sits on a monomer.
+  for (const auto& [key, sites] : {std::pair{"linker_sites_per_cylinder", chemistry.linker_sites_per_cylinder},
+                                   std::pair{"motor_sites_per_cylinder", chemistry.motor_sites_per_cylinder}})
+    if (sites > mechanics.cylinder_monomers)
+      throw ParamError(std::string("chemistry.") + key,
+                       std::string("chemistry.") + key + " = " + std::to_string(sites) +
+                           " exceeds mechanics.cylinder_monomers = " + std::to_string(mechanics.cylinder_monomers) +
+                           " (at most one binding site per monomer; valid range [1, cylinder_monomers])");
   const double n = run.box_size / chemistry.compartment_size;
   // Checked before anything is allocated: each compartment holds its copy numbers and
   // reactions, so the grid's size bounds the memory.
@@ -55,7 +65,19 @@ void SimulationParams::validate() const {
                                          std::to_string(chemistry.compartment_size) + " nm");
 }
 
-Simulation::Simulation(const SimulationParams& p, std::uint64_t seed) : p_(p), rng_(seed) {
+MinimizerHooks Simulation::cancel_hooks(const std::string& what) const {
+  MinimizerHooks hooks;
+  if (cancelled_)
+    hooks.on_iteration = [this, what](std::int64_t it, double, double) {
+      if (cancelled_())
+        throw CycleCancelled("cancelled during the minimisation of " + what + " after " + std::to_string(it + 1) +
+                             " line searches");
+    };
+  return hooks;
+}
+
+Simulation::Simulation(const SimulationParams& p, std::uint64_t seed, std::function<bool()> cancelled)
+    : p_(p), rng_(seed), cancelled_(std::move(cancelled)) {
   p_.validate();
   net_ = std::make_unique<Network>(seed_network(p_, rng_));
   chem_ = std::make_unique<Mechanochemistry>(*net_, p_.mechanics, p_.chemistry, rng_);
@@ -63,7 +85,7 @@ Simulation::Simulation(const SimulationParams& p, std::uint64_t seed) : p_(p), r
   // so that the first cycle starts from a mechanical equilibrium.
   ForceField ff(*net_, p_.mechanics);
   std::vector<double> x = net_->positions();
-  minimize(ff, std::span<double>(x), p_.minimizer);
+  minimize(ff, std::span<double>(x), p_.minimizer, cancel_hooks("the seed network"));
   net_->set_positions(x);
   energy_ = ff.energy(x);
   for (const auto& m : net_->motors) configuration_heads_bound_.push_back(m.heads_bound);
@@ -127,7 +149,8 @@ CycleRecord Simulation::run_cycle() {
   if (last_ff_) ff.adopt_neighbor_lists(*last_ff_);
   std::vector<double> x = net_->positions();
   // (a non-finite state from the chemistry throws a named error at the first evaluation)
-  EnergyMinimizeResult m = minimize(ff, std::span<double>(x), p_.minimizer, {}, &pair_memo_);
+  EnergyMinimizeResult m =
+      minimize(ff, std::span<double>(x), p_.minimizer, cancel_hooks("cycle " + std::to_string(cycle_)), &pair_memo_);
   net_->set_positions(x);
   rec.minimization_seconds = seconds_since(t1);
   const auto t2 = clock::now();

@@ -67,17 +67,20 @@ inline constexpr std::size_t kCancelPollEvents = 64;
 class Simulation {
  public:
   /// A fresh run: seed filaments of one full cylinder at random non-overlapping positions
-  /// and orientations, the initial copy numbers, a first minimisation and rate update.
-  Simulation(const SimulationParams& p, std::uint64_t seed);
+  /// and orientations, the initial copy numbers, a first minimisation and rate update. The
+  /// first minimisation polls `cancelled` as run_cycle does (and throws CycleCancelled).
+  Simulation(const SimulationParams& p, std::uint64_t seed, std::function<bool()> cancelled = {});
   /// Continues from a checkpoint.
   Simulation(const SimulationParams& p, const SimulationState& state);
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
 
   void add_observer(Observer& o) { observers_.push_back(&o); }
-  /// A check polled during the chemistry step (every kCancelPollEvents events); when it returns
-  /// true, run_cycle throws CycleCancelled. A step with a huge number of events then stays
-  /// interruptible (a signal handler sets a flag the check reads).
+  /// A check polled during the chemistry step (every kCancelPollEvents events) and after every
+  /// accepted step of the minimisation; when it returns true, run_cycle throws CycleCancelled.
+  /// A step with a huge number of events or a minimisation that crawls then stays
+  /// interruptible (a signal handler sets a flag the check reads; a caller's clock can
+  /// enforce a wall-time budget per cycle).
   void set_cancel_check(std::function<bool()> cancelled) { cancelled_ = std::move(cancelled); }
   /// Runs one cycle and passes its record and configuration to every observer.
   CycleRecord run_cycle();
@@ -95,6 +98,8 @@ class Simulation {
 
  private:
   void refresh_rates();
+  /// Hooks that throw CycleCancelled from the minimisation of `what` when the check says so.
+  MinimizerHooks cancel_hooks(const std::string& what) const;
 
   SimulationParams p_;
   std::mt19937_64 rng_;

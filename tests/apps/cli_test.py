@@ -55,7 +55,7 @@ class Cli(unittest.TestCase):
         self.assertEqual(sorted(doc), ["chemistry", "mechanics", "minimizer", "run"])
         self.assertEqual(doc["mechanics"]["filament_bending_eps"], 1344.0)
         self.assertIs(doc["minimizer"]["preconditioner_cross_links"], False)
-        self.assertIn("# pN/nm, [0, inf)", r.stdout)
+        self.assertIn("# pN/nm, [0, 100000]", r.stdout)
         self.assertIn("cylinder_monomers = 20  # integer in [1, 1000]", r.stdout)
         # The program reads it back: the same energy as with no parameter file.
         cfg = self.write("all.toml", r.stdout)
@@ -158,7 +158,7 @@ class Cli(unittest.TestCase):
         self.assertEqual(r.returncode, 1)
         self.assertIn("p.toml:3", r.stderr)
         self.assertIn("mechanics.linker_stretching_k", r.stderr)
-        self.assertIn("[0, inf)", r.stderr)
+        self.assertIn("[0, 10000] pN/nm", r.stderr)
 
     def test_config_changes_the_energy(self):
         cfg = self.write("p.toml", "[mechanics]\nlinker_stretching_k = 16.0\n")

@@ -206,6 +206,54 @@ class Simulate(unittest.TestCase):
         self.assertIn("mean length n/a", p.stdout)
         self.assertNotIn("nan", p.stdout)
 
+    def test_physical_bounds_memory_estimate_and_cycle_time_limit(self):
+        # Each of these once hung for minutes or ended in a bare std::bad_alloc; every one is
+        # refused before any output exists, naming the key and its range.
+        out = os.path.join(self.d, "never_bounds.h5")
+        cond = os.path.join(self.d, "bounds.toml")
+        for text, fragment in [("[chemistry]\npolymerization_plus = 1e300\n", "polymerization_plus = 1e+300 is outside "
+                                "its valid range [0, 1000] uM^-1 s^-1"),
+                               ("[chemistry]\nactin_concentration = 1e12\n", "[0, 10000] uM"),
+                               ("[chemistry]\nlinker_binding = 1e12\n", "linker_binding"),
+                               ("[chemistry]\nactin_diffusion = 1e300\n", "actin_diffusion"),
+                               ("[chemistry]\ncompartment_size = 1e-3\n", "compartment_size"),
+                               ("[chemistry]\nmotor_heads_max = 1000000\n", "motor_heads_max"),
+                               ("[chemistry]\nlinker_sites_per_cylinder = 30\n", "at most one binding site per monomer"),
+                               ("[chemistry]\nlinker_concentration = 1e9\n", "linker_concentration"),
+                               # within every range, but 1.7e9 linker copies do not fit in memory
+                               ("[run]\nbox_size = 100000.0\n[chemistry]\ncompartment_size = 1000.0\n",
+                                "this machine's memory"),
+                               ("[run]\nfilaments = 100000\n", "could not place 100000 filaments")]:
+            with self.subTest(text=text):
+                with open(cond, "w") as fh:
+                    fh.write(text)
+                p = run("simulate", cond, "--out", out, "--quiet", check=False)
+                self.assertEqual(p.returncode, 1, p.stderr)
+                self.assertIn(fragment, p.stderr)
+                self.assertIn("bounds.toml", p.stderr)
+                self.assertNotIn("bad_alloc", p.stderr)
+                self.assertFalse(os.path.exists(out))
+                self.assertFalse(os.path.exists(out + ".seg"))
+        # A configurable limit: 600,000 linker copies need about 260 MiB.
+        with open(cond, "w") as fh:
+            fh.write("[chemistry]\nlinker_concentration = 1000.0\n")
+        p = run("simulate", cond, "--out", out, "--quiet", "--memory-limit", "0.1", check=False)
+        self.assertEqual(p.returncode, 1, p.stderr)
+        self.assertIn("linker copies", p.stderr)
+        self.assertIn("above the memory limit of 102.4 MiB (--memory-limit)", p.stderr)
+        self.assertFalse(os.path.exists(out))
+        # A cycle beyond its wall-time limit ends the run with exit 1; the file keeps its flush.
+        with open(cond, "w") as fh:
+            fh.write("[chemistry]\npolymerization_plus = 1000.0\n")
+        slow = os.path.join(self.d, "slow.h5")
+        p = run("simulate", cond, "--out", slow, "--quiet", "--cycle-time-limit", "0.5", check=False)
+        self.assertEqual(p.returncode, 1, p.stderr)
+        self.assertIn("beyond the wall-time limit of 0.5 s per cycle (--cycle-time-limit", p.stderr)
+        self.assertIn("keeps the run as of its last flush", p.stderr)
+        with h5py.File(slow, "r") as f:
+            n = int(f.attrs["num_cycles"])
+            self.assertFalse(np.isnan(f["/cycles/U"][:n]).any())
+
     def test_never_overwrites_without_force(self):
         before = os.stat(self.ref)
         p = run("simulate", C33, "--out", self.ref, "--duration", "0.1", check=False)
@@ -252,11 +300,14 @@ class Simulate(unittest.TestCase):
         run("simulate", "--resume", path, "--quiet")
         assert_same_tables(self, self.ref, path)
 
-    def test_sigterm_inside_a_huge_chemistry_step(self):
-        # linker_binding = 1e12 makes one step hold ~10^8 events; the run once ignored SIGTERM
-        # for minutes. Now the step polls the signal and is abandoned 2 s after it: exit 130,
-        # the file as of its last flush, and it opens.
-        for key in ("linker_binding = 1e12", "actin_diffusion = 1e300"):
+    def test_sigterm_inside_a_huge_chemistry_step_or_a_crawling_minimisation(self):
+        # linker_binding = 1e12 made one step hold ~10^8 events and the run ignored SIGTERM for
+        # minutes; such values are now out of range, but fast diffusion between small
+        # compartments makes steps of ~10^9 events within range, and polymerization_plus at the
+        # diffusion limit makes minimisations of thousands of line searches. The step and the
+        # minimisation poll the signal; the cycle is abandoned 2 s after it: exit 130, the
+        # file as of its last flush, and it opens.
+        for key in ("actin_diffusion = 1000.0\ncompartment_size = 50.0", "polymerization_plus = 1000.0"):
             with self.subTest(key=key):
                 cond = os.path.join(self.d, "huge.toml")
                 with open(cond, "w") as fh:
@@ -272,7 +323,8 @@ class Simulate(unittest.TestCase):
                 out, err = p.communicate(timeout=60)
                 waited = time.monotonic() - sent
                 self.assertEqual(p.returncode, 130, err)
-                self.assertIn("cancelled during the chemistry of cycle", err)
+                if "diffusion" in key:
+                    self.assertIn("cancelled during the chemistry of cycle", err)
                 self.assertLess(waited, 6.0)  # the 2 s grace and the exit
                 with h5py.File(path, "r") as f:
                     self.assertGreaterEqual(int(f.attrs["num_cycles"]), 0)

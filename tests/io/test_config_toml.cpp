@@ -75,10 +75,10 @@ TEST(ConfigToml, RoundTripThroughFormat) {
 
 TEST(ConfigToml, ErrorsNameKeyLineAndRange) {
   expect_error("[mechanics]\nfilament_stretching_k = -1.0\n",
-               {"params.toml:2", "mechanics.filament_stretching_k", "[0, inf) pN/nm"});
-  expect_error("[mechanics]\n\nkT = 0\n", {"params.toml:3", "mechanics.kT", "(0, inf) pN nm"});
+               {"params.toml:2", "mechanics.filament_stretching_k", "[0, 100000] pN/nm"});
+  expect_error("[mechanics]\n\nkT = 0\n", {"params.toml:3", "mechanics.kT", "(0, 100] pN nm"});
   expect_error("[mechanics]\nfilament_stretchin_k = 1.0\n", {"params.toml:2", "unknown key", "filament_stretching_k"});
-  expect_error("[mechanics]\nfilament_stretching_k = \"stiff\"\n", {"params.toml:2", "must be a number", "[0, inf)"});
+  expect_error("[mechanics]\nfilament_stretching_k = \"stiff\"\n", {"params.toml:2", "must be a number", "[0, 100000]"});
   expect_error("[mechanics]\ncylinder_monomers = 20.0\n", {"params.toml:2", "must be an integer", "[1, 1000]"});
   expect_error("[mechanics]\ncylinder_monomers = 0\n", {"params.toml:2", "cylinder_monomers = 0", "[1, 1000]"});
   expect_error("[minimizer]\nmax_iterations = 0\n", {"params.toml:2", "minimizer.max_iterations"});

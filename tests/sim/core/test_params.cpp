@@ -1,6 +1,9 @@
 // The mechanics and minimiser parameters: Table S1 defaults, ranges, range descriptions.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "sim/chemistry/chemistry_params.hpp"
 #include "sim/core/mechanics_params.hpp"
 #include "sim/minimize/minimizer_params.hpp"
 #include "sim/run/run_params.hpp"
@@ -37,9 +40,31 @@ TEST(Params, ZeroDisablesButNegativeIsRejected) {
     FAIL() << "expected ParamError";
   } catch (const ParamError& e) {
     EXPECT_EQ(e.key(), "filament_stretching_k");
-    EXPECT_NE(std::string(e.what()).find("[0, inf)"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("[0, 100000]"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("mechanics.filament_stretching_k"), std::string::npos) << e.what();
   }
+}
+
+TEST(Params, EveryNumericKeyHasAPhysicalUpperBoundWithItsReason) {
+  auto check = [](auto fields) {
+    for (const auto& f : fields) {
+      if (f.key == "preconditioner_cross_links") continue;  // a boolean: no range
+      EXPECT_TRUE(std::isfinite(f.range.hi)) << f.key;
+      EXPECT_FALSE(f.bound_reason.empty()) << f.key;
+    }
+  };
+  check(MechanicsParams::fields());
+  check(MinimizerParams::fields());
+  check(ChemistryParams::fields());
+  check(RunParams::fields());
+  MechanicsParams m;
+  m.filament_stretching_k = 2e5;
+  EXPECT_THROW(m.validate(), ParamError);
+  ChemistryParams c;
+  c.polymerization_plus = 1e300;
+  EXPECT_THROW(c.validate(), ParamError);
+  c.polymerization_plus = 1000.0;  // the diffusion limit itself is valid
+  EXPECT_NO_THROW(c.validate());
 }
 
 TEST(Params, StrictlyPositiveAndIntegerRanges) {
