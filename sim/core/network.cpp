@@ -1,8 +1,15 @@
 #include "sim/core/network.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 #include <unordered_map>
+#include <unordered_set>
+#include <vector>
+
+#include "sim/core/cell_list.hpp"
+#include "sim/core/segment_distance.hpp"
 
 namespace cytoquake::sim {
 
@@ -88,6 +95,61 @@ void check_distinct(const BindingSite& a, const BindingSite& b, const std::strin
                        "); the ends must be different sites");
 }
 
+// Cylinders that cross (segment distance below kMinCylinderSeparation), found among the
+// pairs with sample points in neighbouring cells: each cylinder is sampled at spacing <= h (h
+// the median length), so two crossing segments have samples within h of each other. Throws
+// on the first crossing pair, in cylinder order.
+void check_no_crossing_cylinders(const Network& net) {
+  struct Cyl {
+    std::uint32_t f, c;
+  };
+  std::vector<Cyl> cyl;
+  std::vector<double> len;
+  for (std::uint32_t f = 0; f < net.filaments.size(); ++f)
+    for (std::uint32_t c = 0; c + 1 < net.filaments[f].beads.size(); ++c) {
+      cyl.push_back({f, c});
+      len.push_back(norm(net.filaments[f].beads[c + 1] - net.filaments[f].beads[c]));
+    }
+  if (cyl.size() < 2) return;
+  std::vector<double> sorted = len;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+  const double h = std::max(sorted[sorted.size() / 2], 1e-3);
+  std::vector<Vec3> points;
+  std::vector<std::uint32_t> owner;
+  for (std::uint32_t i = 0; i < cyl.size(); ++i) {
+    const auto& b = net.filaments[cyl[i].f].beads;
+    const auto k = static_cast<std::size_t>(std::ceil(len[i] / h));
+    for (std::size_t t = 0; t <= k; ++t) {
+      points.push_back(b[cyl[i].c] + (static_cast<double>(t) / static_cast<double>(k)) * (b[cyl[i].c + 1] - b[cyl[i].c]));
+      owner.push_back(i);
+    }
+  }
+  Vec3 lo = points[0], hi = points[0];
+  for (const auto& p : points)
+    for (int d = 0; d < 3; ++d) lo[d] = std::min(lo[d], p[d]), hi[d] = std::max(hi[d], p[d]);
+  const CellList cells(lo, {hi.x - lo.x, hi.y - lo.y, hi.z - lo.z}, 1.01 * h + kMinCylinderSeparation, points);
+  std::unordered_set<std::uint64_t> tested;
+  for (std::size_t q = 0; q < points.size(); ++q) {
+    const std::uint32_t i = owner[q];
+    cells.for_each_near(cells.cell_of(points[q]), [&](std::uint32_t r) {
+      const std::uint32_t j = owner[r];
+      if (j <= i) return;
+      const Cyl& a = cyl[i];
+      const Cyl& b = cyl[j];
+      if (a.f == b.f && b.c == a.c + 1) return;  // adjacent: they share a bead
+      if (!tested.insert((static_cast<std::uint64_t>(i) << 32) | j).second) return;
+      const auto& ba = net.filaments[a.f].beads;
+      const auto& bb = net.filaments[b.f].beads;
+      const double d = segment_distance(ba[a.c], ba[a.c + 1] - ba[a.c], bb[b.c], bb[b.c + 1] - bb[b.c]);
+      if (d < kMinCylinderSeparation)
+        throw NetworkError("filaments[" + std::to_string(a.f) + "] cylinder " + std::to_string(a.c) +
+                           " and filaments[" + std::to_string(b.f) + "] cylinder " + std::to_string(b.c) +
+                           " cross: their segments are " + fmt(d) + " nm apart (at least " +
+                           fmt(kMinCylinderSeparation) + " nm; the excluded-volume energy diverges there)");
+    });
+  }
+}
+
 }  // namespace
 
 void Network::validate(const MechanicsParams& params) const {
@@ -170,6 +232,7 @@ void Network::validate(const MechanicsParams& params) const {
       throw NetworkError(where + ".heads_bound = " + fmt(m.heads_bound) +
                          " is outside [0, heads_total = " + std::to_string(m.heads_total) + "]");
   }
+  if (params.excluded_volume_k > 0.0) check_no_crossing_cylinders(*this);
 }
 
 Vec3 site_position(const Network& net, const BindingSite& s) {

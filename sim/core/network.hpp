@@ -66,6 +66,9 @@ inline constexpr double kMaxBoxSide = 1e6;
 /// Cylinders shorter than this (nm) are coincident beads: their direction is undefined and
 /// every bending and excluded-volume term divides by the length.
 inline constexpr double kMinCylinderLength = 1e-6;
+/// Two cylinders (neither the same nor adjacent in a filament) whose segments come closer than
+/// this (nm) cross each other: the excluded-volume integral diverges there.
+inline constexpr double kMinCylinderSeparation = 1e-6;
 
 struct Network {
   std::array<double, 3> box{0.0, 0.0, 0.0};  ///< nm; the box spans [0, L] on each axis

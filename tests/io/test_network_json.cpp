@@ -190,6 +190,29 @@ TEST(NetworkJson, CoincidentBeadsAndHugeBoxesAreRejectedAtInput) {
                {"linkers[0]", "both ends are on the same site"});
 }
 
+TEST(NetworkJson, CrossingCylindersAreRejectedAtInput) {
+  // Once "non-finite energy ... element N" at the first evaluation: filament 1 moved to pass
+  // through filament 0's first cylinder.
+  expect_error(variant("[[100, 140, 100], [154, 140, 100]]", "[[120, 127, 100], [120, 73, 100]]"),
+               {"filaments[0] cylinder 0 and filaments[1] cylinder 0 cross", "0 nm apart",
+                "excluded-volume energy diverges"});
+  // 1 nm apart is a (strained) configuration, not an error.
+  EXPECT_EQ(error_of(variant("[[100, 140, 100], [154, 140, 100]]", "[[120, 127, 101], [120, 73, 101]]")), "");
+  // A long cylinder crossing the middle of one of many short ones, far from both ends.
+  std::string beads;
+  for (int i = 0; i <= 20; ++i) beads += (i ? ", [" : "[") + std::to_string(100 + 5 * i) + ", 300, 300]";
+  std::string monomers = "20";
+  for (int i = 1; i < 20; ++i) monomers += ", 20";
+  const std::string net = R"({"box_nm": [1000, 1000, 1000], "filaments": [{"beads_nm": [)" + beads +
+                          R"(], "cylinder_monomers": [)" + monomers +
+                          R"(]}, {"beads_nm": [[152.5, 50, 300], [152.5, 950, 300]], "cylinder_monomers": [20]}]})";
+  expect_error(net, {"filaments[0] cylinder 10 and filaments[1] cylinder 0 cross"});
+  // Without excluded volume nothing diverges: crossing is allowed.
+  cytoquake::sim::MechanicsParams no_volume;
+  no_volume.excluded_volume_k = 0.0;
+  EXPECT_NO_THROW(parse_network(net, no_volume, "net.json"));
+}
+
 TEST(NetworkJson, UnreadableFileIsAFormatError) {
   EXPECT_THROW(read_network("/nonexistent/dir/net.json", {}), FormatError);
 }
