@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "sim/core/cell_list.hpp"
+#include "sim/core/param_spec.hpp"
 #include "sim/core/segment_distance.hpp"
 
 namespace cytoquake::sim {
@@ -145,7 +146,7 @@ void check_no_crossing_cylinders(const Network& net) {
         throw NetworkError("filaments[" + std::to_string(a.f) + "] cylinder " + std::to_string(a.c) +
                            " and filaments[" + std::to_string(b.f) + "] cylinder " + std::to_string(b.c) +
                            " cross: their segments are " + fmt(d) + " nm apart (at least " +
-                           fmt(kMinCylinderSeparation) + " nm; the excluded-volume energy diverges there)");
+                           shortest(kMinCylinderSeparation) + " nm; the excluded-volume energy diverges there)");
     });
   }
 }

@@ -351,8 +351,9 @@ class Cli(unittest.TestCase):
         self.assertEqual(r.returncode, 1)
         self.assertIn("out of range", r.stderr)
 
-    def test_non_finite_energies_name_the_input(self):
-        # Two cylinders through one point: the excluded volume diverges; the error names the file.
+    def test_crossing_cylinders_are_rejected_naming_the_input(self):
+        # Two cylinders through one point: the excluded volume diverges. Once a "non-finite
+        # energy" at the first evaluation; now an input error naming the file and both cylinders.
         net = self.write("overlap.json", json.dumps({
             "box_nm": [1000, 1000, 1000],
             "filaments": [{"beads_nm": [[473, 500, 500], [527, 500, 500]]},
@@ -360,7 +361,7 @@ class Cli(unittest.TestCase):
         for args in (("energy", net), ("minimize", net, "--out", self.path("o.json")), ("modes", net)):
             r = run(*args)
             self.assertEqual(r.returncode, 1, (args, r.stderr))
-            self.assertIn(net + ": non-finite", r.stderr)
+            self.assertIn(net + ": filaments[0] cylinder 0 and filaments[1] cylinder 0 cross", r.stderr)
         self.assertFalse(os.path.exists(self.path("o.json")))
 
     def test_export_format_follows_the_extension_and_meta_goes_through(self):
