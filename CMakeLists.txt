@@ -38,6 +38,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
+find_package(ZLIB REQUIRED)
 
 configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/cytoquake/version.hpp @ONLY)
 

@@ -2,6 +2,7 @@
 #include "apps/inputs.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 
@@ -14,11 +15,18 @@
 namespace cytoquake::app {
 
 bool is_hdf5(const std::string& path) {
+  // The superblock's signature is at 0 or, after a user block (cytoquake's seal), at 512, 1024,
+  // 2048, ... (the HDF5 file format specification, "Superblock").
   static constexpr char kSignature[8] = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
   std::ifstream in(path, std::ios::binary);
-  char head[8] = {};
-  in.read(head, sizeof head);
-  return in.gcount() == 8 && std::equal(head, head + 8, kSignature);
+  for (std::uint64_t at = 0; in; at = at == 0 ? 512 : 2 * at) {
+    char head[8] = {};
+    in.seekg(static_cast<std::streamoff>(at));
+    in.read(head, sizeof head);
+    if (in.gcount() != 8) return false;
+    if (std::equal(head, head + 8, kSignature)) return true;
+  }
+  return false;
 }
 
 std::vector<InputConfiguration> load_inputs(const std::string& input, const std::string& cfg_path,

@@ -2,12 +2,14 @@
 // and optionally written as a /stability table; several snapshots are shared among the
 // processes of an MPI run.
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 
 #include "apps/command_support.hpp"
 #include "apps/commands.hpp"
@@ -223,7 +225,17 @@ int cmd_modes(const ModesOptions& o, const std::vector<std::string>& petsc_args)
   };
   run_items(session, inputs.size(), spread, work, deliver);
   if (writer) {
-    writer->flush();
+    try {
+      writer->flush();
+    } catch (const std::exception& e) {
+      // The output holds no record yet: an empty file would pass for a finished analysis.
+      writer->discard_pending();
+      writer.reset();
+      std::error_code ec;
+      std::filesystem::remove(o.out, ec);
+      std::filesystem::remove_all(o.out + ".seg", ec);
+      throw std::runtime_error(std::string(e.what()) + "; the incomplete output " + o.out + " was removed");
+    }
     std::cout.clear();
     if (!o.as_json && primary) std::cout << "wrote " << o.out << " (" << inputs.size() << " configurations)\n";
   }

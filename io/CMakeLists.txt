@@ -7,8 +7,9 @@ add_library(cytoquake_io
   matrix_market.cpp
   vtk.cpp
   record_fields.cpp
+  file_seal.cpp
   trajectory.cpp
   run_file.cpp
 )
 target_link_libraries(cytoquake_io PUBLIC cytoquake_sim nlohmann_json::nlohmann_json
-                      PRIVATE tomlplusplus::tomlplusplus PkgConfig::HDF5)
+                      PRIVATE tomlplusplus::tomlplusplus PkgConfig::HDF5 ZLIB::ZLIB)

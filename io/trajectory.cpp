@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <hdf5.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,6 +18,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "io/file_seal.hpp"
 #include "io/format_error.hpp"
 
 namespace cytoquake::io {
@@ -69,6 +71,33 @@ class H5 {
   hid_t id_;
   herr_t (*close_)(hid_t);
 };
+
+// Every file written has a user block for its seal (io/file_seal.hpp) and uses the latest
+// format HDF5 1.10 knows: superblock v3 and v2 object headers carry checksums, so that even a
+// reader that skips the seal (h5py) meets a damaged header as an error, not as a crash.
+H5 create_file(const std::string& path) {
+  H5 fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
+  H5Pset_userblock(fcpl, kSealBytes);
+  H5 fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+  H5Pset_libver_bounds(fapl, H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
+  return H5(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl, fapl), H5Fclose);
+}
+
+// Checks the file at `path` against its seal and the one its master recorded; a missing file
+// is an error naming it.
+void verify_file(const std::string& path, const std::optional<Seal>& expected, const std::string& master) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0)
+    throw FormatError(master + ": segment " + path + " " +
+                      (errno == ENOENT ? std::string("is missing") : "cannot be opened: " + std::string(std::strerror(errno))));
+  try {
+    verify_seal(fd, path, expected);
+  } catch (const FormatError& e) {
+    ::close(fd);
+    throw FormatError(master + ": " + e.what());
+  }
+  ::close(fd);
+}
 
 H5 link_props() {
   H5 lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
@@ -273,26 +302,39 @@ void append_to(std::vector<T>& a, const std::vector<T>& b) {
   a.insert(a.end(), b.begin(), b.end());
 }
 
-// Writes a complete segment file atomically: temporary name, close, fsync, rename, fsync dir.
-void write_segment_file(const std::string& dir, const std::string& name, const TrajectorySchema& s,
-                        const std::vector<TableData>& data) {
-  const std::string final_path = (fs::path(dir) / name).string();
-  const std::string tmp = final_path + ".tmp";
+// Makes `tmp` the file `final_path` atomically: write(file) fills the HDF5 file created at
+// tmp; then it is closed, sealed, fsync'd, renamed and the directory fsync'd. On any failure
+// before the rename the half-written temporary, which nothing refers to, is removed.
+template <class Write>
+Seal publish_file(const std::string& what, const std::string& tmp, const std::string& final_path, const std::string& dir,
+                  Write&& write) {
+  Seal seal;
   try {
-    H5 file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
-    if (!file.ok()) h5fail("cannot create segment " + tmp);
-    for (std::size_t t = 0; t < s.tables.size(); ++t) write_table(file, s.tables[t], data[t]);
-    if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0)
-      h5fail("cannot flush segment " + tmp + " (is the disk full?)");
+    {
+      H5 file = create_file(tmp);
+      if (!file.ok()) h5fail("cannot create " + what + tmp);
+      write(file);
+      if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) h5fail("cannot flush " + what + tmp + " (is the disk full?)");
+    }
+    seal = seal_file(tmp);
+    fsync_path(tmp, false);
   } catch (...) {
-    // A half-written temporary is no segment: nothing refers to it; remove it.
     std::error_code ec;
     fs::remove(tmp, ec);
     throw;
   }
-  fsync_path(tmp, false);
   fs::rename(tmp, final_path);
   fsync_path(dir, true);
+  return seal;
+}
+
+// A complete segment file, published atomically.
+Seal write_segment_file(const std::string& dir, const std::string& name, const TrajectorySchema& s,
+                        const std::vector<TableData>& data) {
+  const std::string final_path = (fs::path(dir) / name).string();
+  return publish_file("segment ", final_path + ".tmp", final_path, dir, [&](hid_t file) {
+    for (std::size_t t = 0; t < s.tables.size(); ++t) write_table(file, s.tables[t], data[t]);
+  });
 }
 
 // Values copied per read and write when segments are merged: the merge holds one block,
@@ -318,19 +360,20 @@ void copy_range(hid_t in, const std::string& in_path, const std::string& name, h
 // The segments `inputs` (paths; rows per table and values per array, schema order) written
 // one after the other as the segment `name`, atomically as write_segment_file, column by
 // column in blocks. The array starts are global offsets, so they are copied as they are.
-void merge_segment_files(const std::string& dir, const std::string& name, const TrajectorySchema& s,
-                         const std::vector<std::string>& inputs, const std::vector<std::vector<std::int64_t>>& rows,
-                         const std::vector<std::vector<std::int64_t>>& values) {
+// Each input is checked against its seal first: a segment changed under the writer is an
+// error, not data copied into the merged segment.
+Seal merge_segment_files(const std::string& dir, const std::string& name, const TrajectorySchema& s,
+                         const std::vector<std::string>& inputs, const std::vector<std::optional<Seal>>& seals,
+                         const std::vector<std::vector<std::int64_t>>& rows,
+                         const std::vector<std::vector<std::int64_t>>& values, const std::string& master) {
   const std::string final_path = (fs::path(dir) / name).string();
-  const std::string tmp = final_path + ".tmp";
-  {
-    std::vector<H5> in;
-    for (const auto& p : inputs) {
-      in.emplace_back(H5Fopen(p.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
-      if (!in.back().ok()) h5fail("cannot open segment " + p + " for merging");
-    }
-    H5 file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
-    if (!file.ok()) h5fail("cannot create segment " + tmp);
+  for (std::size_t q = 0; q < inputs.size(); ++q) verify_file(inputs[q], seals[q], master);
+  std::vector<H5> in;
+  for (const auto& p : inputs) {
+    in.emplace_back(H5Fopen(p.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+    if (!in.back().ok()) h5fail("cannot open segment " + p + " for merging");
+  }
+  return publish_file("segment ", final_path + ".tmp", final_path, dir, [&](hid_t file) {
     auto total = [&](const std::vector<std::vector<std::int64_t>>& per_input, std::size_t k) {
       hsize_t n = 0;
       for (const auto& v : per_input) n += static_cast<hsize_t>(v[k]);
@@ -361,11 +404,49 @@ void merge_segment_files(const std::string& dir, const std::string& name, const 
       }
       global_array += ts.arrays.size();
     }
-    if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) h5fail("cannot flush segment " + tmp);
+  });
+}
+
+// The seal the master records for each of its n segments (nullopt where it records none: a
+// file or segment written before seals).
+std::vector<std::optional<Seal>> recorded_seals(hid_t file, const std::string& path, std::size_t n) {
+  std::vector<std::optional<Seal>> out(n);
+  const auto size = read_all<std::int64_t>(file, path, "/_writer/seal_size");
+  const auto crc = read_all<std::int64_t>(file, path, "/_writer/seal_crc32");
+  if (!size || !crc) return out;
+  if (size->size() != n || crc->size() != n) throw FormatError(path + ": writer state /_writer/seal_* is damaged");
+  for (std::size_t k = 0; k < n; ++k)
+    if ((*size)[k] >= 0) out[k] = Seal{static_cast<std::uint64_t>((*size)[k]), static_cast<std::uint32_t>((*crc)[k])};
+  return out;
+}
+
+// The master at `path` checked against its seal, then opened read-only by HDF5. The seal is
+// checked on the file HDF5 opens: a writer may replace the master (rename) in between, so
+// the two must be the same inode, or it starts again.
+hid_t open_verified_master(const std::string& path) {
+  for (int attempt = 0;; ++attempt) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) throw FormatError(path + ": cannot open: " + std::strerror(errno));
+    struct stat verified {};
+    try {
+      verify_seal(fd, path);
+      ::fstat(fd, &verified);
+    } catch (...) {
+      ::close(fd);
+      throw;
+    }
+    ::close(fd);
+    const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (file < 0) throw FormatError(path + ": not an HDF5 file (or unreadable)");
+    void* handle = nullptr;
+    struct stat opened {};
+    if (H5Fget_vfd_handle(file, H5P_DEFAULT, &handle) >= 0 && handle != nullptr &&
+        ::fstat(*static_cast<int*>(handle), &opened) == 0 && opened.st_ino == verified.st_ino &&
+        opened.st_dev == verified.st_dev)
+      return file;
+    H5Fclose(file);
+    if (attempt >= 100) throw FormatError(path + ": keeps being replaced while it is opened");
   }
-  fsync_path(tmp, false);
-  fs::rename(tmp, final_path);
-  fsync_path(dir, true);
 }
 
 // An exclusive, non-blocking flock on the segment directory, or an error naming the file.
@@ -448,11 +529,14 @@ TrajectoryWriter::TrajectoryWriter(std::string path, TrajectorySchema schema, At
     throw std::runtime_error(path_ + ": output exists (use --force to overwrite)");
   if (p.has_parent_path() && !fs::is_directory(p.parent_path()))
     throw std::runtime_error(path_ + ": directory " + p.parent_path().string() + " does not exist");
+  const std::string parent = p.has_parent_path() ? p.parent_path().string() : ".";
+  if (::access(parent.c_str(), W_OK) != 0)
+    throw std::runtime_error(path_ + ": cannot create files in " + parent + ": " + std::strerror(errno));
   for (const auto& [name, value] : attrs_)
     if (reserved_attribute(name)) throw std::invalid_argument("attribute name '" + name + "' is reserved");
   if (fs::is_directory(seg)) ::close(lock_directory(seg.string(), path_));  // not in use: may go
-  fs::remove(p);
-  fs::remove_all(seg);
+  if (fs::exists(p)) fs::remove(p);
+  if (fs::exists(seg)) fs::remove_all(seg);
   fs::create_directory(seg);
   seg_dir_ = seg.string();
   lock_fd_ = lock_directory(seg_dir_, path_);
@@ -490,9 +574,9 @@ TrajectoryWriter TrajectoryWriter::reopen(std::string path, TrajectorySchema sch
   w.lock_fd_ = lock_directory(w.seg_dir_, path);
   w.schema_ = std::move(schema);
   const std::size_t nt = w.schema_.tables.size(), na = w.num_arrays();
+  std::vector<std::optional<Seal>> seals;
   {
-    H5 file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
-    if (!file.ok()) throw FormatError(path + ": not an HDF5 file (or unreadable)");
+    H5 file(open_verified_master(path), H5Fclose);
     if (read_string_attribute(file, "format") != std::string(kFormat))
       throw FormatError(path + ": not a cytoquake trajectory (root attribute 'format')");
     // User attributes: every attribute but the format's own.
@@ -528,14 +612,16 @@ TrajectoryWriter TrajectoryWriter::reopen(std::string path, TrajectorySchema sch
     const auto ids = read_all<std::int64_t>(file, path, "/_writer/segment").value_or(std::vector<std::int64_t>{});
     if (ids.size() != nseg) throw FormatError(path + ": writer state lacks /_writer/segment");
     for (std::size_t s = 0; s < nseg; ++s) w.segments_[s].file = segment_name(ids[s]);
+    seals = recorded_seals(file, path, nseg);
+    for (std::size_t s = 0; s < nseg; ++s) w.segments_[s].seal = seals[s];
     if (auto cp = read_all<std::uint8_t>(file, path, "/_checkpoint/state")) w.checkpoint_.assign(cp->begin(), cp->end());
   }
   w.pending_.resize(nt);
   w.rows_flushed_.assign(nt, 0);
   w.values_flushed_.assign(na, 0);
+  // The run continues from these records: every segment must be the one the master wrote.
   for (const auto& s : w.segments_) {
-    if (!fs::exists(fs::path(w.seg_dir_) / s.file))
-      throw FormatError(path + ": segment " + s.file + " is missing from " + w.seg_dir_);
+    verify_file((fs::path(w.seg_dir_) / s.file).string(), s.seal, path);
     for (std::size_t t = 0; t < nt; ++t) w.rows_flushed_[t] += s.rows[t];
     for (std::size_t a = 0; a < na; ++a) w.values_flushed_[a] += s.values[a];
   }
@@ -611,7 +697,7 @@ void TrajectoryWriter::flush(const std::optional<std::string>& checkpoint) {
       seg.rows.push_back(d.rows);
       data.push_back(std::move(d));
     }
-    write_segment_file(seg_dir_, seg.file, schema_, data);
+    seg.seal = write_segment_file(seg_dir_, seg.file, schema_, data);
     segments_.push_back(seg);
     for (std::size_t t = 0; t < schema_.tables.size(); ++t) {
       rows_flushed_[t] += seg.rows[t];
@@ -637,16 +723,18 @@ void TrajectoryWriter::merge_tail() {
     out.rows.assign(schema_.tables.size(), 0);
     out.values.assign(num_arrays(), 0);
     std::vector<std::string> inputs;
+    std::vector<std::optional<Seal>> seals;
     std::vector<std::vector<std::int64_t>> rows, values;
     for (std::size_t k = n - kMergeFanIn; k < n; ++k) {
       inputs.push_back((fs::path(seg_dir_) / segments_[k].file).string());
+      seals.push_back(segments_[k].seal);
       rows.push_back(segments_[k].rows);
       values.push_back(segments_[k].values);
       for (std::size_t t = 0; t < out.rows.size(); ++t) out.rows[t] += segments_[k].rows[t];
       for (std::size_t a = 0; a < out.values.size(); ++a) out.values[a] += segments_[k].values[a];
     }
     out.file = segment_name(next_segment_++);
-    merge_segment_files(seg_dir_, out.file, schema_, inputs, rows, values);
+    out.seal = merge_segment_files(seg_dir_, out.file, schema_, inputs, seals, rows, values, path_);
     const double t = now_seconds();
     for (std::size_t k = n - kMergeFanIn; k < n; ++k) retired_.push_back({segments_[k].file, t});
     segments_.resize(n - kMergeFanIn);
@@ -674,9 +762,7 @@ void TrajectoryWriter::write_master() {
   const fs::path p(path_);
   const std::string dir = p.has_parent_path() ? p.parent_path().string() : ".";
   const std::string tmp = dir + "/." + p.filename().string() + ".tmp." + std::to_string(::getpid());
-  {
-    H5 file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
-    if (!file.ok()) h5fail("cannot create " + tmp);
+  publish_file("", tmp, p.string(), dir, [&](hid_t file) {
     for (const auto& [k, v] : attrs_) {
       if (const auto* s = std::get_if<std::string>(&v)) set_string_attribute(file, k, *s);
       else set_int_attribute(file, k, std::get<std::int64_t>(v));
@@ -686,11 +772,13 @@ void TrajectoryWriter::write_master() {
     set_int_attribute(file, "num_segments", static_cast<std::int64_t>(segments_.size()));
     set_int_attribute(file, "next_segment", next_segment_);
     std::vector<std::string> files;
-    std::vector<std::int64_t> levels, ids, rows, values;
+    std::vector<std::int64_t> levels, ids, rows, values, seal_size, seal_crc;
     const std::string seg_rel = p.filename().string() + ".seg/";
     for (const auto& s : segments_) {
       files.push_back(seg_rel + s.file);
       levels.push_back(s.level);
+      seal_size.push_back(s.seal ? static_cast<std::int64_t>(s.seal->size) : -1);
+      seal_crc.push_back(s.seal ? static_cast<std::int64_t>(s.seal->crc32) : -1);
       ids.push_back(std::stoll(s.file.substr(0, s.file.find('.'))));
       append_to(rows, s.rows);
       append_to(values, s.values);
@@ -718,20 +806,22 @@ void TrajectoryWriter::write_master() {
     }
     write_dataset(file, "/_writer/segment", ids, "");
     write_dataset(file, "/_writer/level", levels, "");
+    // Each segment's seal (-1: a segment written before seals), checked before it is used.
+    write_dataset(file, "/_writer/seal_size", seal_size, "");
+    write_dataset(file, "/_writer/seal_crc32", seal_crc, "");
     write_dataset(file, "/_writer/rows", rows, "", schema_.tables.size());
     write_dataset(file, "/_writer/values", values, "", std::max<std::size_t>(1, num_arrays()));
     if (!checkpoint_.empty())
       write_dataset(file, "/_checkpoint/state", std::vector<std::uint8_t>(checkpoint_.begin(), checkpoint_.end()), "");
-    if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) h5fail("cannot flush " + tmp);
-  }
-  fsync_path(tmp, false);
-  fs::rename(tmp, p);
-  fsync_path(dir, true);
+  });
 }
 
 // ---------------------------------------------------------------------------------------
 
-void hdf5_no_cleanup_at_exit() { H5dont_atexit(); }
+void hdf5_no_cleanup_at_exit() {
+  H5dont_atexit();
+  H5open();
+}
 
 TrajectoryReader::TrajectoryReader(const std::string& path) : path_(path) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
@@ -739,12 +829,22 @@ TrajectoryReader::TrajectoryReader(const std::string& path) : path_(path) {
   std::error_code ec;
   if (fs::is_regular_file(path, ec) && fs::file_size(path, ec) == 0)
     throw FormatError(path + ": is empty (0 bytes), not an HDF5 trajectory");
-  file_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (file_ < 0) throw FormatError(path + ": not an HDF5 file (or unreadable)");
-  if (read_string_attribute(file_, "format") != std::string(kFormat)) {
+  file_ = open_verified_master(path);
+  try {
+    if (read_string_attribute(file_, "format") != std::string(kFormat))
+      throw FormatError(path + ": not a cytoquake trajectory (root attribute 'format' is not '" + kFormat + "')");
+    // A segment that is missing or damaged would read as fill values (NaN) through the
+    // virtual datasets: every segment is checked against its seal before anything is read.
+    if (H5Lexists(file_, "/_writer", H5P_DEFAULT) > 0 && H5Lexists(file_, "/_writer/segment", H5P_DEFAULT) > 0) {
+      const auto ids = read_all<std::int64_t>(file_, path, "/_writer/segment").value_or(std::vector<std::int64_t>{});
+      const auto seals = recorded_seals(file_, path, ids.size());
+      for (std::size_t k = 0; k < ids.size(); ++k)
+        verify_file(path + ".seg/" + segment_name(ids[k]), seals[k], path);
+    }
+  } catch (...) {
     H5Fclose(file_);
     file_ = -1;
-    throw FormatError(path + ": not a cytoquake trajectory (root attribute 'format' is not '" + kFormat + "')");
+    throw;
   }
 }
 

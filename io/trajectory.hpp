@@ -28,6 +28,8 @@
 #include <variant>
 #include <vector>
 
+#include "io/file_seal.hpp"
+
 namespace cytoquake::io {
 
 enum class ColumnType { Float64, Int64 };
@@ -63,9 +65,12 @@ struct Record {
   std::vector<std::vector<std::int64_t>> ai;
 };
 
-/// Call first in main(): HDF5 then skips its own clean-up at exit. Every file is closed by
-/// its owner before; after a write failure (a full disk) HDF5 1.10 keeps a file it could not
-/// close, and closing it again at exit crashes inside the library (H5F__close_cb).
+/// Call first in main(), before MPI is initialised: HDF5 then skips its own clean-up at exit
+/// and at MPI_Finalize. Every file is closed by its owner before; after a write failure (a
+/// full disk) HDF5 1.10 keeps a file it could not close, and closing it again in its clean-up
+/// crashes inside the library (H5F__close_cb). The parallel HDF5 runs that clean-up from an
+/// attribute it puts on MPI_COMM_SELF when it starts after MPI_Init; started here, before,
+/// it puts none.
 void hdf5_no_cleanup_at_exit();
 
 inline constexpr std::size_t kMergeFanIn = 8;
@@ -119,6 +124,7 @@ class TrajectoryWriter {
     std::int64_t level = 0;
     std::vector<std::int64_t> rows;    ///< per table
     std::vector<std::int64_t> values;  ///< per array of every table, in schema order
+    std::optional<Seal> seal;          ///< nullopt: written before seals existed
   };
   std::string write_segment(const std::vector<std::vector<Record>>& recs, Segment& seg);
   void merge_tail();

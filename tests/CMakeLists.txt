@@ -45,6 +45,11 @@ add_test(NAME simulate COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/app
          $<TARGET_FILE:cytoquake> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(simulate PROPERTIES TIMEOUT 600)
 
+# Full and read-only filesystems, damaged trajectories, a reader during kill -9 (docs/reliability.md).
+add_test(NAME fault_injection COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/apps/fault_injection_test.py
+         $<TARGET_FILE:cytoquake> ${PROJECT_SOURCE_DIR}/data)
+set_tests_properties(fault_injection PROPERTIES TIMEOUT 600)
+
 add_executable(trajectory_crash_driver io/trajectory_crash_driver.cpp)
 target_link_libraries(trajectory_crash_driver PRIVATE cytoquake_io)
 add_test(NAME trajectory_crash COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/io/trajectory_crash_test.py

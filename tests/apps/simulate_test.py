@@ -343,7 +343,7 @@ class Simulate(unittest.TestCase):
                             "--flush-interval", "0.01", "--quiet"], capture_output=True, text=True,
                            preexec_fn=limit)
         self.assertEqual(p.returncode, 1, p.stderr)
-        self.assertIn("cannot flush segment", p.stderr)
+        self.assertIn("cannot flush", p.stderr)  # a segment or the master, whichever fills the disk
         self.assertIn("disk full", p.stderr)
         self.assertEqual([f for f in os.listdir(path + ".seg") if f.endswith(".tmp")], [])
         with h5py.File(path, "r") as f:

@@ -1,12 +1,17 @@
 // Trajectory files: round trip over several flushes and segment merges, the empty
 // trajectory, checkpoints, reopening, and the errors of writer and reader.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <functional>
 
+#include "io/file_seal.hpp"
 #include "io/format_error.hpp"
 #include "io/trajectory.hpp"
 
@@ -216,5 +221,101 @@ TEST(Trajectory, DiscardedRecordsAreNeverWritten) {
   }  // the destructor has nothing left to flush
   TrajectoryReader r(path);
   expect_cycles(r, 20);
+  fs::remove_all(dir);
+}
+
+namespace {
+
+// Flips one bit of the byte at `offset` of the file (from the end when negative).
+void flip_byte(const std::string& path, std::int64_t offset) {
+  std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+  f.seekg(0, std::ios::end);
+  const std::int64_t size = f.tellg();
+  const std::int64_t at = offset < 0 ? size + offset : offset;
+  f.seekg(at);
+  char c = 0;
+  f.get(c);
+  f.seekp(at);
+  f.put(static_cast<char>(c ^ 0x10));
+}
+
+std::string error_of(const std::function<void()>& fn) {
+  try {
+    fn();
+  } catch (const FormatError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::vector<std::string> segment_files(const std::string& path) {
+  std::vector<std::string> out;
+  for (const auto& e : fs::directory_iterator(path + ".seg")) out.push_back(e.path().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace
+
+TEST(Trajectory, EveryFileCarriesASealThatReadersCheck) {
+  const std::string dir = temp_dir(), path = dir + "/run.h5";
+  { TrajectoryWriter w(path, schema(), {}); write_cycles(w, 0, 50, 10); }
+  for (const auto& file : segment_files(path)) {
+    const int fd = ::open(file.c_str(), O_RDONLY);
+    EXPECT_TRUE(read_seal(fd, file).has_value()) << file;
+    EXPECT_EQ(read_seal(fd, file), compute_seal(fd, file)) << file;
+    ::close(fd);
+  }
+  // One flipped byte anywhere in the master after its seal: a named error, never a crash.
+  const std::string copy = dir + "/copy.h5";
+  for (std::int64_t at : {std::int64_t{600}, std::int64_t{2000}, std::int64_t{-1}, std::int64_t{-100}}) {
+    fs::copy_file(path, copy, fs::copy_options::overwrite_existing);
+    fs::remove_all(copy + ".seg");
+    fs::copy(path + ".seg", copy + ".seg");
+    flip_byte(copy, at);
+    const std::string msg = error_of([&] { TrajectoryReader r(copy); });
+    EXPECT_NE(msg.find(copy + ": its contents do not match its checksum"), std::string::npos) << at << ": " << msg;
+    EXPECT_NE(error_of([&] { TrajectoryWriter::reopen(copy, schema()); }).find("damaged"), std::string::npos);
+  }
+  fs::remove_all(dir);
+}
+
+TEST(Trajectory, DamagedOrReplacedSegmentsAreRefusedByName) {
+  const std::string dir = temp_dir(), path = dir + "/run.h5";
+  { TrajectoryWriter w(path, schema(), {}); write_cycles(w, 0, 50, 10); }
+  const auto segs = segment_files(path);
+  ASSERT_GE(segs.size(), 2u);
+  // Truncated by one byte: once resumed with exit 0 and 40 of 50 values NaN.
+  fs::resize_file(segs[1], fs::file_size(segs[1]) - 1);
+  for (const auto& msg : {error_of([&] { TrajectoryReader r(path); }),
+                          error_of([&] { TrajectoryWriter::reopen(path, schema()); })}) {
+    EXPECT_NE(msg.find(segs[1]), std::string::npos) << msg;
+    EXPECT_NE(msg.find("truncated"), std::string::npos) << msg;
+  }
+  // A flipped byte inside a segment.
+  { TrajectoryWriter w(path, schema(), {}, true); write_cycles(w, 0, 50, 10); }
+  const auto fresh = segment_files(path);
+  flip_byte(fresh[0], -10);
+  EXPECT_NE(error_of([&] { TrajectoryReader r(path); }).find("do not match its checksum"), std::string::npos);
+  // A valid segment of another run in its place.
+  { TrajectoryWriter w(path, schema(), {}, true); write_cycles(w, 0, 50, 10); }
+  const std::string other = dir + "/other.h5";
+  { TrajectoryWriter w(other, schema(), {}); write_cycles(w, 100, 150, 10); }
+  fs::copy_file(segment_files(other)[0], segment_files(path)[0], fs::copy_options::overwrite_existing);
+  EXPECT_NE(error_of([&] { TrajectoryReader r(path); }).find("is not the file its master recorded"), std::string::npos);
+  // A missing segment.
+  { TrajectoryWriter w(path, schema(), {}, true); write_cycles(w, 0, 50, 10); }
+  fs::remove(segment_files(path)[2]);
+  EXPECT_NE(error_of([&] { TrajectoryReader r(path); }).find("is missing"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(Trajectory, ASegmentChangedUnderTheWriterStopsTheMerge) {
+  const std::string dir = temp_dir(), path = dir + "/run.h5";
+  TrajectoryWriter w(path, schema(), {});
+  write_cycles(w, 0, 30, 5);  // 6 segments: the 8th flush merges them
+  flip_byte(segment_files(path)[0], -10);
+  const std::string msg = error_of([&] { write_cycles(w, 30, 40, 5); });
+  EXPECT_NE(msg.find("do not match its checksum"), std::string::npos) << msg;
   fs::remove_all(dir);
 }
