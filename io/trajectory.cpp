@@ -31,7 +31,8 @@ constexpr int kDeflateLevel = 4;
 constexpr hsize_t kMaxChunk = 8192;
 constexpr std::size_t kSegmentNameWidth = 32;
 constexpr const char* kFormat = "cytoquake-trajectory";
-constexpr std::int64_t kFormatVersion = 1;
+// 1: masters over segments; 2: every file sealed (io/file_seal.hpp), HDF5 latest format.
+constexpr std::int64_t kFormatVersion = 2;
 
 [[noreturn]] void h5fail(const std::string& what) { throw std::runtime_error("HDF5: " + what); }
 

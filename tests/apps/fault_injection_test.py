@@ -21,6 +21,7 @@ BIN = sys.argv[1]
 DATA = sys.argv[2]
 C33 = os.path.join(DATA, "conditions", "C33.toml")
 NET50 = os.path.join(DATA, "networks", "network50.json")
+SALVAGE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts", "salvage_prefix.py")
 ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
 
 
@@ -100,6 +101,21 @@ class Faults(unittest.TestCase):
         seg = os.path.join(path + ".seg", segs[-1])
         os.truncate(seg, os.path.getsize(seg) - 1)
         self.assert_refused(path, "truncated")
+        # The documented recovery: every record of the segments before the damaged one.
+        salvaged = os.path.join(self.d, "salvaged.h5")
+        p = subprocess.run([sys.executable, SALVAGE, path, salvaged], capture_output=True, text=True)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("stopped at %s (truncated or extended)" % seg, p.stdout)
+        with h5py.File(self.ref, "r") as r, h5py.File(salvaged, "r") as s:
+            kept = int(r["/_writer/rows"][:-1, 0].sum())  # /cycles rows of every segment but the last
+            self.assertGreater(kept, 0)
+            self.assertEqual(int(s.attrs["num_cycles"]), kept)
+            np.testing.assert_array_equal(s["/cycles/U"][:], r["/cycles/U"][:kept])
+            n_snap = int(r["/_writer/rows"][:-1, 1].sum())
+            last = n_snap - 1
+            a, b = r["/snapshots/bead_positions_start"][last], r["/snapshots/bead_positions_count"][last]
+            c, d = s["/snapshots/bead_positions_start"][last], s["/snapshots/bead_positions_count"][last]
+            np.testing.assert_array_equal(s["/snapshots/bead_positions"][c:c + d], r["/snapshots/bead_positions"][a:a + b])
         path = self.copy_run("flipped_segment.h5")
         flip(os.path.join(path + ".seg", segs[0]), -20)
         self.assert_refused(path, "do not match its checksum")
