@@ -1,10 +1,12 @@
 # The two commands of the README do all set-up: `make demo` and `make test`.
 BUILD ?= build
 SANITIZE_BUILD ?= build-sanitize
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 300
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CYTOQUAKE = $(BUILD)/apps/cytoquake
 
-.PHONY: all deps build test demo sanitize bench references doc-figures clean
+.PHONY: all deps build test demo sanitize fuzz-build fuzz bench references doc-figures clean
 
 all: build
 
@@ -17,8 +19,26 @@ $(BUILD)/CMakeCache.txt: | deps
 build: deps $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j $(JOBS)
 
-test: build
+# The whole suite, then the sanitized part (docs/reliability.md): sim/ and io/ built with clang,
+# ASan and UBSan, their unit tests, and each libFuzzer target for 10 s with a fixed seed.
+test: build fuzz-build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+	ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  ctest --test-dir $(FUZZ_BUILD) --output-on-failure -j $(JOBS)
+
+$(FUZZ_BUILD)/CMakeCache.txt: | deps
+	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCYTOQUAKE_FUZZ=ON
+
+fuzz-build: deps $(FUZZ_BUILD)/CMakeCache.txt
+	cmake --build $(FUZZ_BUILD) -j $(JOBS)
+
+# Each fuzz target for FUZZ_SECONDS (default 300) from its stored corpus; a finding is left in
+# $(FUZZ_BUILD)/tests/fuzz/scratch_<target>/findings/ and fails the run.
+FUZZ_TARGETS = network_json condition_toml matrix_market trajectory
+fuzz: fuzz-build
+	@for t in $(FUZZ_TARGETS); do echo "== fuzz_$$t ($(FUZZ_SECONDS) s)"; \
+	  ASAN_OPTIONS=detect_leaks=0 tests/fuzz/run_fuzz_target.sh $(FUZZ_BUILD)/tests/fuzz/fuzz_$$t tests/fuzz/corpus/$$t \
+	    tests/fuzz/$$t.dict $(FUZZ_BUILD)/tests/fuzz/long_$$t $(FUZZ_SECONDS) $${FUZZ_SEED:-1} || exit 1; done
 
 # The main job on the bundled default: 10 s of condition C33 (alpha-actinin 2.82 uM, NMIIA
 # 0.04 uM) with the streaming stability analysis every 20 cycles, then its mode summary.
@@ -53,4 +73,4 @@ doc-figures: build
 	/usr/bin/python3 scripts/doc_figures.py $(BUILD) --update
 
 clean:
-	rm -rf $(BUILD) $(SANITIZE_BUILD)
+	rm -rf $(BUILD) $(SANITIZE_BUILD) $(FUZZ_BUILD)

@@ -27,7 +27,8 @@ struct Seal {
 Seal seal_file(const std::string& path);
 
 /// The seal recorded in the file open as `fd` (named `path` in errors), or nullopt for a file
-/// without one.
+/// without one: an HDF5 file whose superblock is at offset 0 (written before seals). Any
+/// other start is a FormatError (a damaged seal or no trajectory).
 std::optional<Seal> read_seal(int fd, const std::string& path);
 
 /// The seal the file's contents have now (CRC of everything after the user block).

@@ -1,5 +1,6 @@
 #include "io/matrix_market.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cstdio>
 #include <sstream>
@@ -32,6 +33,10 @@ CoordinateMatrix read_matrix_market(const std::string& path) {
   } catch (const std::runtime_error& e) {
     throw FormatError(e.what());
   }
+  return parse_matrix_market(text, path);
+}
+
+CoordinateMatrix parse_matrix_market(const std::string& text, const std::string& path) {
   std::istringstream in(text);
   std::string line;
   std::size_t lineno = 0;
@@ -53,7 +58,11 @@ CoordinateMatrix read_matrix_market(const std::string& path) {
     std::istringstream ls(line);
     if (nnz < 0) {
       if (!(ls >> m.rows >> m.cols >> nnz) || m.rows < 0 || m.cols < 0 || nnz < 0) fail("bad size line");
-      m.row.reserve(static_cast<std::size_t>(nnz));
+      // An entry takes at least 6 characters ("1 1 0\n"): a size line cannot reserve more.
+      const auto room = static_cast<std::size_t>(std::min<std::int64_t>(nnz, static_cast<std::int64_t>(text.size() / 6)));
+      m.row.reserve(room);
+      m.col.reserve(room);
+      m.value.reserve(room);
       continue;
     }
     long long r, c;

@@ -19,5 +19,7 @@ struct CoordinateMatrix {
 void write_matrix_market(const std::string& path, const CoordinateMatrix& m, const std::string& comment = "");
 /// Reads a real coordinate file (general or symmetric). Throws FormatError naming the line.
 CoordinateMatrix read_matrix_market(const std::string& path);
+/// The same for the text of a file named `path` in errors.
+CoordinateMatrix parse_matrix_market(const std::string& text, const std::string& path);
 
 }  // namespace cytoquake::io

@@ -29,7 +29,6 @@ namespace {
 
 constexpr int kDeflateLevel = 4;
 constexpr hsize_t kMaxChunk = 8192;
-constexpr std::size_t kSegmentNameWidth = 32;
 constexpr const char* kFormat = "cytoquake-trajectory";
 // 1: masters over segments; 2: every file sealed (io/file_seal.hpp), HDF5 latest format.
 constexpr std::int64_t kFormatVersion = 2;

@@ -7,9 +7,12 @@ set -euo pipefail
 # python3-h5py: the crash-safety tests open trajectories exactly as users do (h5py, in its
 # own process with its own HDF5; cytoquake itself links only the OpenMPI HDF5).
 # zlib1g-dev: CRC-32 of the trajectory files' seals (io/file_seal.hpp).
+# clang, libclang-rt-14-dev: the sanitized fuzz build of sim/ and io/ (libFuzzer, ASan, UBSan;
+# docs/reliability.md), part of `make test`.
 # xz-utils: the stored run files of older format versions (tests/io/data/run_files) are .tar.xz.
 PACKAGES=(
   build-essential cmake pkg-config
+  clang libclang-rt-14-dev
   libpetsc-real-dev libslepc-real-dev
   libhdf5-openmpi-dev
   zlib1g-dev

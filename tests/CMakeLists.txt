@@ -7,8 +7,7 @@ add_library(cytoquake_test_support INTERFACE)
 target_include_directories(cytoquake_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(cytoquake_test_support INTERFACE
   CYTOQUAKE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
-  CYTOQUAKE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/io/data"
-  CYTOQUAKE_BINARY="$<TARGET_FILE:cytoquake>")
+  CYTOQUAKE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/io/data")
 
 # cytoquake_test_folder(NAME DIR LIBS...): every test_*.cpp of DIR in one program.
 function(cytoquake_test_folder name dir)
@@ -25,6 +24,12 @@ cytoquake_test_folder(test_sim_minimize sim/minimize cytoquake_sim cytoquake_io 
 cytoquake_test_folder(test_sim_chemistry sim/chemistry cytoquake_sim)
 cytoquake_test_folder(test_sim_run sim/run cytoquake_sim cytoquake_io)
 cytoquake_test_folder(test_io io cytoquake_sim cytoquake_io)
+if(CYTOQUAKE_FUZZ)
+  # The sanitized build (docs/reliability.md): the fuzz targets and the programs above only.
+  add_subdirectory(fuzz)
+  return()
+endif()
+
 cytoquake_test_folder(test_stability stability cytoquake_stability cytoquake_io Eigen3::Eigen PkgConfig::LAPACK
                       ${CMAKE_DL_LIBS})
 

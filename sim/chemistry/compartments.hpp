@@ -30,7 +30,7 @@ class CompartmentGrid {
   void compartments_in_box(const Vec3& lo, const Vec3& hi, std::vector<std::uint32_t>& out) const;
   /// Face neighbours of c (at most 6), in the order -x, +x, -y, +y, -z, +z where present.
   std::span<const std::uint32_t> neighbors(std::size_t c) const {
-    return {&nbr_[nbr_start_[c]], nbr_start_[c + 1] - nbr_start_[c]};
+    return {nbr_.data() + nbr_start_[c], nbr_start_[c + 1] - nbr_start_[c]};  // nbr_ is empty for one compartment
   }
 
  private:

@@ -16,7 +16,6 @@ namespace cytoquake::sim {
 namespace {
 
 constexpr int kMinus = 0, kPlus = 1;
-constexpr std::int64_t kNoSlot = -1;
 
 std::size_t sp(Species s) { return static_cast<std::size_t>(s); }
 

@@ -58,3 +58,14 @@ TEST(MatrixMarket, MalformedFilesNameTheLine) {
   EXPECT_THROW(read_matrix_market(p), FormatError);
   fs::remove_all(fs::path(p).parent_path());
 }
+
+TEST(MatrixMarket, ASizeLineCannotReserveMoreThanTheTextHolds) {
+  // A size line of 10^18 entries once reserved them before reading any (std::length_error).
+  try {
+    parse_matrix_market("%%MatrixMarket matrix coordinate real general\n3 3 1000000000000000000\n1 1 2.0\n", "big.mtx");
+    FAIL() << "expected FormatError";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("big.mtx:3: expected 1000000000000000000 entries, found 1"), std::string::npos)
+        << e.what();
+  }
+}

@@ -319,3 +319,14 @@ TEST(Trajectory, ASegmentChangedUnderTheWriterStopsTheMerge) {
   EXPECT_NE(msg.find("do not match its checksum"), std::string::npos) << msg;
   fs::remove_all(dir);
 }
+
+TEST(Trajectory, AFileWithNeitherSealNorHdf5SignatureIsRefusedBeforeHdf5) {
+  // A damaged seal header once made the master look like an unsealed file, which went to the
+  // HDF5 library unchecked (the fuzz target found an allocation of 1.4e19 bytes inside it).
+  const std::string dir = temp_dir(), path = dir + "/run.h5";
+  { TrajectoryWriter w(path, schema(), {}); write_cycles(w, 0, 20, 10); }
+  flip_byte(path, 3);  // inside "cytoquake-seal"
+  const std::string msg = error_of([&] { TrajectoryReader r(path); });
+  EXPECT_NE(msg.find("checksum header is damaged"), std::string::npos) << msg;
+  fs::remove_all(dir);
+}
