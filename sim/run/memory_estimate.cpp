@@ -17,7 +17,9 @@ constexpr double kBaseBytes = 48.0 * 1024 * 1024;  // program, libraries, HDF5, 
 constexpr double kBytesPerCompartment = 6.6 * 1024;
 constexpr double kBytesPerLinkerSlot = 360.0;
 constexpr double kBytesPerMotorSlot = 700.0;
-constexpr double kBytesPerCylinder = 12.0 * 1024;  // seeded filaments, force field and neighbour lists
+// At the quasi-steady state of a 2000 s C33 run (bench/soak_memory.py): (55.9 - 42.0) MiB
+// over 496 cylinders, with their neighbour lists, binding-site pairs and trajectory buffers.
+constexpr double kBytesPerCylinder = 28.0 * 1024;
 
 std::string count_text(double v) {
   char buf[32];
@@ -42,7 +44,8 @@ MemoryEstimate estimate_memory(const SimulationParams& p) {
   const double copies_per_uM = copies_per_micromolar(p.chemistry.compartment_size) * e.compartments;
   e.linker_slots = p.chemistry.linker_concentration * copies_per_uM;
   e.motor_slots = p.chemistry.motor_concentration * copies_per_uM;
-  e.cylinders = static_cast<double>(p.run.filaments) +
+  // Every monomer in full cylinders, plus a partial cylinder at each end of every filament.
+  e.cylinders = 2.0 * static_cast<double>(p.run.filaments) +
                 p.chemistry.actin_concentration * copies_per_uM / static_cast<double>(p.mechanics.cylinder_monomers);
   e.bytes = kBaseBytes + e.compartments * kBytesPerCompartment + e.linker_slots * kBytesPerLinkerSlot +
             e.motor_slots * kBytesPerMotorSlot + e.cylinders * kBytesPerCylinder;

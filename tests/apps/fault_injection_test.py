@@ -122,6 +122,9 @@ class Faults(unittest.TestCase):
         path = self.copy_run("missing_segment.h5")
         os.remove(os.path.join(path + ".seg", segs[0]))
         self.assert_refused(path, "is missing")
+        path = self.copy_run("truncated_master.h5")
+        os.truncate(path, os.path.getsize(path) - 1)
+        self.assert_refused(path, "truncated")
         # The undamaged run resumes as before.
         path = self.copy_run("intact.h5")
         self.assertEqual(run("simulate", "--resume", path, "--duration", "3.0", "--quiet").returncode, 0)

@@ -167,6 +167,21 @@ class Simulate(unittest.TestCase):
         self.assertEqual(p.returncode, 2)
         self.assertIn("vtk", p.stderr)
 
+    def assert_condition_refused(self, text, fragment):
+        """simulate on a condition file holding `text`: exit 1 with a message naming the file and
+        holding `fragment` (no bare std::bad_alloc), and no output at all."""
+        cond = os.path.join(self.d, "refused.toml")
+        out = os.path.join(self.d, "never_written.h5")
+        with open(cond, "w") as fh:
+            fh.write(text)
+        p = run("simulate", cond, "--out", out, "--quiet", check=False)
+        self.assertEqual(p.returncode, 1, p.stderr)
+        self.assertIn(fragment, p.stderr)
+        self.assertIn("refused.toml", p.stderr)
+        self.assertNotIn("bad_alloc", p.stderr)
+        self.assertFalse(os.path.exists(out))
+        self.assertFalse(os.path.exists(out + ".seg"))
+
     def test_condition_values_out_of_range_fail_before_any_output(self):
         # Each of these once crashed, ran with defaults or ran zero cycles with exit 0.
         cases = [("[run]\nbox_size = 1e300\n", "run.box_size"),
@@ -176,15 +191,7 @@ class Simulate(unittest.TestCase):
                  ("[run]\nbox_size = 100000.0\n", "compartments per side")]
         for text, fragment in cases:
             with self.subTest(text=text):
-                cond = os.path.join(self.d, "bad_range.toml")
-                out = os.path.join(self.d, "never_range.h5")
-                with open(cond, "w") as fh:
-                    fh.write(text)
-                p = run("simulate", cond, "--out", out, "--quiet", check=False)
-                self.assertEqual(p.returncode, 1, p.stderr)
-                self.assertIn(fragment, p.stderr)
-                self.assertIn("bad_range.toml", p.stderr)
-                self.assertFalse(os.path.exists(out))
+                self.assert_condition_refused(text, fragment)
         # An empty file is reported as empty, not as invalid JSON.
         empty = os.path.join(self.d, "zero_bytes.h5")
         open(empty, "w").close()
@@ -225,15 +232,7 @@ class Simulate(unittest.TestCase):
                                 "this machine's memory"),
                                ("[run]\nfilaments = 100000\n", "could not place 100000 filaments")]:
             with self.subTest(text=text):
-                with open(cond, "w") as fh:
-                    fh.write(text)
-                p = run("simulate", cond, "--out", out, "--quiet", check=False)
-                self.assertEqual(p.returncode, 1, p.stderr)
-                self.assertIn(fragment, p.stderr)
-                self.assertIn("bounds.toml", p.stderr)
-                self.assertNotIn("bad_alloc", p.stderr)
-                self.assertFalse(os.path.exists(out))
-                self.assertFalse(os.path.exists(out + ".seg"))
+                self.assert_condition_refused(text, fragment)
         # A configurable limit: 600,000 linker copies need about 260 MiB.
         with open(cond, "w") as fh:
             fh.write("[chemistry]\nlinker_concentration = 1000.0\n")
