@@ -273,7 +273,10 @@ int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc
   auto cycle_start = Clock::now();
   bool over_time = false;
   auto cancelled = [&] {
-    if (since(cycle_start) > o.cycle_time_limit) return over_time = true;
+    if (since(cycle_start) > o.cycle_time_limit) {
+      over_time = true;
+      return true;
+    }
     if (!g_stop) return false;
     if (!stop_seen) stop_seen = Clock::now();
     return since(*stop_seen) > kCancelGraceSeconds;

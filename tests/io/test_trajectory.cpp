@@ -317,6 +317,15 @@ TEST(Trajectory, ASegmentChangedUnderTheWriterStopsTheMerge) {
   flip_byte(segment_files(path)[0], -10);
   const std::string msg = error_of([&] { write_cycles(w, 30, 40, 5); });
   EXPECT_NE(msg.find("do not match its checksum"), std::string::npos) << msg;
+  // The same for a resumed writer: reopen checks every segment, and the merges after it
+  // check their inputs again.
+  const std::string resumed = dir + "/resumed.h5";
+  { TrajectoryWriter v(resumed, schema(), {}); write_cycles(v, 0, 30, 5); }
+  TrajectoryWriter v = TrajectoryWriter::reopen(resumed, schema());
+  flip_byte(segment_files(resumed)[1], -10);
+  const std::string again = error_of([&] { write_cycles(v, 30, 40, 5); });
+  EXPECT_NE(again.find(segment_files(resumed)[1]), std::string::npos) << again;
+  EXPECT_NE(again.find("do not match its checksum"), std::string::npos) << again;
   fs::remove_all(dir);
 }
 
