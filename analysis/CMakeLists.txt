@@ -1,9 +1,10 @@
 # Statistics, correlates and forecasting on arrays and networks (no file formats; io/ reads,
-# apps/ wires). Uses GSL for nonlinear fits and root finding.
+# apps/ wires). GSL for nonlinear fits and root finding, FFTW3 for spectra.
 add_library(cytoquake_analysis
   increments.cpp
   tail_statistics.cpp
+  series_scaling.cpp
 )
 target_include_directories(cytoquake_analysis PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(cytoquake_analysis PUBLIC cxx_std_20)
-target_link_libraries(cytoquake_analysis PUBLIC cytoquake_sim PRIVATE PkgConfig::GSL)
+target_link_libraries(cytoquake_analysis PUBLIC cytoquake_sim PRIVATE PkgConfig::GSL PkgConfig::FFTW3)

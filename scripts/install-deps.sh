@@ -9,7 +9,8 @@ set -euo pipefail
 # zlib1g-dev: CRC-32 of the trajectory files' seals (io/file_seal.hpp).
 # clang, libclang-rt-14-dev: the sanitized fuzz build of sim/ and io/ (libFuzzer, ASan, UBSan;
 # docs/reliability.md), part of `make test`.
-# libgsl-dev: analysis/'s nonlinear fits and root finding (Weibull LSQ and MLE).
+# libgsl-dev, libfftw3-dev: analysis/'s nonlinear fits and root finding (Weibull LSQ and
+# MLE) and its spectra (Welch PSD).
 # xz-utils: the stored run files of older format versions (tests/io/data/run_files) are .tar.xz.
 PACKAGES=(
   build-essential cmake pkg-config
@@ -20,6 +21,7 @@ PACKAGES=(
   libopenblas-dev
   libeigen3-dev
   libgsl-dev
+  libfftw3-dev
   libgtest-dev libgmock-dev googletest
   libbenchmark-dev
   libtomlplusplus-dev
