@@ -4,6 +4,7 @@ add_library(cytoquake_analysis
   increments.cpp
   tail_statistics.cpp
   series_scaling.cpp
+  energy_statistics.cpp
 )
 target_include_directories(cytoquake_analysis PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(cytoquake_analysis PUBLIC cxx_std_20)

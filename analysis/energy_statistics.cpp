@@ -1,0 +1,84 @@
+#include "analysis/energy_statistics.hpp"
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <stdexcept>
+
+namespace cytoquake::analysis {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+TailReport tail_report(const std::vector<double>& x, const EnergyStatisticsOptions& o, std::mt19937_64& rng,
+                       const std::string& name, std::vector<std::string>& notes) {
+  TailReport r;
+  r.count = x.size();
+  double s = 0.0;
+  for (double v : x) {
+    s += v;
+    if (v > o.threshold_kT) ++r.beyond_threshold;
+  }
+  r.mean = x.empty() ? kNaN : s / static_cast<double>(x.size());
+  r.eta = non_gaussian_parameter(x);
+  r.sigma = half_normal_sigma(x);
+  r.eta_ci = bootstrap_interval(x, non_gaussian_parameter, o.bootstrap_resamples, rng);
+  if (x.size() < o.min_fit_sample) {
+    notes.push_back(name + ": " + std::to_string(x.size()) + " increments, fewer than " +
+                    std::to_string(o.min_fit_sample) + ": no Weibull fit");
+    r.lsq = r.mle = {kNaN, kNaN, x.size(), false};
+    r.k_mle_ci = {kNaN, kNaN};
+    r.weibull_line = {kNaN, kNaN, 0};
+    return r;
+  }
+  r.lsq = fit_weibull_lsq(x);
+  r.mle = fit_weibull_mle(x);
+  r.weibull_line = weibull_plot_line(x);
+  r.k_mle_ci = bootstrap_interval(x, [](std::span<const double> s) { return fit_weibull_mle(s).k; },
+                                  o.bootstrap_resamples, rng);
+  if (!r.lsq.converged) notes.push_back(name + ": the least-squares Weibull fit did not converge");
+  if (!r.mle.converged) notes.push_back(name + ": the maximum-likelihood Weibull fit did not converge");
+  return r;
+}
+
+}  // namespace
+
+std::vector<double> coarse_grain(std::span<const double> x, std::size_t m) {
+  if (m == 0) throw std::invalid_argument("coarse_grain: a window of 0 cycles");
+  std::vector<double> out;
+  for (std::size_t i = 0; i + m <= x.size(); i += m) {
+    double s = 0.0;
+    for (std::size_t j = 0; j < m; ++j) s += x[i + j];
+    out.push_back(s);
+  }
+  return out;
+}
+
+EnergyStatistics energy_statistics(std::span<const double> t, std::span<const double> U,
+                                   std::span<const double> dU, double kT, double dt,
+                                   const EnergyStatisticsOptions& o) {
+  const IncrementSamples s = increments_in_window(t, U, dU, kT, o.window);
+  EnergyStatistics e;
+  std::vector<double> all = o.coarse > 1 ? coarse_grain(s.all, o.coarse) : s.all;
+  std::vector<double> release, gain;
+  for (double v : all) {
+    if (v < 0.0) release.push_back(-v);
+    else if (v > 0.0) gain.push_back(v);
+  }
+  e.cycles = all.size();
+  std::mt19937_64 rng(o.seed);
+  e.release = tail_report(release, o, rng, "releases", e.notes);
+  e.gain = tail_report(gain, o, rng, "gains", e.notes);
+  double um = 0.0;
+  for (double v : s.energy) um += v;
+  e.u_mean_kT = s.energy.empty() ? kNaN : um / static_cast<double>(s.energy.size());
+  e.psd = fit_psd_exponent(welch_psd(s.energy, dt, o.psd_segment), 1.0 / (4.0 * dt));
+  e.hausdorff = fit_hausdorff_exponent(semivariogram(s.energy));
+  if (std::isnan(e.psd.exponent))
+    e.notes.push_back("U: too few cycles in the window for a power spectrum");
+  if (std::isnan(e.hausdorff.exponent)) e.notes.push_back("U: too few cycles in the window for a semivariogram");
+  return e;
+}
+
+}  // namespace cytoquake::analysis
