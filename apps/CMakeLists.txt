@@ -16,7 +16,8 @@ add_executable(cytoquake
   crosscheck_command.cpp
   export_command.cpp
   simulate_command.cpp
+  stats_command.cpp
 )
 target_include_directories(cytoquake PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(cytoquake PRIVATE cytoquake_sim cytoquake_io cytoquake_stability cytoquake_allocator
+target_link_libraries(cytoquake PRIVATE cytoquake_sim cytoquake_io cytoquake_stability cytoquake_analysis cytoquake_allocator
                       nlohmann_json::nlohmann_json CLI11::CLI11)

@@ -82,6 +82,18 @@ struct ExportOptions {
 };
 int cmd_export(const ExportOptions& o, const std::vector<std::string>& petsc_args);
 
+struct StatsOptions {
+  std::vector<std::string> runs;
+  double qss_start = 1000.0;  ///< s
+  std::optional<double> until;
+  double threshold = 100.0;   ///< k_B T
+  std::int64_t coarse = 1;
+  std::int64_t bootstrap = 1000;
+  std::uint64_t seed = 1;
+  bool as_json = false;
+};
+int cmd_stats(const StatsOptions& o);
+
 struct SimulateOptions {
   std::string condition, out, resume;
   std::optional<std::uint64_t> seed;

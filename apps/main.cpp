@@ -143,6 +143,21 @@ int main(int argc, char** argv) {
   exporter->add_option("--config", eo.cfg_path, "parameter file (TOML)");
   exporter->add_flag("--force", eo.force, "overwrite existing output files");
 
+  app::StatsOptions sto;
+  auto* stats = app.add_subcommand("stats", "Statistics of the energy increments of runs (tails, Weibull fits, PSD, semivariogram)");
+  stats->add_option("runs", sto.runs, "run files (HDF5)")->required();
+  stats->add_option("--qss-start", sto.qss_start, "window start, s (default 1000)")->check(CLI::NonNegativeNumber);
+  double sto_until = 0.0;
+  auto* until_opt = stats->add_option("--until", sto_until, "window end, s (exclusive; default: the end of the run)")
+                        ->check(CLI::PositiveNumber);
+  stats->add_option("--threshold", sto.threshold, "event threshold on |dU|, k_B T (default 100)")
+      ->check(CLI::PositiveNumber);
+  stats->add_option("--coarse", sto.coarse, "sum dU over windows of M cycles (default 1)")->check(CLI::PositiveNumber);
+  stats->add_option("--bootstrap", sto.bootstrap, "bootstrap resamples of the intervals (default 1000)")
+      ->check(CLI::Range(std::int64_t{2}, std::int64_t{1000000}));
+  stats->add_option("--seed", sto.seed, "seed of the bootstrap (default 1)");
+  stats->add_flag("--json", sto.as_json, "print one JSON object");
+
   app::SimulateOptions so;
   std::string stability_every, so_hessian = "colored";
   std::uint64_t so_seed = 0;
@@ -190,6 +205,10 @@ int main(int argc, char** argv) {
   }
   try {
     if (*params) return app::cmd_params(params_bounds);
+    if (*stats) {
+      if (*until_opt) sto.until = sto_until;
+      return app::cmd_stats(sto);
+    }
     if (*energy) return app::cmd_energy(eno);
     if (*minimize) return app::cmd_minimize(mno);
     if (*modes) {

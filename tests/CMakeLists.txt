@@ -42,6 +42,10 @@ add_test(NAME cli COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/apps/
          $<TARGET_FILE:cytoquake> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(cli PROPERTIES TIMEOUT 300)
 
+add_test(NAME stats COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/apps/stats_test.py
+         $<TARGET_FILE:cytoquake> ${PROJECT_SOURCE_DIR}/data)
+set_tests_properties(stats PROPERTIES TIMEOUT 300)
+
 # Serial against `mpirun -n 2` (OMPI_ALLOW_RUN_AS_ROOT is set inside: CI runs as root).
 add_test(NAME mpi COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/apps/mpi_test.py ${MPIEXEC_EXECUTABLE}
          $<TARGET_FILE:cytoquake> ${PROJECT_SOURCE_DIR}/data)

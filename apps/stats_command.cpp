@@ -1,0 +1,191 @@
+// `cytoquake stats`: the statistics of the energy increments of one or several runs (section 1
+// of the reference study's "Statistics of dU"; analysis/energy_statistics.hpp), as a readable
+// report or one JSON object.
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+#include "analysis/energy_statistics.hpp"
+#include "apps/command_support.hpp"
+#include "apps/commands.hpp"
+#include "apps/usage_error.hpp"
+#include "cytoquake/version.hpp"
+#include "io/format_error.hpp"
+#include "io/run_file.hpp"
+#include "io/trajectory.hpp"
+
+namespace cytoquake::app {
+
+namespace {
+
+using nlohmann::json;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+json interval(const analysis::Interval& i) { return json::array({i.lo, i.hi}); }
+
+// The keys of one run's report (NaN becomes null in the JSON text).
+json report_json(const analysis::EnergyStatistics& e) {
+  return json{{"cycles", e.cycles},
+              {"U_mean_kT", e.u_mean_kT},
+              {"n_release", e.release.count},
+              {"n_gain", e.gain.count},
+              {"mean_neg_kT", e.release.mean},
+              {"mean_pos_kT", e.gain.mean},
+              {"eta_neg", e.release.eta},
+              {"eta_pos", e.gain.eta},
+              {"eta_neg_ci", interval(e.release.eta_ci)},
+              {"eta_pos_ci", interval(e.gain.eta_ci)},
+              {"sigma_neg_kT", e.release.sigma},
+              {"sigma_pos_kT", e.gain.sigma},
+              {"k_neg", e.release.lsq.k},
+              {"k_pos", e.gain.lsq.k},
+              {"lambda_neg_kT", e.release.lsq.lambda},
+              {"lambda_pos_kT", e.gain.lsq.lambda},
+              {"k_neg_mle", e.release.mle.k},
+              {"k_pos_mle", e.gain.mle.k},
+              {"k_neg_mle_ci", interval(e.release.k_mle_ci)},
+              {"k_pos_mle_ci", interval(e.gain.k_mle_ci)},
+              {"lambda_neg_mle_kT", e.release.mle.lambda},
+              {"lambda_pos_mle_kT", e.gain.mle.lambda},
+              {"weibull_plot_slope_neg", e.release.weibull_line.slope},
+              {"weibull_plot_slope_pos", e.gain.weibull_line.slope},
+              {"n_release_gt_threshold", e.release.beyond_threshold},
+              {"n_accum_gt_threshold", e.gain.beyond_threshold},
+              {"beta", e.psd.exponent},
+              {"beta_fit_hz", json::array({e.psd.x_min, e.psd.x_max})},
+              {"H_a", e.hausdorff.exponent},
+              {"H_a_fit_lags", json::array({e.hausdorff.x_min, e.hausdorff.x_max})},
+              {"notes", e.notes}};
+}
+
+void print_report(std::ostream& os, const std::string& file, const analysis::EnergyStatistics& e) {
+  os << file << ": " << e.cycles << " increments, mean U " << fixed(e.u_mean_kT, 1) << " kT\n";
+  auto tail = [&](const char* name, const analysis::TailReport& t) {
+    os << "  " << name << ": n " << t.count << ", mean " << fixed(t.mean, 3) << " kT, eta " << fixed(t.eta, 3) << " ["
+       << fixed(t.eta_ci.lo, 3) << ", " << fixed(t.eta_ci.hi, 3) << "], half-normal sigma " << fixed(t.sigma, 3)
+       << " kT\n      Weibull (study's LSQ on ln P) k " << fixed(t.lsq.k, 3) << ", lambda " << fixed(t.lsq.lambda, 3)
+       << " kT; MLE k " << fixed(t.mle.k, 3) << " [" << fixed(t.k_mle_ci.lo, 3) << ", " << fixed(t.k_mle_ci.hi, 3)
+       << "], lambda " << fixed(t.mle.lambda, 3) << " kT; Weibull-plot slope " << fixed(t.weibull_line.slope, 3)
+       << "; beyond the threshold " << t.beyond_threshold << "\n";
+  };
+  tail("releases |dU-|", e.release);
+  tail("gains dU+", e.gain);
+  os << "  U(t): PSD exponent beta " << fixed(e.psd.exponent, 3) << " (Welch, " << fixed(e.psd.x_min, 4) << " to "
+     << fixed(e.psd.x_max, 3) << " Hz), Hausdorff H_a " << fixed(e.hausdorff.exponent, 3) << " (lags "
+     << fixed(e.hausdorff.x_min, 0) << " to " << fixed(e.hausdorff.x_max, 0) << " cycles); 2 H_a + 1 = "
+     << fixed(2.0 * e.hausdorff.exponent + 1.0, 3) << "\n";
+  for (const auto& n : e.notes) os << "  note: " << n << "\n";
+}
+
+struct RunStatistics {
+  analysis::EnergyStatistics stats;
+  double end_time = kNaN;
+};
+
+RunStatistics run_statistics(const std::string& file, const analysis::EnergyStatisticsOptions& opt) {
+  io::TrajectoryReader r(file);
+  const io::Config cfg = io::read_run_config(r);
+  if (!r.has_column(io::kCyclesTable, "dU"))
+    throw io::FormatError(file + ": has no /cycles/dU column (not a run file)");
+  const auto t = r.column(io::kCyclesTable, "t");
+  const auto U = r.column(io::kCyclesTable, "U");
+  const auto dU = r.column(io::kCyclesTable, "dU");
+  RunStatistics out;
+  out.end_time = t.empty() ? 0.0 : t.back();
+  out.stats = analysis::energy_statistics(t, U, dU, cfg.mechanics.kT, cfg.run.dt, opt);
+  if (out.stats.cycles == 0) {
+    std::ostringstream w;
+    w << file << ": no cycle ends in the window [" << opt.window.start << ", " << opt.window.until
+      << ") s (the run ends at t = " << out.end_time << " s; --qss-start and --until choose the window)";
+    throw io::FormatError(w.str());
+  }
+  return out;
+}
+
+}  // namespace
+
+int cmd_stats(const StatsOptions& o) {
+  analysis::EnergyStatisticsOptions opt;
+  opt.window.start = o.qss_start;
+  if (o.until) {
+    if (!(*o.until > o.qss_start))
+      throw UsageError("--until " + std::to_string(*o.until) + " must be after --qss-start " +
+                       std::to_string(o.qss_start));
+    opt.window.until = *o.until;
+  }
+  opt.threshold_kT = o.threshold;
+  opt.coarse = static_cast<std::size_t>(o.coarse);
+  opt.bootstrap_resamples = static_cast<int>(o.bootstrap);
+  opt.seed = o.seed;
+  const json provenance{{"program_version", std::string("cytoquake ") + kVersion},
+                        {"inputs", o.runs},
+                        {"window_s", json::array({opt.window.start, o.until ? json(*o.until) : json(nullptr)})},
+                        {"threshold_kT", opt.threshold_kT},
+                        {"coarse", opt.coarse},
+                        {"bootstrap", opt.bootstrap_resamples},
+                        {"seed", opt.seed}};
+  if (o.runs.size() == 1) {
+    // One run: every failure is the command's error (exit 1), a tail too small to fit included.
+    const RunStatistics r = run_statistics(o.runs[0], opt);
+    for (const auto& n : r.stats.notes)
+      if (n.find("fewer than") != std::string::npos)
+        throw io::FormatError(o.runs[0] + ": " + n + " (a longer window, or --qss-start earlier)");
+    if (o.as_json) {
+      json j = report_json(r.stats);
+      j["file"] = o.runs[0];
+      j["provenance"] = provenance;
+      std::cout << j.dump() << "\n";
+    } else {
+      print_report(std::cout, o.runs[0], r.stats);
+    }
+    return 0;
+  }
+  // Several runs: an entry that cannot be computed is null with its reason; the rest proceeds.
+  json runs = json::array();
+  std::vector<json> ok;
+  for (const auto& file : o.runs) {
+    try {
+      const RunStatistics r = run_statistics(file, opt);
+      json j = report_json(r.stats);
+      j["file"] = file;
+      runs.push_back(j);
+      ok.push_back(j);
+      if (!o.as_json) print_report(std::cout, file, r.stats);
+    } catch (const std::exception& e) {
+      runs.push_back(json{{"file", file}, {"error", e.what()}});
+      if (!o.as_json) std::cout << file << ": not analysed: " << e.what() << "\n";
+    }
+  }
+  // Mean and sample sd over the runs of every numeric key (null where no run has a number).
+  json mean = json::object(), sd = json::object();
+  if (!ok.empty())
+    for (const auto& [key, value] : ok.front().items()) {
+      if (!value.is_number()) continue;
+      std::vector<double> v;
+      for (const auto& j : ok)
+        if (j[key].is_number() && std::isfinite(j[key].get<double>())) v.push_back(j[key].get<double>());
+      double m = 0.0, s2 = 0.0;
+      for (double x : v) m += x;
+      m = v.empty() ? kNaN : m / static_cast<double>(v.size());
+      for (double x : v) s2 += (x - m) * (x - m);
+      mean[key] = m;
+      sd[key] = v.size() > 1 ? std::sqrt(s2 / static_cast<double>(v.size() - 1)) : kNaN;
+    }
+  if (o.as_json) {
+    std::cout << json{{"runs", runs}, {"mean", mean}, {"sd", sd}, {"provenance", provenance}}.dump() << "\n";
+  } else if (ok.size() > 1) {
+    auto num = [](const json& j, const char* key) { return j.contains(key) ? j[key].get<double>() : kNaN; };
+    std::cout << "over " << ok.size() << " runs (mean +- sd):";
+    for (const char* key : {"eta_neg", "eta_pos", "k_neg", "k_pos", "k_neg_mle", "k_pos_mle", "beta", "H_a"})
+      std::cout << " " << key << " " << fixed(num(mean, key), 3) << " +- " << fixed(num(sd, key), 3) << ";";
+    std::cout << "\n";
+  }
+  return ok.size() == o.runs.size() ? 0 : kExitFailure;
+}
+
+}  // namespace cytoquake::app
