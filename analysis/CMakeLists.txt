@@ -2,6 +2,7 @@
 # apps/ wires). GSL for nonlinear fits and root finding, FFTW3 for spectra.
 add_library(cytoquake_analysis
   increments.cpp
+  line_fit.cpp
   tail_statistics.cpp
   series_scaling.cpp
   energy_statistics.cpp

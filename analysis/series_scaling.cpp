@@ -1,5 +1,7 @@
 #include "analysis/series_scaling.hpp"
 
+#include "analysis/line_fit.hpp"
+
 #include <fftw3.h>
 
 #include <algorithm>
@@ -20,16 +22,10 @@ PowerLaw log_log_line(const std::vector<double>& x, const std::vector<double>& y
   for (std::size_t i = 0; i < x.size(); ++i)
     if (x[i] > 0.0 && y[i] > 0.0 && std::isfinite(y[i])) u.push_back(std::log(x[i])), v.push_back(std::log(y[i]));
   p.points = u.size();
-  if (u.size() < 2) return p;
-  double mu = 0.0, mv = 0.0;
-  for (std::size_t i = 0; i < u.size(); ++i) mu += u[i], mv += v[i];
-  mu /= static_cast<double>(u.size());
-  mv /= static_cast<double>(u.size());
-  double suu = 0.0, suv = 0.0;
-  for (std::size_t i = 0; i < u.size(); ++i) suu += (u[i] - mu) * (u[i] - mu), suv += (u[i] - mu) * (v[i] - mv);
-  if (!(suu > 0.0)) return p;
-  p.exponent = suv / suu;
-  p.prefactor = std::exp(mv - p.exponent * mu);
+  const Line l = fit_line(u, v);
+  if (std::isnan(l.slope)) return p;
+  p.exponent = l.slope;
+  p.prefactor = std::exp(l.intercept);
   p.x_min = std::exp(*std::min_element(u.begin(), u.end()));
   p.x_max = std::exp(*std::max_element(u.begin(), u.end()));
   return p;

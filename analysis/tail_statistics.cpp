@@ -35,24 +35,6 @@ std::vector<CcdfPoint> fit_points(std::span<const double> x) {
   return pts;
 }
 
-Line least_squares_line(std::span<const double> u, std::span<const double> v) {
-  Line l;
-  l.points = u.size();
-  if (u.size() < 2) {
-    l.slope = l.intercept = kNaN;
-    return l;
-  }
-  double mu = 0.0, mv = 0.0;
-  for (std::size_t i = 0; i < u.size(); ++i) mu += u[i], mv += v[i];
-  mu /= static_cast<double>(u.size());
-  mv /= static_cast<double>(u.size());
-  double suu = 0.0, suv = 0.0;
-  for (std::size_t i = 0; i < u.size(); ++i) suu += (u[i] - mu) * (u[i] - mu), suv += (u[i] - mu) * (v[i] - mv);
-  l.slope = suu > 0.0 ? suv / suu : kNaN;
-  l.intercept = mv - l.slope * mu;
-  return l;
-}
-
 struct LsqData {
   const std::vector<CcdfPoint>* pts;
 };
@@ -114,7 +96,7 @@ Line weibull_plot_line(std::span<const double> x, std::vector<double>* ln_u, std
       u.push_back(std::log(c.x));
       v.push_back(std::log(-std::log(c.p)));
     }
-  const Line l = least_squares_line(u, v);
+  const Line l = fit_line(u, v);
   if (ln_u) *ln_u = u;
   if (q) *q = v;
   return l;
@@ -139,7 +121,7 @@ WeibullFit fit_weibull_lsq_points(std::span<const CcdfPoint> points) {
   std::vector<double> u, v;
   for (const auto& c : pts)
     if (c.p < 1.0) u.push_back(std::log(c.x)), v.push_back(std::log(-std::log(c.p)));
-  const Line line = least_squares_line(u, v);
+  const Line line = fit_line(u, v);
   double k0 = line.slope, ln_lambda0 = -line.intercept / line.slope;
   if (!(k0 > 0.0 && std::isfinite(ln_lambda0))) k0 = 1.0, ln_lambda0 = std::log(pts[pts.size() / 2].x);
   LsqData data{&pts};

@@ -23,6 +23,8 @@
 #include <span>
 #include <vector>
 
+#include "analysis/line_fit.hpp"
+
 namespace cytoquake::analysis {
 
 /// <x^4> / (3 <x^2>^2) - 1 about zero; NaN for an empty sample or <x^2> = 0.
@@ -56,11 +58,6 @@ WeibullFit fit_weibull_lsq_points(std::span<const CcdfPoint> points);
 /// Maximum likelihood over the positive values. NaN with converged = false for fewer than 2
 /// distinct positive values.
 WeibullFit fit_weibull_mle(std::span<const double> x);
-
-struct Line {
-  double slope = 0.0, intercept = 0.0;
-  std::size_t points = 0;
-};
 
 /// The Weibull plot's points (ln u, ln(-ln P)) over the CCDF points with x > 0 and 1/n < P < 1
 /// (ln(-ln 1) is -inf), and
