@@ -84,6 +84,11 @@ int cmd_export(const ExportOptions& o, const std::vector<std::string>& petsc_arg
 
 struct StatsOptions {
   std::vector<std::string> runs;
+  std::string series;                       ///< a plain text series of U instead of runs
+  std::int64_t column = 1;                  ///< its value column, from 1
+  std::optional<std::int64_t> time_column;  ///< its time column (s), from 1; default index x dt
+  double dt = 0.05;                         ///< s between samples of the series
+  std::string units = "pN_nm";              ///< of the series: pN_nm or kT
   double qss_start = 1000.0;  ///< s
   std::optional<double> until;
   double threshold = 100.0;   ///< k_B T

@@ -145,7 +145,15 @@ int main(int argc, char** argv) {
 
   app::StatsOptions sto;
   auto* stats = app.add_subcommand("stats", "Statistics of the energy increments of runs (tails, Weibull fits, PSD, semivariogram)");
-  stats->add_option("runs", sto.runs, "run files (HDF5)")->required();
+  stats->add_option("runs", sto.runs, "run files (HDF5)");
+  stats->add_option("--series", sto.series, "a plain text series of U instead of runs (one value a line, or columns)");
+  stats->add_option("--column", sto.column, "the series' value column, from 1 (default 1)")->check(CLI::PositiveNumber);
+  std::int64_t sto_time_column = 0;
+  auto* time_col_opt = stats->add_option("--time-column", sto_time_column, "the series' time column (s), from 1")
+                           ->check(CLI::PositiveNumber);
+  stats->add_option("--dt", sto.dt, "s between the series' samples (default 0.05)")->check(CLI::PositiveNumber);
+  stats->add_option("--units", sto.units, "the series' energy unit (default pN_nm)")
+      ->check(CLI::IsMember({"pN_nm", "kT"}));
   stats->add_option("--qss-start", sto.qss_start, "window start, s (default 1000)")->check(CLI::NonNegativeNumber);
   double sto_until = 0.0;
   auto* until_opt = stats->add_option("--until", sto_until, "window end, s (exclusive; default: the end of the run)")
@@ -207,6 +215,12 @@ int main(int argc, char** argv) {
     if (*params) return app::cmd_params(params_bounds);
     if (*stats) {
       if (*until_opt) sto.until = sto_until;
+      if (*time_col_opt) sto.time_column = sto_time_column;
+      if (sto.runs.empty() == sto.series.empty())
+        throw app::UsageError("stats takes run files or --series FILE (one of the two)");
+      for (const char* name : {"--column", "--time-column", "--dt", "--units"})
+        if (stats->count(name) > 0 && sto.series.empty())
+          throw app::UsageError(std::string(name) + " applies to --series only");
       return app::cmd_stats(sto);
     }
     if (*energy) return app::cmd_energy(eno);

@@ -16,6 +16,7 @@
 #include "cytoquake/version.hpp"
 #include "io/format_error.hpp"
 #include "io/run_file.hpp"
+#include "io/text_series.hpp"
 #include "io/trajectory.hpp"
 
 namespace cytoquake::app {
@@ -107,6 +108,36 @@ RunStatistics run_statistics(const std::string& file, const analysis::EnergyStat
   return out;
 }
 
+// A text series of U: the increment of sample i (i >= 1) is U_i - U_(i-1) at t_i; t_i is
+// the time column or i dt. The PSD assumes samples every dt.
+RunStatistics series_statistics(const StatsOptions& o, const analysis::EnergyStatisticsOptions& opt) {
+  const io::TextSeries s = io::read_text_series(
+      o.series, static_cast<std::size_t>(o.column),
+      o.time_column ? std::optional<std::size_t>(static_cast<std::size_t>(*o.time_column)) : std::nullopt);
+  const std::size_t n = s.value.size();
+  std::vector<double> t, U, dU;
+  for (std::size_t i = 1; i < n; ++i) {
+    t.push_back(o.time_column ? s.time[i] : static_cast<double>(i) * o.dt);
+    U.push_back(s.value[i]);
+    dU.push_back(s.value[i] - s.value[i - 1]);
+  }
+  for (std::size_t i = 1; i < t.size(); ++i)
+    if (t[i] < t[i - 1])
+      throw io::FormatError(o.series + ": the time column decreases at data line " + std::to_string(i + 2));
+  // The unit: pN nm values are divided by k_B T = 4.1 pN nm; kT values are taken as they are.
+  const double kT = o.units == "kT" ? 1.0 : sim::MechanicsParams{}.kT;
+  RunStatistics out;
+  out.end_time = t.empty() ? 0.0 : t.back();
+  out.stats = analysis::energy_statistics(t, U, dU, kT, o.dt, opt);
+  if (out.stats.cycles == 0) {
+    std::ostringstream w;
+    w << o.series << ": no sample lies in the window [" << opt.window.start << ", " << opt.window.until
+      << ") s (the series ends at t = " << out.end_time << " s; --qss-start and --until choose the window)";
+    throw io::FormatError(w.str());
+  }
+  return out;
+}
+
 }  // namespace
 
 int cmd_stats(const StatsOptions& o) {
@@ -122,26 +153,33 @@ int cmd_stats(const StatsOptions& o) {
   opt.coarse = static_cast<std::size_t>(o.coarse);
   opt.bootstrap_resamples = static_cast<int>(o.bootstrap);
   opt.seed = o.seed;
-  const json provenance{{"program_version", std::string("cytoquake ") + kVersion},
-                        {"inputs", o.runs},
+  json provenance{{"program_version", std::string("cytoquake ") + kVersion},
+                        {"inputs", o.series.empty() ? o.runs : std::vector<std::string>{o.series}},
                         {"window_s", json::array({opt.window.start, o.until ? json(*o.until) : json(nullptr)})},
                         {"threshold_kT", opt.threshold_kT},
                         {"coarse", opt.coarse},
                         {"bootstrap", opt.bootstrap_resamples},
                         {"seed", opt.seed}};
-  if (o.runs.size() == 1) {
-    // One run: every failure is the command's error (exit 1), a tail too small to fit included.
-    const RunStatistics r = run_statistics(o.runs[0], opt);
+  if (!o.series.empty())
+    provenance["series"] = {{"column", o.column},
+                            {"time_column", o.time_column ? json(*o.time_column) : json(nullptr)},
+                            {"dt_s", o.dt},
+                            {"units", o.units}};
+  if (o.runs.size() == 1 || !o.series.empty()) {
+    // One run or series: every failure is the command's error (exit 1), a tail too small to
+    // fit included.
+    const std::string file = o.series.empty() ? o.runs[0] : o.series;
+    const RunStatistics r = o.series.empty() ? run_statistics(file, opt) : series_statistics(o, opt);
     for (const auto& n : r.stats.notes)
       if (n.find("fewer than") != std::string::npos)
-        throw io::FormatError(o.runs[0] + ": " + n + " (a longer window, or --qss-start earlier)");
+        throw io::FormatError(file + ": " + n + " (a longer window, or --qss-start earlier)");
     if (o.as_json) {
       json j = report_json(r.stats);
-      j["file"] = o.runs[0];
+      j["file"] = file;
       j["provenance"] = provenance;
       std::cout << j.dump() << "\n";
     } else {
-      print_report(std::cout, o.runs[0], r.stats);
+      print_report(std::cout, file, r.stats);
     }
     return 0;
   }

@@ -5,6 +5,7 @@ add_library(cytoquake_io
   network_json.cpp
   config_toml.cpp
   matrix_market.cpp
+  text_series.cpp
   vtk.cpp
   record_fields.cpp
   file_seal.cpp

@@ -42,7 +42,7 @@ add_test(NAME cli COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/apps/
          $<TARGET_FILE:cytoquake> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(cli PROPERTIES TIMEOUT 300)
 
-add_test(NAME stats COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/apps/stats_test.py
+add_test(NAME stats COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/apps/stats_test.py
          $<TARGET_FILE:cytoquake> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(stats PROPERTIES TIMEOUT 300)
 

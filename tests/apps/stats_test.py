@@ -11,6 +11,8 @@ import sys
 import tempfile
 import unittest
 
+import h5py
+
 BIN = sys.argv[1]
 DATA = sys.argv[2]
 C33 = os.path.join(DATA, "conditions", "C33.toml")
@@ -74,6 +76,60 @@ class Stats(unittest.TestCase):
                 (("stats", self.run_file, "--qss-start", "10", "--until", "11"), 1, "fewer than 50"),
                 (("stats", self.run_file, "--qss-start", "10", "--until", "5"), 2, "must be after --qss-start"),
                 (("stats", C33), 1, C33)]:
+            with self.subTest(args=args):
+                p = run(*args)
+                self.assertEqual(p.returncode, code, p.stderr)
+                self.assertIn(fragment, p.stderr)
+
+
+class Series(unittest.TestCase):
+    """--series: a plain text series of U gives the same statistics as the run it came from."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.d = tempfile.mkdtemp(prefix="cq_series_")
+        cls.run_file = os.path.join(cls.d, "run.h5")
+        p = run("simulate", C33, "--out", cls.run_file, "--duration", "30", "--snapshot-every", "200", "--seed", "2",
+                "--quiet")
+        assert p.returncode == 0, p.stderr
+        with h5py.File(cls.run_file, "r") as f:
+            t, U = f["/cycles/t"][:], f["/cycles/U"][:]
+        cls.series = os.path.join(cls.d, "U.txt")
+        with open(cls.series, "w") as fh:
+            fh.write("# t (s)  U (pN nm), from %s\n" % cls.run_file)
+            for a, b in zip(t, U):
+                fh.write("%r %r\n" % (float(a), float(b)))
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.d, ignore_errors=True)
+
+    def test_series_equals_run(self):
+        a = json.loads(run("stats", self.run_file, "--qss-start", "5", "--bootstrap", "100", "--json").stdout)
+        p = run("stats", "--series", self.series, "--column", "2", "--time-column", "1", "--qss-start", "5",
+                "--bootstrap", "100", "--json")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        b = json.loads(p.stdout)
+        for k in a:
+            if k not in ("file", "provenance"):
+                self.assertEqual(a[k], b[k], k)
+        self.assertEqual(b["provenance"]["series"], {"column": 2, "time_column": 1, "dt_s": 0.05, "units": "pN_nm"})
+        # Without a time column, data line k (from 0) is at t = k dt: line 99 (the run's t = 5.00 s)
+        # is at 4.95 s, so the window [5 s, end) holds one sample fewer.
+        c = json.loads(run("stats", "--series", self.series, "--column", "2", "--qss-start", "5",
+                           "--bootstrap", "100", "--json").stdout)
+        self.assertEqual(c["cycles"], a["cycles"] - 1)
+
+    def test_series_errors(self):
+        bad = os.path.join(self.d, "bad.txt")
+        with open(bad, "w") as fh:
+            fh.write("# U\n1.0\n2.0\nthree\n")
+        for args, code, fragment in [
+                (("stats", "--series", bad), 1, bad + ":4: column 1 is 'three', not a finite number"),
+                (("stats", "--series", self.series, "--column", "3"), 1, ":2: has 2 columns, column 3 is asked for"),
+                (("stats", "--series", self.series, "--units", "eV"), 2, "--units"),
+                (("stats", self.run_file, "--series", self.series), 2, "one of the two"),
+                (("stats", self.run_file, "--column", "2"), 2, "--column applies to --series only")]:
             with self.subTest(args=args):
                 p = run(*args)
                 self.assertEqual(p.returncode, code, p.stderr)
