@@ -24,6 +24,7 @@ TailReport tail_report(const std::vector<double>& x, const EnergyStatisticsOptio
   r.eta = non_gaussian_parameter(x);
   r.sigma = half_normal_sigma(x);
   r.eta_ci = bootstrap_interval(x, non_gaussian_parameter, o.bootstrap_resamples, rng);
+  r.ccdf = empirical_ccdf(x);
   if (x.size() < o.min_fit_sample) {
     notes.push_back(name + ": " + std::to_string(x.size()) + " increments, fewer than " +
                     std::to_string(o.min_fit_sample) + ": no Weibull fit");
@@ -34,7 +35,7 @@ TailReport tail_report(const std::vector<double>& x, const EnergyStatisticsOptio
   }
   r.lsq = fit_weibull_lsq(x);
   r.mle = fit_weibull_mle(x);
-  r.weibull_line = weibull_plot_line(x);
+  r.weibull_line = weibull_plot_line(x, &r.weibull_ln_u, &r.weibull_q);
   r.k_mle_ci = bootstrap_interval(x, [](std::span<const double> s) { return fit_weibull_mle(s).k; },
                                   o.bootstrap_resamples, rng);
   if (!r.lsq.converged) notes.push_back(name + ": the least-squares Weibull fit did not converge");
@@ -73,8 +74,10 @@ EnergyStatistics energy_statistics(std::span<const double> t, std::span<const do
   double um = 0.0;
   for (double v : s.energy) um += v;
   e.u_mean_kT = s.energy.empty() ? kNaN : um / static_cast<double>(s.energy.size());
-  e.psd = fit_psd_exponent(welch_psd(s.energy, dt, o.psd_segment), 1.0 / (4.0 * dt));
-  e.hausdorff = fit_hausdorff_exponent(semivariogram(s.energy));
+  e.spectrum = welch_psd(s.energy, dt, o.psd_segment);
+  e.psd = fit_psd_exponent(e.spectrum, 1.0 / (4.0 * dt));
+  e.variogram = semivariogram(s.energy);
+  e.hausdorff = fit_hausdorff_exponent(e.variogram);
   if (std::isnan(e.psd.exponent))
     e.notes.push_back("U: too few cycles in the window for a power spectrum");
   if (std::isnan(e.hausdorff.exponent)) e.notes.push_back("U: too few cycles in the window for a semivariogram");

@@ -37,6 +37,8 @@ struct TailReport {
   Interval k_mle_ci;
   Line weibull_line;   ///< Q(u) against ln u
   std::size_t beyond_threshold = 0;
+  std::vector<CcdfPoint> ccdf;                 ///< the empirical CCDF, every sample value
+  std::vector<double> weibull_ln_u, weibull_q; ///< the Weibull plot's points
 };
 
 struct EnergyStatistics {
@@ -44,6 +46,8 @@ struct EnergyStatistics {
   TailReport release, gain;
   PowerLaw psd;            ///< beta of U's PSD
   PowerLaw hausdorff;      ///< H_a of U's semivariogram
+  Spectrum spectrum;       ///< U's Welch PSD
+  Semivariogram variogram; ///< U's semivariogram
   double u_mean_kT = 0.0;
   std::vector<std::string> notes;  ///< why a value is NaN
 };

@@ -89,6 +89,8 @@ struct StatsOptions {
   std::optional<std::int64_t> time_column;  ///< its time column (s), from 1; default index x dt
   double dt = 0.05;                         ///< s between samples of the series
   std::string units = "pN_nm";              ///< of the series: pN_nm or kT
+  std::string out;                          ///< REPORT.h5, or empty
+  bool force = false;
   double qss_start = 1000.0;  ///< s
   std::optional<double> until;
   double threshold = 100.0;   ///< k_B T

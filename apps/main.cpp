@@ -165,6 +165,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(std::int64_t{2}, std::int64_t{1000000}));
   stats->add_option("--seed", sto.seed, "seed of the bootstrap (default 1)");
   stats->add_flag("--json", sto.as_json, "print one JSON object");
+  stats->add_option("--out", sto.out, "also write every number and curve to REPORT.h5 (docs/statistics.md)");
+  stats->add_flag("--force", sto.force, "overwrite an existing --out file");
 
   app::SimulateOptions so;
   std::string stability_every, so_hessian = "colored";

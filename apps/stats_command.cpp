@@ -2,10 +2,12 @@
 // of the reference study's "Statistics of dU"; analysis/energy_statistics.hpp), as a readable
 // report or one JSON object.
 #include <cmath>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -15,7 +17,9 @@
 #include "apps/usage_error.hpp"
 #include "cytoquake/version.hpp"
 #include "io/format_error.hpp"
+#include "io/record_fields.hpp"
 #include "io/run_file.hpp"
+#include "io/stats_report.hpp"
 #include "io/text_series.hpp"
 #include "io/trajectory.hpp"
 
@@ -83,6 +87,70 @@ void print_report(std::ostream& os, const std::string& file, const analysis::Ene
   for (const auto& n : e.notes) os << "  note: " << n << "\n";
 }
 
+// One record of the report's /runs table: the JSON report's numbers and the curves.
+io::Record report_record(const analysis::EnergyStatistics& e, std::size_t input) {
+  static const io::TrajectorySchema schema = io::stats_report_schema();
+  io::RecordBuilder b(schema.table(io::kStatsRunsTable));
+  b.i64("input", static_cast<std::int64_t>(input))
+      .i64("cycles", static_cast<std::int64_t>(e.cycles))
+      .i64("n_release", static_cast<std::int64_t>(e.release.count))
+      .i64("n_gain", static_cast<std::int64_t>(e.gain.count))
+      .i64("n_release_gt_threshold", static_cast<std::int64_t>(e.release.beyond_threshold))
+      .i64("n_accum_gt_threshold", static_cast<std::int64_t>(e.gain.beyond_threshold))
+      .f64("beta", e.psd.exponent)
+      .f64("H_a", e.hausdorff.exponent)
+      .f64("U_mean_kT", e.u_mean_kT);
+  for (const auto& [sign, t] : {std::pair{"neg", &e.release}, std::pair{"pos", &e.gain}}) {
+    const std::string s = sign;
+    b.f64("mean_" + s + "_kT", t->mean)
+        .f64("eta_" + s, t->eta)
+        .f64("eta_" + s + "_lo", t->eta_ci.lo)
+        .f64("eta_" + s + "_hi", t->eta_ci.hi)
+        .f64("sigma_" + s + "_kT", t->sigma)
+        .f64("k_" + s, t->lsq.k)
+        .f64("lambda_" + s + "_kT", t->lsq.lambda)
+        .f64("k_" + s + "_mle", t->mle.k)
+        .f64("k_" + s + "_mle_lo", t->k_mle_ci.lo)
+        .f64("k_" + s + "_mle_hi", t->k_mle_ci.hi)
+        .f64("lambda_" + s + "_mle_kT", t->mle.lambda)
+        .f64("weibull_plot_slope_" + s, t->weibull_line.slope);
+    std::vector<double> x, p;
+    for (const auto& c : t->ccdf) x.push_back(c.x), p.push_back(c.p);
+    b.f64_array("ccdf_" + s + "_x", x).f64_array("ccdf_" + s + "_p", p);
+    b.f64_array("weibull_" + s + "_ln_u", t->weibull_ln_u).f64_array("weibull_" + s + "_q", t->weibull_q);
+  }
+  std::vector<std::int64_t> lags(e.variogram.lag.begin(), e.variogram.lag.end());
+  b.f64_array("psd_frequency", e.spectrum.frequency)
+      .f64_array("psd_density", e.spectrum.density)
+      .i64_array("semivariogram_lag", lags)
+      .f64_array("semivariogram_gamma", e.variogram.gamma);
+  return b.build();
+}
+
+// Writes the report; an output that could not be completed is removed.
+void write_report(const std::string& path, bool force, const nlohmann::json& provenance,
+                  const std::vector<io::Record>& records) {
+  std::optional<io::TrajectoryWriter> w;
+  try {
+    w.emplace(path, io::stats_report_schema(),
+              io::Attributes{{"provenance", provenance.dump()},
+                             {"report_version", io::kStatsReportVersion},
+                             {"program_version", std::string("cytoquake ") + kVersion}},
+              force);
+    for (const auto& r : records) w->append(0, r);
+    w->flush();
+  } catch (const std::exception& e) {
+    if (w) {
+      w->discard_pending();
+      w.reset();
+      std::error_code ec;
+      std::filesystem::remove(path, ec);
+      std::filesystem::remove_all(path + ".seg", ec);
+    }
+    throw std::runtime_error(std::string(e.what()) + " (no report was written)");
+  }
+}
+
 struct RunStatistics {
   analysis::EnergyStatistics stats;
   double end_time = kNaN;
@@ -141,6 +209,7 @@ RunStatistics series_statistics(const StatsOptions& o, const analysis::EnergySta
 }  // namespace
 
 int cmd_stats(const StatsOptions& o) {
+  if (!o.out.empty()) refuse_overwrite(o.out, o.force);
   analysis::EnergyStatisticsOptions opt;
   opt.window.start = o.qss_start;
   if (o.until) {
@@ -173,6 +242,7 @@ int cmd_stats(const StatsOptions& o) {
     for (const auto& n : r.stats.notes)
       if (n.find("fewer than") != std::string::npos)
         throw io::FormatError(file + ": " + n + " (a longer window, or --qss-start earlier)");
+    if (!o.out.empty()) write_report(o.out, o.force, provenance, {report_record(r.stats, 0)});
     if (o.as_json) {
       json j = report_json(r.stats);
       j["file"] = file;
@@ -186,9 +256,12 @@ int cmd_stats(const StatsOptions& o) {
   // Several runs: an entry that cannot be computed is null with its reason; the rest proceeds.
   json runs = json::array();
   std::vector<json> ok;
-  for (const auto& file : o.runs) {
+  std::vector<io::Record> records;
+  for (std::size_t k = 0; k < o.runs.size(); ++k) {
+    const std::string& file = o.runs[k];
     try {
       const RunStatistics r = run_statistics(file, opt);
+      records.push_back(report_record(r.stats, k));
       json j = report_json(r.stats);
       j["file"] = file;
       runs.push_back(j);
@@ -214,6 +287,7 @@ int cmd_stats(const StatsOptions& o) {
       mean[key] = m;
       sd[key] = v.size() > 1 ? std::sqrt(s2 / static_cast<double>(v.size() - 1)) : kNaN;
     }
+  if (!o.out.empty()) write_report(o.out, o.force, provenance, records);
   if (o.as_json) {
     std::cout << json{{"runs", runs}, {"mean", mean}, {"sd", sd}, {"provenance", provenance}}.dump() << "\n";
   } else if (ok.size() > 1) {

@@ -6,6 +6,7 @@ add_library(cytoquake_io
   config_toml.cpp
   matrix_market.cpp
   text_series.cpp
+  stats_report.cpp
   vtk.cpp
   record_fields.cpp
   file_seal.cpp

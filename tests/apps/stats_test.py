@@ -59,6 +59,38 @@ class Stats(unittest.TestCase):
         self.assertIn(self.run_file + ": 501 increments", text.stdout)
         self.assertIn("Hausdorff H_a", text.stdout)
 
+    def test_report_file(self):
+        rep = os.path.join(self.d, "report.h5")
+        p = run("stats", self.run_file, "--qss-start", "5", "--bootstrap", "100", "--json", "--out", rep)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        j = json.loads(p.stdout)
+        with h5py.File(rep, "r") as f:
+            self.assertEqual(int(f.attrs["num_runs"]), 1)
+            self.assertEqual(json.loads(f.attrs["provenance"])["inputs"], [self.run_file])
+            for k in ("cycles", "eta_neg", "k_neg", "k_pos_mle", "beta", "H_a", "n_release_gt_threshold"):
+                self.assertEqual(f["/runs/" + k][0], j[k], k)
+            self.assertEqual(f["/runs/k_neg_mle_lo"][0], j["k_neg_mle_ci"][0])
+            n = int(f["/runs/ccdf_neg_x_count"][0])
+            self.assertEqual(n, j["n_release"])
+            p_ccdf = f["/runs/ccdf_neg_p"][:n]
+            self.assertEqual(p_ccdf[0], 1.0)
+            self.assertTrue((p_ccdf[1:] < p_ccdf[:-1]).all())
+            self.assertGreater(int(f["/runs/psd_density_count"][0]), 10)
+            self.assertEqual(f["/runs/semivariogram_lag"][0], 1)
+            unit = f["/runs/psd_density"].attrs["unit"]
+            self.assertEqual(unit.decode() if isinstance(unit, bytes) else unit, "kT^2/Hz")
+        # Never overwritten without --force.
+        p = run("stats", self.run_file, "--qss-start", "5", "--bootstrap", "10", "--out", rep)
+        self.assertEqual(p.returncode, 1)
+        self.assertIn("--force", p.stderr)
+        # Several inputs: one record per analysed input, `input` indexing provenance's inputs.
+        missing = os.path.join(self.d, "missing.h5")
+        p = run("stats", self.run_file, missing, self.run_file, "--qss-start", "5", "--bootstrap", "10", "--out", rep,
+                "--force")
+        self.assertEqual(p.returncode, 1)
+        with h5py.File(rep, "r") as f:
+            self.assertEqual(list(f["/runs/input"][:]), [0, 2])
+
     def test_several_runs_keep_going_past_a_bad_one(self):
         missing = os.path.join(self.d, "missing.h5")
         p = run("stats", self.run_file, missing, self.run_file, "--qss-start", "5", "--bootstrap", "50", "--json")
