@@ -2,7 +2,6 @@
 // and optionally written as a /stability table; several snapshots are shared among the
 // processes of an MPI run.
 #include <cmath>
-#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <map>
@@ -231,9 +230,7 @@ int cmd_modes(const ModesOptions& o, const std::vector<std::string>& petsc_args)
       // The output holds no record yet: an empty file would pass for a finished analysis.
       writer->discard_pending();
       writer.reset();
-      std::error_code ec;
-      std::filesystem::remove(o.out, ec);
-      std::filesystem::remove_all(o.out + ".seg", ec);
+      io::remove_trajectory(o.out);
       throw std::runtime_error(std::string(e.what()) + "; the incomplete output " + o.out + " was removed");
     }
     std::cout.clear();

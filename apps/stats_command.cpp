@@ -2,7 +2,6 @@
 // of the reference study's "Statistics of dU"; analysis/energy_statistics.hpp), as a readable
 // report or one JSON object.
 #include <cmath>
-#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <limits>
@@ -143,9 +142,7 @@ void write_report(const std::string& path, bool force, const nlohmann::json& pro
     if (w) {
       w->discard_pending();
       w.reset();
-      std::error_code ec;
-      std::filesystem::remove(path, ec);
-      std::filesystem::remove_all(path + ".seg", ec);
+      io::remove_trajectory(path);
     }
     throw std::runtime_error(std::string(e.what()) + " (no report was written)");
   }

@@ -818,6 +818,12 @@ void TrajectoryWriter::write_master() {
 
 // ---------------------------------------------------------------------------------------
 
+void remove_trajectory(const std::string& path) {
+  std::error_code ec;
+  fs::remove(path, ec);
+  fs::remove_all(path + ".seg", ec);
+}
+
 void hdf5_no_cleanup_at_exit() {
   H5dont_atexit();
   H5open();

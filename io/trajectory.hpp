@@ -73,6 +73,10 @@ struct Record {
 /// it puts none.
 void hdf5_no_cleanup_at_exit();
 
+/// Removes a trajectory (its master and segment directory), ignoring errors: for an output a
+/// command created and could not complete.
+void remove_trajectory(const std::string& path);
+
 inline constexpr std::size_t kMergeFanIn = 8;
 inline constexpr double kRetireSeconds = 120.0;
 
