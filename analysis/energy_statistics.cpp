@@ -1,9 +1,12 @@
 #include "analysis/energy_statistics.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
 #include <stdexcept>
+
+#include "analysis/line_fit.hpp"
 
 namespace cytoquake::analysis {
 
@@ -45,6 +48,37 @@ TailReport tail_report(const std::vector<double>& x, const EnergyStatisticsOptio
 
 }  // namespace
 
+Drift energy_drift(std::span<const double> t, std::span<const double> u_kT, std::size_t windows) {
+  Drift d{kNaN, kNaN, 0};
+  const std::size_t n = std::min(t.size(), u_kT.size());
+  const std::size_t parts = std::min(windows, n);
+  if (parts < 3) return d;
+  std::vector<double> mid, mean;
+  std::size_t at = 0;
+  for (std::size_t k = 0; k < parts; ++k) {
+    const std::size_t len = n / parts + (k < n % parts ? 1 : 0);
+    double st = 0.0, su = 0.0;
+    for (std::size_t i = at; i < at + len; ++i) st += t[i], su += u_kT[i];
+    mid.push_back(st / static_cast<double>(len));
+    mean.push_back(su / static_cast<double>(len));
+    at += len;
+  }
+  const Line l = fit_line(mid, mean);
+  d.windows = parts;
+  if (std::isnan(l.slope)) return d;
+  double mm = 0.0, sxx = 0.0, rss = 0.0;
+  for (double m : mid) mm += m;
+  mm /= static_cast<double>(parts);
+  for (std::size_t k = 0; k < parts; ++k) {
+    sxx += (mid[k] - mm) * (mid[k] - mm);
+    const double r = mean[k] - (l.slope * mid[k] + l.intercept);
+    rss += r * r;
+  }
+  d.slope = l.slope;
+  d.slope_se = std::sqrt(rss / static_cast<double>(parts - 2) / sxx);
+  return d;
+}
+
 std::vector<double> coarse_grain(std::span<const double> x, std::size_t m) {
   if (m == 0) throw std::invalid_argument("coarse_grain: a window of 0 cycles");
   std::vector<double> out;
@@ -74,6 +108,7 @@ EnergyStatistics energy_statistics(std::span<const double> t, std::span<const do
   double um = 0.0;
   for (double v : s.energy) um += v;
   e.u_mean_kT = s.energy.empty() ? kNaN : um / static_cast<double>(s.energy.size());
+  e.drift = energy_drift(std::span<const double>(t).subspan(s.first_row, s.energy.size()), s.energy);
   e.spectrum = welch_psd(s.energy, dt, o.psd_segment);
   e.psd = fit_psd_exponent(e.spectrum, 1.0 / (4.0 * dt));
   e.variogram = semivariogram(s.energy);

@@ -41,6 +41,18 @@ struct TailReport {
   std::vector<double> weibull_ln_u, weibull_q; ///< the Weibull plot's points
 };
 
+/// The drift of U over the window: the least-squares line through the means of U in
+/// `windows` consecutive parts of the window (numpy's array_split: the first parts take the
+/// remainder), with its standard error, which treats the means as independent (true when U
+/// decorrelates within a part). NaN for fewer than 3 parts.
+struct Drift {
+  double slope = 0.0;     ///< kT / s
+  double slope_se = 0.0;  ///< kT / s
+  std::size_t windows = 0;
+};
+
+Drift energy_drift(std::span<const double> t, std::span<const double> u_kT, std::size_t windows = 10);
+
 struct EnergyStatistics {
   std::size_t cycles = 0;  ///< increments in the window (after coarse-graining)
   TailReport release, gain;
@@ -49,6 +61,7 @@ struct EnergyStatistics {
   Spectrum spectrum;       ///< U's Welch PSD
   Semivariogram variogram; ///< U's semivariogram
   double u_mean_kT = 0.0;
+  Drift drift;
   std::vector<std::string> notes;  ///< why a value is NaN
 };
 

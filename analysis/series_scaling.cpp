@@ -1,7 +1,5 @@
 #include "analysis/series_scaling.hpp"
 
-#include "analysis/line_fit.hpp"
-
 #include <fftw3.h>
 
 #include <algorithm>
@@ -9,6 +7,8 @@
 #include <limits>
 #include <memory>
 #include <numbers>
+
+#include "analysis/line_fit.hpp"
 
 namespace cytoquake::analysis {
 

@@ -36,6 +36,8 @@ json interval(const analysis::Interval& i) { return json::array({i.lo, i.hi}); }
 json report_json(const analysis::EnergyStatistics& e) {
   return json{{"cycles", e.cycles},
               {"U_mean_kT", e.u_mean_kT},
+              {"U_drift_kT_per_1000s", 1000.0 * e.drift.slope},
+              {"U_drift_se_kT_per_1000s", 1000.0 * e.drift.slope_se},
               {"n_release", e.release.count},
               {"n_gain", e.gain.count},
               {"mean_neg_kT", e.release.mean},
@@ -68,7 +70,9 @@ json report_json(const analysis::EnergyStatistics& e) {
 }
 
 void print_report(std::ostream& os, const std::string& file, const analysis::EnergyStatistics& e) {
-  os << file << ": " << e.cycles << " increments, mean U " << fixed(e.u_mean_kT, 1) << " kT\n";
+  os << file << ": " << e.cycles << " increments, mean U " << fixed(e.u_mean_kT, 1) << " kT, drift "
+     << fixed(1000.0 * e.drift.slope, 0) << " +- " << fixed(1000.0 * e.drift.slope_se, 0) << " kT per 1000 s (over "
+     << e.drift.windows << " window means)\n";
   auto tail = [&](const char* name, const analysis::TailReport& t) {
     os << "  " << name << ": n " << t.count << ", mean " << fixed(t.mean, 3) << " kT, eta " << fixed(t.eta, 3) << " ["
        << fixed(t.eta_ci.lo, 3) << ", " << fixed(t.eta_ci.hi, 3) << "], half-normal sigma " << fixed(t.sigma, 3)
@@ -98,7 +102,9 @@ io::Record report_record(const analysis::EnergyStatistics& e, std::size_t input)
       .i64("n_accum_gt_threshold", static_cast<std::int64_t>(e.gain.beyond_threshold))
       .f64("beta", e.psd.exponent)
       .f64("H_a", e.hausdorff.exponent)
-      .f64("U_mean_kT", e.u_mean_kT);
+      .f64("U_mean_kT", e.u_mean_kT)
+      .f64("U_drift_kT_per_1000s", 1000.0 * e.drift.slope)
+      .f64("U_drift_se_kT_per_1000s", 1000.0 * e.drift.slope_se);
   for (const auto& [sign, t] : {std::pair{"neg", &e.release}, std::pair{"pos", &e.gain}}) {
     const std::string s = sign;
     b.f64("mean_" + s + "_kT", t->mean)

@@ -66,6 +66,24 @@ TEST(EnergyStatistics, RecoversTheShapesOfBothTails) {
   EXPECT_TRUE(e.notes.empty());
 }
 
+TEST(EnergyStatistics, DriftOfALinearTrendAndOfNoise) {
+  // U = 3 + 0.02 t kT over 0..1000 s in 10 parts: the slope exactly, with a zero error.
+  std::vector<double> t, u;
+  for (int i = 0; i < 1003; ++i) t.push_back(0.05 * i * 20), u.push_back(3.0 + 0.02 * 0.05 * i * 20);
+  const Drift d = energy_drift(t, u);
+  EXPECT_EQ(d.windows, 10u);
+  EXPECT_NEAR(d.slope, 0.02, 1e-12);
+  EXPECT_NEAR(d.slope_se, 0.0, 1e-9);
+  // White noise: no drift within about two standard errors.
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> g(0.0, 50.0);
+  for (auto& v : u) v = g(rng);
+  const Drift n = energy_drift(t, u);
+  EXPECT_GT(n.slope_se, 0.0);
+  EXPECT_LT(std::abs(n.slope), 3.0 * n.slope_se);
+  EXPECT_TRUE(std::isnan(energy_drift(std::vector<double>{1, 2}, std::vector<double>{1, 2}).slope));
+}
+
 TEST(EnergyStatistics, CoarseGrainingAndSmallSamples) {
   EXPECT_EQ(coarse_grain(std::vector<double>{1, 2, 3, 4, 5}, 2), (std::vector<double>{3, 7}));
   EXPECT_THROW(coarse_grain(std::vector<double>{1}, 0), std::invalid_argument);
