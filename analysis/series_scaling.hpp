@@ -5,7 +5,8 @@
 // H_a = slope / 2 of ln gamma against ln tau. For a fractional Brownian motion of Hurst
 // exponent H, beta = 2 H + 1 and H_a = H.
 //
-// Welch's method as scipy.signal.welch computes it with scaling="density": Hann windows of
+// Welch's method as scipy.signal.welch(x, fs, window="hann", nperseg=segment,
+// detrend="linear") defines it (scaling="density"): Hann windows of
 // `segment` samples (the whole series if shorter) overlapping by half, each linearly
 // detrended, |FFT|^2 / (fs sum w^2) averaged over the segments, one-sided (doubled except at
 // 0 and, for even segments, at the Nyquist frequency). A raw periodogram would bias beta low.
