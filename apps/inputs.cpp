@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "io/config_toml.hpp"
+#include "io/file_seal.hpp"
 #include "io/format_error.hpp"
 #include "io/network_json.hpp"
 #include "io/run_file.hpp"
@@ -17,14 +18,13 @@ namespace cytoquake::app {
 bool is_hdf5(const std::string& path) {
   // The superblock's signature is at 0 or, after a user block (cytoquake's seal), at 512, 1024,
   // 2048, ... (the HDF5 file format specification, "Superblock").
-  static constexpr char kSignature[8] = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
   std::ifstream in(path, std::ios::binary);
   for (std::uint64_t at = 0; in; at = at == 0 ? 512 : 2 * at) {
     char head[8] = {};
     in.seekg(static_cast<std::streamoff>(at));
     in.read(head, sizeof head);
     if (in.gcount() != 8) return false;
-    if (std::equal(head, head + 8, kSignature)) return true;
+    if (std::equal(head, head + 8, io::kHdf5Signature)) return true;
   }
   return false;
 }

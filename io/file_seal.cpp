@@ -77,7 +77,6 @@ std::optional<Seal> read_seal(int fd, const std::string& path) {
   if (static_cast<std::size_t>(n) < std::strlen(kMagic) || std::strncmp(block, kMagic, std::strlen(kMagic)) != 0) {
     // Only a file that starts with HDF5's signature has no user block, hence no seal (a file
     // written before seals). Anything else would reach the HDF5 library unchecked.
-    static constexpr char kHdf5Signature[8] = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
     if (n >= 8 && std::memcmp(block, kHdf5Signature, 8) == 0) return std::nullopt;
     throw FormatError(path + ": not a cytoquake trajectory file, or its checksum header is damaged (it starts "
                              "neither with a cytoquake seal nor with the HDF5 signature)");

@@ -13,6 +13,9 @@
 
 namespace cytoquake::io {
 
+/// The 8 bytes that start an HDF5 superblock (at offset 0, or 512, 1024, ... after a user block).
+inline constexpr char kHdf5Signature[8] = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
+
 /// Size of the user block holding the seal (HDF5 needs a power of two >= 512).
 inline constexpr std::uint64_t kSealBytes = 512;
 

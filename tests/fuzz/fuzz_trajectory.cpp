@@ -8,12 +8,14 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
+#include "io/file_seal.hpp"
 #include "io/format_error.hpp"
 #include "io/trajectory.hpp"
 
@@ -60,8 +62,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // trusted as it was before seals and handed to the HDF5 library unchecked. Its parser is
   // not ours to harden (docs/reliability.md, "What is not covered"); every other input must
   // pass our checks or be refused by them.
-  static constexpr std::uint8_t kHdf5Signature[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
-  if (size >= 8 && std::equal(data, data + 8, kHdf5Signature)) return 0;
+  if (size >= 8 && std::memcmp(data, kHdf5Signature, 8) == 0) return 0;
   {
     std::ofstream f(g_master, std::ios::binary | std::ios::trunc);
     f.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
