@@ -10,7 +10,8 @@ set -euo pipefail
 # clang, libclang-rt-14-dev: the sanitized fuzz build of sim/ and io/ (libFuzzer, ASan, UBSan;
 # docs/reliability.md), part of `make test`.
 # libgsl-dev, libfftw3-dev: analysis/'s nonlinear fits and root finding (Weibull LSQ and
-# MLE) and its spectra (Welch PSD).
+# MLE) and its spectra (Welch PSD); libigraph-dev: its filament graphs (components, the
+# Gomory-Hu trees of the mean node connectivity).
 # xz-utils: the stored run files of older format versions (tests/io/data/run_files) are .tar.xz.
 PACKAGES=(
   build-essential cmake pkg-config
@@ -22,6 +23,7 @@ PACKAGES=(
   libeigen3-dev
   libgsl-dev
   libfftw3-dev
+  libigraph-dev
   libgtest-dev libgmock-dev googletest
   libbenchmark-dev
   libtomlplusplus-dev
