@@ -106,28 +106,18 @@ Components connected_components(const FilamentGraph& fg) {
   return c;
 }
 
-double mean_node_connectivity(const FilamentGraph& fg) {
-  const std::size_t n = fg.nodes;
-  if (n < 2) return std::numeric_limits<double>::quiet_NaN();
-  Graph g, tree;
-  build(fg, g);
-  RealVector flows(0);
-  check(igraph_gomory_hu_tree(&g.g, &tree.g, &flows.v, nullptr), "igraph_gomory_hu_tree");
-  tree.made = true;
-  // Sum over pairs of the least flow on their tree path: join the tree's edges from the
-  // largest flow down; an edge joining parts of sizes a and b is the least on the paths of
-  // exactly a b pairs.
-  struct Edge {
-    std::size_t a, b;
-    double flow;
-  };
-  std::vector<Edge> edges;
-  for (igraph_integer_t i = 0; i < igraph_ecount(&tree.g); ++i) {
-    igraph_integer_t a = 0, b = 0;
-    check(igraph_edge(&tree.g, i, &a, &b), "igraph_edge");
-    edges.push_back({static_cast<std::size_t>(a), static_cast<std::size_t>(b), VECTOR(flows.v)[i]});
-  }
-  std::stable_sort(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) { return x.flow > y.flow; });
+namespace {
+
+// Sum over the pairs of a tree's nodes of the least weight on their path: join the tree's
+// edges from the largest weight down; an edge joining parts of sizes a and b is the least on
+// the paths of exactly a b pairs.
+struct TreeEdge {
+  std::size_t a, b;
+  double weight;
+};
+
+double sum_of_path_minima(std::size_t n, std::vector<TreeEdge> edges) {
+  std::stable_sort(edges.begin(), edges.end(), [](const TreeEdge& x, const TreeEdge& y) { return x.weight > y.weight; });
   std::vector<std::size_t> parent(n), size(n, 1);
   std::iota(parent.begin(), parent.end(), std::size_t{0});
   auto find = [&](std::size_t a) {
@@ -137,13 +127,89 @@ double mean_node_connectivity(const FilamentGraph& fg) {
   double sum = 0.0;
   for (const auto& e : edges) {
     const std::size_t ra = find(e.a), rb = find(e.b);
-    if (ra == rb) throw std::runtime_error("igraph_gomory_hu_tree returned a graph that is not a tree");
-    sum += e.flow * static_cast<double>(size[ra]) * static_cast<double>(size[rb]);
+    if (ra == rb) throw std::logic_error("mean node connectivity: the flow tree has a cycle");
+    sum += e.weight * static_cast<double>(size[ra]) * static_cast<double>(size[rb]);
     if (size[ra] < size[rb]) parent[ra] = rb, size[rb] += size[ra];
     else parent[rb] = ra, size[ra] += size[rb];
   }
-  const double pairs = 0.5 * static_cast<double>(n) * static_cast<double>(n - 1);
-  return sum / pairs;
+  return sum;
+}
+
+// Sum of the local edge connectivities of all pairs of a connected 2-edge-core's nodes
+// (0 .. n-1, edges a < b): Gusfield's equivalent flow tree, n - 1 minimum cuts by igraph's
+// max-flow on the graph with both arcs of every edge (capacity 1 each, which is the undirected
+// unit-capacity flow). igraph_gomory_hu_tree would rebuild that directed graph for every cut.
+double core_connectivity_sum(std::size_t n, const std::vector<std::pair<std::size_t, std::size_t>>& edges) {
+  IntVector arcs(static_cast<igraph_integer_t>(4 * edges.size()));
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    const auto a = static_cast<igraph_integer_t>(edges[i].first), b = static_cast<igraph_integer_t>(edges[i].second);
+    VECTOR(arcs.v)[4 * i] = a, VECTOR(arcs.v)[4 * i + 1] = b;
+    VECTOR(arcs.v)[4 * i + 2] = b, VECTOR(arcs.v)[4 * i + 3] = a;
+  }
+  Graph g;
+  check(igraph_create(&g.g, &arcs.v, static_cast<igraph_integer_t>(n), IGRAPH_DIRECTED), "igraph_create");
+  g.made = true;
+  RealVector capacity(static_cast<igraph_integer_t>(2 * edges.size()));
+  igraph_vector_fill(&capacity.v, 1.0);
+  std::vector<std::size_t> p(n, 0);
+  std::vector<TreeEdge> tree;
+  IntVector side(0);
+  std::vector<char> in_side(n);
+  for (std::size_t s = 1; s < n; ++s) {
+    const std::size_t t = p[s];
+    igraph_real_t flow = 0.0;
+    check(igraph_maxflow(&g.g, &flow, nullptr, nullptr, &side.v, nullptr, static_cast<igraph_integer_t>(s),
+                         static_cast<igraph_integer_t>(t), &capacity.v, nullptr),
+          "igraph_maxflow");
+    tree.push_back({s, t, flow});
+    std::fill(in_side.begin(), in_side.end(), 0);
+    for (igraph_integer_t k = 0; k < igraph_vector_int_size(&side.v); ++k)
+      in_side[static_cast<std::size_t>(VECTOR(side.v)[k])] = 1;
+    if (!in_side[s]) {  // igraph's first partition is the source's side; guard the assumption
+      for (auto& c : in_side) c = !c;
+      if (!in_side[s] || in_side[t]) throw std::logic_error("igraph_maxflow: a cut that separates neither side");
+    }
+    for (std::size_t i = s + 1; i < n; ++i)
+      if (in_side[i] && p[i] == t) p[i] = s;
+  }
+  return sum_of_path_minima(n, std::move(tree));
+}
+
+}  // namespace
+
+double mean_node_connectivity(const FilamentGraph& fg) {
+  const std::size_t n = fg.nodes;
+  if (n < 2) return std::numeric_limits<double>::quiet_NaN();
+  // Pairs in different components count 0. Within a component, a node outside its 2-core
+  // (in a tree hanging off the core, or in a tree component) is cut off from every other node
+  // by one bridge, so each of its pairs has connectivity 1; the core's pairs keep their
+  // connectivity (the hanging trees hold no second path). Only the cores need max-flows.
+  Graph g;
+  build(fg, g);
+  IntVector coreness(0);
+  check(igraph_coreness(&g.g, &coreness.v, IGRAPH_ALL), "igraph_coreness");
+  const Components comp = connected_components(fg);
+  std::vector<double> component_nodes(comp.count, 0.0);
+  std::vector<std::vector<std::size_t>> core(comp.count);
+  std::vector<std::size_t> local(n, 0);
+  for (std::size_t v = 0; v < n; ++v) {
+    component_nodes[comp.membership[v]] += 1.0;
+    if (VECTOR(coreness.v)[static_cast<igraph_integer_t>(v)] >= 2) {
+      local[v] = core[comp.membership[v]].size();
+      core[comp.membership[v]].push_back(v);
+    }
+  }
+  std::vector<std::vector<std::pair<std::size_t, std::size_t>>> core_edges(comp.count);
+  for (const auto& [a, b] : fg.edges)
+    if (VECTOR(coreness.v)[static_cast<igraph_integer_t>(a)] >= 2 && VECTOR(coreness.v)[static_cast<igraph_integer_t>(b)] >= 2)
+      core_edges[comp.membership[a]].push_back({local[a], local[b]});
+  double sum = 0.0;
+  for (std::size_t c = 0; c < comp.count; ++c) {
+    const double nc = component_nodes[c], kc = static_cast<double>(core[c].size());
+    sum += 0.5 * nc * (nc - 1.0) - 0.5 * kc * (kc - 1.0);
+    if (core[c].size() >= 2) sum += core_connectivity_sum(core[c].size(), core_edges[c]);
+  }
+  return sum / (0.5 * static_cast<double>(n) * static_cast<double>(n - 1));
 }
 
 }  // namespace cytoquake::analysis

@@ -42,9 +42,11 @@ Components connected_components(const FilamentGraph& g);
 
 /// The study's mean node connectivity: the average over all unordered node pairs of their
 /// local edge connectivity (the least number of edges whose removal disconnects the pair;
-/// unit-capacity max-flow), pairs in different components counting 0. All pairs come from one
-/// Gomory-Hu tree (n - 1 max-flows, igraph_gomory_hu_tree): the connectivity of a pair is the
-/// least capacity on its tree path. NaN for fewer than 2 nodes.
+/// unit-capacity max-flow), pairs in different components counting 0. Nodes outside a
+/// component's 2-core have connectivity 1 to every other node of their component; the pairs
+/// of each core come from Gusfield's equivalent flow tree (k - 1 max-flows of igraph for k
+/// core nodes; a pair's connectivity is the least flow on its tree path). NaN for fewer than
+/// 2 nodes.
 double mean_node_connectivity(const FilamentGraph& g);
 
 }  // namespace cytoquake::analysis

@@ -17,6 +17,7 @@ add_executable(cytoquake
   export_command.cpp
   simulate_command.cpp
   stats_command.cpp
+  observe_command.cpp
 )
 target_include_directories(cytoquake PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(cytoquake PRIVATE cytoquake_sim cytoquake_io cytoquake_stability cytoquake_analysis cytoquake_allocator

@@ -101,6 +101,14 @@ struct StatsOptions {
 };
 int cmd_stats(const StatsOptions& o);
 
+struct ObserveOptions {
+  std::string run, out;
+  bool force = false;
+  std::optional<double> voxel_nm;              ///< default: the run's observables.voxel_nm
+  std::optional<std::int64_t> edge_threshold;  ///< default: the run's observables.edge_threshold
+};
+int cmd_observe(const ObserveOptions& o);
+
 struct SimulateOptions {
   std::string condition, out, resume;
   std::optional<std::uint64_t> seed;

@@ -143,6 +143,15 @@ int main(int argc, char** argv) {
   exporter->add_option("--config", eo.cfg_path, "parameter file (TOML)");
   exporter->add_flag("--force", eo.force, "overwrite existing output files");
 
+  app::ObserveOptions obo;
+  double obo_voxel = 0.0;
+  std::int64_t obo_edge = 0;
+  auto* observe = app.add_subcommand("observe", "Per-cycle observables (displacements, tension entropy, connectivity) from a run's snapshots");
+  observe->add_option("run", obo.run, "run file (HDF5)")->required();
+  observe->add_option("--out", obo.out, "OBS.h5 to write (docs/trajectory-format.md, 'Observables files')");
+  observe->add_flag("--force", obo.force, "overwrite an existing --out file");
+  auto* voxel_opt = observe->add_option("--voxel-nm", obo_voxel, "voxel edge of the tension entropy, nm (default: the run's)");
+  auto* edge_opt = observe->add_option("--edge-threshold", obo_edge, "linkers for an edge of the filament graph (default: the run's)");
   app::StatsOptions sto;
   auto* stats = app.add_subcommand("stats", "Statistics of the energy increments of runs (tails, Weibull fits, PSD, semivariogram)");
   stats->add_option("runs", sto.runs, "run files (HDF5)");
@@ -224,6 +233,11 @@ int main(int argc, char** argv) {
         if (stats->count(name) > 0 && sto.series.empty())
           throw app::UsageError(std::string(name) + " applies to --series only");
       return app::cmd_stats(sto);
+    }
+    if (*observe) {
+      if (*voxel_opt) obo.voxel_nm = obo_voxel;
+      if (*edge_opt) obo.edge_threshold = obo_edge;
+      return app::cmd_observe(obo);
     }
     if (*energy) return app::cmd_energy(eno);
     if (*minimize) return app::cmd_minimize(mno);

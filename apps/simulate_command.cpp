@@ -17,6 +17,7 @@
 
 #include "apps/command_support.hpp"
 #include "apps/commands.hpp"
+#include "analysis/cycle_observables.hpp"
 #include "apps/stability_spec.hpp"
 #include "cytoquake/version.hpp"
 #include "io/format_error.hpp"
@@ -58,23 +59,45 @@ std::string utc_now() {
   return buf;
 }
 
-// Snapshots and per-cycle rows into the trajectory.
-// Snapshots and /cycles; a cycle's record books the stability analysis's time (from `seconds`,
-// the time the analysis spent in the cycle, when there is one) in its own column.
+// The per-cycle observables (analysis/cycle_observables.hpp) of every minimised
+// configuration, for the trajectory's /cycles rows.
+class ObservablesObserver : public sim::Observer {
+ public:
+  ObservablesObserver(const sim::MechanicsParams& mechanics, const analysis::ObservablesParams& params)
+      : tracker_(mechanics, params) {}
+  /// The configuration before the first cycle to come (the seed network's, or the one a
+  /// checkpoint ended with).
+  void prime(const sim::Network& net, double t) { tracker_.prime(net, t); }
+  void on_configuration(const sim::CycleRecord& r, const sim::Network& net, sim::ForceField&) override {
+    last_ = tracker_.next(net, r.t);
+  }
+  const analysis::CycleObservables& last() const { return last_; }
+
+ private:
+  analysis::CycleObservablesTracker tracker_;
+  analysis::CycleObservables last_;
+};
+
+// Snapshots and /cycles rows (with the cycle's observables); a cycle's record books the
+// stability analysis's time (from `seconds`, the time the analysis spent in the cycle, when
+// there is one) in its own column.
 class TrajectoryObserver : public sim::Observer {
  public:
-  TrajectoryObserver(io::RunWriter& w, std::int64_t snapshot_every) : w_(w), every_(snapshot_every) {}
+  TrajectoryObserver(io::RunWriter& w, std::int64_t snapshot_every, const ObservablesObserver& observables)
+      : w_(w), every_(snapshot_every), observables_(observables) {}
   void on_configuration(const sim::CycleRecord& r, const sim::Network& net, sim::ForceField& ff) override {
     if (r.cycle % every_ == 0) w_.append(io::kSnapshotsTable, io::snapshot_to_record(r, net, ff.params()));
   }
   void on_cycle(const sim::CycleRecord& r) override {
-    w_.append(io::kCyclesTable, io::cycle_to_record(r, stability_seconds_ ? *stability_seconds_ : 0.0));
+    w_.append(io::kCyclesTable,
+              io::cycle_to_record(r, observables_.last(), stability_seconds_ ? *stability_seconds_ : 0.0));
   }
   void book_stability_time(const double* seconds) { stability_seconds_ = seconds; }
 
  private:
   io::RunWriter& w_;
   std::int64_t every_;
+  const ObservablesObserver& observables_;
   const double* stability_seconds_ = nullptr;
 };
 
@@ -238,6 +261,7 @@ int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc
   sim::SimulationParams params = params_of(cfg);
   try {
     params.validate();
+    cfg.observables.validate();
   } catch (const sim::ParamError& e) {
     throw io::FormatError((resuming ? out : condition) + ": " + e.what());
   }
@@ -324,7 +348,10 @@ int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc
   std::optional<stability::SlepcSession> session;
   if (stab.every > 0) session.emplace(petsc_args);
 
-  TrajectoryObserver traj(*writer, cfg.run.snapshot_every);
+  ObservablesObserver observables(params.mechanics, cfg.observables);
+  observables.prime(simulation->last_configuration(), simulation->time());
+  simulation->add_observer(observables);
+  TrajectoryObserver traj(*writer, cfg.run.snapshot_every, observables);
   simulation->add_observer(traj);
   std::optional<StabilityObserver> stab_obs;
   if (stab.every > 0) {

@@ -8,7 +8,7 @@ target_link_libraries(bench_stability PRIVATE cytoquake_sim cytoquake_io cytoqua
 target_compile_definitions(bench_stability PRIVATE CYTOQUAKE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
 add_executable(bench_simulation bench_simulation.cpp)
-target_link_libraries(bench_simulation PRIVATE cytoquake_sim cytoquake_io cytoquake_allocator benchmark::benchmark)
+target_link_libraries(bench_simulation PRIVATE cytoquake_sim cytoquake_analysis cytoquake_io cytoquake_allocator benchmark::benchmark)
 target_compile_definitions(bench_simulation PRIVATE CYTOQUAKE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
 add_executable(bench_trajectory bench_trajectory.cpp)

@@ -5,6 +5,9 @@
 #include <benchmark/benchmark.h>
 
 
+#include <chrono>
+
+#include "analysis/cycle_observables.hpp"
 #include "io/atomic_file.hpp"
 #include "io/config_toml.hpp"
 #include "io/run_file.hpp"
@@ -62,6 +65,55 @@ void BM_C33Cycle(benchmark::State& state, const char* checkpoint) {
   state.counters["linkers"] = benchmark::Counter(pairs / n);
   state.SetItemsProcessed(cycles);
 }
+// The per-cycle observables (analysis/cycle_observables.hpp) as the simulator streams them,
+// against the cycle they describe: the same cycles as BM_C33Cycle/<state>/cycles:100, the
+// observables timed inside the observer, the cycle without them (the budget: at most
+// 10% of a cycle).
+class TimedObservables : public sim::Observer {
+ public:
+  TimedObservables(const sim::MechanicsParams& m, const sim::Network& before, double t)
+      : tracker_(m, analysis::ObservablesParams{}) {
+    tracker_.prime(before, t);
+  }
+  void on_configuration(const sim::CycleRecord& r, const sim::Network& net, sim::ForceField&) override {
+    const auto t0 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(tracker_.next(net, r.t));
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  double seconds = 0.0;
+
+ private:
+  analysis::CycleObservablesTracker tracker_;
+};
+
+void BM_C33CycleObservables(benchmark::State& state, const char* checkpoint) {
+  const auto kCycles = static_cast<int>(state.range(0));
+  const io::Config cfg = bench_config();
+  const sim::SimulationParams p{cfg.mechanics, cfg.minimizer, cfg.chemistry, cfg.run};
+  const sim::SimulationState s0 = bench_state(cfg, checkpoint);
+  double cycle = 0, observables = 0, filaments = 0, linkers = 0;
+  std::int64_t cycles = 0;
+  for (auto _ : state) {
+    sim::Simulation sim(p, s0);
+    TimedObservables obs(p.mechanics, sim.last_configuration(), sim.time());
+    sim.add_observer(obs);
+    for (int k = 0; k < kCycles; ++k) {
+      const sim::CycleRecord r = sim.run_cycle();
+      cycle += r.chemistry_seconds + r.minimization_seconds + r.bookkeeping_seconds;
+      filaments += static_cast<double>(r.filaments);
+      linkers += static_cast<double>(r.linkers);
+      ++cycles;
+    }
+    observables += obs.seconds;
+  }
+  const double n = static_cast<double>(cycles);
+  state.counters["cycle_ms"] = benchmark::Counter(1e3 * cycle / n);
+  state.counters["observables_ms"] = benchmark::Counter(1e3 * observables / n);
+  state.counters["observables_fraction"] = benchmark::Counter(observables / cycle);
+  state.counters["filaments"] = benchmark::Counter(filaments / n);
+  state.counters["linkers"] = benchmark::Counter(linkers / n);
+}
+
 // seed 1 at t = 214.8 s (contracting), seed 3 at t = 426.9 s (contracted, about 2,400
 // excluded-volume pairs against 1,500) and at t = 1208.4 s (filaments near their final
 // length, about 3,700 pairs); all runs have the parameters of C33_seed1_config.toml (the seed
@@ -72,6 +124,12 @@ void register_cycle_benchmarks() {
                                                         {"seed3_t427", "C33_seed3_checkpoint.json"},
                                                         {"seed3_t1208", "C33_seed3_t1208_checkpoint.json"},
                                                         {"seed11_t2000", "C33_seed11_t2000_checkpoint.json"}};
+  for (const auto& [name, file] : states)
+    benchmark::RegisterBenchmark((std::string("BM_C33CycleObservables/") + name).c_str(), BM_C33CycleObservables, file)
+        ->ArgName("cycles")
+        ->Arg(100)
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1);
   for (const int cycles : {10, 100})
     for (const auto& [name, file] : states)
       benchmark::RegisterBenchmark((std::string("BM_C33Cycle/") + name).c_str(), BM_C33Cycle, file)

@@ -7,11 +7,12 @@ add_library(cytoquake_io
   matrix_market.cpp
   text_series.cpp
   stats_report.cpp
+  observables_file.cpp
   vtk.cpp
   record_fields.cpp
   file_seal.cpp
   trajectory.cpp
   run_file.cpp
 )
-target_link_libraries(cytoquake_io PUBLIC cytoquake_sim nlohmann_json::nlohmann_json
+target_link_libraries(cytoquake_io PUBLIC cytoquake_sim cytoquake_analysis nlohmann_json::nlohmann_json
                       PRIVATE tomlplusplus::tomlplusplus PkgConfig::HDF5 ZLIB::ZLIB)

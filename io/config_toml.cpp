@@ -118,8 +118,8 @@ Config parse_config(const std::string& text, const std::string& source, const Co
     const std::string k(key.str());
     const auto* tbl = node.as_table();
     const std::string where = at(source, node.source()) + ": " + k;
-    if (k != "mechanics" && k != "minimizer" && k != "chemistry" && k != "run")
-      throw FormatError(where + ": unknown section (valid sections: mechanics, minimizer, chemistry, run)");
+    if (k != "mechanics" && k != "minimizer" && k != "chemistry" && k != "run" && k != "observables")
+      throw FormatError(where + ": unknown section (valid sections: mechanics, minimizer, chemistry, run, observables)");
     if (!tbl) throw FormatError(where + ": must be a table ([" + k + "])");
     if (k == "mechanics")
       read_section<sim::MechanicsParams>(*tbl, k, c.mechanics, sim::MechanicsParams::fields(), source, options);
@@ -127,8 +127,11 @@ Config parse_config(const std::string& text, const std::string& source, const Co
       read_section<sim::MinimizerParams>(*tbl, k, c.minimizer, sim::MinimizerParams::fields(), source, options);
     else if (k == "chemistry")
       read_section<sim::ChemistryParams>(*tbl, k, c.chemistry, sim::ChemistryParams::fields(), source, options);
-    else
+    else if (k == "run")
       read_section<sim::RunParams>(*tbl, k, c.run, sim::RunParams::fields(), source, options);
+    else
+      read_section<analysis::ObservablesParams>(*tbl, k, c.observables, analysis::ObservablesParams::fields(), source,
+                                                options);
   }
   // Relations between keys (min <= max windows), reported with the file name.
   try {
@@ -159,6 +162,9 @@ std::string describe_config_keys() {
   write_section<sim::ChemistryParams>(os, "chemistry", c.chemistry, sim::ChemistryParams::fields(), true);
   os << "\n";
   write_section<sim::RunParams>(os, "run", c.run, sim::RunParams::fields(), true);
+  os << "\n";
+  write_section<analysis::ObservablesParams>(os, "observables", c.observables, analysis::ObservablesParams::fields(),
+                                             true);
   return os.str();
 }
 
@@ -181,6 +187,7 @@ std::string describe_config_bounds() {
   write_bounds<sim::MinimizerParams>(os, "minimizer", sim::MinimizerParams::fields());
   write_bounds<sim::ChemistryParams>(os, "chemistry", sim::ChemistryParams::fields());
   write_bounds<sim::RunParams>(os, "run", sim::RunParams::fields());
+  write_bounds<analysis::ObservablesParams>(os, "observables", analysis::ObservablesParams::fields());
   return os.str();
 }
 
@@ -193,6 +200,8 @@ std::string format_config(const Config& c) {
   write_section<sim::ChemistryParams>(os, "chemistry", c.chemistry, sim::ChemistryParams::fields());
   os << "\n";
   write_section<sim::RunParams>(os, "run", c.run, sim::RunParams::fields());
+  os << "\n";
+  write_section<analysis::ObservablesParams>(os, "observables", c.observables, analysis::ObservablesParams::fields());
   return os.str();
 }
 

@@ -4,6 +4,7 @@
 // an out-of-range value is a FormatError naming the file, the key, its line and the range.
 #include <string>
 
+#include "analysis/observables_params.hpp"
 #include "sim/chemistry/chemistry_params.hpp"
 #include "sim/core/mechanics_params.hpp"
 #include "sim/minimize/minimizer_params.hpp"
@@ -16,6 +17,7 @@ struct Config {
   sim::MinimizerParams minimizer;
   sim::ChemistryParams chemistry;
   sim::RunParams run;
+  analysis::ObservablesParams observables;  ///< the per-cycle observables (run files of version >= 8)
 };
 
 struct ConfigOptions {

@@ -132,11 +132,20 @@ TrajectorySchema run_schema(std::int64_t version) {
   for (const char* w : {"wall_seconds", "chemistry_seconds", "minimization_seconds", "bookkeeping_seconds"})
     cycles.scalars.push_back(f64(w, "s"));
   if (version >= 7) cycles.scalars.push_back(f64("stability_seconds", "s"));
+  if (version >= 8)
+    for (const auto& c : {f64("U_before_minimization", "pN nm"), f64("displacement_nm", "nm"),
+                          f64("mean_filament_speed_nm_s", "nm/s"), f64("tension_entropy", "nats"), f64("dH", "nats"),
+                          f64("mean_node_connectivity", "")})
+      cycles.scalars.push_back(c);
   for (std::size_t k = 0; k < sim::kNumReactionKinds; ++k)
     cycles.scalars.push_back(i64("n_" + std::string(sim::to_string(static_cast<sim::ReactionKind>(k)))));
   for (const char* n : {"minimizer_iterations", "minimizer_evaluations", "stop_reason", "beads", "cylinders", "filaments", "linkers", "motors",
                         "free_actin"})
     cycles.scalars.push_back(i64(n));
+  if (version >= 8) {
+    cycles.scalars.push_back(i64("graph_components"));
+    cycles.arrays.push_back(f64("filament_displacement_nm", "nm"));
+  }
 
   TableSchema snaps{kSnapshotsTable, {f64("t", "s"), f64("U", "pN nm"), i64("cycle"), i64("next_bead_id")}, {}};
   snaps.arrays = {f64("box", "nm"),
@@ -164,7 +173,7 @@ TrajectorySchema run_schema(std::int64_t version) {
   return {{cycles, snaps, stab}};
 }
 
-Record cycle_to_record(const sim::CycleRecord& r, double stability_seconds) {
+Record cycle_to_record(const sim::CycleRecord& r, const analysis::CycleObservables& o, double stability_seconds) {
   Record rec;
   rec.f = {r.t, r.energy, r.energy_change};
   for (const auto& n : term_names()) {
@@ -177,9 +186,12 @@ Record cycle_to_record(const sim::CycleRecord& r, double stability_seconds) {
   // The observers' time is bookkeeping but for the stability analysis, which has its own column.
   rec.f.insert(rec.f.end(), {r.wall_seconds, r.chemistry_seconds, r.minimization_seconds,
                              r.bookkeeping_seconds + r.observer_seconds - stability_seconds, stability_seconds});
+  rec.f.insert(rec.f.end(), {r.energy_before_minimization, o.displacement_nm, o.mean_filament_speed_nm_s,
+                             o.tension_entropy, o.dH, o.mean_node_connectivity});
   rec.i.assign(r.events.begin(), r.events.end());
   rec.i.insert(rec.i.end(), {r.minimizer_iterations, r.minimizer_evaluations, static_cast<std::int64_t>(r.stop_reason), r.beads, r.cylinders,
-                             r.filaments, r.linkers, r.motors, r.free_actin});
+                             r.filaments, r.linkers, r.motors, r.free_actin, o.graph_components});
+  rec.af = {o.filament_displacement_nm};
   return rec;
 }
 

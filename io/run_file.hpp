@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/cycle_observables.hpp"
 #include "io/config_toml.hpp"
 #include "io/trajectory.hpp"
 #include "sim/core/network.hpp"
@@ -29,7 +30,7 @@ inline constexpr const char* kStabilityTable = "stability";
 inline constexpr const char* kUnitsAttribute = "length nm, force pN, time s, energy pN nm, stiffness pN/nm";
 
 /// The run-file format this code writes, and the oldest it reads and resumes.
-inline constexpr std::int64_t kRunFormatVersion = 7;
+inline constexpr std::int64_t kRunFormatVersion = 8;
 inline constexpr std::int64_t kOldestRunFormatVersion = 1;
 
 /// The tables and columns of a run file of the given version (docs/trajectory-format.md,
@@ -68,9 +69,11 @@ class RunWriter {
   TrajectorySchema current_, stored_;
 };
 
-/// A /cycles record; stability_seconds is the streaming analysis's share of the record's
-/// observer time (0 when nothing was analysed).
-Record cycle_to_record(const sim::CycleRecord& r, double stability_seconds = 0.0);
+/// A /cycles record: the simulator's record and the cycle's observables
+/// (analysis/cycle_observables.hpp); stability_seconds is the streaming analysis's share of
+/// the record's observer time (0 when nothing was analysed).
+Record cycle_to_record(const sim::CycleRecord& r, const analysis::CycleObservables& observables,
+                       double stability_seconds = 0.0);
 /// A snapshot: everything that rebuilds the energy function (with the run's parameters),
 /// the tension of every element, and stable bead ids.
 Record snapshot_to_record(const sim::CycleRecord& r, const sim::Network& net, const sim::MechanicsParams& p);

@@ -18,6 +18,9 @@ struct CycleRecord {
   std::int64_t cycle = 0;          ///< index from 0
   double t = 0.0;                  ///< s, simulated time at the end of the cycle
   double energy = 0.0;             ///< U after minimisation, pN nm
+  /// U of the configuration the chemistry step handed to the minimiser (its first, exact
+  /// evaluation), pN nm: energy - energy_before_minimization is what the minimisation released.
+  double energy_before_minimization = 0.0;
   std::vector<TermEnergy> terms;   ///< U by term, in the force field's order
   double energy_change = 0.0;      ///< dU: U of this cycle minus U of the previous one
   std::array<std::int64_t, kNumReactionKinds> events{};  ///< state-changing events by kind

@@ -159,6 +159,7 @@ CycleRecord Simulation::run_cycle() {
   rec.energy = 0.0;
   for (const auto& te : rec.terms) rec.energy += te.energy;
   rec.energy_change = rec.energy - energy_;
+  rec.energy_before_minimization = m.initial_value;
   rec.minimizer_iterations = m.iterations;
   rec.minimizer_evaluations = m.evaluations;
   rec.stop_reason = m.reason;

@@ -1,8 +1,10 @@
 // The filament graph against graphs with known answers: components, and the mean node
 // connectivity (all-pairs local edge connectivity through a Gomory-Hu tree) of a path, a
 // cycle, a complete graph, two cliques joined by one edge and a disconnected graph, checked
-// against the closed forms and a brute-force count of edge-disjoint paths.
+// against the closed forms, a brute-force minimum cut and igraph's own Gomory-Hu tree of the
+// whole graph.
 #include <gtest/gtest.h>
+#include <igraph.h>
 
 #include <cmath>
 #include <random>
@@ -101,5 +103,55 @@ TEST(FilamentGraph, MeanNodeConnectivityEqualsBruteForceOnRandomGraphs) {
     for (std::size_t a = 0; a < g.nodes; ++a)
       for (std::size_t b = a + 1; b < g.nodes; ++b) sum += static_cast<double>(brute_connectivity(g, a, b));
     EXPECT_NEAR(mean_node_connectivity(g), sum / 21.0, 1e-12);
+  }
+}
+
+TEST(FilamentGraph, MeanNodeConnectivityEqualsIgraphsGomoryHuTreeOfTheWholeGraph) {
+  // Graphs like the simulator's linker graphs: 60 nodes, components, pendant trees, cores.
+  std::mt19937_64 rng(5);
+  for (const double p : {0.02, 0.04, 0.08, 0.2}) {
+    SCOPED_TRACE(p);
+    FilamentGraph g{60, {}};
+    std::bernoulli_distribution keep(p);
+    for (std::size_t a = 0; a < g.nodes; ++a)
+      for (std::size_t b = a + 1; b < g.nodes; ++b)
+        if (keep(rng)) g.edges.push_back({a, b});
+    igraph_vector_int_t e;
+    igraph_vector_int_init(&e, static_cast<igraph_integer_t>(2 * g.edges.size()));
+    for (std::size_t i = 0; i < g.edges.size(); ++i) {
+      VECTOR(e)[2 * i] = static_cast<igraph_integer_t>(g.edges[i].first);
+      VECTOR(e)[2 * i + 1] = static_cast<igraph_integer_t>(g.edges[i].second);
+    }
+    igraph_t ig, tree;
+    igraph_create(&ig, &e, 60, IGRAPH_UNDIRECTED);
+    igraph_vector_t flows;
+    igraph_vector_init(&flows, 0);
+    ASSERT_EQ(igraph_gomory_hu_tree(&ig, &tree, &flows, nullptr), IGRAPH_SUCCESS);
+    // All pairs from the tree by a search from every node (the least flow on each path).
+    std::vector<std::vector<std::pair<std::size_t, double>>> adj(60);
+    for (igraph_integer_t i = 0; i < igraph_ecount(&tree); ++i) {
+      igraph_integer_t a, b;
+      igraph_edge(&tree, i, &a, &b);
+      adj[static_cast<std::size_t>(a)].push_back({static_cast<std::size_t>(b), VECTOR(flows)[i]});
+      adj[static_cast<std::size_t>(b)].push_back({static_cast<std::size_t>(a), VECTOR(flows)[i]});
+    }
+    double sum = 0.0;
+    for (std::size_t s = 0; s < 60; ++s) {
+      std::vector<double> least(60, -1.0);
+      std::vector<std::size_t> stack{s};
+      least[s] = 1e300;
+      while (!stack.empty()) {
+        const std::size_t v = stack.back();
+        stack.pop_back();
+        for (const auto& [w, f] : adj[v])
+          if (least[w] < 0) least[w] = std::min(least[v], f), stack.push_back(w);
+      }
+      for (std::size_t t = s + 1; t < 60; ++t) sum += least[t];
+    }
+    igraph_vector_destroy(&flows);
+    igraph_destroy(&tree);
+    igraph_destroy(&ig);
+    igraph_vector_int_destroy(&e);
+    EXPECT_NEAR(mean_node_connectivity(g), sum / (60.0 * 59.0 / 2.0), 1e-12);
   }
 }

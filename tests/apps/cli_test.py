@@ -52,7 +52,7 @@ class Cli(unittest.TestCase):
         r = run("params")
         self.assertEqual(r.returncode, 0, r.stderr)
         doc = tomllib.loads(r.stdout)
-        self.assertEqual(sorted(doc), ["chemistry", "mechanics", "minimizer", "run"])
+        self.assertEqual(sorted(doc), ["chemistry", "mechanics", "minimizer", "observables", "run"])
         self.assertEqual(doc["mechanics"]["filament_bending_eps"], 1344.0)
         self.assertIs(doc["minimizer"]["preconditioner_cross_links"], False)
         self.assertIn("# pN/nm, [0, 100000]", r.stdout)

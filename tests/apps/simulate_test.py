@@ -24,7 +24,7 @@ C33 = os.path.join(DATA, "conditions", "C33.toml")
 MONOMER_UM = 2.7e-3
 KT_PN_NM = 4.1
 LEGACY = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "io", "data", "run_files")
-RUN_FORMAT_VERSION = 7  # io/run_file.hpp kRunFormatVersion
+RUN_FORMAT_VERSION = 8  # io/run_file.hpp kRunFormatVersion
 WALL_COLUMNS = {"wall_seconds", "chemistry_seconds", "minimization_seconds", "bookkeeping_seconds",
                 "stability_seconds", "hessian_seconds", "eigen_seconds"}
 NET = os.path.join(DATA, "networks")
@@ -109,7 +109,8 @@ class Simulate(unittest.TestCase):
             self.assertEqual(int(f.attrs["seed"]), 4)
             self.assertEqual(int(f.attrs["run_format_version"]), RUN_FORMAT_VERSION)
             # Energies are finite and the per-term columns add up.
-            terms = sum(f["/cycles/" + k][:] for k in f["cycles"] if k.startswith("U_"))
+            # (U_before_minimization is the energy the minimiser started from, not a term)
+            terms = sum(f["/cycles/" + k][:] for k in f["cycles"] if k.startswith("U_") and k != "U_before_minimization")
             np.testing.assert_allclose(terms, f["/cycles/U"][:], rtol=1e-12, atol=1e-9)
 
     def test_same_seed_same_trajectory(self):
@@ -511,6 +512,79 @@ class Simulate(unittest.TestCase):
                 self.assertEqual(sa["has_projection"][i], 1)
 
 
+class Observables(unittest.TestCase):
+    """The per-cycle observables of run format 8: streamed into /cycles by the simulator and
+    computed offline by `observe` from the snapshots of the same run, equal bit for bit; the
+    change columns continue across a resume; bad input to `observe`."""
+
+    COLUMNS = ("displacement_nm", "mean_filament_speed_nm_s", "tension_entropy", "dH", "mean_node_connectivity",
+               "graph_components")
+
+    def test_streamed_equal_offline_and_resume_continues(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "s.h5")
+            run("simulate", C33, "--out", path, "--duration", "1.0", "--snapshot-every", "1", "--seed", "6", "--quiet")
+            obs = os.path.join(d, "o.h5")
+            p = run("observe", path, "--out", obs)
+            self.assertIn("20 snapshots", p.stdout)
+            with h5py.File(path, "r") as a, h5py.File(obs, "r") as b:
+                c, o = a["cycles"], b["observables"]
+                self.assertEqual(list(o["cycle"][:]), list(range(20)))
+                self.assertEqual(list(o["cycles_spanned"][:]), [0] + [1] * 19)
+                for k in self.COLUMNS:
+                    self.assertEqual(c[k].attrs.get("unit", b"").decode() if k in c else None,
+                                     o[k].attrs.get("unit", b"").decode(), k)
+                    # Row 0's changes need the seed configuration, which only the simulator has.
+                    np.testing.assert_array_equal(c[k][1:], o[k][1:], err_msg=k)
+                for k in ("tension_entropy", "mean_node_connectivity", "graph_components"):
+                    self.assertEqual(c[k][0], o[k][0], k)
+                self.assertTrue(np.isnan(o["displacement_nm"][0]))
+                self.assertTrue(np.all(np.isfinite(c["displacement_nm"][:])))
+                self.assertTrue(np.all(c["displacement_nm"][:] > 0))
+                # The total is the sum of the per-filament values (in filament order).
+                for i in (0, 7, 19):
+                    s0, n0 = int(c["filament_displacement_nm_start"][i]), int(c["filament_displacement_nm_count"][i])
+                    self.assertEqual(n0, int(c["filaments"][i]))
+                    per = c["filament_displacement_nm"][s0:s0 + n0]
+                    self.assertAlmostEqual(float(np.nansum(per)), float(c["displacement_nm"][i]), places=9)
+                np.testing.assert_allclose(c["dH"][1:], np.diff(c["tension_entropy"][:]), rtol=0, atol=1e-12)
+                # The chemistry hands the minimiser a configuration of higher energy.
+                self.assertTrue(np.all(c["U_before_minimization"][:] >= c["U"][:]))
+            # A run resumed halfway has the same observables as one written at once.
+            half = os.path.join(d, "half.h5")
+            run("simulate", C33, "--out", half, "--duration", "0.5", "--snapshot-every", "1", "--seed", "6", "--quiet")
+            run("simulate", "--resume", half, "--duration", "1.0")
+            assert_same_tables(self, path, half, tables=("cycles",))
+            # Another voxel edge changes the entropy, not the displacements.
+            coarse = os.path.join(d, "coarse.h5")
+            run("observe", path, "--out", coarse, "--voxel-nm", "250")
+            with h5py.File(obs, "r") as b, h5py.File(coarse, "r") as e:
+                np.testing.assert_array_equal(b["observables/displacement_nm"][:], e["observables/displacement_nm"][:])
+                self.assertFalse(np.array_equal(b["observables/tension_entropy"][:], e["observables/tension_entropy"][:]))
+                self.assertEqual(json.loads(e.attrs["provenance"])["voxel_nm"], 250.0)
+
+    def test_bad_input(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "s.h5")
+            run("simulate", C33, "--out", path, "--duration", "0.2", "--quiet")
+            out = os.path.join(d, "o.h5")
+            p = run("observe", path, check=False)
+            self.assertEqual(p.returncode, 2)
+            self.assertIn("--out", p.stderr)
+            p = run("observe", os.path.join(d, "missing.h5"), "--out", out, check=False)
+            self.assertEqual(p.returncode, 1)
+            self.assertIn("missing.h5", p.stderr)
+            p = run("observe", path, "--out", out, "--voxel-nm", "0", check=False)
+            self.assertEqual(p.returncode, 2)
+            self.assertIn("voxel_nm", p.stderr)
+            self.assertFalse(os.path.exists(out))
+            run("observe", path, "--out", out)
+            p = run("observe", path, "--out", out, check=False)
+            self.assertNotEqual(p.returncode, 0)
+            self.assertIn("--force", p.stderr)
+            run("observe", path, "--out", out, "--force")
+
+
 class ResumeOlderVersions(unittest.TestCase):
     """The stored run files of every older format version (tests/io/data/run_files) resume:
     the run goes on from its checkpoint in the file's own format (its columns, its
@@ -540,13 +614,15 @@ class ResumeOlderVersions(unittest.TestCase):
                     self.assertTrue(np.all(f["/cycles/stop_reason"][:] == 0))  # force tolerance
                     self.assertEqual(list(f["/stability/cycle"][:]), [0, 5, 10])
                     self.assertEqual(list(f["/snapshots/cycle"][:]), list(range(0, 15, 2)))
-                    # The new record keeps the columns' old meanings: n_spacings counted the
-                    # levels of the study's selection (lambda in (tau, 10), IPR > 100).
+                    # The new record keeps the columns' old meanings: before version 7,
+                    # n_spacings counted the levels of the study's selection (lambda in
+                    # (tau, 10), IPR > 100).
                     st = f["stability"]
                     a, n = int(st["eigenvalues_start"][2]), int(st["eigenvalues_count"][2])
                     ev, ipr = st["eigenvalues"][a:a + n], st["ipr"][a:a + n]
                     tau = st["noise_floor"][2]
-                    self.assertEqual(int(st["n_spacings"][2]), int(((ev > tau) & (ev < 10) & (ipr > 100)).sum()))
+                    if v <= 6:
+                        self.assertEqual(int(st["n_spacings"][2]), int(((ev > tau) & (ev < 10) & (ipr > 100)).sum()))
                     self.assertEqual(int(st["n_unstable"][2]), int((ev < -tau).sum()))
                 # A second resume reads the version from the attribute now.
                 run("simulate", "--resume", path, "--duration", "0.85")

@@ -20,7 +20,7 @@ ALLOWED = {
     "sim/run": ["sim/core", "sim/mechanics", "sim/minimize", "sim/chemistry"],
     "stability": ["sim/core", "sim/mechanics"],
     "analysis": ["sim/core"],
-    "io": ["sim/core", "sim/mechanics", "sim/minimize", "sim/chemistry", "sim/run"],
+    "io": ["sim/core", "sim/mechanics", "sim/minimize", "sim/chemistry", "sim/run", "analysis"],
     "apps": ["sim/core", "sim/mechanics", "sim/minimize", "sim/chemistry", "sim/run", "stability", "analysis", "io",
              "cytoquake"],
 }

@@ -51,7 +51,7 @@ TEST(RunFile, ReadsEveryOlderVersion) {
     EXPECT_EQ(io::run_format_version(r), v);
     const io::Config cfg = io::read_run_config(r);
     // The minimiser each version's runs used (its config lacks the later keys).
-    const std::int64_t refresh[] = {0, 0, 0, 3, 5, 8, 8};
+    const std::int64_t refresh[] = {0, 0, 0, 3, 5, 8, 8, 8};
     EXPECT_EQ(cfg.minimizer.preconditioner_refresh, refresh[v]);
     EXPECT_EQ(cfg.minimizer.far_pair_distance, v <= 3 ? 0.0 : 11.0);
     EXPECT_EQ(cfg.minimizer.preconditioner_cross_links, v <= 4);
@@ -66,6 +66,8 @@ TEST(RunFile, ReadsEveryOlderVersion) {
     }
     EXPECT_EQ(r.rows(io::kStabilityTable), 2);
     EXPECT_EQ(r.has_column(io::kStabilityTable, "dos"), v >= 2);
+    EXPECT_EQ(r.has_column(io::kCyclesTable, "stability_seconds"), v >= 7);
+    EXPECT_FALSE(r.has_column(io::kCyclesTable, "displacement_nm"));
     const auto cp = r.checkpoint();
     ASSERT_TRUE(cp.has_value());
     const SimulationState s = io::parse_checkpoint(*cp, cfg.mechanics, run.path);
@@ -151,13 +153,33 @@ TEST(RunFile, ResumedOlderVersionsBookTheStabilityTimeAsBefore) {
   EXPECT_EQ(r.value(io::kCyclesTable, "wall_seconds", 10), io::scalar_field(cycles, r7, "wall_seconds"));
 }
 
+TEST(RunFile, ResumedVersion7KeepsItsCyclesColumns) {
+  // Version 8 added the per-cycle observables; a resumed version-7 file goes on without them.
+  const io::TableSchema cycles = io::run_schema().table(io::kCyclesTable);
+  const io::Record rec = distinct_record(cycles);
+  const LegacyRun run(7);
+  {
+    io::RunWriter w = io::RunWriter::resume(run.path);
+    EXPECT_EQ(w.version(), 7);
+    w.append(io::kCyclesTable, rec);
+    w.flush();
+  }
+  const io::TrajectoryReader r(run.path);
+  ASSERT_EQ(r.rows(io::kCyclesTable), 11);
+  for (const char* c : {"U_before_minimization", "displacement_nm", "tension_entropy", "dH", "mean_node_connectivity",
+                        "graph_components", "filament_displacement_nm"})
+    EXPECT_FALSE(r.has_column(io::kCyclesTable, c)) << c;
+  EXPECT_EQ(r.value(io::kCyclesTable, "stability_seconds", 10), io::scalar_field(cycles, rec, "stability_seconds"));
+  EXPECT_EQ(r.int_value(io::kCyclesTable, "free_actin", 10), io::scalar_field(cycles, rec, "free_actin"));
+}
+
 TEST(RunFile, CycleRecordsBookTheObserversAsBookkeepingButTheStabilityAnalysis) {
   CycleRecord c;
   c.wall_seconds = 10.0;
   c.bookkeeping_seconds = 1.0;
   c.observer_seconds = 4.0;
   const io::TableSchema cycles = io::run_schema().table(io::kCyclesTable);
-  const io::Record r = io::cycle_to_record(c, 3.0);
+  const io::Record r = io::cycle_to_record(c, {}, 3.0);
   EXPECT_EQ(io::scalar_field(cycles, r, "stability_seconds"), 3.0);
   EXPECT_EQ(io::scalar_field(cycles, r, "bookkeeping_seconds"), 2.0);
   EXPECT_EQ(io::scalar_field(cycles, r, "wall_seconds"), 10.0);
@@ -211,7 +233,7 @@ TEST(RunFile, SnapshotRoundTripRebuildsTheEnergy) {
   fs::create_directories(dir);
   const std::string path = (dir / "run.h5").string();
   const SimulationParams p;  // C33 defaults: 1 um box, 50 seeds, dt = 0.05 s
-  io::Config cfg{p.mechanics, p.minimizer, p.chemistry, p.run};
+  io::Config cfg{p.mechanics, p.minimizer, p.chemistry, p.run, {}};
   cqtest::Recorder rec;
   {
     io::TrajectoryWriter w(path, io::run_schema(), {{"config_toml", io::format_config(cfg)}});
@@ -219,7 +241,7 @@ TEST(RunFile, SnapshotRoundTripRebuildsTheEnergy) {
     s.add_observer(rec);
     for (int k = 0; k < 6; ++k) {
       const CycleRecord r = s.run_cycle();
-      w.append(0, io::cycle_to_record(r));
+      w.append(0, io::cycle_to_record(r, {}));
       w.append(1, io::snapshot_to_record(r, rec.configurations.back(), p.mechanics));
     }
   }
