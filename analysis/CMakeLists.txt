@@ -13,6 +13,8 @@ add_library(cytoquake_analysis
   tension_entropy.cpp
   observables_params.cpp
   cycle_observables.cpp
+  quantile.cpp
+  correlates.cpp
 )
 target_include_directories(cytoquake_analysis PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(cytoquake_analysis PUBLIC cxx_std_20)

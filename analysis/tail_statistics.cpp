@@ -1,5 +1,7 @@
 #include "analysis/tail_statistics.hpp"
 
+#include "analysis/quantile.hpp"
+
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_multifit_nlinear.h>
 #include <gsl/gsl_roots.h>
@@ -222,15 +224,8 @@ Interval bootstrap_interval(std::span<const double> x, const std::function<doubl
   }
   if (stats.size() < 2) return out;
   std::sort(stats.begin(), stats.end());
-  // Linear interpolation between order statistics (Hyndman & Fan type 7, numpy's default).
-  auto quantile = [&](double q) {
-    const double h = q * static_cast<double>(stats.size() - 1);
-    const auto i = static_cast<std::size_t>(std::floor(h));
-    const std::size_t j = std::min(i + 1, stats.size() - 1);
-    return stats[i] + (h - static_cast<double>(i)) * (stats[j] - stats[i]);
-  };
-  out.lo = quantile((1.0 - level) / 2.0);
-  out.hi = quantile(1.0 - (1.0 - level) / 2.0);
+  out.lo = sorted_quantile(stats, (1.0 - level) / 2.0);
+  out.hi = sorted_quantile(stats, 1.0 - (1.0 - level) / 2.0);
   return out;
 }
 
