@@ -15,6 +15,7 @@ add_library(cytoquake_analysis
   cycle_observables.cpp
   quantile.cpp
   correlates.cpp
+  kde.cpp
 )
 target_include_directories(cytoquake_analysis PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(cytoquake_analysis PUBLIC cxx_std_20)

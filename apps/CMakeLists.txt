@@ -17,6 +17,7 @@ add_executable(cytoquake
   export_command.cpp
   simulate_command.cpp
   stats_command.cpp
+  stats_run_measures.cpp
   observe_command.cpp
 )
 target_include_directories(cytoquake PRIVATE ${PROJECT_SOURCE_DIR})

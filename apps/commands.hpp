@@ -96,7 +96,8 @@ struct StatsOptions {
   double threshold = 100.0;   ///< k_B T
   std::int64_t coarse = 1;
   std::int64_t bootstrap = 1000;
-  std::uint64_t seed = 1;
+  std::int64_t subsample = 300;  ///< the middle categories drawn down to this many cycles (0: all)
+  std::uint64_t seed = 1;        ///< of the bootstrap and the subsample
   bool as_json = false;
 };
 int cmd_stats(const StatsOptions& o);

@@ -172,7 +172,10 @@ int main(int argc, char** argv) {
   stats->add_option("--coarse", sto.coarse, "sum dU over windows of M cycles (default 1)")->check(CLI::PositiveNumber);
   stats->add_option("--bootstrap", sto.bootstrap, "bootstrap resamples of the intervals (default 1000)")
       ->check(CLI::Range(std::int64_t{2}, std::int64_t{1000000}));
-  stats->add_option("--seed", sto.seed, "seed of the bootstrap (default 1)");
+  stats->add_option("--subsample", sto.subsample,
+                    "cycles the two middle categories are drawn down to for the rank-sum tests (default 300; 0: all)")
+      ->check(CLI::NonNegativeNumber);
+  stats->add_option("--seed", sto.seed, "seed of the bootstrap and the subsample (default 1)");
   stats->add_flag("--json", sto.as_json, "print one JSON object");
   stats->add_option("--out", sto.out, "also write every number and curve to REPORT.h5 (docs/statistics.md)");
   stats->add_flag("--force", sto.force, "overwrite an existing --out file");

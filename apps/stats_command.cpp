@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "analysis/energy_statistics.hpp"
+#include "apps/stats_run_measures.hpp"
 #include "apps/command_support.hpp"
 #include "apps/commands.hpp"
 #include "apps/usage_error.hpp"
@@ -69,6 +70,96 @@ json report_json(const analysis::EnergyStatistics& e) {
               {"notes", e.notes}};
 }
 
+json correlate_json(const analysis::CorrelateReport& c) {
+  json j{{"categories", analysis::kCategoryNames}};
+  json n = json::array(), cycles = json::array(), median = json::array(), mean = json::array(), q1 = json::array(),
+       q3 = json::array(), p = json::array(), stars = json::array();
+  for (std::size_t a = 0; a < analysis::kNumCategories; ++a) {
+    n.push_back(c.summary[a].n);
+    cycles.push_back(c.cycles[a]);
+    median.push_back(c.summary[a].median);
+    mean.push_back(c.summary[a].mean);
+    q1.push_back(c.summary[a].q1);
+    q3.push_back(c.summary[a].q3);
+    json prow = json::array(), srow = json::array();
+    for (std::size_t b = 0; b < analysis::kNumCategories; ++b) {
+      prow.push_back(c.tests[a][b].p);
+      srow.push_back(a == b ? "" : analysis::significance_stars(c.tests[a][b].p));
+    }
+    p.push_back(prow);
+    stars.push_back(srow);
+  }
+  j["n"] = n;
+  j["cycles"] = cycles;
+  j["median"] = median;
+  j["mean"] = mean;
+  j["q1"] = q1;
+  j["q3"] = q3;
+  j["p_value"] = p;
+  j["stars"] = stars;
+  j["undefined"] = c.undefined;
+  return j;
+}
+
+// The run-file measures beyond dU: numbers at the top level (so that several runs get their
+// mean and sd), the correlates as an object by column.
+void add_measures_json(json& j, const RunMeasures& m) {
+  j["snapshots_analysed"] = m.snapshots;
+  j["Rg_nm"] = m.rg_mean_nm;
+  j["Rg_sd_nm"] = m.rg_sd_nm;
+  j["filament_length_mean_nm"] = m.filament_length_mean_nm;
+  j["filament_length_sd_nm"] = m.filament_length_sd_nm;
+  j["bound_linkers"] = m.linkers_mean;
+  j["bound_motors"] = m.motors_mean;
+  j["largest_cluster_fraction"] = m.largest_cluster_fraction;
+  j["spanning_fraction"] = m.spanning_fraction;
+  j["tension_entropy_mean"] = m.tension_entropy_mean;
+  j["mean_node_connectivity_mean"] = m.mean_node_connectivity_mean;
+  j["graph_components_mean"] = m.graph_components_mean;
+  j["displacement_mean_nm"] = m.displacement_mean_nm;
+  j["minimization_release_mean_kT"] = m.minimization_release_mean_kT;
+  j["eta_displacement"] = m.eta_displacement;
+  j["eta_filament_median"] = m.eta_filament_median;
+  j["eta_filament"] = m.eta_filament;
+  j["stability_records"] = m.stability_records;
+  json corr = json::object();
+  for (const auto& [name, c] : m.correlates) corr[name] = correlate_json(c);
+  j["correlates"] = corr;
+  for (const auto& n : m.notes) j["notes"].push_back(n);
+}
+
+void print_measures(std::ostream& os, const RunMeasures& m, const analysis::CorrelateOptions& co) {
+  os << "  structure over " << m.snapshots << " snapshots: Rg " << fixed(m.rg_mean_nm, 1) << " +- "
+     << fixed(m.rg_sd_nm, 1) << " nm, filament length " << fixed(m.filament_length_mean_nm / 1000.0, 3) << " +- "
+     << fixed(m.filament_length_sd_nm / 1000.0, 3) << " um, bound linkers " << fixed(m.linkers_mean, 1)
+     << ", motors " << fixed(m.motors_mean, 1) << ", largest cluster " << fixed(m.largest_cluster_fraction, 3)
+     << " of the filaments, spanning the box in " << fixed(m.spanning_fraction, 3) << " of the snapshots\n";
+  os << "  per cycle: displacement " << fixed(m.displacement_mean_nm, 1) << " nm (eta " << fixed(m.eta_displacement, 2)
+     << "; median eta_f of single filaments " << fixed(m.eta_filament_median, 2) << "), tension entropy "
+     << fixed(m.tension_entropy_mean, 3) << " nats, mean node connectivity " << fixed(m.mean_node_connectivity_mean, 3)
+     << ", filament-graph components " << fixed(m.graph_components_mean, 1) << ", released by the minimisation "
+     << fixed(m.minimization_release_mean_kT, 1) << " kT\n";
+  if (!m.correlates.empty()) {
+    os << "  categories (T = " << fixed(co.threshold_kT, 0) << " kT; middle ones drawn down to " << co.subsample
+       << "): median [n] per release | small_release | small_gain | gain; rank-sum stars r-sr r-sg r-g sr-sg sr-g sg-g\n";
+    for (const char* name : kCorrelateColumns) {
+      const auto it = m.correlates.find(name);
+      if (it == m.correlates.end()) continue;
+      const auto& c = it->second;
+      os << "    " << std::left << std::setw(20) << name << std::right;
+      for (std::size_t a = 0; a < analysis::kNumCategories; ++a)
+        os << " " << std::setw(9) << or_na(c.summary[a].median) << " [" << c.summary[a].n << "]";
+      os << "  ";
+      for (std::size_t a = 0; a < analysis::kNumCategories; ++a)
+        for (std::size_t b = a + 1; b < analysis::kNumCategories; ++b)
+          os << " " << analysis::significance_stars(c.tests[a][b].p);
+      os << "\n";
+    }
+  }
+  if (m.stability_records > 0)
+    os << "  stability: " << m.stability_records << " records in the window\n";
+}
+
 void print_report(std::ostream& os, const std::string& file, const analysis::EnergyStatistics& e) {
   os << file << ": " << e.cycles << " increments, mean U " << fixed(e.u_mean_kT, 1) << " kT, drift "
      << fixed(1000.0 * e.drift.slope, 0) << " +- " << fixed(1000.0 * e.drift.slope_se, 0) << " kT per 1000 s (over "
@@ -91,7 +182,7 @@ void print_report(std::ostream& os, const std::string& file, const analysis::Ene
 }
 
 // One record of the report's /runs table: the JSON report's numbers and the curves.
-io::Record report_record(const analysis::EnergyStatistics& e, std::size_t input) {
+io::Record report_record(const analysis::EnergyStatistics& e, std::size_t input, const RunMeasures* m) {
   static const io::TrajectorySchema schema = io::stats_report_schema();
   io::RecordBuilder b(schema.table(io::kStatsRunsTable));
   b.i64("input", static_cast<std::int64_t>(input))
@@ -129,6 +220,72 @@ io::Record report_record(const analysis::EnergyStatistics& e, std::size_t input)
       .f64_array("psd_density", e.spectrum.density)
       .i64_array("semivariogram_lag", lags)
       .f64_array("semivariogram_gamma", e.variogram.gamma);
+  // The run-file measures; a text series has none (NaN, empty curves).
+  static const RunMeasures none = [] {
+    RunMeasures n{};
+    n.rg_mean_nm = n.rg_sd_nm = n.filament_length_mean_nm = n.filament_length_sd_nm = n.linkers_mean = n.motors_mean =
+        n.largest_cluster_fraction = n.spanning_fraction = n.tension_entropy_mean = n.mean_node_connectivity_mean =
+            n.graph_components_mean = n.displacement_mean_nm = n.minimization_release_mean_kT = n.eta_displacement =
+                n.eta_filament_median = n.spacing_histogram_max = kNaN;
+    return n;
+  }();
+  const RunMeasures& r = m ? *m : none;
+  b.i64("snapshots_analysed", static_cast<std::int64_t>(r.snapshots))
+      .f64("Rg_nm", r.rg_mean_nm)
+      .f64("Rg_sd_nm", r.rg_sd_nm)
+      .f64("filament_length_mean_nm", r.filament_length_mean_nm)
+      .f64("filament_length_sd_nm", r.filament_length_sd_nm)
+      .f64("bound_linkers", r.linkers_mean)
+      .f64("bound_motors", r.motors_mean)
+      .f64("largest_cluster_fraction", r.largest_cluster_fraction)
+      .f64("spanning_fraction", r.spanning_fraction)
+      .f64("tension_entropy_mean", r.tension_entropy_mean)
+      .f64("mean_node_connectivity_mean", r.mean_node_connectivity_mean)
+      .f64("graph_components_mean", r.graph_components_mean)
+      .f64("displacement_mean_nm", r.displacement_mean_nm)
+      .f64("minimization_release_mean_kT", r.minimization_release_mean_kT)
+      .f64("eta_displacement", r.eta_displacement)
+      .f64("eta_filament_median", r.eta_filament_median)
+      .i64("stability_records", static_cast<std::int64_t>(r.stability_records))
+      .f64("spacing_histogram_max", r.spacing_histogram_max)
+      .f64_array("u_t", r.u_t)
+      .f64_array("u_kT", r.u_kT)
+      .f64_array("snapshot_t", r.snapshot_t)
+      .f64_array("snapshot_rg_nm", r.snapshot_rg_nm)
+      .f64_array("snapshot_length_mean_nm", r.snapshot_length_mean_nm)
+      .f64_array("snapshot_largest_cluster", r.snapshot_largest_cluster)
+      .f64_array("eta_filament", r.eta_filament);
+  for (const char* name : kCorrelateColumns) {
+    const auto it = r.correlates.find(name);
+    std::vector<double> p;
+    std::vector<std::int64_t> cycles;
+    for (std::size_t a = 0; a < analysis::kNumCategories; ++a) {
+      b.f64_array("corr_" + std::string(name) + "_" + analysis::kCategoryNames[a],
+                  it == r.correlates.end() ? std::vector<double>{} : it->second.values[a]);
+      if (it == r.correlates.end()) continue;
+      cycles.push_back(static_cast<std::int64_t>(it->second.cycles[a]));
+      for (std::size_t c = 0; c < analysis::kNumCategories; ++c) p.push_back(it->second.tests[a][c].p);
+    }
+    b.f64_array("corr_" + std::string(name) + "_p", p).i64_array("corr_" + std::string(name) + "_cycles", cycles);
+  }
+  for (std::size_t a = 0; a < analysis::kNumCategories; ++a) {
+    const std::string k = analysis::kCategoryNames[a];
+    b.f64_array("rank_size_" + k + "_mean", r.rank_size[a].mean).f64_array("rank_size_" + k + "_sd", r.rank_size[a].sd);
+  }
+  const auto& g = r.du_lambda_p_density;
+  b.f64_array("stab_t", r.stab_t)
+      .f64_array("stab_mean_ipr", r.stab_mean_ipr)
+      .f64_array("stab_geometric_mean", r.stab_geometric_mean)
+      .f64_array("stab_spacing_ratio", r.stab_spacing_ratio)
+      .f64_array("stab_components", r.stab_components)
+      .f64_array("stab_graph_components", r.stab_graph_components)
+      .f64_array("kde_du_kT", g.x)
+      .f64_array("kde_log10_lambda_p", g.y)
+      .f64_array("kde_density", g.density)
+      .f64_array("qss_eigenvalues", r.qss_eigenvalues)
+      .f64_array("qss_ipr", r.qss_ipr)
+      .f64_array("spacing_histogram_early", r.spacing_histogram_early)
+      .f64_array("spacing_histogram_late", r.spacing_histogram_late);
   return b.build();
 }
 
@@ -156,10 +313,12 @@ void write_report(const std::string& path, bool force, const nlohmann::json& pro
 
 struct RunStatistics {
   analysis::EnergyStatistics stats;
+  std::optional<RunMeasures> measures;  ///< run files only
   double end_time = kNaN;
 };
 
-RunStatistics run_statistics(const std::string& file, const analysis::EnergyStatisticsOptions& opt) {
+RunStatistics run_statistics(const std::string& file, const analysis::EnergyStatisticsOptions& opt,
+                             const analysis::CorrelateOptions& correlate) {
   io::TrajectoryReader r(file);
   const io::Config cfg = io::read_run_config(r);
   if (!r.has_column(io::kCyclesTable, "dU"))
@@ -176,6 +335,7 @@ RunStatistics run_statistics(const std::string& file, const analysis::EnergyStat
       << ") s (the run ends at t = " << out.end_time << " s; --qss-start and --until choose the window)";
     throw io::FormatError(w.str());
   }
+  out.measures = run_measures(r, cfg, {opt.window, correlate});
   return out;
 }
 
@@ -225,13 +385,17 @@ int cmd_stats(const StatsOptions& o) {
   opt.coarse = static_cast<std::size_t>(o.coarse);
   opt.bootstrap_resamples = static_cast<int>(o.bootstrap);
   opt.seed = o.seed;
+  const analysis::CorrelateOptions correlate{.threshold_kT = o.threshold,
+                                             .subsample = static_cast<std::size_t>(o.subsample),
+                                             .seed = o.seed};
   json provenance{{"program_version", std::string("cytoquake ") + kVersion},
                         {"inputs", o.series.empty() ? o.runs : std::vector<std::string>{o.series}},
                         {"window_s", json::array({opt.window.start, o.until ? json(*o.until) : json(nullptr)})},
                         {"threshold_kT", opt.threshold_kT},
                         {"coarse", opt.coarse},
                         {"bootstrap", opt.bootstrap_resamples},
-                        {"seed", opt.seed}};
+                        {"seed", opt.seed},
+                        {"subsample", correlate.subsample}};
   if (!o.series.empty())
     provenance["series"] = {{"column", o.column},
                             {"time_column", o.time_column ? json(*o.time_column) : json(nullptr)},
@@ -241,18 +405,21 @@ int cmd_stats(const StatsOptions& o) {
     // One run or series: every failure is the command's error (exit 1), a tail too small to
     // fit included.
     const std::string file = o.series.empty() ? o.runs[0] : o.series;
-    const RunStatistics r = o.series.empty() ? run_statistics(file, opt) : series_statistics(o, opt);
+    const RunStatistics r = o.series.empty() ? run_statistics(file, opt, correlate) : series_statistics(o, opt);
     for (const auto& n : r.stats.notes)
       if (n.find("fewer than") != std::string::npos)
         throw io::FormatError(file + ": " + n + " (a longer window, or --qss-start earlier)");
-    if (!o.out.empty()) write_report(o.out, o.force, provenance, {report_record(r.stats, 0)});
+    const RunMeasures* m = r.measures ? &*r.measures : nullptr;
+    if (!o.out.empty()) write_report(o.out, o.force, provenance, {report_record(r.stats, 0, m)});
     if (o.as_json) {
       json j = report_json(r.stats);
+      if (m) add_measures_json(j, *m);
       j["file"] = file;
       j["provenance"] = provenance;
       std::cout << j.dump() << "\n";
     } else {
       print_report(std::cout, file, r.stats);
+      if (m) print_measures(std::cout, *m, correlate);
     }
     return 0;
   }
@@ -263,13 +430,17 @@ int cmd_stats(const StatsOptions& o) {
   for (std::size_t k = 0; k < o.runs.size(); ++k) {
     const std::string& file = o.runs[k];
     try {
-      const RunStatistics r = run_statistics(file, opt);
-      records.push_back(report_record(r.stats, k));
+      const RunStatistics r = run_statistics(file, opt, correlate);
+      records.push_back(report_record(r.stats, k, &*r.measures));
       json j = report_json(r.stats);
+      add_measures_json(j, *r.measures);
       j["file"] = file;
       runs.push_back(j);
       ok.push_back(j);
-      if (!o.as_json) print_report(std::cout, file, r.stats);
+      if (!o.as_json) {
+        print_report(std::cout, file, r.stats);
+        print_measures(std::cout, *r.measures, correlate);
+      }
     } catch (const std::exception& e) {
       runs.push_back(json{{"file", file}, {"error", e.what()}});
       if (!o.as_json) std::cout << file << ": not analysed: " << e.what() << "\n";

@@ -1,5 +1,9 @@
 #include "io/stats_report.hpp"
 
+#include <string>
+
+#include "analysis/correlates.hpp"
+
 namespace cytoquake::io {
 
 TrajectorySchema stats_report_schema() {
@@ -15,11 +19,35 @@ TrajectorySchema stats_report_schema() {
                   f("lambda_neg_mle_kT", "kT"), f("lambda_pos_mle_kT", "kT"), f("weibull_plot_slope_neg"),
                   f("weibull_plot_slope_pos"), i("n_release_gt_threshold"), i("n_accum_gt_threshold"), f("beta"),
                   f("H_a"), f("U_mean_kT", "kT"), f("U_drift_kT_per_1000s", "kT"),
-                  f("U_drift_se_kT_per_1000s", "kT")};
+                  f("U_drift_se_kT_per_1000s", "kT"),
+                  i("snapshots_analysed"), f("Rg_nm", "nm"), f("Rg_sd_nm", "nm"), f("filament_length_mean_nm", "nm"),
+                  f("filament_length_sd_nm", "nm"), f("bound_linkers"), f("bound_motors"),
+                  f("largest_cluster_fraction"), f("spanning_fraction"), f("tension_entropy_mean", "nats"),
+                  f("mean_node_connectivity_mean"), f("graph_components_mean"), f("displacement_mean_nm", "nm"),
+                  f("minimization_release_mean_kT", "kT"), f("eta_displacement"), f("eta_filament_median"),
+                  i("stability_records"), f("spacing_histogram_max")};
   runs.arrays = {f("ccdf_neg_x", "kT"), f("ccdf_neg_p"), f("ccdf_pos_x", "kT"), f("ccdf_pos_p"),
                  f("weibull_neg_ln_u"), f("weibull_neg_q"), f("weibull_pos_ln_u"), f("weibull_pos_q"),
                  f("psd_frequency", "Hz"), f("psd_density", "kT^2/Hz"), Column{"semivariogram_lag", ColumnType::Int64, "cycles"},
-                 f("semivariogram_gamma", "kT^2")};
+                 f("semivariogram_gamma", "kT^2"),
+                 f("u_t", "s"), f("u_kT", "kT"),
+                 f("snapshot_t", "s"), f("snapshot_rg_nm", "nm"), f("snapshot_length_mean_nm", "nm"),
+                 f("snapshot_largest_cluster"), f("eta_filament")};
+  for (const char* c : kStatsCorrelateColumns) {
+    for (const char* k : analysis::kCategoryNames) runs.arrays.push_back(f(("corr_" + std::string(c) + "_" + k).c_str()));
+    runs.arrays.push_back(f(("corr_" + std::string(c) + "_p").c_str()));
+    runs.arrays.push_back(Column{"corr_" + std::string(c) + "_cycles", ColumnType::Int64, ""});
+  }
+  for (const char* k : analysis::kCategoryNames) {
+    runs.arrays.push_back(f(("rank_size_" + std::string(k) + "_mean").c_str(), "nm"));
+    runs.arrays.push_back(f(("rank_size_" + std::string(k) + "_sd").c_str(), "nm"));
+  }
+  for (const auto& c : {f("stab_t", "s"), f("stab_mean_ipr"), f("stab_geometric_mean", "pN/nm"),
+                        f("stab_spacing_ratio"), f("stab_components"), f("stab_graph_components"),
+                        f("kde_du_kT", "kT"), f("kde_log10_lambda_p"), f("kde_density"),
+                        f("qss_eigenvalues", "pN/nm"), f("qss_ipr"), f("spacing_histogram_early"),
+                        f("spacing_histogram_late")})
+    runs.arrays.push_back(c);
   return {{runs}};
 }
 

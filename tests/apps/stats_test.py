@@ -12,6 +12,7 @@ import tempfile
 import unittest
 
 import h5py
+import numpy as np
 
 BIN = sys.argv[1]
 DATA = sys.argv[2]
@@ -31,6 +32,11 @@ class Stats(unittest.TestCase):
         cls.d = tempfile.mkdtemp(prefix="cq_stats_")
         cls.run_file = os.path.join(cls.d, "run.h5")
         p = run("simulate", C33, "--out", cls.run_file, "--duration", "30", "--snapshot-every", "200", "--quiet")
+        assert p.returncode == 0, p.stderr
+        # With the streaming stability analysis (lambda_P, n_soft / n_stiff) every 10 cycles.
+        cls.stab_file = os.path.join(cls.d, "stab.h5")
+        p = run("simulate", C33, "--out", cls.stab_file, "--duration", "12", "--snapshot-every", "10",
+                "--stability", "every=10", "--quiet")
         assert p.returncode == 0, p.stderr
 
     @classmethod
@@ -91,6 +97,110 @@ class Stats(unittest.TestCase):
         with h5py.File(rep, "r") as f:
             self.assertEqual(list(f["/runs/input"][:]), [0, 2])
 
+    def test_categories_structure_and_observables(self):
+        p = run("stats", self.run_file, "--qss-start", "5", "--bootstrap", "20", "--subsample", "0", "--json")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        j = json.loads(p.stdout)
+        with h5py.File(self.run_file, "r") as f:
+            c = f["cycles"]
+            t = c["t"][:]
+            sel = t >= 5.0
+            du = c["dU"][:][sel] / 4.1
+            cat = np.select([du < -100, du < 0, du <= 100], [0, 1, 2], 3)
+            for name in ("displacement_nm", "n_motor_walking", "n_linker_unbinding", "dH"):
+                with self.subTest(name=name):
+                    r = j["correlates"][name]
+                    self.assertEqual(r["categories"], ["release", "small_release", "small_gain", "gain"])
+                    x = c[name][:][sel].astype(float)
+                    ok = ~np.isnan(x)
+                    self.assertEqual(r["cycles"], [int(((cat == k) & ok).sum()) for k in range(4)])
+                    self.assertEqual(r["n"], r["cycles"])  # --subsample 0
+                    for k in range(4):
+                        v = x[(cat == k) & ok]
+                        if len(v):
+                            self.assertAlmostEqual(r["median"][k], float(np.median(v)), places=9)
+                            self.assertAlmostEqual(r["mean"][k], float(np.mean(v)), places=9)
+                    self.assertIsNone(r["p_value"][1][1])
+                    for a in range(4):
+                        for b in range(4):
+                            if a != b and r["p_value"][a][b] is not None:
+                                self.assertEqual(r["p_value"][a][b], r["p_value"][b][a])
+                                self.assertTrue(0.0 <= r["p_value"][a][b] <= 1.0)
+            self.assertAlmostEqual(j["displacement_mean_nm"], float(np.mean(c["displacement_nm"][:][sel])), places=9)
+            self.assertAlmostEqual(j["tension_entropy_mean"], float(np.mean(c["tension_entropy"][:][sel])), places=9)
+            # Structure: the snapshots of the window (t >= 5 s: cycles 200 and 400).
+            st = f["snapshots/t"][:]
+            keep = np.nonzero(st >= 5.0)[0]
+            self.assertEqual(j["snapshots_analysed"], len(keep))
+            rg = []
+            for i in keep:
+                a, n = int(f["snapshots/bead_positions_start"][i]), int(f["snapshots/bead_positions_count"][i])
+                x = f["snapshots/bead_positions"][a:a + n].reshape(-1, 3)
+                rg.append(np.sqrt(np.mean(np.sum((x - x.mean(axis=0)) ** 2, axis=1))))
+            self.assertAlmostEqual(j["Rg_nm"], float(np.mean(rg)), places=6)
+            self.assertEqual(len(j["eta_filament"]), int(c["filaments"][-1]))
+        # No /stability: lambda_p and the Hessian measures are n/a, and the report says so.
+        self.assertNotIn("lambda_p", j["correlates"])
+        self.assertTrue(any("/stability" in n for n in j["notes"]))
+        # The default subsample draws the middle categories down to 300 at most.
+        d = json.loads(run("stats", self.run_file, "--qss-start", "5", "--bootstrap", "20", "--json").stdout)
+        self.assertLessEqual(d["correlates"]["dH"]["n"][1], 300)
+        self.assertEqual(d["correlates"]["dH"]["n"][0], j["correlates"]["dH"]["n"][0])
+
+    def test_stability_correlates_and_curves(self):
+        rep = os.path.join(self.d, "stab_report.h5")
+        p = run("stats", self.stab_file, "--qss-start", "2", "--bootstrap", "20", "--json", "--out", rep, "--force")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        j = json.loads(p.stdout)
+        with h5py.File(self.stab_file, "r") as f, h5py.File(rep, "r") as g:
+            st = f["stability"]
+            keep = st["t"][:] >= 2.0
+            self.assertEqual(j["stability_records"], int(keep.sum()))
+            # A record of cycle c pairs with the increment of row c + 1.
+            cyc = st["cycle"][:][keep]
+            du = f["cycles/dU"][:][cyc + 1] / 4.1
+            lp = st["lambda_p"][:][keep]
+            cat = np.select([du < -100, du < 0, du <= 100], [0, 1, 2], 3)
+            self.assertEqual(j["correlates"]["lambda_p"]["cycles"], [int(((cat == k) & ~np.isnan(lp)).sum()) for k in range(4)])
+            runs = g["runs"]
+            def arr(name):
+                a, n = int(runs[name + "_start"][0]), int(runs[name + "_count"][0])
+                return runs[name][a:a + n]
+            np.testing.assert_array_equal(arr("stab_t"), st["t"][:][keep])
+            np.testing.assert_array_equal(arr("stab_mean_ipr"), st["mean_ipr_stable"][:][keep])
+            np.testing.assert_array_equal(arr("stab_graph_components"), f["cycles/graph_components"][:][cyc])
+            small = lp[(cat == 1) & ~np.isnan(lp)]
+            np.testing.assert_array_equal(arr("corr_lambda_p_small_release"), small)
+            self.assertEqual(len(arr("corr_lambda_p_p")), 16)
+            last = np.nonzero(keep)[0][-1]
+            a, n = int(st["eigenvalues_start"][last]), int(st["eigenvalues_count"][last])
+            np.testing.assert_array_equal(arr("qss_eigenvalues"), st["eigenvalues"][a:a + n])
+            kde = arr("kde_density")
+            nx, ny = len(arr("kde_du_kT")), len(arr("kde_log10_lambda_p"))
+            self.assertEqual(len(kde), nx * ny)
+            dx = arr("kde_du_kT")[1] - arr("kde_du_kT")[0]
+            dy = arr("kde_log10_lambda_p")[1] - arr("kde_log10_lambda_p")[0]
+            self.assertAlmostEqual(float(kde.sum() * dx * dy), 1.0, delta=0.05)
+            np.testing.assert_array_equal(arr("u_kT"), f["cycles/U"][:][f["cycles/t"][:] >= 2.0] / 4.1)
+            self.assertEqual(int(g.attrs["report_version"]), 2)
+
+    def test_older_runs_say_what_is_missing(self):
+        # A run of format 7 (no per-cycle observables), continued to 10 s in its own format.
+        import tarfile
+        legacy = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "io", "data", "run_files")
+        with tempfile.TemporaryDirectory() as d:
+            with tarfile.open(os.path.join(legacy, "run_v7.tar.xz")) as t:
+                t.extractall(d)
+            path = os.path.join(d, "run_v7.h5")
+            self.assertEqual(run("simulate", "--resume", path, "--duration", "10").returncode, 0)
+            p = run("stats", path, "--qss-start", "0", "--bootstrap", "20", "--json")
+            self.assertEqual(p.returncode, 0, p.stderr)
+            j = json.loads(p.stdout)
+            self.assertIsNone(j["displacement_mean_nm"])
+            self.assertNotIn("displacement_nm", j["correlates"])
+            self.assertIn("n_motor_walking", j["correlates"])  # counted in every version
+            self.assertTrue(any("observe" in n for n in j["notes"]))
+
     def test_several_runs_keep_going_past_a_bad_one(self):
         missing = os.path.join(self.d, "missing.h5")
         p = run("stats", self.run_file, missing, self.run_file, "--qss-start", "5", "--bootstrap", "50", "--json")
@@ -142,9 +252,13 @@ class Series(unittest.TestCase):
                 "--bootstrap", "100", "--json")
         self.assertEqual(p.returncode, 0, p.stderr)
         b = json.loads(p.stdout)
-        for k in a:
-            if k not in ("file", "provenance"):
+        # Every statistic of U and dU is the run's; the run-file measures (structure,
+        # observables, correlates) need a run file.
+        for k in b:
+            if k not in ("file", "provenance", "notes"):
                 self.assertEqual(a[k], b[k], k)
+        self.assertIn("Rg_nm", a)
+        self.assertNotIn("Rg_nm", b)
         self.assertEqual(b["provenance"]["series"], {"column": 2, "time_column": 1, "dt_s": 0.05, "units": "pN_nm"})
         # Without a time column, data line k (from 0) is at t = k dt: line 99 (the run's t = 5.00 s)
         # is at 4.95 s, so the window [5 s, end) holds one sample fewer.

@@ -1,0 +1,212 @@
+#include "apps/stats_run_measures.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "analysis/network_structure.hpp"
+#include "analysis/tail_statistics.hpp"
+#include "io/run_file.hpp"
+
+namespace cytoquake::app {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+double mean_of(const std::vector<double>& v) {
+  double s = 0.0;
+  std::size_t n = 0;
+  for (double x : v)
+    if (!std::isnan(x)) s += x, ++n;
+  return n ? s / static_cast<double>(n) : kNaN;
+}
+
+double sd_of(const std::vector<double>& v) {
+  const double m = mean_of(v);
+  double s = 0.0;
+  std::size_t n = 0;
+  for (double x : v)
+    if (!std::isnan(x)) s += (x - m) * (x - m), ++n;
+  return n > 1 ? std::sqrt(s / static_cast<double>(n - 1)) : kNaN;
+}
+
+bool in_window(double t, const analysis::TimeWindow& w) { return t >= w.start && t < w.until; }
+
+std::vector<double> as_double(const std::vector<std::int64_t>& v) { return {v.begin(), v.end()}; }
+
+void structure(const io::TrajectoryReader& r, const io::Config& cfg, const analysis::TimeWindow& w, RunMeasures& m) {
+  const std::int64_t n = r.rows(io::kSnapshotsTable);
+  const auto st = n ? r.column(io::kSnapshotsTable, "t") : std::vector<double>{};
+  double length_sum = 0.0, length_sq = 0.0, lengths = 0.0, spanning = 0.0;
+  std::vector<double> linkers, motors, cluster_fraction;
+  for (std::int64_t i = 0; i < n; ++i) {
+    if (!in_window(st[static_cast<std::size_t>(i)], w)) continue;
+    const sim::Network net = io::read_snapshot(r, i, cfg.mechanics);
+    const analysis::NetworkStructure s = analysis::network_structure(net, cfg.mechanics);
+    m.snapshot_t.push_back(st[static_cast<std::size_t>(i)]);
+    m.snapshot_rg_nm.push_back(s.radius_of_gyration_nm);
+    m.snapshot_length_mean_nm.push_back(s.filament_length_mean_nm);
+    m.snapshot_largest_cluster.push_back(static_cast<double>(s.largest_cluster));
+    for (double l : s.filament_lengths_nm) length_sum += l, length_sq += l * l, lengths += 1.0;
+    linkers.push_back(static_cast<double>(s.linkers));
+    motors.push_back(static_cast<double>(s.motors));
+    cluster_fraction.push_back(s.filaments ? static_cast<double>(s.largest_cluster) / static_cast<double>(s.filaments)
+                                           : kNaN);
+    spanning += s.largest_cluster_spans ? 1.0 : 0.0;
+  }
+  m.snapshots = m.snapshot_t.size();
+  m.rg_mean_nm = mean_of(m.snapshot_rg_nm);
+  m.rg_sd_nm = sd_of(m.snapshot_rg_nm);
+  m.filament_length_mean_nm = lengths > 0 ? length_sum / lengths : kNaN;
+  m.filament_length_sd_nm =
+      lengths > 0 ? std::sqrt(std::max(0.0, length_sq / lengths - m.filament_length_mean_nm * m.filament_length_mean_nm))
+                  : kNaN;
+  m.linkers_mean = mean_of(linkers);
+  m.motors_mean = mean_of(motors);
+  m.largest_cluster_fraction = mean_of(cluster_fraction);
+  m.spanning_fraction = m.snapshots ? spanning / static_cast<double>(m.snapshots) : kNaN;
+  if (m.snapshots == 0) m.notes.push_back("no snapshot in the window: the structure measures are n/a");
+}
+
+}  // namespace
+
+RunMeasures run_measures(const io::TrajectoryReader& r, const io::Config& cfg, const RunMeasureOptions& o) {
+  RunMeasures m{};
+  const double kT = cfg.mechanics.kT;
+  const auto& w = o.window;
+  structure(r, cfg, w, m);
+
+  const auto t = r.column(io::kCyclesTable, "t");
+  const auto U = r.column(io::kCyclesTable, "U");
+  const auto dU = r.column(io::kCyclesTable, "dU");
+  std::vector<std::size_t> rows;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (in_window(t[i], w)) rows.push_back(i);
+  std::vector<double> du_kT;
+  for (std::size_t i : rows) {
+    du_kT.push_back(dU[i] / kT);
+    m.u_t.push_back(t[i]);
+    m.u_kT.push_back(U[i] / kT);
+  }
+  auto window_values = [&](const std::vector<double>& column) {
+    std::vector<double> v;
+    for (std::size_t i : rows) v.push_back(column[i]);
+    return v;
+  };
+  auto column = [&](const char* name) -> std::optional<std::vector<double>> {
+    if (!r.has_column(io::kCyclesTable, name)) return std::nullopt;
+    const bool integer = std::string(name).starts_with("n_") || std::string(name) == "graph_components";
+    return integer ? as_double(r.int_column(io::kCyclesTable, name)) : r.column(io::kCyclesTable, name);
+  };
+
+  // Per-cycle observables.
+  const bool observables = r.has_column(io::kCyclesTable, "displacement_nm");
+  m.tension_entropy_mean = m.mean_node_connectivity_mean = m.graph_components_mean = m.displacement_mean_nm =
+      m.minimization_release_mean_kT = m.eta_displacement = m.eta_filament_median = kNaN;
+  if (observables) {
+    m.tension_entropy_mean = mean_of(window_values(*column("tension_entropy")));
+    m.mean_node_connectivity_mean = mean_of(window_values(*column("mean_node_connectivity")));
+    m.graph_components_mean = mean_of(window_values(*column("graph_components")));
+    const auto disp = window_values(*column("displacement_nm"));
+    m.displacement_mean_nm = mean_of(disp);
+    std::vector<double> defined;
+    for (double d : disp)
+      if (!std::isnan(d)) defined.push_back(d);
+    m.eta_displacement = analysis::non_gaussian_parameter(defined);
+    const auto before = window_values(*column("U_before_minimization"));
+    std::vector<double> release;
+    for (std::size_t k = 0; k < rows.size(); ++k) release.push_back((before[k] - U[rows[k]]) / kT);
+    m.minimization_release_mean_kT = mean_of(release);
+    // Per-filament displacements: filaments are never removed or reordered by the simulator,
+    // so a filament's index is its identity over the run.
+    std::vector<std::vector<double>> per_row;
+    std::vector<std::vector<double>> per_filament;
+    for (std::size_t i : rows) {
+      per_row.push_back(r.array(io::kCyclesTable, "filament_displacement_nm", static_cast<std::int64_t>(i)));
+      const auto& v = per_row.back();
+      if (per_filament.size() < v.size()) per_filament.resize(v.size());
+      for (std::size_t f = 0; f < v.size(); ++f)
+        if (!std::isnan(v[f])) per_filament[f].push_back(v[f]);
+    }
+    for (const auto& v : per_filament) m.eta_filament.push_back(analysis::non_gaussian_parameter(v));
+    std::vector<double> sorted;
+    for (double e : m.eta_filament)
+      if (!std::isnan(e)) sorted.push_back(e);
+    std::sort(sorted.begin(), sorted.end());
+    m.eta_filament_median = analysis::summarize(sorted).median;
+    std::array<std::vector<std::vector<double>>, analysis::kNumCategories> by_category;
+    for (std::size_t k = 0; k < rows.size(); ++k)
+      by_category[analysis::du_category(du_kT[k], o.correlate.threshold_kT)].push_back(per_row[k]);
+    for (std::size_t c = 0; c < analysis::kNumCategories; ++c) m.rank_size[c] = analysis::rank_size(by_category[c]);
+  } else {
+    m.notes.push_back("the run has no per-cycle observables (run format < 8): displacement, tension entropy, dH, "
+                      "connectivity and their correlates are n/a; `cytoquake observe` computes them from snapshots");
+  }
+
+  // Correlates of the /cycles columns.
+  for (const char* name : kCorrelateColumns) {
+    if (std::string(name) == "lambda_p" || std::string(name) == "soft_stiff_ratio") continue;
+    if (const auto c = column(name)) m.correlates[name] = analysis::correlate(du_kT, window_values(*c), o.correlate);
+  }
+
+  // /stability: records of the window. A record of cycle c projects the motion from c to
+  // c + 1 onto c's modes: it describes the interval of row c + 1 and pairs with its dU.
+  const std::int64_t ns = r.has_table(io::kStabilityTable) ? r.rows(io::kStabilityTable) : 0;
+  m.spacing_histogram_max = kNaN;
+  if (ns > 0) {
+    const auto st = r.column(io::kStabilityTable, "t");
+    const auto cycle = r.int_column(io::kStabilityTable, "cycle");
+    const auto ipr = r.column(io::kStabilityTable, "mean_ipr_stable");
+    const auto gm = r.column(io::kStabilityTable, "geometric_mean_stable");
+    const auto ratio = r.column(io::kStabilityTable, "mean_spacing_ratio");
+    const auto comps = as_double(r.int_column(io::kStabilityTable, "components"));
+    const auto lambda_p = r.column(io::kStabilityTable, "lambda_p");
+    const auto soft_stiff = r.column(io::kStabilityTable, "soft_stiff_ratio");
+    const auto graph = column("graph_components");
+    std::vector<double> pair_du, pair_lp, pair_ss, kde_du, kde_lp;
+    std::int64_t first = -1, last = -1;
+    for (std::int64_t k = 0; k < ns; ++k) {
+      const auto kk = static_cast<std::size_t>(k);
+      if (!in_window(st[kk], w)) continue;
+      if (first < 0) first = k;
+      last = k;
+      m.stab_t.push_back(st[kk]);
+      m.stab_mean_ipr.push_back(ipr[kk]);
+      m.stab_geometric_mean.push_back(gm[kk]);
+      m.stab_spacing_ratio.push_back(ratio[kk]);
+      m.stab_components.push_back(comps[kk]);
+      const auto c = static_cast<std::size_t>(cycle[kk]);
+      m.stab_graph_components.push_back(graph && c < graph->size() ? (*graph)[c] : kNaN);
+      if (c + 1 < t.size() && in_window(t[c + 1], w)) {
+        pair_du.push_back(dU[c + 1] / kT);
+        pair_lp.push_back(lambda_p[kk]);
+        pair_ss.push_back(soft_stiff[kk]);
+        if (lambda_p[kk] > 0.0 && std::isfinite(lambda_p[kk])) {
+          kde_du.push_back(dU[c + 1] / kT);
+          kde_lp.push_back(std::log10(lambda_p[kk]));
+        }
+      }
+    }
+    m.stability_records = m.stab_t.size();
+    if (m.stability_records > 0) {
+      m.correlates["lambda_p"] = analysis::correlate(pair_du, pair_lp, o.correlate);
+      m.correlates["soft_stiff_ratio"] = analysis::correlate(pair_du, pair_ss, o.correlate);
+      m.du_lambda_p_density = analysis::gaussian_kde_2d(kde_du, kde_lp);
+      m.qss_eigenvalues = r.array(io::kStabilityTable, "eigenvalues", last);
+      m.qss_ipr = r.array(io::kStabilityTable, "ipr", last);
+      if (r.has_column(io::kStabilityTable, "spacing_histogram")) {
+        m.spacing_histogram_early = r.array(io::kStabilityTable, "spacing_histogram", first);
+        m.spacing_histogram_late = r.array(io::kStabilityTable, "spacing_histogram", last);
+        m.spacing_histogram_max = r.value(io::kStabilityTable, "spacing_histogram_max", last);
+      }
+    }
+  }
+  if (m.stability_records == 0)
+    m.notes.push_back("no /stability record in the window (simulate --stability, or cytoquake modes): lambda_p, "
+                      "soft_stiff_ratio and the Hessian measures are n/a");
+  return m;
+}
+
+}  // namespace cytoquake::app

@@ -1,0 +1,68 @@
+#pragma once
+// What `cytoquake stats` measures on a run file beyond the statistics of dU (those are
+// analysis/energy_statistics.hpp): the network's structure over the snapshots of the window,
+// the per-cycle observables over the window, the cytoquake categories and their correlates,
+// the rank-size curves and local statistics of filament displacements, and the Hessian
+// measures of /stability. Reads the run (io/), computes with analysis/, returns numbers and
+// curves; an input that lacks something gets NaN / empty curves and a note naming what is
+// missing (older runs have no per-cycle observables, runs without --stability no /stability).
+#include <array>
+#include <cstddef>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "analysis/correlates.hpp"
+#include "analysis/increments.hpp"
+#include "analysis/kde.hpp"
+#include "io/config_toml.hpp"
+#include "io/stats_report.hpp"
+#include "io/trajectory.hpp"
+
+namespace cytoquake::app {
+
+/// The observables the categories are paired with (io::kStatsCorrelateColumns).
+inline constexpr const auto& kCorrelateColumns = io::kStatsCorrelateColumns;
+
+struct RunMeasures {
+  // Structure over the snapshots whose time lies in the window.
+  std::size_t snapshots = 0;
+  double rg_mean_nm, rg_sd_nm;                 ///< radius of gyration: mean, sample sd over snapshots
+  double filament_length_mean_nm, filament_length_sd_nm;  ///< over every filament of every snapshot (sd ddof 0)
+  double linkers_mean, motors_mean;            ///< bound elements, mean over snapshots
+  double largest_cluster_fraction;             ///< mean over snapshots of largest cluster / filaments
+  double spanning_fraction;                    ///< snapshots whose largest cluster spans the box
+  std::vector<double> snapshot_t, snapshot_rg_nm, snapshot_length_mean_nm, snapshot_largest_cluster;
+
+  // Per-cycle observables over the window (NaN without the columns).
+  double tension_entropy_mean, mean_node_connectivity_mean, graph_components_mean, displacement_mean_nm;
+  double minimization_release_mean_kT;         ///< mean of U_before_minimization - U
+  double eta_displacement;                     ///< eta of the total displacement (the "global" one)
+  std::vector<double> eta_filament;            ///< eta_f of each filament's displacements
+  double eta_filament_median;
+
+  // Categories and correlates.
+  std::map<std::string, analysis::CorrelateReport> correlates;  ///< by kCorrelateColumns name (present ones)
+  std::array<analysis::RankSize, analysis::kNumCategories> rank_size;  ///< of filament displacements
+
+  // /stability over the window.
+  std::size_t stability_records = 0;
+  std::vector<double> stab_t, stab_mean_ipr, stab_geometric_mean, stab_spacing_ratio, stab_components,
+      stab_graph_components;
+  analysis::DensityGrid du_lambda_p_density;   ///< KDE of (dU kT, log10 lambda_P pN/nm)
+  std::vector<double> qss_eigenvalues, qss_ipr;  ///< of the last record of the window
+  std::vector<double> spacing_histogram_early, spacing_histogram_late;  ///< first and last record
+  double spacing_histogram_max;
+
+  std::vector<double> u_t, u_kT;               ///< U(t) over the window (the study's trajectory panel)
+  std::vector<std::string> notes;
+};
+
+struct RunMeasureOptions {
+  analysis::TimeWindow window;
+  analysis::CorrelateOptions correlate;
+};
+
+RunMeasures run_measures(const io::TrajectoryReader& r, const io::Config& cfg, const RunMeasureOptions& options);
+
+}  // namespace cytoquake::app
