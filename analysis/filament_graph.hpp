@@ -2,8 +2,8 @@
 // The filament graph of a network: a node per filament, an edge between two filaments joined
 // by at least `edge_threshold` elements (alpha-actinin linkers, and motors when asked). The
 // reference study's connectivity paragraph uses linkers only with a threshold of 1; the
-// clusters of scripts/validation.py's successor count motors too (both couple filaments
-// mechanically). Graph algorithms are igraph's.
+// largest cross-linked cluster (network_structure.hpp) counts motors too (both couple
+// filaments mechanically). Graph algorithms are igraph's.
 #include <cstddef>
 #include <cstdint>
 #include <utility>

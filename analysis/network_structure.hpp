@@ -1,8 +1,7 @@
 #pragma once
-// Structural measures of one configuration (what scripts/validation.py reported; the
-// reference study's SI figures of filament lengths and network size): radius of gyration,
-// filament lengths, bound elements, the largest cross-linked cluster and whether it spans the
-// box. Lengths nm.
+// Structural measures of one configuration (the reference study's SI figures of filament
+// lengths and network size): radius of gyration, filament lengths, bound elements, the largest
+// cross-linked cluster and whether it spans the box (percolates). Lengths nm.
 #include <cstddef>
 #include <vector>
 

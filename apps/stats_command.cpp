@@ -61,6 +61,8 @@ json report_json(const analysis::EnergyStatistics& e) {
               {"lambda_pos_mle_kT", e.gain.mle.lambda},
               {"weibull_plot_slope_neg", e.release.weibull_line.slope},
               {"weibull_plot_slope_pos", e.gain.weibull_line.slope},
+              {"max_release_kT", e.release.ccdf.empty() ? kNaN : e.release.ccdf.back().x},
+              {"max_gain_kT", e.gain.ccdf.empty() ? kNaN : e.gain.ccdf.back().x},
               {"n_release_gt_threshold", e.release.beyond_threshold},
               {"n_accum_gt_threshold", e.gain.beyond_threshold},
               {"beta", e.psd.exponent},
@@ -122,6 +124,13 @@ void add_measures_json(json& j, const RunMeasures& m) {
   j["eta_filament_median"] = m.eta_filament_median;
   j["eta_filament"] = m.eta_filament;
   j["stability_records"] = m.stability_records;
+  j["unstable_fraction"] = m.unstable_fraction;
+  j["soft_fraction"] = m.soft_fraction;
+  j["mean_ipr_stable_mean"] = m.mean_ipr_stable_mean;
+  j["geometric_mean_stable_mean"] = m.geometric_mean_stable_mean;
+  j["mean_spacing_ratio_mean"] = m.mean_spacing_ratio_mean;
+  j["components_mean"] = m.components_mean;
+  j["lambda_p_median"] = m.lambda_p_median;
   json corr = json::object();
   for (const auto& [name, c] : m.correlates) corr[name] = correlate_json(c);
   j["correlates"] = corr;
@@ -157,7 +166,11 @@ void print_measures(std::ostream& os, const RunMeasures& m, const analysis::Corr
     }
   }
   if (m.stability_records > 0)
-    os << "  stability: " << m.stability_records << " records in the window\n";
+    os << "  stability over " << m.stability_records << " records: unstable " << fixed(100.0 * m.unstable_fraction, 2)
+       << "% of the modes, soft " << fixed(100.0 * m.soft_fraction, 1) << "%, mean IPR of the stable modes "
+       << fixed(m.mean_ipr_stable_mean, 2) << ", geometric mean " << or_na(m.geometric_mean_stable_mean)
+       << " pN/nm, mean spacing ratio " << or_na(m.mean_spacing_ratio_mean) << ", Hessian components "
+       << fixed(m.components_mean, 1) << ", median lambda_P " << or_na(m.lambda_p_median) << " pN/nm\n";
 }
 
 void print_report(std::ostream& os, const std::string& file, const analysis::EnergyStatistics& e) {
@@ -226,7 +239,9 @@ io::Record report_record(const analysis::EnergyStatistics& e, std::size_t input,
     n.rg_mean_nm = n.rg_sd_nm = n.filament_length_mean_nm = n.filament_length_sd_nm = n.linkers_mean = n.motors_mean =
         n.largest_cluster_fraction = n.spanning_fraction = n.tension_entropy_mean = n.mean_node_connectivity_mean =
             n.graph_components_mean = n.displacement_mean_nm = n.minimization_release_mean_kT = n.eta_displacement =
-                n.eta_filament_median = n.spacing_histogram_max = kNaN;
+                n.eta_filament_median = n.spacing_histogram_max = n.unstable_fraction = n.soft_fraction =
+                    n.mean_ipr_stable_mean = n.geometric_mean_stable_mean = n.mean_spacing_ratio_mean =
+                        n.components_mean = n.lambda_p_median = kNaN;
     return n;
   }();
   const RunMeasures& r = m ? *m : none;
@@ -247,6 +262,13 @@ io::Record report_record(const analysis::EnergyStatistics& e, std::size_t input,
       .f64("eta_displacement", r.eta_displacement)
       .f64("eta_filament_median", r.eta_filament_median)
       .i64("stability_records", static_cast<std::int64_t>(r.stability_records))
+      .f64("unstable_fraction", r.unstable_fraction)
+      .f64("soft_fraction", r.soft_fraction)
+      .f64("mean_ipr_stable_mean", r.mean_ipr_stable_mean)
+      .f64("geometric_mean_stable_mean", r.geometric_mean_stable_mean)
+      .f64("mean_spacing_ratio_mean", r.mean_spacing_ratio_mean)
+      .f64("components_mean", r.components_mean)
+      .f64("lambda_p_median", r.lambda_p_median)
       .f64("spacing_histogram_max", r.spacing_histogram_max)
       .f64_array("u_t", r.u_t)
       .f64_array("u_kT", r.u_kT)

@@ -154,7 +154,8 @@ RunMeasures run_measures(const io::TrajectoryReader& r, const io::Config& cfg, c
   // /stability: records of the window. A record of cycle c projects the motion from c to
   // c + 1 onto c's modes: it describes the interval of row c + 1 and pairs with its dU.
   const std::int64_t ns = r.has_table(io::kStabilityTable) ? r.rows(io::kStabilityTable) : 0;
-  m.spacing_histogram_max = kNaN;
+  m.spacing_histogram_max = m.unstable_fraction = m.soft_fraction = m.mean_ipr_stable_mean =
+      m.geometric_mean_stable_mean = m.mean_spacing_ratio_mean = m.components_mean = m.lambda_p_median = kNaN;
   if (ns > 0) {
     const auto st = r.column(io::kStabilityTable, "t");
     const auto cycle = r.int_column(io::kStabilityTable, "cycle");
@@ -165,6 +166,10 @@ RunMeasures run_measures(const io::TrajectoryReader& r, const io::Config& cfg, c
     const auto lambda_p = r.column(io::kStabilityTable, "lambda_p");
     const auto soft_stiff = r.column(io::kStabilityTable, "soft_stiff_ratio");
     const auto graph = column("graph_components");
+    const auto dofs = as_double(r.int_column(io::kStabilityTable, "dofs"));
+    const auto unstable = as_double(r.int_column(io::kStabilityTable, "n_unstable"));
+    const auto soft = as_double(r.int_column(io::kStabilityTable, "n_soft"));
+    std::vector<double> unstable_fraction, soft_fraction, projected;
     std::vector<double> pair_du, pair_lp, pair_ss, kde_du, kde_lp;
     std::int64_t first = -1, last = -1;
     for (std::int64_t k = 0; k < ns; ++k) {
@@ -177,6 +182,9 @@ RunMeasures run_measures(const io::TrajectoryReader& r, const io::Config& cfg, c
       m.stab_geometric_mean.push_back(gm[kk]);
       m.stab_spacing_ratio.push_back(ratio[kk]);
       m.stab_components.push_back(comps[kk]);
+      unstable_fraction.push_back(dofs[kk] > 0 ? unstable[kk] / dofs[kk] : kNaN);
+      soft_fraction.push_back(dofs[kk] > 0 ? soft[kk] / dofs[kk] : kNaN);
+      if (!std::isnan(lambda_p[kk])) projected.push_back(lambda_p[kk]);
       const auto c = static_cast<std::size_t>(cycle[kk]);
       m.stab_graph_components.push_back(graph && c < graph->size() ? (*graph)[c] : kNaN);
       if (c + 1 < t.size() && in_window(t[c + 1], w)) {
@@ -191,6 +199,14 @@ RunMeasures run_measures(const io::TrajectoryReader& r, const io::Config& cfg, c
     }
     m.stability_records = m.stab_t.size();
     if (m.stability_records > 0) {
+      m.unstable_fraction = mean_of(unstable_fraction);
+      m.soft_fraction = mean_of(soft_fraction);
+      m.mean_ipr_stable_mean = mean_of(m.stab_mean_ipr);
+      m.geometric_mean_stable_mean = mean_of(m.stab_geometric_mean);
+      m.mean_spacing_ratio_mean = mean_of(m.stab_spacing_ratio);
+      m.components_mean = mean_of(m.stab_components);
+      std::sort(projected.begin(), projected.end());
+      m.lambda_p_median = analysis::summarize(projected).median;
       m.correlates["lambda_p"] = analysis::correlate(pair_du, pair_lp, o.correlate);
       m.correlates["soft_stiff_ratio"] = analysis::correlate(pair_du, pair_ss, o.correlate);
       m.du_lambda_p_density = analysis::gaussian_kde_2d(kde_du, kde_lp);

@@ -47,6 +47,9 @@ struct RunMeasures {
 
   // /stability over the window.
   std::size_t stability_records = 0;
+  double unstable_fraction, soft_fraction;       ///< mean over the records of n_unstable / dofs, n_soft / dofs
+  double mean_ipr_stable_mean, geometric_mean_stable_mean, mean_spacing_ratio_mean, components_mean;
+  double lambda_p_median;                        ///< pN/nm, over the records with a projection
   std::vector<double> stab_t, stab_mean_ipr, stab_geometric_mean, stab_spacing_ratio, stab_components,
       stab_graph_components;
   analysis::DensityGrid du_lambda_p_density;   ///< KDE of (dU kT, log10 lambda_P pN/nm)

@@ -25,7 +25,9 @@ TrajectorySchema stats_report_schema() {
                   f("largest_cluster_fraction"), f("spanning_fraction"), f("tension_entropy_mean", "nats"),
                   f("mean_node_connectivity_mean"), f("graph_components_mean"), f("displacement_mean_nm", "nm"),
                   f("minimization_release_mean_kT", "kT"), f("eta_displacement"), f("eta_filament_median"),
-                  i("stability_records"), f("spacing_histogram_max")};
+                  i("stability_records"), f("unstable_fraction"), f("soft_fraction"), f("mean_ipr_stable_mean"),
+                  f("geometric_mean_stable_mean", "pN/nm"), f("mean_spacing_ratio_mean"), f("components_mean"),
+                  f("lambda_p_median", "pN/nm"), f("spacing_histogram_max")};
   runs.arrays = {f("ccdf_neg_x", "kT"), f("ccdf_neg_p"), f("ccdf_pos_x", "kT"), f("ccdf_pos_p"),
                  f("weibull_neg_ln_u"), f("weibull_neg_q"), f("weibull_pos_ln_u"), f("weibull_pos_q"),
                  f("psd_frequency", "Hz"), f("psd_density", "kT^2/Hz"), Column{"semivariogram_lag", ColumnType::Int64, "cycles"},

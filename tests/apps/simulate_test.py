@@ -21,8 +21,6 @@ BIN = sys.argv[1]
 DATA = sys.argv[2]
 C33 = os.path.join(DATA, "conditions", "C33.toml")
 # C33 keeps the default monomer length and k_B T (sim/core/mechanics_params.hpp)
-MONOMER_UM = 2.7e-3
-KT_PN_NM = 4.1
 LEGACY = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "io", "data", "run_files")
 RUN_FORMAT_VERSION = 8  # io/run_file.hpp kRunFormatVersion
 WALL_COLUMNS = {"wall_seconds", "chemistry_seconds", "minimization_seconds", "bookkeeping_seconds",
@@ -60,32 +58,6 @@ class Simulate(unittest.TestCase):
     @classmethod
     def tearDownClass(cls):
         cls.tmp.cleanup()
-
-    def test_validation_script_reads_the_run(self):
-        # scripts/validation.py (docs/validation.md) on a real run, twice (the pooled summary):
-        # it succeeds, and its steady-state mean filament length and release count agree with
-        # an independent computation from the file.
-        script = os.path.join(os.path.dirname(os.path.abspath(DATA)), "scripts", "validation.py")
-        p = subprocess.run([sys.executable, script, self.ref, self.ref, "--steady-from", "0.5"],
-                           capture_output=True, text=True)
-        self.assertEqual(p.returncode, 0, p.stderr)
-        self.assertIn("over the runs", p.stdout)
-        line = next(l for l in p.stdout.splitlines() if l.startswith("filament length at the steady state"))
-        mean_um = float(line.split(":")[-1].split("+-")[0])
-        with h5py.File(self.ref, "r") as f:
-            st = f["/snapshots/t"][:]
-            lengths = []
-            for i in np.nonzero(st >= 0.5)[0]:
-                s0, n0 = int(f["/snapshots/cylinder_monomers_start"][i]), int(f["/snapshots/cylinder_monomers_count"][i])
-                s1, n1 = int(f["/snapshots/filament_beads_start"][i]), int(f["/snapshots/filament_beads_count"][i])
-                mono = f["/snapshots/cylinder_monomers"][s0:s0 + n0]
-                ncyl = f["/snapshots/filament_beads"][s1:s1 + n1] - 1
-                ends = np.cumsum(ncyl)
-                lengths.extend(np.diff(np.concatenate([[0], np.cumsum(mono)[ends - 1]])) * MONOMER_UM)
-            t, dU = f["/cycles/t"][:], f["/cycles/dU"][:]
-            releases = int((dU[t > 0.5] / KT_PN_NM < -100.0).sum())
-        self.assertAlmostEqual(mean_um, float(np.mean(lengths)), places=3)
-        self.assertIn(f"{releases} cycles with dU < -100 kT", p.stdout)
 
     def test_layout(self):
         with h5py.File(self.ref, "r") as f:

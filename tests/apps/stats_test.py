@@ -138,6 +138,19 @@ class Stats(unittest.TestCase):
                 x = f["snapshots/bead_positions"][a:a + n].reshape(-1, 3)
                 rg.append(np.sqrt(np.mean(np.sum((x - x.mean(axis=0)) ** 2, axis=1))))
             self.assertAlmostEqual(j["Rg_nm"], float(np.mean(rg)), places=6)
+            # Filament lengths: monomers x 2.7 nm, pooled over the filaments of those snapshots.
+            lengths = []
+            for i in keep:
+                s0, n0 = int(f["snapshots/cylinder_monomers_start"][i]), int(f["snapshots/cylinder_monomers_count"][i])
+                s1, n1 = int(f["snapshots/filament_beads_start"][i]), int(f["snapshots/filament_beads_count"][i])
+                mono = f["snapshots/cylinder_monomers"][s0:s0 + n0]
+                ends = np.cumsum(f["snapshots/filament_beads"][s1:s1 + n1] - 1)
+                lengths.extend(np.diff(np.concatenate([[0], np.cumsum(mono)[ends - 1]])) * 2.7)
+            self.assertAlmostEqual(j["filament_length_mean_nm"], float(np.mean(lengths)), places=6)
+            self.assertAlmostEqual(j["filament_length_sd_nm"], float(np.std(lengths)), places=6)
+            releases = int((du < -100).sum())
+            self.assertEqual(j["n_release_gt_threshold"], releases)
+            self.assertAlmostEqual(j["max_release_kT"], float(-du.min()), places=9)
             self.assertEqual(len(j["eta_filament"]), int(c["filaments"][-1]))
         # No /stability: lambda_p and the Hessian measures are n/a, and the report says so.
         self.assertNotIn("lambda_p", j["correlates"])
@@ -156,6 +169,8 @@ class Stats(unittest.TestCase):
             st = f["stability"]
             keep = st["t"][:] >= 2.0
             self.assertEqual(j["stability_records"], int(keep.sum()))
+            self.assertAlmostEqual(j["unstable_fraction"], float(np.mean(st["n_unstable"][:][keep] / st["dofs"][:][keep])), places=12)
+            self.assertAlmostEqual(j["mean_ipr_stable_mean"], float(np.mean(st["mean_ipr_stable"][:][keep])), places=9)
             # A record of cycle c pairs with the increment of row c + 1.
             cyc = st["cycle"][:][keep]
             du = f["cycles/dU"][:][cyc + 1] / 4.1
