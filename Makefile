@@ -6,7 +6,7 @@ FUZZ_SECONDS ?= 300
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CYTOQUAKE = $(BUILD)/apps/cytoquake
 
-.PHONY: all deps build test demo sanitize fuzz-build fuzz bench references doc-figures clean
+.PHONY: all deps build test demo figures sanitize fuzz-build fuzz bench references doc-figures clean
 
 all: build
 
@@ -48,6 +48,17 @@ demo: build
 	$(CYTOQUAKE) minimize data/networks/network50.json --out $(BUILD)/demo/network50.min.json --force
 	$(CYTOQUAKE) simulate data/conditions/C33.toml --out $(BUILD)/demo/C33.h5 --duration $(DEMO_DURATION) \
 	  --snapshot-every 20 --stability every=20 --force
+
+# The study's panels end to end on a short bundled example (docs/figures.md): 60 s of C33 with
+# a snapshot and the streaming stability analysis every 10 cycles, its statistics from 20 s on,
+# and every panel of scripts/figures.py into $(BUILD)/figures/.
+FIGURES_DURATION ?= 60
+figures: build
+	@mkdir -p $(BUILD)/figures
+	$(CYTOQUAKE) simulate data/conditions/C33.toml --out $(BUILD)/figures/example.h5 --duration $(FIGURES_DURATION) \
+	  --snapshot-every 10 --stability every=10 --quiet --force
+	$(CYTOQUAKE) stats $(BUILD)/figures/example.h5 --qss-start 20 --out $(BUILD)/figures/example_report.h5 --force
+	/usr/bin/python3 scripts/figures.py $(BUILD)/figures/example_report.h5 --out $(BUILD)/figures
 
 # AddressSanitizer + UndefinedBehaviorSanitizer build of everything, then the full suite.
 # LeakSanitizer is off: OpenMPI and PETSc keep allocations alive until exit by design.

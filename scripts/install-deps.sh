@@ -4,6 +4,7 @@
 # `apt-get update` runs at most once per invocation (only when something is missing).
 set -euo pipefail
 
+# python3-matplotlib: scripts/figures.py (the study's panels from stats reports; `make figures`).
 # python3-h5py: the crash-safety tests open trajectories exactly as users do (h5py, in its
 # own process with its own HDF5; cytoquake itself links only the OpenMPI HDF5).
 # zlib1g-dev: CRC-32 of the trajectory files' seals (io/file_seal.hpp).
@@ -32,6 +33,7 @@ PACKAGES=(
   openmpi-bin
   python3
   python3-h5py
+  python3-matplotlib
   xz-utils
 )
 

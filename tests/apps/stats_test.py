@@ -199,6 +199,33 @@ class Stats(unittest.TestCase):
             np.testing.assert_array_equal(arr("u_kT"), f["cycles/U"][:][f["cycles/t"][:] >= 2.0] / 4.1)
             self.assertEqual(int(g.attrs["report_version"]), 2)
 
+    def test_figures_from_the_report(self):
+        # scripts/figures.py draws every panel of a report with /stability; a report without
+        # it gets the panels it can and says which it skipped.
+        script = os.path.join(os.path.dirname(os.path.abspath(DATA)), "scripts", "figures.py")
+        rep = os.path.join(self.d, "fig_report.h5")
+        self.assertEqual(run("stats", self.stab_file, "--qss-start", "2", "--bootstrap", "20", "--out", rep,
+                             "--force").returncode, 0)
+        out = os.path.join(self.d, "figs")
+        p = subprocess.run(["/usr/bin/python3", script, rep, "--out", out, "--pdf"], capture_output=True, text=True)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        panels = ["energy_trajectory", "ccdf", "weibull_plot", "psd_semivariogram", "categories", "rank_size",
+                  "eta_filament", "hessian_trends", "du_lambda_p_density", "dos_ipr", "level_spacings"]
+        for name in panels:
+            for ext in ("png", "pdf"):
+                path = os.path.join(out, f"{name}.{ext}")
+                self.assertTrue(os.path.getsize(path) > 1000, path)
+        plain = os.path.join(self.d, "plain_report.h5")
+        self.assertEqual(run("stats", self.run_file, "--qss-start", "5", "--bootstrap", "20", "--out", plain,
+                             "--force").returncode, 0)
+        p = subprocess.run(["/usr/bin/python3", script, plain, rep, "--out", os.path.join(self.d, "figs2")],
+                           capture_output=True, text=True)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("not drawn: hessian_trends", p.stdout)
+        p = subprocess.run(["/usr/bin/python3", script, self.run_file, "--out", out], capture_output=True, text=True)
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("not a cytoquake stats report", p.stderr)
+
     def test_older_runs_say_what_is_missing(self):
         # A run of format 7 (no per-cycle observables), continued to 10 s in its own format.
         import tarfile
