@@ -11,8 +11,8 @@
 namespace cytoquake::analysis {
 
 namespace {
-
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+}  // namespace
 
 TailReport tail_report(const std::vector<double>& x, const EnergyStatisticsOptions& o, std::mt19937_64& rng,
                        const std::string& name, std::vector<std::string>& notes) {
@@ -45,8 +45,6 @@ TailReport tail_report(const std::vector<double>& x, const EnergyStatisticsOptio
   if (!r.mle.converged) notes.push_back(name + ": the maximum-likelihood Weibull fit did not converge");
   return r;
 }
-
-}  // namespace
 
 Drift energy_drift(std::span<const double> t, std::span<const double> u_kT, std::size_t windows) {
   Drift d{kNaN, kNaN, 0};

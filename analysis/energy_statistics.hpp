@@ -5,6 +5,7 @@
 // reasons are in `notes`.
 #include <cstddef>
 #include <cstdint>
+#include <random>
 #include <span>
 #include <string>
 #include <vector>
@@ -64,6 +65,12 @@ struct EnergyStatistics {
   Drift drift;
   std::vector<std::string> notes;  ///< why a value is NaN
 };
+
+/// The statistics of one sample of magnitudes x (k_B T): `name` labels its notes (fewer than
+/// min_fit_sample values: no Weibull fit; a fit that did not converge). The bootstrap draws
+/// from `rng`. Also for a pooled sample of several runs.
+TailReport tail_report(const std::vector<double>& x, const EnergyStatisticsOptions& options, std::mt19937_64& rng,
+                       const std::string& name, std::vector<std::string>& notes);
 
 /// `kT` in pN nm; `dt` the cycle's length, s (the PSD's sampling interval).
 EnergyStatistics energy_statistics(std::span<const double> t, std::span<const double> U,

@@ -7,6 +7,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <random>
 #include <sstream>
 #include <stdexcept>
 
@@ -449,10 +450,13 @@ int cmd_stats(const StatsOptions& o) {
   json runs = json::array();
   std::vector<json> ok;
   std::vector<io::Record> records;
+  std::vector<double> pooled_release, pooled_gain;  // the runs' samples together
   for (std::size_t k = 0; k < o.runs.size(); ++k) {
     const std::string& file = o.runs[k];
     try {
       const RunStatistics r = run_statistics(file, opt, correlate);
+      for (const auto& c : r.stats.release.ccdf) pooled_release.push_back(c.x);
+      for (const auto& c : r.stats.gain.ccdf) pooled_gain.push_back(c.x);
       records.push_back(report_record(r.stats, k, &*r.measures));
       json j = report_json(r.stats);
       add_measures_json(j, *r.measures);
@@ -483,15 +487,41 @@ int cmd_stats(const StatsOptions& o) {
       mean[key] = m;
       sd[key] = v.size() > 1 ? std::sqrt(s2 / static_cast<double>(v.size() - 1)) : kNaN;
     }
+  // The pooled samples of the runs (the study's pooled CCDFs), fitted as one.
+  std::mt19937_64 rng(o.seed);
+  std::vector<std::string> pooled_notes;
+  const analysis::TailReport pr = analysis::tail_report(pooled_release, opt, rng, "pooled releases", pooled_notes);
+  const analysis::TailReport pg = analysis::tail_report(pooled_gain, opt, rng, "pooled gains", pooled_notes);
+  json pooled = json::object();
+  for (const auto& [sign, t] : {std::pair{"neg", &pr}, std::pair{"pos", &pg}}) {
+    const std::string s = sign;
+    pooled["n_" + std::string(s == "neg" ? "release" : "gain")] = t->count;
+    pooled["eta_" + s] = t->eta;
+    pooled["eta_" + s + "_ci"] = interval(t->eta_ci);
+    pooled["sigma_" + s + "_kT"] = t->sigma;
+    pooled["k_" + s] = t->lsq.k;
+    pooled["lambda_" + s + "_kT"] = t->lsq.lambda;
+    pooled["k_" + s + "_mle"] = t->mle.k;
+    pooled["k_" + s + "_mle_ci"] = interval(t->k_mle_ci);
+    pooled["lambda_" + s + "_mle_kT"] = t->mle.lambda;
+  }
+  pooled["n_release_gt_threshold"] = pr.beyond_threshold;
+  pooled["n_accum_gt_threshold"] = pg.beyond_threshold;
+  pooled["notes"] = pooled_notes;
   if (!o.out.empty()) write_report(o.out, o.force, provenance, records);
   if (o.as_json) {
-    std::cout << json{{"runs", runs}, {"mean", mean}, {"sd", sd}, {"provenance", provenance}}.dump() << "\n";
+    std::cout << json{{"runs", runs}, {"mean", mean}, {"sd", sd}, {"pooled", pooled}, {"provenance", provenance}}.dump()
+              << "\n";
   } else if (ok.size() > 1) {
     auto num = [](const json& j, const char* key) { return j.contains(key) ? j[key].get<double>() : kNaN; };
     std::cout << "over " << ok.size() << " runs (mean +- sd):";
     for (const char* key : {"eta_neg", "eta_pos", "k_neg", "k_pos", "k_neg_mle", "k_pos_mle", "beta", "H_a"})
       std::cout << " " << key << " " << fixed(num(mean, key), 3) << " +- " << fixed(num(sd, key), 3) << ";";
-    std::cout << "\n";
+    std::cout << "\npooled (" << pr.count << " releases, " << pg.count << " gains): eta_neg " << fixed(pr.eta, 3)
+              << ", eta_pos " << fixed(pg.eta, 3) << ", k_neg " << fixed(pr.lsq.k, 3) << ", k_pos " << fixed(pg.lsq.k, 3)
+              << ", k_neg_mle " << fixed(pr.mle.k, 3) << " [" << fixed(pr.k_mle_ci.lo, 3) << ", "
+              << fixed(pr.k_mle_ci.hi, 3) << "], k_pos_mle " << fixed(pg.mle.k, 3) << " [" << fixed(pg.k_mle_ci.lo, 3)
+              << ", " << fixed(pg.k_mle_ci.hi, 3) << "]\n";
   }
   return ok.size() == o.runs.size() ? 0 : kExitFailure;
 }

@@ -252,6 +252,11 @@ class Stats(unittest.TestCase):
         self.assertIn("no such trajectory", j["runs"][1]["error"])
         self.assertEqual(j["mean"]["eta_neg"], j["runs"][0]["eta_neg"])  # two equal runs
         self.assertEqual(j["sd"]["eta_neg"], 0.0)
+        # The pooled sample of two copies of one run: the same eta and fits, twice the counts.
+        self.assertEqual(j["pooled"]["n_release"], 2 * j["runs"][0]["n_release"])
+        self.assertAlmostEqual(j["pooled"]["eta_neg"], j["runs"][0]["eta_neg"], places=9)
+        self.assertAlmostEqual(j["pooled"]["k_neg_mle"], j["runs"][0]["k_neg_mle"], places=6)
+        self.assertEqual(j["pooled"]["n_release_gt_threshold"], 2 * j["runs"][0]["n_release_gt_threshold"])
 
     def test_bad_input(self):
         for args, code, fragment in [
