@@ -123,9 +123,10 @@ RunMeasures run_measures(const io::TrajectoryReader& r, const io::Config& cfg, c
     // so a filament's index is its identity over the run.
     std::vector<std::vector<double>> per_row;
     std::vector<std::vector<double>> per_filament;
-    for (std::size_t i : rows) {
-      per_row.push_back(r.array(io::kCyclesTable, "filament_displacement_nm", static_cast<std::int64_t>(i)));
-      const auto& v = per_row.back();
+    if (!rows.empty())  // the window's rows are contiguous
+      per_row = r.arrays(io::kCyclesTable, "filament_displacement_nm", static_cast<std::int64_t>(rows.front()),
+                         static_cast<std::int64_t>(rows.back()) + 1);
+    for (const auto& v : per_row) {
       if (per_filament.size() < v.size()) per_filament.resize(v.size());
       for (std::size_t f = 0; f < v.size(); ++f)
         if (!std::isnan(v[f])) per_filament[f].push_back(v[f]);

@@ -902,6 +902,34 @@ std::vector<double> TrajectoryReader::array(const std::string& table, const std:
   const auto [s, c] = record_slice(file_, path_, base, record, rows(table));
   return read_range<double>(file_, path_, base, s, c);
 }
+std::vector<std::vector<double>> TrajectoryReader::arrays(const std::string& table, const std::string& name,
+                                                          std::int64_t first, std::int64_t last) const {
+  const std::string base = "/" + table + "/" + name;
+  const std::int64_t n = rows(table);
+  if (first < 0 || last > n || first > last)
+    throw FormatError(path_ + ": records [" + std::to_string(first) + ", " + std::to_string(last) + ") of " + base +
+                      " are out of range [0, " + std::to_string(n) + ")");
+  std::vector<std::vector<double>> out(static_cast<std::size_t>(last - first));
+  if (first == last) return out;
+  const auto count = static_cast<hsize_t>(last - first);
+  const auto starts = read_range<std::int64_t>(file_, path_, base + "_start", static_cast<hsize_t>(first), count);
+  const auto counts = read_range<std::int64_t>(file_, path_, base + "_count", static_cast<hsize_t>(first), count);
+  std::int64_t lo = std::numeric_limits<std::int64_t>::max(), hi = 0;
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    if (starts[k] < 0 || counts[k] < 0)
+      throw FormatError(path_ + ": " + base + " has no slice for record " + std::to_string(first + static_cast<std::int64_t>(k)));
+    if (counts[k] == 0) continue;
+    lo = std::min(lo, starts[k]);
+    hi = std::max(hi, starts[k] + counts[k]);
+  }
+  if (hi == 0) return out;
+  // One read of the values the records span, instead of one (and one chunk decompression) per record.
+  const auto values = read_range<double>(file_, path_, base, static_cast<hsize_t>(lo), static_cast<hsize_t>(hi - lo));
+  for (std::size_t k = 0; k < out.size(); ++k)
+    out[k].assign(values.begin() + (starts[k] - lo), values.begin() + (starts[k] - lo + counts[k]));
+  return out;
+}
+
 std::vector<std::int64_t> TrajectoryReader::int_array(const std::string& table, const std::string& name,
                                                       std::int64_t record) const {
   const std::string base = "/" + table + "/" + name;

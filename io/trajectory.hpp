@@ -173,6 +173,9 @@ class TrajectoryReader {
   std::int64_t int_value(const std::string& table, const std::string& name, std::int64_t record) const;
   std::vector<double> array(const std::string& table, const std::string& name, std::int64_t record) const;
   std::vector<std::int64_t> int_array(const std::string& table, const std::string& name, std::int64_t record) const;
+  /// The arrays of records [first, last) of a ragged float column, read at once.
+  std::vector<std::vector<double>> arrays(const std::string& table, const std::string& name, std::int64_t first,
+                                          std::int64_t last) const;
   bool has_attribute(const std::string& name) const;
   /// A root attribute as text (an integer attribute in decimal); throws FormatError naming
   /// the file if it is missing.

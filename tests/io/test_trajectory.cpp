@@ -90,6 +90,14 @@ TEST(Trajectory, RoundTripOverSeveralFlushes) {
   EXPECT_EQ(r.attribute("format"), "cytoquake-trajectory");
   EXPECT_EQ(r.checkpoint().value(), "checkpoint after cycle 239");
   EXPECT_THROW(r.array("snapshots", "positions", 7), FormatError);
+  // Many records' arrays at once equal the records read one by one (over segment boundaries).
+  const std::int64_t snaps = r.rows("snapshots");
+  ASSERT_GT(snaps, 3);
+  const auto all = r.arrays("snapshots", "positions", 1, snaps);
+  ASSERT_EQ(all.size(), static_cast<std::size_t>(snaps - 1));
+  for (std::int64_t k = 1; k < snaps; ++k) EXPECT_EQ(all[static_cast<std::size_t>(k - 1)], r.array("snapshots", "positions", k));
+  EXPECT_TRUE(r.arrays("snapshots", "positions", 2, 2).empty());
+  EXPECT_THROW(r.arrays("snapshots", "positions", 0, snaps + 1), FormatError);
   EXPECT_THROW(r.column("cycles", "nope"), FormatError);
   EXPECT_THROW(r.attribute("nope"), FormatError);
   fs::remove_all(dir);
