@@ -83,21 +83,23 @@ class ObservablesObserver : public sim::Observer {
 // there is one) in its own column.
 class TrajectoryObserver : public sim::Observer {
  public:
-  TrajectoryObserver(io::RunWriter& w, std::int64_t snapshot_every, const ObservablesObserver& observables)
+  /// `observables` null: a resumed file of a version without their columns.
+  TrajectoryObserver(io::RunWriter& w, std::int64_t snapshot_every, const ObservablesObserver* observables)
       : w_(w), every_(snapshot_every), observables_(observables) {}
   void on_configuration(const sim::CycleRecord& r, const sim::Network& net, sim::ForceField& ff) override {
     if (r.cycle % every_ == 0) w_.append(io::kSnapshotsTable, io::snapshot_to_record(r, net, ff.params()));
   }
   void on_cycle(const sim::CycleRecord& r) override {
-    w_.append(io::kCyclesTable,
-              io::cycle_to_record(r, observables_.last(), stability_seconds_ ? *stability_seconds_ : 0.0));
+    static const analysis::CycleObservables none{};
+    w_.append(io::kCyclesTable, io::cycle_to_record(r, observables_ ? observables_->last() : none,
+                                                    stability_seconds_ ? *stability_seconds_ : 0.0));
   }
   void book_stability_time(const double* seconds) { stability_seconds_ = seconds; }
 
  private:
   io::RunWriter& w_;
   std::int64_t every_;
-  const ObservablesObserver& observables_;
+  const ObservablesObserver* observables_;
   const double* stability_seconds_ = nullptr;
 };
 
@@ -348,10 +350,14 @@ int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc
   std::optional<stability::SlepcSession> session;
   if (stab.every > 0) session.emplace(petsc_args);
 
-  ObservablesObserver observables(params.mechanics, cfg.observables);
-  observables.prime(simulation->last_configuration(), simulation->time());
-  simulation->add_observer(observables);
-  TrajectoryObserver traj(*writer, cfg.run.snapshot_every, observables);
+  // Files of run format 8 on have the per-cycle observables' columns.
+  std::optional<ObservablesObserver> observables;
+  if (writer->version() >= 8) {
+    observables.emplace(params.mechanics, cfg.observables);
+    observables->prime(simulation->last_configuration(), simulation->time());
+    simulation->add_observer(*observables);
+  }
+  TrajectoryObserver traj(*writer, cfg.run.snapshot_every, observables ? &*observables : nullptr);
   simulation->add_observer(traj);
   std::optional<StabilityObserver> stab_obs;
   if (stab.every > 0) {
