@@ -196,7 +196,8 @@ int main(int argc, char** argv) {
                        ->check(CLI::PositiveNumber);
   auto* flush_opt = simulate->add_option("--flush-interval", so_flush, "wall seconds between flushes")
                         ->check(CLI::PositiveNumber);
-  simulate->add_option("--stability", stability_every, "streaming stability analysis: every=N cycles");
+  simulate->add_option("--stability", stability_every,
+                       "streaming stability analysis: every=N[,from=S][,until=S][,store=full|minimal]");
   simulate->add_flag("--full", so.stability.spectrum.full, "stability: full spectrum");
   simulate->add_option("--nev", so.stability.spectrum.nev, "stability: eigenpairs of a partial spectrum")
       ->check(CLI::PositiveNumber);
@@ -254,7 +255,7 @@ int main(int argc, char** argv) {
       if (*snap_opt) so.snapshot_every = so_snap;
       if (*flush_opt) so.flush_interval = so_flush;
       if (*memory_opt) so.memory_limit_gib = so_memory;
-      if (!stability_every.empty()) so.stability.every = app::StabilitySpec::parse_every(stability_every);
+      if (!stability_every.empty()) app::StabilitySpec::parse_schedule(stability_every, so.stability);
       // The analysis options mean nothing without the analysis: no option is silently ignored.
       for (const char* name : {"--full", "--nev", "--which", "--interval", "--hessian", "--step", "--lambda-t"})
         if (simulate->count(name) > 0 && stability_every.empty())

@@ -181,7 +181,12 @@ int cmd_modes(const ModesOptions& o, const std::vector<std::string>& petsc_args)
                    io::Attributes{{"source", o.input},
                                   {"program_version", std::string("cytoquake ") + kVersion},
                                   {"run_format_version", io::kRunFormatVersion},  // the /stability columns
-                                  {"stability", StabilitySpec{0, o.spectrum, ao}.describe()},
+                                  {"stability", [&] {
+                                     StabilitySpec spec;
+                                     spec.spectrum = o.spectrum;
+                                     spec.options = ao;
+                                     return spec.describe();
+                                   }()},
                                   {"units", io::kUnitsAttribute}},
                    o.force);
   // Several snapshots under mpirun: each process analyses every P-th one on its own (local

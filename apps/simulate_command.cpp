@@ -108,7 +108,7 @@ class TrajectoryObserver : public sim::Observer {
 class StabilityObserver : public sim::Observer {
  public:
   StabilityObserver(io::RunWriter& w, const StabilitySpec& spec)
-      : w_(w), every_(spec.every), options_(spec.analysis_options()) {
+      : w_(w), spec_(spec), options_(spec.analysis_options()) {
     options_.keep_vectors = true;
   }
   void on_configuration(const sim::CycleRecord& r, const sim::Network& net, sim::ForceField& ff) override {
@@ -121,14 +121,14 @@ class StabilityObserver : public sim::Observer {
                          stability::project_to_next(pending_->a, pending_->ids, pending_->x, ids, x, options_, p);
       emit(moved ? &p : nullptr);
     }
-    if (r.cycle % every_ == 0) analyze(net, ff.params(), r.cycle, r.t);
+    if (spec_.analyses(r.cycle, r.t)) analyze(net, ff.params(), r.cycle, r.t);
     seconds_ = since(t0);
   }
   /// Time of the last on_configuration, s.
   const double* seconds() const { return &seconds_; }
   // The configuration of the cycle a checkpoint ended with, when its record is still due.
   void resume(const sim::Network& net, const sim::MechanicsParams& p, std::int64_t cycle, double t) {
-    if (cycle >= 0 && cycle % every_ == 0) analyze(net, p, cycle, t);
+    if (cycle >= 0 && spec_.analyses(cycle, t)) analyze(net, p, cycle, t);
   }
   // The last analysed configuration has no successor: its record goes out without projection.
   void finish() {
@@ -154,14 +154,14 @@ class StabilityObserver : public sim::Observer {
     ++analyzed_;
   }
   void emit(const stability::MotionProjection* p) {
-    io::Record rec = stability_record(pending_->a, pending_->cycle, pending_->t, p);
+    io::Record rec = stability_record(pending_->a, pending_->cycle, pending_->t, p, spec_.store_full);
     w_.append(io::kStabilityTable, rec);
     last_ = rec;
     if (p) last_projected_ = rec;
     pending_.reset();
   }
   io::RunWriter& w_;
-  std::int64_t every_;
+  StabilitySpec spec_;
   stability::AnalysisOptions options_;
   std::optional<Pending> pending_;
   std::int64_t analyzed_ = 0;

@@ -4,6 +4,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+#include <vector>
 
 #include "apps/usage_error.hpp"
 #include "io/format_error.hpp"
@@ -14,17 +15,47 @@ namespace cytoquake::app {
 
 using nlohmann::json;
 
-std::int64_t StabilitySpec::parse_every(const std::string& s) {
-  const std::string key = "every=";
-  try {
-    if (s.rfind(key, 0) != 0) throw std::invalid_argument("");
-    std::size_t used = 0;
-    const long long n = std::stoll(s.substr(key.size()), &used);
-    if (used != s.size() - key.size() || n < 1) throw std::invalid_argument("");
-    return n;
-  } catch (const std::exception&) {
-    throw UsageError("--stability '" + s + "': expected every=N with N >= 1 (analyse every N-th cycle)");
+void StabilitySpec::parse_schedule(const std::string& s, StabilitySpec& spec) {
+  const std::string usage = "expected every=N[,from=S][,until=S][,store=full|minimal] with N >= 1 (analyse every "
+                            "N-th cycle ending in [from, until) s)";
+  bool every_given = false;
+  std::size_t at = 0;
+  while (at <= s.size()) {
+    const std::size_t comma = std::min(s.find(',', at), s.size());
+    const std::string part = s.substr(at, comma - at);
+    const std::size_t eq = part.find('=');
+    const std::string key = part.substr(0, eq), value = eq == std::string::npos ? "" : part.substr(eq + 1);
+    auto bad = [&](const std::string& why) {
+      return UsageError("--stability '" + s + "': " + (part.empty() ? "an empty part" : "'" + part + "'") + " " +
+                        why + "; " + usage);
+    };
+    try {
+      std::size_t used = 0;
+      if (key == "every") {
+        const long long n = std::stoll(value, &used);
+        if (used != value.size() || n < 1) throw bad("is not a count >= 1");
+        spec.every = n;
+        every_given = true;
+      } else if (key == "from" || key == "until") {
+        const double v = std::stod(value, &used);
+        if (used != value.size() || !std::isfinite(v) || v < 0.0) throw bad("is not a time >= 0 s");
+        (key == "from" ? spec.from : spec.until) = v;
+      } else if (key == "store") {
+        if (value != "full" && value != "minimal") throw bad("is not full or minimal");
+        spec.store_full = value == "full";
+      } else {
+        throw bad("is not every, from, until or store");
+      }
+    } catch (const UsageError&) {
+      throw;
+    } catch (const std::exception&) {
+      throw bad("is not a number");
+    }
+    at = comma + 1;
   }
+  if (!every_given) throw UsageError("--stability '" + s + "': every=N is missing; " + usage);
+  if (!(spec.until > spec.from))
+    throw UsageError("--stability '" + s + "': until must be after from; " + usage);
 }
 
 stability::AnalysisOptions StabilitySpec::analysis_options() const {
@@ -36,6 +67,9 @@ stability::AnalysisOptions StabilitySpec::analysis_options() const {
 std::string StabilitySpec::describe() const {
   const auto& o = options;
   return json{{"every", every},
+              {"from_s", from},
+              {"until_s", std::isfinite(until) ? json(until) : json(nullptr)},
+              {"store", store_full ? "full" : "minimal"},
               {"hessian", std::string(stability::to_string(o.hessian.method))},
               {"step_nm", o.hessian.step},
               {"full", spectrum.full},
@@ -57,6 +91,10 @@ StabilitySpec StabilitySpec::from_description(const std::string& text, const std
     const json j = json::parse(text);
     StabilitySpec s;
     s.every = j.at("every").get<std::int64_t>();
+    // Absent before the window and the store existed: every cycle of the run, every field.
+    s.from = j.value("from_s", 0.0);
+    if (j.contains("until_s") && !j.at("until_s").is_null()) s.until = j.at("until_s").get<double>();
+    s.store_full = j.value("store", std::string("full")) == "full";
     s.options.hessian.method = stability::hessian_method_from_string(j.at("hessian").get<std::string>());
     s.options.hessian.step = j.at("step_nm").get<double>();
     s.spectrum.full = j.at("full").get<bool>();
@@ -80,7 +118,7 @@ StabilitySpec StabilitySpec::from_description(const std::string& text, const std
 }
 
 io::Record stability_record(const stability::ConfigurationAnalysis& a, std::int64_t cycle, double t,
-                            const stability::MotionProjection* p) {
+                            const stability::MotionProjection* p, bool store_full) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   static const io::TableSchema table = io::run_schema().table(io::kStabilityTable);
   auto count = [](std::size_t n) { return static_cast<std::int64_t>(n); };
@@ -138,10 +176,10 @@ io::Record stability_record(const stability::ConfigurationAnalysis& a, std::int6
       .i64("has_projection", p ? 1 : 0)
       .f64_array("eigenvalues", a.modes.eigenvalues)
       .f64_array("ipr", a.modes.ipr)
-      .f64_array("residuals", a.modes.residuals)
-      .f64_array("dos", a.dos)
-      .f64_array("spacing_histogram", pooled.histogram)
-      .f64_array("study_spacing_histogram", study.histogram);
+      .f64_array("residuals", store_full ? a.modes.residuals : std::vector<double>{})
+      .f64_array("dos", store_full ? a.dos : std::vector<double>{})
+      .f64_array("spacing_histogram", store_full ? pooled.histogram : std::vector<double>{})
+      .f64_array("study_spacing_histogram", store_full ? study.histogram : std::vector<double>{});
   return b.build();
 }
 

@@ -78,6 +78,14 @@ class Cli(unittest.TestCase):
                                (("simulate", os.path.join(DATA, "conditions", "C33.toml")), "--out"),
                                (("simulate", "--stability", "every=0", "--out", self.path("r.h5"),
                                  os.path.join(DATA, "conditions", "C33.toml")), "every=N"),
+                               *[(("simulate", "--stability", spec, "--out", self.path("r.h5"),
+                                   os.path.join(DATA, "conditions", "C33.toml")), why)
+                                 for spec, why in (("every=5,from=x", "'from=x' is not a number"),
+                                                   ("from=1", "every=N is missing"),
+                                                   ("every=5,from=2,until=1", "until must be after from"),
+                                                   ("every=5,store=some", "'store=some' is not full or minimal"),
+                                                   ("every=5,colour=1", "'colour=1' is not every, from, until"),
+                                                   ("every=5,until=-1", "'until=-1' is not a time >= 0 s"))],
                                # no option is silently ignored
                                (("modes", net, "--which", "largest"), "needs --nev"),
                                (("simulate", "--full", "--out", self.path("r.h5"),

@@ -408,6 +408,24 @@ class Simulate(unittest.TestCase):
             for k in ("n_unstable", "n_soft", "n_stiff"):
                 self.assertEqual(int(s[k][i]), full[k], k)
 
+    def test_stability_window_and_minimal_store_survive_a_resume(self):
+        # every=4 from 0.3 s to 1.2 s without the heavy arrays; a resume goes on the same way.
+        path = os.path.join(self.d, "window.h5")
+        run("simulate", C33, "--out", path, "--duration", "0.6", "--stability", "every=4,from=0.3,until=1.2,store=minimal",
+            "--quiet")
+        run("simulate", "--resume", path, "--duration", "1.5")
+        with h5py.File(path, "r") as f:
+            s = f["stability"]
+            cycles = list(s["cycle"][:])
+            # Cycle c ends at (c + 1) dt: the multiples of 4 ending in [0.3, 1.2) s.
+            self.assertEqual(cycles, [c for c in range(30) if c % 4 == 0 and 0.3 <= 0.05 * (c + 1) < 1.2])
+            for k in ("residuals", "dos", "spacing_histogram", "study_spacing_histogram"):
+                self.assertTrue(np.all(s[k + "_count"][:] == 0), k)
+            self.assertTrue(np.all(s["eigenvalues_count"][:] == 3 * f["cycles/beads"][:][s["cycle"][:]]))
+            self.assertTrue(np.all(s["ipr_count"][:] == s["eigenvalues_count"][:]))
+            settings = json.loads(f.attrs["stability"])
+            self.assertEqual((settings["from_s"], settings["until_s"], settings["store"]), (0.3, 1.2, "minimal"))
+
     def test_stability_time_is_its_own_column(self):
         path = os.path.join(self.d, "timed.h5")
         run("simulate", C33, "--out", path, "--duration", "0.3", "--stability", "every=2", "--quiet")
