@@ -16,7 +16,11 @@ add_library(cytoquake_analysis
   quantile.cpp
   correlates.cpp
   kde.cpp
+  forecast_labels.cpp
+  spectrum_features.cpp
+  pca.cpp
+  classification_metrics.cpp
 )
 target_include_directories(cytoquake_analysis PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(cytoquake_analysis PUBLIC cxx_std_20)
-target_link_libraries(cytoquake_analysis PUBLIC cytoquake_sim PRIVATE PkgConfig::GSL PkgConfig::FFTW3 PkgConfig::IGRAPH)
+target_link_libraries(cytoquake_analysis PUBLIC cytoquake_sim PRIVATE PkgConfig::GSL PkgConfig::FFTW3 PkgConfig::IGRAPH Eigen3::Eigen)

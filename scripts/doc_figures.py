@@ -17,6 +17,7 @@ command, the machine and the date instead.
 """
 import argparse
 import json
+import math
 import os
 import re
 import subprocess
@@ -249,6 +250,136 @@ def fig_floor_single_filament(build):
                 sci(tau, 1), len(zero), sci(min(zero), 1), sci(max(zero), 1)))
 
 
+# The validation tables of docs/validation.md, rendered from the stats reports committed under
+# docs/validation/ (the runs themselves stay out of git; `cytoquake stats ... --json` made them).
+VALIDATION = os.path.join(DOCS, "validation")
+
+
+def fmt(x, digits=2):
+    if x is None or (isinstance(x, float) and not math.isfinite(x)):
+        return "n/a"
+    if isinstance(x, int):
+        return "{:,}".format(x)
+    return "%.*f" % (digits, x)
+
+
+def mean_sd(runs, key, digits=2, scale=1.0):
+    v = [r[key] * scale for r in runs if isinstance(r.get(key), (int, float)) and math.isfinite(r[key])]
+    if not v:
+        return "n/a"
+    m = sum(v) / len(v)
+    if len(v) < 2:
+        return fmt(m, digits)
+    sd = math.sqrt(sum((x - m) ** 2 for x in v) / (len(v) - 1))
+    return "**%s ± %s**" % (fmt(m, digits), fmt(sd, digits))
+
+
+def load_validation(name):
+    with open(os.path.join(VALIDATION, name)) as f:
+        j = json.load(f)
+    return [r for r in j["runs"] if "error" not in r], j
+
+
+def fig_validation_c33(build):
+    runs, _ = load_validation("C33_stats.json")
+    seeds = [os.path.basename(r["file"]).replace(".h5", "") for r in runs]
+    rows = ["| quantity (1000-2000 s) | " + " | ".join(seeds) + " | mean ± sd | study (5 runs) |",
+            "| --- | " + " | ".join("---" for _ in runs) + " | --- | --- |"]
+
+    def row(label, key, digits=2, study="", scale=1.0):
+        cells = [fmt(r.get(key) * scale if isinstance(r.get(key), (int, float)) else None, digits) for r in runs]
+        rows.append("| %s | %s | %s | %s |" % (label, " | ".join(cells), mean_sd(runs, key, digits, scale), study))
+
+    row("η of abs(ΔU-)", "eta_neg", 2, "11.37 ± 5.37")
+    row("η of ΔU+", "eta_pos", 2, "1.96 ± 0.58")
+    row("k of abs(ΔU-), the study's LSQ", "k_neg", 2, "0.60 ± 0.06")
+    row("k of ΔU+, the study's LSQ", "k_pos", 2, "0.83 ± 0.07")
+    row("λ of abs(ΔU-), LSQ (k_BT)", "lambda_neg_kT", 1)
+    row("λ of ΔU+, LSQ (k_BT)", "lambda_pos_kT", 1)
+    row("k of abs(ΔU-), MLE", "k_neg_mle", 3)
+    row("k of ΔU+, MLE", "k_pos_mle", 3)
+    row("Weibull-plot slope, abs(ΔU-)", "weibull_plot_slope_neg", 2)
+    row("Weibull-plot slope, ΔU+", "weibull_plot_slope_pos", 2)
+    row("half-normal σ of abs(ΔU-) (k_BT)", "sigma_neg_kT", 1)
+    row("half-normal σ of ΔU+ (k_BT)", "sigma_pos_kT", 1)
+    row("cycles with ΔU < -100 k_BT", "n_release_gt_threshold", 0)
+    row("cycles with ΔU > +100 k_BT", "n_accum_gt_threshold", 0)
+    row("largest release (k_BT)", "max_release_kT", 0)
+    row("largest gain (k_BT)", "max_gain_kT", 0)
+    row("β (PSD of U)", "beta", 3, "1.72 ± 0.02")
+    row("H_a (semivariogram of U)", "H_a", 3, "0.36 ± 0.01")
+    row("mean U (k_BT)", "U_mean_kT", 0)
+    row("drift of U (k_BT per 1000 s)", "U_drift_kT_per_1000s", 0)
+    row("radius of gyration (nm)", "Rg_nm", 1)
+    row("filament length, mean (µm)", "filament_length_mean_nm", 3, "0.48", 1e-3)
+    row("filament length, sd over filaments (µm)", "filament_length_sd_nm", 3, "0.26", 1e-3)
+    row("bound alpha-actinin", "bound_linkers", 0)
+    row("largest cluster (fraction of the filaments)", "largest_cluster_fraction", 2)
+    row("snapshots whose largest cluster spans the box", "spanning_fraction", 2)
+    row("filament-graph components", "graph_components_mean", 1)
+    row("mean node connectivity", "mean_node_connectivity_mean", 2)
+    row("tension entropy H (nats)", "tension_entropy_mean", 3)
+    row("total displacement per cycle (nm)", "displacement_mean_nm", 1)
+    row("η of the total displacement", "eta_displacement", 2)
+    row("median η_f of single filaments", "eta_filament_median", 2)
+    row("released by the minimisation per cycle (k_BT)", "minimization_release_mean_kT", 1)
+    row("unstable modes (fraction of 3N)", "unstable_fraction", 4)
+    row("soft modes (fraction of 3N)", "soft_fraction", 3)
+    row("mean r_k of the stable modes", "mean_ipr_stable_mean", 1)
+    row("median λ_P (pN/nm)", "lambda_p_median", 1)
+    return "\n".join(rows) + "\n"
+
+
+CORRELATE_LABELS = [("displacement_nm", "total filament displacement (nm)"),
+                    ("n_motor_walking", "motor walking events"),
+                    ("n_linker_unbinding", "alpha-actinin unbinding events"),
+                    ("dH", "ΔH (nats)"),
+                    ("lambda_p", "λ_P (pN/nm)"),
+                    ("soft_stiff_ratio", "n_soft / n_stiff")]
+PAIRS = [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)]
+
+
+def stars(p):
+    if p is None or not math.isfinite(p):
+        return "n/a"
+    return "\\*\\*\\*" if p < 0.001 else "\\*\\*" if p < 0.01 else "\\*" if p < 0.05 else "-"
+
+
+def correlate_table(runs, digits):
+    rows = ["| observable | runs | median, ΔU < -T | -T ≤ ΔU < 0 | 0 ≤ ΔU ≤ T | ΔU > T | rank-sum stars per run: r-sr, r-sg, r-g, sr-sg, sr-g, sg-g |",
+            "| --- | --- | --- | --- | --- | --- | --- |"]
+    for key, label in CORRELATE_LABELS:
+        have = [r["correlates"][key] for r in runs if key in r.get("correlates", {})]
+        if not have:
+            continue
+        meds = []
+        for c in range(4):
+            v = [h["median"][c] for h in have if h["median"][c] is not None]
+            meds.append(fmt(sum(v) / len(v), digits.get(key, 2)) if v else "n/a")
+        cells = ["; ".join(" ".join(stars(h["p_value"][a][b]) for a, b in PAIRS) for h in have)]
+        rows.append("| %s | %d | %s | %s |" % (label, len(have), " | ".join(meds), cells[0]))
+    return "\n".join(rows) + "\n"
+
+
+def fig_validation_c33_correlates(build):
+    runs, _ = load_validation("C33_stats.json")
+    return correlate_table(runs, {"displacement_nm": 1, "n_motor_walking": 1, "n_linker_unbinding": 1, "dH": 4,
+                                  "lambda_p": 1, "soft_stiff_ratio": 2})
+
+
+def fig_validation_voxel(build):
+    runs, _ = load_validation("voxel_stats.json")
+    rows = ["| voxel edge | mean H (nats) | median ΔH, ΔU < -T | -T ≤ ΔU < 0 | 0 ≤ ΔU ≤ T | ΔU > T | stars r-sr, r-sg, r-g, sr-sg, sr-g, sg-g |",
+            "| --- | --- | --- | --- | --- | --- | --- |"]
+    for r in runs:
+        c = r["correlates"]["dH"]
+        voxel = r["file"].split("voxel")[-1].replace(".h5", "") if "voxel" in r["file"] else r["file"]
+        rows.append("| %s nm | %s | %s | %s |" % (voxel, fmt(r["tension_entropy_mean"], 3),
+                                                   " | ".join(fmt(m, 4) for m in c["median"]),
+                                                   " ".join(stars(c["p_value"][a][b]) for a, b in PAIRS)))
+    return "\n".join(rows) + "\n"
+
+
 FIGURES = {
     "params": fig_params,
     "param-bounds": fig_param_bounds,
@@ -261,6 +392,9 @@ FIGURES = {
     "colours-network50": fig_colours_network50,
     "floor-single-filament": fig_floor_single_filament,
     "minimizer-methods": fig_minimizer_methods,
+    "validation-c33": fig_validation_c33,
+    "validation-c33-correlates": fig_validation_c33_correlates,
+    "validation-voxel": fig_validation_voxel,
 }
 
 
