@@ -17,6 +17,8 @@ add_executable(cytoquake
   export_command.cpp
   simulate_command.cpp
   stats_command.cpp
+  record_transport.cpp
+  stability_stream.cpp
   stats_run_measures.cpp
   observe_command.cpp
 )

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "apps/command_support.hpp"
+#include "apps/record_transport.hpp"
 #include "apps/commands.hpp"
 #include "apps/inputs.hpp"
 #include "apps/stability_spec.hpp"
@@ -50,17 +51,6 @@ io::CoordinateMatrix lower_triangle(const stability::BlockHessian& h) {
 
 stability::HessianMethod o_method(const ModesOptions& o) { return stability::hessian_method_from_string(o.hessian); }
 
-// Records travel between processes as JSON (doubles round-trip exactly); NaN as null.
-json doubles_json(const std::vector<double>& values) {
-  json a = json::array();
-  for (double v : values) a.push_back(std::isnan(v) ? json(nullptr) : json(v));
-  return a;
-}
-std::vector<double> doubles_from_json(const json& a) {
-  std::vector<double> values;
-  for (const auto& v : a) values.push_back(v.is_null() ? std::numeric_limits<double>::quiet_NaN() : v.get<double>());
-  return values;
-}
 // One JSON object per configuration: every column of its /stability record under the same
 // name (one vocabulary; NaN as null), the ragged arrays too, and what only the command
 // knows (which input, how it was solved).
@@ -127,20 +117,6 @@ void print_analysis(std::ostream& os, const std::string& label, const stability:
   if (p)
     os << "  motion to the next cycle: lambda_P = " << or_na(p->lambda_p) << " pN/nm, d^T H d = " << p->dHd
        << ", captured weight " << p->captured_weight << ", n_soft/n_stiff = " << or_na(p->soft_stiff_ratio) << "\n";
-}
-
-json record_json(const io::Record& r) {
-  json af = json::array();
-  for (const auto& a : r.af) af.push_back(doubles_json(a));
-  return {{"f", doubles_json(r.f)}, {"i", r.i}, {"af", af}, {"ai", r.ai}};
-}
-io::Record record_from_json(const json& j) {
-  io::Record r;
-  r.f = doubles_from_json(j["f"]);
-  r.i = j["i"].get<std::vector<std::int64_t>>();
-  for (const auto& a : j["af"]) r.af.push_back(doubles_from_json(a));
-  r.ai = j["ai"].get<std::vector<std::vector<std::int64_t>>>();
-  return r;
 }
 
 }  // namespace

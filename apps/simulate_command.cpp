@@ -8,6 +8,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <optional>
 #include <ctime>
 #include <fstream>
 #include <iostream>
@@ -19,6 +22,7 @@
 #include "apps/commands.hpp"
 #include "analysis/cycle_observables.hpp"
 #include "apps/stability_spec.hpp"
+#include "apps/stability_stream.hpp"
 #include "cytoquake/version.hpp"
 #include "io/format_error.hpp"
 #include "io/network_json.hpp"
@@ -41,6 +45,19 @@ constexpr int kProgressPercentStep = 5;           // plain lines without a termi
 std::atomic<bool> g_stop{false};
 constexpr double kCancelGraceSeconds = 2.0;
 extern "C" void on_signal(int) { g_stop = true; }
+
+// Whether mpirun (OpenMPI) or a PMI launcher (MPICH, Slurm's srun) started this process as
+// one of several, known before MPI is initialised.
+bool launched_on_several_processes() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"})
+    if (const char* s = std::getenv(v)) {
+      try {
+        if (std::stoi(s) > 1) return true;
+      } catch (const std::exception&) {
+      }
+    }
+  return false;
+}
 
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -103,72 +120,6 @@ class TrajectoryObserver : public sim::Observer {
   const double* stability_seconds_ = nullptr;
 };
 
-// The stability module as an observer. The analysis of cycle c waits for the configuration of
-// cycle c + 1, whose motion it projects onto c's modes; then its record is written.
-class StabilityObserver : public sim::Observer {
- public:
-  StabilityObserver(io::RunWriter& w, const StabilitySpec& spec)
-      : w_(w), spec_(spec), options_(spec.analysis_options()) {
-    options_.keep_vectors = true;
-  }
-  void on_configuration(const sim::CycleRecord& r, const sim::Network& net, sim::ForceField& ff) override {
-    const auto t0 = Clock::now();
-    if (pending_) {
-      const auto ids = net.bead_id_list();
-      const auto x = net.positions();
-      stability::MotionProjection p;
-      const bool moved = pending_->cycle + 1 == r.cycle &&
-                         stability::project_to_next(pending_->a, pending_->ids, pending_->x, ids, x, options_, p);
-      emit(moved ? &p : nullptr);
-    }
-    if (spec_.analyses(r.cycle, r.t)) analyze(net, ff.params(), r.cycle, r.t);
-    seconds_ = since(t0);
-  }
-  /// Time of the last on_configuration, s.
-  const double* seconds() const { return &seconds_; }
-  // The configuration of the cycle a checkpoint ended with, when its record is still due.
-  void resume(const sim::Network& net, const sim::MechanicsParams& p, std::int64_t cycle, double t) {
-    if (cycle >= 0 && spec_.analyses(cycle, t)) analyze(net, p, cycle, t);
-  }
-  // The last analysed configuration has no successor: its record goes out without projection.
-  void finish() {
-    if (pending_) emit(nullptr);
-  }
-  std::int64_t analyzed() const { return analyzed_; }
-  const std::optional<io::Record>& last_record() const { return last_; }
-  const std::optional<io::Record>& last_projected() const { return last_projected_; }
-
- private:
-  struct Pending {
-    std::int64_t cycle;
-    double t;
-    std::vector<std::uint64_t> ids;
-    std::vector<double> x;
-    stability::ConfigurationAnalysis a;
-  };
-  void analyze(const sim::Network& net, const sim::MechanicsParams& p, std::int64_t cycle, double t) {
-    // A fresh force field, exactly as an offline analysis of the same snapshot builds it.
-    sim::ForceField ff(net, p);
-    const auto x = net.positions();
-    pending_ = Pending{cycle, t, net.bead_id_list(), x, stability::analyze_configuration(ff, x, options_)};
-    ++analyzed_;
-  }
-  void emit(const stability::MotionProjection* p) {
-    io::Record rec = stability_record(pending_->a, pending_->cycle, pending_->t, p, spec_.store_full);
-    w_.append(io::kStabilityTable, rec);
-    last_ = rec;
-    if (p) last_projected_ = rec;
-    pending_.reset();
-  }
-  io::RunWriter& w_;
-  StabilitySpec spec_;
-  stability::AnalysisOptions options_;
-  std::optional<Pending> pending_;
-  std::int64_t analyzed_ = 0;
-  double seconds_ = 0.0;
-  std::optional<io::Record> last_, last_projected_;
-};
-
 class Progress {
  public:
   Progress(std::int64_t first_cycle, std::int64_t total_cycles, double dt, double kT, bool quiet)
@@ -224,6 +175,27 @@ double record_value(const io::Record& r, const std::string& name) {
 // ---------------------------------------------------------------------------------------
 
 int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc_args) {
+  // Under mpirun, process 0 simulates and the others analyse the configurations it streams
+  // to them (apps/stability_stream.hpp). They start MPI before anything else and wait for
+  // process 0, which tells them to stop however the run ends.
+  std::optional<stability::SlepcSession> session;
+  if (launched_on_several_processes()) {
+    session.emplace(petsc_args);
+    if (session->rank() != 0) {
+      struct sigaction ignore {};
+      ignore.sa_handler = SIG_IGN;  // process 0 decides when the run stops
+      sigaction(SIGINT, &ignore, nullptr);
+      sigaction(SIGTERM, &ignore, nullptr);
+      stability_worker(*session);
+      return 0;
+    }
+  }
+  struct StopWorkers {
+    std::optional<stability::SlepcSession>& s;
+    ~StopWorkers() {
+      if (s && s->size() > 1) stop_stability_workers(*s);
+    }
+  } stop_workers{session};
   const bool resuming = !o.resume.empty();
   if (resuming == !o.condition.empty())
     throw UsageError("give either a condition file or --resume RUN.h5");
@@ -269,6 +241,9 @@ int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc
   }
   const std::string input = resuming ? out : condition;
   if (stab.every > 0) (void)stab.analysis_options();  // a malformed spectrum choice fails here
+  if (session && stab.every == 0)
+    throw UsageError("under mpirun, simulate streams its configurations to the other processes for the stability "
+                     "analysis: give --stability every=N (a run without it needs one process)");
   const sim::MemoryEstimate memory = sim::estimate_memory(params);
   const double memory_limit = o.memory_limit_gib ? *o.memory_limit_gib * 1024.0 * 1024.0 * 1024.0
                                                  : sim::available_memory_bytes();
@@ -347,8 +322,7 @@ int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc
     if (stab.every > 0) attrs["stability"] = stab.describe();
     writer.emplace(io::RunWriter::create(out, std::move(attrs), o.force));
   }
-  std::optional<stability::SlepcSession> session;
-  if (stab.every > 0) session.emplace(petsc_args);
+  if (stab.every > 0 && !session) session.emplace(petsc_args);
 
   // Files of run format 8 on have the per-cycle observables' columns.
   std::optional<ObservablesObserver> observables;
@@ -359,9 +333,9 @@ int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc
   }
   TrajectoryObserver traj(*writer, cfg.run.snapshot_every, observables ? &*observables : nullptr);
   simulation->add_observer(traj);
-  std::optional<StabilityObserver> stab_obs;
+  std::unique_ptr<StreamingStability> stab_obs;
   if (stab.every > 0) {
-    stab_obs.emplace(*writer, stab);
+    stab_obs = session->size() > 1 ? distributed_stability(*writer, stab, *session, cfg) : serial_stability(*writer, stab);
     simulation->add_observer(*stab_obs);
     traj.book_stability_time(stab_obs->seconds());
     if (state && !last_stability_written)
@@ -384,6 +358,7 @@ int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc
       if (last.stop_reason != sim::StopReason::ForceTolerance) ++not_converged;
       progress.update(last);
       if (since(last_flush) >= cfg.run.flush_interval) {
+        if (stab_obs) stab_obs->drain();
         writer->flush(checkpoint());
         last_flush = Clock::now();
       }
@@ -402,7 +377,10 @@ int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc
     throw;
   }
   const bool interrupted = g_stop && simulation->cycles() < total_cycles;
-  if (stab_obs && !interrupted) stab_obs->finish();
+  if (stab_obs) {
+    if (interrupted) stab_obs->drain();  // the record waiting for the next cycle is redone by --resume
+    else stab_obs->finish();
+  }
   writer->flush(checkpoint());
   if (interrupted) progress.end_line();
 

@@ -82,28 +82,46 @@ struct SlepcSession::Pending {
 
 namespace {
 constexpr int kResultTag = 7;
+constexpr int kWorkTag = 8;
 
 void unpack(const std::string& message, std::uint64_t& item, std::string& text) {
   std::memcpy(&item, message.data(), sizeof item);
   text = message.substr(sizeof item);
 }
 
-std::string take_message(const MPI_Status& status) {
+std::string take_message(const MPI_Status& status, int tag = kResultTag) {
   int len = 0;
   MPI_Get_count(&status, MPI_CHAR, &len);
   std::string message(static_cast<std::size_t>(len), '\0');
-  MPI_Recv(message.data(), len, MPI_CHAR, status.MPI_SOURCE, kResultTag, PETSC_COMM_WORLD, MPI_STATUS_IGNORE);
+  MPI_Recv(message.data(), len, MPI_CHAR, status.MPI_SOURCE, tag, PETSC_COMM_WORLD, MPI_STATUS_IGNORE);
   return message;
 }
 }  // namespace
 
-void SlepcSession::send(std::uint64_t item, std::string text) {
+void SlepcSession::post(int to, int tag, std::uint64_t item, std::string text) {
+  // Release the sends that have completed, so that a long stream keeps only those in flight.
+  std::erase_if(sends_, [](const std::shared_ptr<Pending>& p) {
+    int done = 0;
+    MPI_Test(&p->request, &done, MPI_STATUS_IGNORE);
+    return done != 0;
+  });
   auto p = std::make_shared<Pending>();
   p->message.assign(reinterpret_cast<const char*>(&item), sizeof item);
   p->message += text;
-  MPI_Isend(p->message.data(), static_cast<int>(p->message.size()), MPI_CHAR, 0, kResultTag, PETSC_COMM_WORLD,
-            &p->request);
+  MPI_Isend(p->message.data(), static_cast<int>(p->message.size()), MPI_CHAR, to, tag, PETSC_COMM_WORLD, &p->request);
   sends_.push_back(std::move(p));
+}
+
+void SlepcSession::send(std::uint64_t item, std::string text) { post(0, kResultTag, item, std::move(text)); }
+
+void SlepcSession::send_work(int to, std::uint64_t item, std::string text) {
+  post(to, kWorkTag, item, std::move(text));
+}
+
+void SlepcSession::receive_work(std::uint64_t& item, std::string& text) const {
+  MPI_Status status;
+  MPI_Probe(0, kWorkTag, PETSC_COMM_WORLD, &status);
+  unpack(take_message(status, kWorkTag), item, text);
 }
 
 bool SlepcSession::poll(std::uint64_t& item, std::string& text) const {

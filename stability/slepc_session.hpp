@@ -31,6 +31,11 @@ class SlepcSession {
   bool poll(std::uint64_t& item, std::string& text) const;
   void receive(std::uint64_t& item, std::string& text) const;
   void finish_sends();
+  /// Work for another process (process 0 to process `to`; item and text as above): sent
+  /// without waiting, taken there by receive_work(), which waits for the next message from
+  /// process 0. Completed sends are released as new ones go out.
+  void send_work(int to, std::uint64_t item, std::string text);
+  void receive_work(std::uint64_t& item, std::string& text) const;
 
  private:
   /// The option names the user gave (without the leading '-'): those that no solver used are
@@ -38,6 +43,7 @@ class SlepcSession {
   std::vector<std::string> user_options_;
   struct Pending;
   std::vector<std::shared_ptr<Pending>> sends_;
+  void post(int to, int tag, std::uint64_t item, std::string text);
 };
 
 }  // namespace cytoquake::stability

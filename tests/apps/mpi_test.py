@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """The stability analysis under MPI (mpirun -n 2) gives the serial results: the same
-eigenvalues (to solver round-off), mode counts and noise floor."""
+eigenvalues (to solver round-off), mode counts and noise floor; the streaming analysis of
+`simulate` under mpirun writes the serial run's file."""
 import json
 import os
 import subprocess
@@ -92,6 +93,107 @@ class MpiTrajectory(unittest.TestCase):
                 for key in columns:
                     np.testing.assert_array_equal(a[key][:], b[key][:], err_msg=key)
 
+
+
+class MpiStreaming(unittest.TestCase):
+    """`mpirun -n P cytoquake simulate ... --stability every=N`: process 0 simulates and streams
+    each configuration to the others, which analyse it and send the record back; the file is the
+    serial run's, bit for bit, resumed or not."""
+
+    C33 = os.path.join(DATA, "conditions", "C33.toml")
+
+    def simulate(self, *args, nproc=None, check=True):
+        cmd = [BIN, "simulate", *args, "--quiet"]
+        if nproc:
+            cmd = [MPIEXEC, "-n", str(nproc), *cmd]
+        r = subprocess.run(cmd, env=ENV, capture_output=True, text=True, timeout=900)
+        if check:
+            self.assertEqual(r.returncode, 0, r.stderr[-3000:])
+        return r
+
+    PROJECTION = ("lambda_p", "dHd", "captured_weight", "n_soft_projection", "n_stiff_projection", "soft_stiff_ratio",
+                  "has_projection")
+
+    def assert_same_run(self, a_path, b_path, extended_at=None):
+        # `extended_at`: the cycle where a finished run was extended; its record has no
+        # projection (docs/trajectory-format.md), every other field is the same.
+        import h5py
+        import numpy as np
+        with h5py.File(a_path, "r") as fa, h5py.File(b_path, "r") as fb:
+            for table in ("cycles", "snapshots", "stability"):
+                self.assertEqual(int(fa.attrs["num_" + table]), int(fb.attrs["num_" + table]), table)
+                for key in fa[table]:
+                    if key.endswith("_seconds"):
+                        continue
+                    x, y = fa[table][key][:], fb[table][key][:]
+                    if table == "stability" and key in self.PROJECTION and extended_at is not None:
+                        row = list(fa["stability/cycle"][:]).index(extended_at)
+                        self.assertEqual(int(fb["stability/has_projection"][row]), 0)
+                        x, y = np.delete(x, row), np.delete(y, row)
+                    np.testing.assert_array_equal(x, y, err_msg=f"{table}/{key}")
+
+    def test_streamed_analysis_equals_the_serial_run(self):
+        import tempfile
+        with tempfile.TemporaryDirectory() as d:
+            ser = os.path.join(d, "ser.h5")
+            self.simulate(self.C33, "--out", ser, "--duration", "1.2", "--stability", "every=1")
+            for nproc in (2, 3):
+                with self.subTest(nproc=nproc):
+                    par = os.path.join(d, f"par{nproc}.h5")
+                    self.simulate(self.C33, "--out", par, "--duration", "1.2", "--stability", "every=1", nproc=nproc)
+                    self.assert_same_run(ser, par)
+            # Half serially, the rest resumed under mpirun (and the other way round).
+            half = os.path.join(d, "half.h5")
+            self.simulate(self.C33, "--out", half, "--duration", "0.5", "--stability", "every=1")
+            self.simulate("--resume", half, "--duration", "1.2", nproc=2)
+            self.assert_same_run(ser, half, extended_at=9)
+            half2 = os.path.join(d, "half2.h5")
+            self.simulate(self.C33, "--out", half2, "--duration", "0.6", "--stability", "every=1", nproc=3)
+            self.simulate("--resume", half2, "--duration", "1.2")
+            self.assert_same_run(ser, half2, extended_at=11)
+
+    def test_sigint_under_mpirun_stops_cleanly_and_resumes(self):
+        # mpirun passes the signal to every process: process 0 finishes its cycle, takes every
+        # record due, flushes and tells the others to stop; --resume (on one process) goes on
+        # as if uninterrupted.
+        import signal
+        import tempfile
+        import time
+
+        import h5py
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "sig.h5")
+            p = subprocess.Popen([MPIEXEC, "-n", "2", BIN, "simulate", self.C33, "--out", path, "--duration", "3",
+                                  "--stability", "every=1", "--flush-interval", "0.2", "--quiet"], env=ENV,
+                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+            deadline = time.time() + 300
+            while time.time() < deadline:
+                time.sleep(0.5)
+                try:
+                    with h5py.File(path, "r") as f:
+                        if int(f.attrs.get("num_stability", 0)) >= 5:
+                            break
+                except OSError:
+                    pass
+            p.send_signal(signal.SIGINT)
+            out, err = p.communicate(timeout=300)
+            with h5py.File(path, "r") as f:
+                cycles = int(f.attrs["num_cycles"])
+            self.assertLess(cycles, 60, "the signal came too late to interrupt the run")
+            self.assertIn("interrupted", out)
+            self.simulate("--resume", path, "--duration", "3")
+            ser = os.path.join(d, "ser.h5")
+            self.simulate(self.C33, "--out", ser, "--duration", "3", "--stability", "every=1")
+            self.assert_same_run(ser, path)
+
+    def test_a_run_without_the_analysis_needs_one_process(self):
+        import tempfile
+        with tempfile.TemporaryDirectory() as d:
+            out = os.path.join(d, "r.h5")
+            r = self.simulate(self.C33, "--out", out, "--duration", "0.2", nproc=2, check=False)
+            self.assertNotEqual(r.returncode, 0)
+            self.assertIn("give --stability every=N", r.stderr)
+            self.assertFalse(os.path.exists(out))
 
 if __name__ == "__main__":
     unittest.main(argv=[sys.argv[0], "-v"])
