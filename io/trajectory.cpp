@@ -222,6 +222,8 @@ bool reserved_attribute(const std::string& name) {
 // A master dataset: the concatenation of the same dataset in every segment (a virtual
 // dataset), or an empty plain dataset when there is nothing yet. Source paths are relative
 // (HDF5 resolves them against the master's directory), so a run directory can be moved.
+void check_segment_names(hid_t file, const std::string& path);
+
 void write_virtual(hid_t file, const std::string& path, hid_t type, const std::vector<std::string>& seg_files,
                    const std::vector<std::int64_t>& lengths, const std::string& unit) {
   hsize_t total = 0;
@@ -579,6 +581,7 @@ TrajectoryWriter TrajectoryWriter::reopen(std::string path, TrajectorySchema sch
     H5 file(open_verified_master(path), H5Fclose);
     if (read_string_attribute(file, "format") != std::string(kFormat))
       throw FormatError(path + ": not a cytoquake trajectory (root attribute 'format')");
+    check_segment_names(file, path);
     // User attributes: every attribute but the format's own.
     std::vector<std::string> names;
     hsize_t idx = 0;
@@ -829,6 +832,41 @@ void hdf5_no_cleanup_at_exit() {
   H5open();
 }
 
+namespace {
+
+// The virtual datasets name their segments FILE.seg/NNN.h5 by the name the writer gave the
+// file. A trajectory renamed or copied under another name would read its data from segments
+// that are not there (fill values) or from a FILE.seg of the old name elsewhere (HDF5 also
+// looks in the working directory): refused, naming both names.
+void check_segment_names(hid_t file, const std::string& path) {
+  const std::string expected = fs::path(path).filename().string() + ".seg/";
+  // A dataset every table of its kind has (run files, modes, observables and stats files).
+  for (const char* dataset : {"/cycles/t", "/stability/t", "/observables/t", "/runs/input"}) {
+    if (H5Lexists(file, dataset, H5P_DEFAULT) <= 0) continue;
+    H5 d(H5Dopen2(file, dataset, H5P_DEFAULT), H5Dclose);
+    H5 dcpl(H5Dget_create_plist(d), H5Pclose);
+    if (H5Pget_layout(dcpl) != H5D_VIRTUAL) continue;
+    size_t count = 0;
+    H5Pget_virtual_count(dcpl, &count);
+    for (size_t k = 0; k < count; ++k) {
+      const ssize_t len = H5Pget_virtual_filename(dcpl, k, nullptr, 0);
+      if (len <= 0) continue;
+      std::string source(static_cast<std::size_t>(len) + 1, '\0');
+      H5Pget_virtual_filename(dcpl, k, source.data(), source.size());
+      source.resize(static_cast<std::size_t>(len));
+      if (source.rfind(expected, 0) != 0) {
+        const std::string old_name = source.substr(0, source.find(".seg/"));
+        throw FormatError(path + ": its segments are named for a file called '" + old_name +
+                          "' (the trajectory was renamed or copied under another name): give the file and its " +
+                          "segment directory their original names '" + old_name + "' and '" + old_name + ".seg'");
+      }
+    }
+    return;  // every virtual dataset of a file maps the same segments
+  }
+}
+
+}  // namespace
+
 TrajectoryReader::TrajectoryReader(const std::string& path) : path_(path) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   if (!fs::exists(path)) throw FormatError(path + ": no such trajectory");
@@ -846,6 +884,7 @@ TrajectoryReader::TrajectoryReader(const std::string& path) : path_(path) {
       const auto seals = recorded_seals(file_, path, ids.size());
       for (std::size_t k = 0; k < ids.size(); ++k)
         verify_file(path + ".seg/" + segment_name(ids[k]), seals[k], path);
+      if (!ids.empty()) check_segment_names(file_, path);
     }
   } catch (...) {
     H5Fclose(file_);

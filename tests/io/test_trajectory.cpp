@@ -103,6 +103,31 @@ TEST(Trajectory, RoundTripOverSeveralFlushes) {
   fs::remove_all(dir);
 }
 
+TEST(Trajectory, ARenamedTrajectoryIsRefusedNamingItsOriginalName) {
+  // The virtual datasets name the segments by the file's original name: renamed (with its
+  // segment directory), it would read fill values, or another file's segments from the
+  // working directory. Readers and writers refuse it and say which names to restore.
+  const std::string dir = temp_dir(), path = dir + "/run.h5", moved = dir + "/other.h5";
+  {
+    TrajectoryWriter w(path, schema(), {{"condition", "C33"}});
+    write_cycles(w, 0, 40, 20);
+  }
+  fs::rename(path, moved);
+  fs::rename(path + ".seg", moved + ".seg");
+  try {
+    TrajectoryReader r(moved);
+    FAIL() << "a renamed trajectory was opened";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("named for a file called 'run.h5'"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(TrajectoryWriter::reopen(moved, schema()), FormatError);
+  fs::rename(moved, path);
+  fs::rename(moved + ".seg", path + ".seg");
+  TrajectoryReader r(path);
+  expect_cycles(r, 40);
+  fs::remove_all(dir);
+}
+
 TEST(Trajectory, MergesSegmentsAndKeepsEveryRecord) {
   const std::string dir = temp_dir(), path = dir + "/run.h5";
   TrajectoryWriter w(path, schema(), {});
