@@ -373,7 +373,7 @@ def fig_validation_voxel(build):
             "| --- | --- | --- | --- | --- | --- | --- |"]
     for r in runs:
         c = r["correlates"]["dH"]
-        voxel = r["file"].split("voxel")[-1].replace(".h5", "") if "voxel" in r["file"] else r["file"]
+        voxel = re.search(r"(\d+)", os.path.basename(r["file"])).group(1)  # the runs are v<edge>.h5
         rows.append("| %s nm | %s | %s | %s |" % (voxel, fmt(r["tension_entropy_mean"], 3),
                                                    " | ".join(fmt(m, 4) for m in c["median"]),
                                                    " ".join(stars(c["p_value"][a][b]) for a, b in PAIRS)))
