@@ -226,6 +226,17 @@ class Stats(unittest.TestCase):
         self.assertNotEqual(p.returncode, 0)
         self.assertIn("not a cytoquake stats report", p.stderr)
 
+    def test_the_committed_validation_report_still_draws(self):
+        # docs/figures/ was drawn from docs/validation/C33_report.h5: this program still reads it.
+        root = os.path.dirname(os.path.abspath(DATA))
+        out = os.path.join(self.d, "validation_figs")
+        p = subprocess.run(["/usr/bin/python3", os.path.join(root, "scripts", "figures.py"),
+                            os.path.join(root, "docs", "validation", "C33_report.h5"), "--out", out, "--run", "4"],
+                           capture_output=True, text=True)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertNotIn("not drawn", p.stdout)
+        self.assertEqual(sorted(os.listdir(out)), sorted(os.listdir(os.path.join(root, "docs", "figures"))))
+
     def test_older_runs_say_what_is_missing(self):
         # A run of format 7 (no per-cycle observables), continued to 10 s in its own format.
         import tarfile
