@@ -69,8 +69,12 @@ class Faults(unittest.TestCase):
         shutil.rmtree(cls.d, ignore_errors=True)
 
     def copy_run(self, name):
-        path = os.path.join(self.d, name)
-        shutil.rmtree(path + ".seg", ignore_errors=True)
+        # A copy keeps the file's name (its virtual datasets name the segments by it): each in
+        # its own directory.
+        where = os.path.join(self.d, name)
+        shutil.rmtree(where, ignore_errors=True)
+        os.makedirs(where)
+        path = os.path.join(where, os.path.basename(self.ref))
         shutil.copy(self.ref, path)
         shutil.copytree(self.ref + ".seg", path + ".seg")
         return path
