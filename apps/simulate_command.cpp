@@ -409,6 +409,9 @@ int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc
   }
   if (stab_obs) {
     std::cout << "  stability: " << stab_obs->analyzed() << " configurations analysed in this session";
+    if (session && session->size() > 1)
+      std::cout << " (" << stab_obs->analyzed_here() << " by process 0, the rest by the " << session->size() - 1
+                << " others)";
     if (const auto& r = stab_obs->last_record()) {
       std::cout.precision(4);
       std::cout << "; last (cycle " << static_cast<std::int64_t>(record_value(*r, "cycle")) << ", "

@@ -86,6 +86,7 @@ class SerialStability : public StreamingStability {
   void start(const sim::Network& net, const sim::MechanicsParams& p, std::int64_t cycle, double t) {
     pending_ = analyse(net, p, cycle, t, options_);
     ++analyzed_;
+    ++analyzed_here_;
   }
   StabilitySpec spec_;
   stability::AnalysisOptions options_;
@@ -96,7 +97,9 @@ class DistributedStability : public StreamingStability {
  public:
   DistributedStability(io::RunWriter& w, const StabilitySpec& spec, stability::SlepcSession& session,
                        const io::Config& cfg)
-      : StreamingStability(w), spec_(spec), session_(session), in_flight_(static_cast<std::size_t>(session.size()), 0) {
+      : StreamingStability(w), spec_(spec), options_(stream_options(spec)), session_(session),
+        in_flight_(static_cast<std::size_t>(session.size()), 0) {
+    options_.local = true;  // its own analyses on this process alone, like the others' 
     const std::string setup = kSetup + json{{"config_toml", io::format_config(cfg)}, {"stability", spec.describe()}}.dump();
     for (int p = 1; p < session.size(); ++p) session.send_work(p, 0, setup);
   }
@@ -104,19 +107,29 @@ class DistributedStability : public StreamingStability {
     // Results still in flight are taken (and dropped) so that no analysis process waits on a
     // send when the processes finish.
     try {
-      while (!order_.empty()) {
-        if (pending_ && order_.back() == pending_->cycle) {
-          session_.send_work(pending_->worker, static_cast<std::uint64_t>(pending_->cycle), std::string(1, kNoNext));
-          pending_.reset();
-        }
-        take(true);
-        while (!order_.empty() && results_.count(order_.front())) results_.erase(order_.front()), order_.pop_front();
+      if (pending_) {
+        session_.send_work(pending_->worker, static_cast<std::uint64_t>(pending_->cycle), std::string(1, kNoNext));
+        pending_.reset();
       }
     } catch (...) {
     }
+    while (!worker_of_.empty()) {
+      try {
+        take(true);
+      } catch (...) {  // an analysis that failed there: its message is taken all the same
+      }
+    }
   }
-  void on_configuration(const sim::CycleRecord& r, const sim::Network& net, sim::ForceField&) override {
+  void on_configuration(const sim::CycleRecord& r, const sim::Network& net, sim::ForceField& ff) override {
     const auto t0 = Clock::now();
+    if (own_) {  // analysed here: finished here
+      const auto ids = net.bead_id_list();
+      const auto x = net.positions();
+      const bool next = own_->cycle + 1 == r.cycle;
+      results_.emplace(own_->cycle,
+                       finished_record(*own_, next ? &ids : nullptr, next ? &x : nullptr, options_, spec_.store_full));
+      own_.reset();
+    }
     if (pending_) {
       const auto item = static_cast<std::uint64_t>(pending_->cycle);
       if (pending_->cycle + 1 == r.cycle)
@@ -126,17 +139,21 @@ class DistributedStability : public StreamingStability {
         session_.send_work(pending_->worker, item, std::string(1, kNoNext));
       pending_.reset();
     }
-    if (spec_.analyses(r.cycle, r.t)) dispatch(net, r.cycle, r.t);
     while (take(false)) {
     }
+    if (spec_.analyses(r.cycle, r.t)) dispatch(net, ff.params(), r.cycle, r.t);
     write_ready();
     seconds_ = since(t0);
   }
-  void resume(const sim::Network& net, const sim::MechanicsParams&, std::int64_t cycle, double t) override {
-    if (cycle >= 0 && spec_.analyses(cycle, t)) dispatch(net, cycle, t);
+  void resume(const sim::Network& net, const sim::MechanicsParams& p, std::int64_t cycle, double t) override {
+    if (cycle >= 0 && spec_.analyses(cycle, t)) dispatch(net, p, cycle, t);
   }
   void drain() override {
-    while (!order_.empty() && !(pending_ && order_.front() == pending_->cycle)) {
+    // Every record but the one waiting for the next configuration (on another process, or
+    // here).
+    auto waiting = [&](std::int64_t c) { return (pending_ && c == pending_->cycle) || (own_ && c == own_->cycle); };
+    write_ready();
+    while (!order_.empty() && !waiting(order_.front())) {
       take(true);
       write_ready();
     }
@@ -146,6 +163,10 @@ class DistributedStability : public StreamingStability {
       session_.send_work(pending_->worker, static_cast<std::uint64_t>(pending_->cycle), std::string(1, kNoNext));
       pending_.reset();
     }
+    if (own_) {
+      results_.emplace(own_->cycle, finished_record(*own_, nullptr, nullptr, options_, spec_.store_full));
+      own_.reset();
+    }
     drain();
   }
 
@@ -154,20 +175,28 @@ class DistributedStability : public StreamingStability {
     std::int64_t cycle;
     int worker;
   };
-  void dispatch(const sim::Network& net, std::int64_t cycle, double t) {
+  // To the next process with room; when every one is full, this process analyses it itself
+  // rather than wait (the simulation is ahead of the analysis).
+  void dispatch(const sim::Network& net, const sim::MechanicsParams& p, std::int64_t cycle, double t) {
     const int workers = session_.size() - 1;
-    const int w = 1 + static_cast<int>(analyzed_ % workers);
-    while (in_flight_[static_cast<std::size_t>(w)] >= kInFlight) {
-      take(true);
-      write_ready();
+    int w = 0;
+    for (int k = 0; k < workers && w == 0; ++k) {
+      const int candidate = 1 + (next_worker_ + k) % workers;
+      if (in_flight_[static_cast<std::size_t>(candidate)] < kInFlight) w = candidate;
     }
+    order_.push_back(cycle);
+    ++analyzed_;
+    if (w == 0) {
+      own_ = analyse(net, p, cycle, t, options_);
+      ++analyzed_here_;
+      return;
+    }
+    next_worker_ = w % workers;  // the one after w next time
     session_.send_work(w, static_cast<std::uint64_t>(cycle),
                        kConfiguration + json{{"t", t}, {"network", json::parse(io::format_network({net, json::object()}))}}.dump());
     ++in_flight_[static_cast<std::size_t>(w)];
     worker_of_[cycle] = w;
-    order_.push_back(cycle);
     pending_ = Dispatched{cycle, w};
-    ++analyzed_;
   }
   // Takes one result (waiting for it when `wait`); false when none had arrived.
   bool take(bool wait) {
@@ -200,7 +229,10 @@ class DistributedStability : public StreamingStability {
     }
   }
   StabilitySpec spec_;
+  stability::AnalysisOptions options_;         // of this process's own analyses
   stability::SlepcSession& session_;
+  int next_worker_ = 0;                        // round robin, from 0 for process 1
+  std::optional<Analysed> own_;                // analysed here, waiting for the next configuration
   std::vector<int> in_flight_;                 // by process
   std::map<std::int64_t, int> worker_of_;      // cycle -> process, while in flight
   std::deque<std::int64_t> order_;             // dispatched cycles not yet written, in order

@@ -6,9 +6,10 @@
 //
 // On one process the observer analyses each configuration itself. Under mpirun, process 0
 // simulates and streams the configurations to the other processes (a work queue: at most two
-// configurations in flight per process), which analyse each whole, on their own, with the same
-// solvers as the serial stream, and send the records back; process 0 writes them in cycle
-// order. The records are the serial stream's, bit for bit (tests/apps/mpi_test.py).
+// configurations in flight per process; when every one is full, process 0 analyses the next
+// configuration itself instead of waiting), which analyse each whole, on their own, with the
+// same solvers as the serial stream, and send the records back; process 0 writes them in
+// cycle order. The records are the serial stream's, bit for bit (tests/apps/mpi_test.py).
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -32,6 +33,8 @@ class StreamingStability : public sim::Observer {
   /// The last analysed configuration has no successor: its record goes out without projection.
   virtual void finish() = 0;
   std::int64_t analyzed() const { return analyzed_; }
+  /// Of those, the ones analysed on this process (all of them on one process).
+  std::int64_t analyzed_here() const { return analyzed_here_; }
   const std::optional<io::Record>& last_record() const { return last_; }
   const std::optional<io::Record>& last_projected() const { return last_projected_; }
 
@@ -40,7 +43,7 @@ class StreamingStability : public sim::Observer {
   void write(const io::Record& rec);
   io::RunWriter& w_;
   double seconds_ = 0.0;
-  std::int64_t analyzed_ = 0;
+  std::int64_t analyzed_ = 0, analyzed_here_ = 0;
 
  private:
   std::optional<io::Record> last_, last_projected_;

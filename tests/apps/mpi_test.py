@@ -4,6 +4,7 @@ eigenvalues (to solver round-off), mode counts and noise floor; the streaming an
 `simulate` under mpirun writes the serial run's file."""
 import json
 import os
+import re
 import subprocess
 import sys
 import unittest
@@ -140,8 +141,15 @@ class MpiStreaming(unittest.TestCase):
             for nproc in (2, 3):
                 with self.subTest(nproc=nproc):
                     par = os.path.join(d, f"par{nproc}.h5")
-                    self.simulate(self.C33, "--out", par, "--duration", "1.2", "--stability", "every=1", nproc=nproc)
+                    r = self.simulate(self.C33, "--out", par, "--duration", "1.2", "--stability", "every=1", nproc=nproc)
                     self.assert_same_run(ser, par)
+                    # An analysis takes ten times a cycle or more: one other process fills up
+                    # and process 0 analyses some configurations itself.
+                    m = re.search(r"24 configurations analysed in this session \((\d+) by process 0", r.stdout)
+                    self.assertIsNotNone(m, r.stdout)
+                    self.assertLess(int(m.group(1)), 24)
+                    if nproc == 2:
+                        self.assertGreater(int(m.group(1)), 0)
             # Half serially, the rest resumed under mpirun (and the other way round).
             half = os.path.join(d, "half.h5")
             self.simulate(self.C33, "--out", half, "--duration", "0.5", "--stability", "every=1")
