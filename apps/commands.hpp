@@ -50,6 +50,7 @@ int cmd_generate(const GenerateOptions& o);
 
 struct ModesOptions {
   std::string input, cfg_path, export_hessian, out, snapshot, hessian = "colored";
+  std::string store = "full";  ///< --out records: full, or minimal (as simulate --stability ...,store=minimal)
   double step = stability::kDefaultHessianStep;
   double lambda_t = stability::kDefaultStiffThreshold;
   stability::SpacingSelection spacing;

@@ -76,6 +76,8 @@ int main(int argc, char** argv) {
   modes->add_option("input", mo.input, "network JSON file or HDF5 trajectory")->required();
   modes->add_option("--snapshot", mo.snapshot, "trajectory snapshots: I, A:B (half-open) or all (default: the last)");
   modes->add_option("--out", mo.out, "write the results as an HDF5 /stability table");
+  modes->add_option("--store", mo.store, "--out records: full (default) or minimal (no residuals, DOS, histograms)")
+      ->check(CLI::IsMember({"full", "minimal"}));
   modes->add_option("--config", mo.cfg_path, "parameter file (TOML)");
   modes->add_flag("--full", mo.spectrum.full, "full spectrum (the default up to 6000 dofs, else the 100 smallest)");
   modes->add_option("--nev", mo.spectrum.nev, "number of eigenpairs of a partial spectrum")->check(CLI::PositiveNumber);
@@ -247,6 +249,8 @@ int main(int argc, char** argv) {
     if (*minimize) return app::cmd_minimize(mno);
     if (*modes) {
       mo.distributed_dofs_given = distributed_opt->count() > 0;
+      if (modes->count("--store") > 0 && mo.out.empty() && !mo.as_json)
+        throw app::UsageError("--store applies to the records of --out and --json");
       return app::cmd_modes(mo, petsc_args);
     }
     if (*simulate) {

@@ -161,6 +161,7 @@ int cmd_modes(const ModesOptions& o, const std::vector<std::string>& petsc_args)
                                      StabilitySpec spec;
                                      spec.spectrum = o.spectrum;
                                      spec.options = ao;
+                                     spec.store_full = o.store == "full";
                                      return spec.describe();
                                    }()},
                                   {"units", io::kUnitsAttribute}},
@@ -190,7 +191,7 @@ int cmd_modes(const ModesOptions& o, const std::vector<std::string>& petsc_args)
                                              proj);
     }
     const stability::MotionProjection* p = has_proj ? &proj : nullptr;
-    const io::Record rec = stability_record(a, in.cycle, in.t, p);
+    const io::Record rec = stability_record(a, in.cycle, in.t, p, o.store == "full");
     std::ostringstream text;
     if (o.as_json) text << analysis_json(in, a, o, rec).dump() << "\n";
     else print_analysis(text, in.label, a, o, p);

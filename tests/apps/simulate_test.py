@@ -426,6 +426,30 @@ class Simulate(unittest.TestCase):
             settings = json.loads(f.attrs["stability"])
             self.assertEqual((settings["from_s"], settings["until_s"], settings["store"]), (0.3, 1.2, "minimal"))
 
+    def test_offline_minimal_records_equal_the_streamed_ones(self):
+        path = os.path.join(self.d, "minimal.h5")
+        run("simulate", C33, "--out", path, "--duration", "0.3", "--snapshot-every", "1", "--stability",
+            "every=2,store=minimal", "--quiet")
+        off = os.path.join(self.d, "minimal_offline.h5")
+        run("modes", path, "--snapshot", "0:6", "--store", "minimal", "--out", off)
+        with h5py.File(path, "r") as a, h5py.File(off, "r") as b:
+            sa, sb = a["stability"], b["stability"]
+            self.assertEqual(json.loads(b.attrs["stability"])["store"], "minimal")
+            where = {c: j for j, c in enumerate(sb["cycle"][:])}
+            for i, c in enumerate(sa["cycle"][:]):
+                if c >= 5:
+                    continue  # the offline run has no successor for its last snapshot
+                j = where[c]
+                for k in sa:
+                    if k in WALL_COLUMNS or k.endswith(("_start", "_count")) or k + "_start" in sa:
+                        continue
+                    np.testing.assert_array_equal(sa[k][i], sb[k][j], err_msg=k)
+                for arr in ("residuals", "dos", "spacing_histogram", "eigenvalues", "ipr"):
+                    self.assertEqual(sa[arr + "_count"][i], sb[arr + "_count"][j], arr)
+        p = run("modes", path, "--store", "minimal", check=False)
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("--store applies", p.stderr)
+
     def test_stability_time_is_its_own_column(self):
         path = os.path.join(self.d, "timed.h5")
         run("simulate", C33, "--out", path, "--duration", "0.3", "--stability", "every=2", "--quiet")
