@@ -343,6 +343,9 @@ struct RunStatistics {
 RunStatistics run_statistics(const std::string& file, const analysis::EnergyStatisticsOptions& opt,
                              const analysis::CorrelateOptions& correlate) {
   io::TrajectoryReader r(file);
+  if (!r.has_attribute("config_toml"))
+    throw io::FormatError(file + ": not a run file (it has no config_toml attribute; stats reads the files "
+                                 "`cytoquake simulate` writes, or a text series with --series)");
   const io::Config cfg = io::read_run_config(r);
   if (!r.has_column(io::kCyclesTable, "dU"))
     throw io::FormatError(file + ": has no /cycles/dU column (not a run file)");

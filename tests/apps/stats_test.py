@@ -275,7 +275,9 @@ class Stats(unittest.TestCase):
                 (("stats", self.run_file), 1, "no cycle ends in the window [1000, inf) s (the run ends at t = 30 s"),
                 (("stats", self.run_file, "--qss-start", "10", "--until", "11"), 1, "fewer than 50"),
                 (("stats", self.run_file, "--qss-start", "10", "--until", "5"), 2, "must be after --qss-start"),
-                (("stats", C33), 1, C33)]:
+                (("stats", C33), 1, C33),
+                (("stats", os.path.join(os.path.dirname(os.path.abspath(DATA)), "docs", "validation", "C33_report.h5")),
+                 1, "not a run file")]:
             with self.subTest(args=args):
                 p = run(*args)
                 self.assertEqual(p.returncode, code, p.stderr)
