@@ -20,6 +20,7 @@ add_library(cytoquake_analysis
   spectrum_features.cpp
   pca.cpp
   classification_metrics.cpp
+  forecast_splits.cpp
 )
 target_include_directories(cytoquake_analysis PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(cytoquake_analysis PUBLIC cxx_std_20)
