@@ -16,11 +16,11 @@ add_library(cytoquake_analysis
   quantile.cpp
   correlates.cpp
   kde.cpp
-  forecast_labels.cpp
-  spectrum_features.cpp
+  forecast/labels.cpp
+  forecast/spectrum_features.cpp
   pca.cpp
   classification_metrics.cpp
-  forecast_splits.cpp
+  forecast/splits.cpp
 )
 target_include_directories(cytoquake_analysis PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(cytoquake_analysis PUBLIC cxx_std_20)

@@ -8,7 +8,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "analysis/spectrum_features.hpp"
+#include "analysis/feature_matrix.hpp"
 
 namespace cytoquake::analysis {
 

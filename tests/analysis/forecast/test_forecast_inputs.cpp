@@ -10,9 +10,9 @@
 
 #include "analysis/classification_metrics.hpp"
 #include "analysis/correlates.hpp"
-#include "analysis/forecast_labels.hpp"
+#include "analysis/forecast/labels.hpp"
 #include "analysis/pca.hpp"
-#include "analysis/spectrum_features.hpp"
+#include "analysis/forecast/spectrum_features.hpp"
 
 using namespace cytoquake::analysis;
 

@@ -7,7 +7,7 @@
 #include <random>
 #include <set>
 
-#include "analysis/forecast_splits.hpp"
+#include "analysis/forecast/splits.hpp"
 
 using namespace cytoquake::analysis;
 

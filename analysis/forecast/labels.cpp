@@ -1,4 +1,4 @@
-#include "analysis/forecast_labels.hpp"
+#include "analysis/forecast/labels.hpp"
 
 #include <stdexcept>
 #include <string>

@@ -1,4 +1,4 @@
-#include "analysis/spectrum_features.hpp"
+#include "analysis/forecast/spectrum_features.hpp"
 
 #include <algorithm>
 #include <limits>

@@ -1,4 +1,4 @@
-#include "analysis/forecast_splits.hpp"
+#include "analysis/forecast/splits.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "analysis/feature_matrix.hpp"
+
 namespace cytoquake::analysis {
 
 struct SampleSpectrum {
@@ -25,15 +27,8 @@ struct SampleSpectrum {
 
 enum class SpectralInput { Lambda, LambdaIpr, Soft, Stiff, LambdaMin };
 
-/// The rows of one input for every sample (a dense row-major matrix, rows x cols). Throws
-/// std::invalid_argument for unsorted eigenvalues, IPRs of another length when asked for, or
-/// lambda_T <= 0.
-struct FeatureMatrix {
-  std::size_t rows = 0, cols = 0;
-  std::vector<double> values;  ///< values[r * cols + c]
-  double at(std::size_t r, std::size_t c) const { return values[r * cols + c]; }
-};
-
+/// The rows of one input for every sample. Throws std::invalid_argument for unsorted
+/// eigenvalues, IPRs of another length when asked for, or lambda_T <= 0.
 FeatureMatrix spectral_features(const std::vector<SampleSpectrum>& samples, SpectralInput input, double lambda_t);
 
 /// "lambda", "ipr" (lambda with IPRs), "soft", "stiff", "lambda_min"; std::invalid_argument
