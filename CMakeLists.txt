@@ -52,6 +52,10 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(ZLIB REQUIRED)
+if(NOT CYTOQUAKE_FUZZ)
+  # libtorch (Debian's libtorch-dev, CPU only) for the forecast's classifiers.
+  find_package(Torch REQUIRED)
+endif()
 
 configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/cytoquake/version.hpp @ONLY)
 

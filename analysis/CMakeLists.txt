@@ -25,3 +25,10 @@ add_library(cytoquake_analysis
 target_include_directories(cytoquake_analysis PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(cytoquake_analysis PUBLIC cxx_std_20)
 target_link_libraries(cytoquake_analysis PUBLIC cytoquake_sim PRIVATE PkgConfig::GSL PkgConfig::FFTW3 PkgConfig::IGRAPH Eigen3::Eigen)
+
+# The forecast's classifiers on libtorch (PyTorch's C++ frontend, Debian's libtorch-dev), apart
+# so that the sanitized build (sim, analysis, io only) needs no libtorch.
+if(NOT CYTOQUAKE_FUZZ)
+  add_library(cytoquake_forecast_model forecast/model.cpp)
+  target_link_libraries(cytoquake_forecast_model PUBLIC cytoquake_analysis PRIVATE ${TORCH_LIBRARIES})
+endif()

@@ -12,7 +12,8 @@ set -euo pipefail
 # docs/reliability.md), part of `make test`.
 # libgsl-dev, libfftw3-dev: analysis/'s nonlinear fits and root finding (Weibull LSQ and
 # MLE) and its spectra (Welch PSD); libigraph-dev: its filament graphs (components, the
-# Gomory-Hu trees of the mean node connectivity).
+# Gomory-Hu trees of the mean node connectivity); libtorch-dev: the forecast's classifiers
+# (PyTorch's C++ frontend).
 # xz-utils: the stored run files of older format versions (tests/io/data/run_files) are .tar.xz.
 PACKAGES=(
   build-essential cmake pkg-config
@@ -25,6 +26,7 @@ PACKAGES=(
   libgsl-dev
   libfftw3-dev
   libigraph-dev
+  libtorch-dev
   libgtest-dev libgmock-dev googletest
   libbenchmark-dev
   libtomlplusplus-dev

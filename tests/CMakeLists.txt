@@ -25,13 +25,13 @@ cytoquake_test_folder(test_sim_chemistry sim/chemistry cytoquake_sim)
 cytoquake_test_folder(test_sim_run sim/run cytoquake_sim cytoquake_io)
 cytoquake_test_folder(test_io io cytoquake_sim cytoquake_io)
 cytoquake_test_folder(test_analysis analysis cytoquake_analysis PkgConfig::FFTW3 PkgConfig::IGRAPH Eigen3::Eigen)
-cytoquake_test_folder(test_analysis_forecast analysis/forecast cytoquake_analysis Eigen3::Eigen)
 if(CYTOQUAKE_FUZZ)
   # The sanitized build (docs/reliability.md): the fuzz targets and the programs above only.
   add_subdirectory(fuzz)
   return()
 endif()
 
+cytoquake_test_folder(test_analysis_forecast analysis/forecast cytoquake_forecast_model Eigen3::Eigen)
 cytoquake_test_folder(test_stability stability cytoquake_stability cytoquake_io Eigen3::Eigen PkgConfig::LAPACK
                       ${CMAKE_DL_LIBS})
 
