@@ -14,6 +14,7 @@ add_library(cytoquake_analysis
   observables_params.cpp
   cycle_observables.cpp
   quantile.cpp
+  sample_moments.cpp
   correlates.cpp
   kde.cpp
   forecast/labels.cpp

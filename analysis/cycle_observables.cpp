@@ -29,8 +29,9 @@ CycleObservables CycleObservablesTracker::next(const sim::Network& net, double t
   o.tension_entropy = entropy(net);
   const FilamentGraph g =
       filament_graph(net, {.edge_threshold = static_cast<std::size_t>(params_.edge_threshold), .count_motors = false});
-  o.mean_node_connectivity = mean_node_connectivity(g);
-  o.graph_components = static_cast<std::int64_t>(connected_components(g).count);
+  const Components components = connected_components(g);
+  o.mean_node_connectivity = mean_node_connectivity(g, components);
+  o.graph_components = static_cast<std::int64_t>(components.count);
   if (previous_) {
     const NetworkDisplacement d = network_displacement(previous_->network, net);
     o.displacement_nm = d.total_nm;

@@ -178,6 +178,10 @@ double core_connectivity_sum(std::size_t n, const std::vector<std::pair<std::siz
 }  // namespace
 
 double mean_node_connectivity(const FilamentGraph& fg) {
+  return mean_node_connectivity(fg, connected_components(fg));
+}
+
+double mean_node_connectivity(const FilamentGraph& fg, const Components& comp) {
   const std::size_t n = fg.nodes;
   if (n < 2) return std::numeric_limits<double>::quiet_NaN();
   // Pairs in different components count 0. Within a component, a node outside its 2-core
@@ -188,7 +192,7 @@ double mean_node_connectivity(const FilamentGraph& fg) {
   build(fg, g);
   IntVector coreness(0);
   check(igraph_coreness(&g.g, &coreness.v, IGRAPH_ALL), "igraph_coreness");
-  const Components comp = connected_components(fg);
+  if (comp.membership.size() != n) throw std::invalid_argument("mean node connectivity: components of another graph");
   std::vector<double> component_nodes(comp.count, 0.0);
   std::vector<std::vector<std::size_t>> core(comp.count);
   std::vector<std::size_t> local(n, 0);

@@ -48,5 +48,7 @@ Components connected_components(const FilamentGraph& g);
 /// core nodes; a pair's connectivity is the least flow on its tree path). NaN for fewer than
 /// 2 nodes.
 double mean_node_connectivity(const FilamentGraph& g);
+/// The same with the graph's components already computed (connected_components(g)).
+double mean_node_connectivity(const FilamentGraph& g, const Components& components);
 
 }  // namespace cytoquake::analysis

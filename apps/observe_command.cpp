@@ -8,8 +8,10 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
+#include <vector>
 
 #include "analysis/cycle_observables.hpp"
+#include "analysis/sample_moments.hpp"
 #include "apps/command_support.hpp"
 #include "apps/commands.hpp"
 #include "apps/usage_error.hpp"
@@ -43,8 +45,7 @@ int cmd_observe(const ObserveOptions& o) {
   analysis::CycleObservablesTracker tracker(cfg.mechanics, params);
   std::optional<io::TrajectoryWriter> w;
   std::int64_t unit_steps = 0;
-  double entropy_sum = 0.0, connectivity_sum = 0.0;
-  std::int64_t entropy_n = 0, connectivity_n = 0;
+  std::vector<double> entropy, connectivity;
   try {
     w.emplace(o.out, io::observables_file_schema(),
               io::Attributes{{"provenance", provenance.dump()},
@@ -60,8 +61,8 @@ int cmd_observe(const ObserveOptions& o) {
       const analysis::CycleObservables obs = tracker.next(net, t);
       const std::int64_t spanned = i == 0 ? 0 : cycle - previous_cycle;
       if (spanned == 1) ++unit_steps;
-      if (std::isfinite(obs.tension_entropy)) entropy_sum += obs.tension_entropy, ++entropy_n;
-      if (std::isfinite(obs.mean_node_connectivity)) connectivity_sum += obs.mean_node_connectivity, ++connectivity_n;
+      entropy.push_back(obs.tension_entropy);
+      connectivity.push_back(obs.mean_node_connectivity);
       w->append(0, io::observables_record(cycle, t, spanned, obs));
       previous_cycle = cycle;
     }
@@ -76,9 +77,8 @@ int cmd_observe(const ObserveOptions& o) {
   }
   std::cout << o.out << ": observables of " << n << " snapshots of " << o.run << " (" << unit_steps
             << " one cycle after the previous; voxel " << params.voxel_nm << " nm, edge threshold "
-            << params.edge_threshold << "); mean tension entropy "
-            << or_na(entropy_n ? entropy_sum / static_cast<double>(entropy_n) : std::nan("")) << " nats, mean node connectivity "
-            << or_na(connectivity_n ? connectivity_sum / static_cast<double>(connectivity_n) : std::nan("")) << "\n";
+            << params.edge_threshold << "); mean tension entropy " << or_na(analysis::mean_sd(entropy).mean)
+            << " nats, mean node connectivity " << or_na(analysis::mean_sd(connectivity).mean) << "\n";
   return 0;
 }
 

@@ -192,8 +192,9 @@ class DistributedStability : public StreamingStability {
       return;
     }
     next_worker_ = w % workers;  // the one after w next time
+    // The time on the first line, then the network document as format_network writes it.
     session_.send_work(w, static_cast<std::uint64_t>(cycle),
-                       kConfiguration + json{{"t", t}, {"network", json::parse(io::format_network({net, json::object()}))}}.dump());
+                       kConfiguration + json(t).dump() + "\n" + io::format_network({net, json::object()}));
     ++in_flight_[static_cast<std::size_t>(w)];
     worker_of_[cycle] = w;
     pending_ = Dispatched{cycle, w};
@@ -278,11 +279,13 @@ void stability_worker(stability::SlepcSession& session) {
         options = stream_options(spec);
         options.local = true;  // each configuration whole on this process
       } else if (kind == kConfiguration) {
-        const json j = json::parse(text.substr(1));
+        const std::size_t eol = text.find('\n');
+        if (eol == std::string::npos) throw std::runtime_error("a configuration message without its network");
+        const double t = json::parse(text.substr(1, eol - 1)).get<double>();
         const sim::Network net =
-            io::parse_network(j["network"].dump(), mechanics, "(configuration of cycle " + std::to_string(cycle) + ")")
+            io::parse_network(text.substr(eol + 1), mechanics, "(configuration of cycle " + std::to_string(cycle) + ")")
                 .network;
-        analysed.insert_or_assign(cycle, analyse(net, mechanics, cycle, j["t"].get<double>(), options));
+        analysed.insert_or_assign(cycle, analyse(net, mechanics, cycle, t, options));
       } else if (kind == kNext || kind == kNoNext) {
         const auto it = analysed.find(cycle);
         if (it == analysed.end()) continue;  // its analysis failed and was reported

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "analysis/energy_statistics.hpp"
+#include "analysis/sample_moments.hpp"
 #include "apps/stats_run_measures.hpp"
 #include "apps/command_support.hpp"
 #include "apps/commands.hpp"
@@ -235,16 +236,7 @@ io::Record report_record(const analysis::EnergyStatistics& e, std::size_t input,
       .i64_array("semivariogram_lag", lags)
       .f64_array("semivariogram_gamma", e.variogram.gamma);
   // The run-file measures; a text series has none (NaN, empty curves).
-  static const RunMeasures none = [] {
-    RunMeasures n{};
-    n.rg_mean_nm = n.rg_sd_nm = n.filament_length_mean_nm = n.filament_length_sd_nm = n.linkers_mean = n.motors_mean =
-        n.largest_cluster_fraction = n.spanning_fraction = n.tension_entropy_mean = n.mean_node_connectivity_mean =
-            n.graph_components_mean = n.displacement_mean_nm = n.minimization_release_mean_kT = n.eta_displacement =
-                n.eta_filament_median = n.spacing_histogram_max = n.unstable_fraction = n.soft_fraction =
-                    n.mean_ipr_stable_mean = n.geometric_mean_stable_mean = n.mean_spacing_ratio_mean =
-                        n.components_mean = n.lambda_p_median = kNaN;
-    return n;
-  }();
+  static const RunMeasures none;
   const RunMeasures& r = m ? *m : none;
   b.i64("snapshots_analysed", static_cast<std::int64_t>(r.snapshots))
       .f64("Rg_nm", r.rg_mean_nm)
@@ -483,12 +475,9 @@ int cmd_stats(const StatsOptions& o) {
       std::vector<double> v;
       for (const auto& j : ok)
         if (j[key].is_number() && std::isfinite(j[key].get<double>())) v.push_back(j[key].get<double>());
-      double m = 0.0, s2 = 0.0;
-      for (double x : v) m += x;
-      m = v.empty() ? kNaN : m / static_cast<double>(v.size());
-      for (double x : v) s2 += (x - m) * (x - m);
-      mean[key] = m;
-      sd[key] = v.size() > 1 ? std::sqrt(s2 / static_cast<double>(v.size() - 1)) : kNaN;
+      const analysis::MeanSd ms = analysis::mean_sd(v);
+      mean[key] = ms.mean;
+      sd[key] = ms.sd;
     }
   // The pooled samples of the runs (the study's pooled CCDFs), fitted as one.
   std::mt19937_64 rng(o.seed);

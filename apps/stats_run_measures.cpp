@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "analysis/network_structure.hpp"
+#include "analysis/sample_moments.hpp"
 #include "analysis/tail_statistics.hpp"
 #include "io/run_file.hpp"
 
@@ -15,22 +16,8 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-double mean_of(const std::vector<double>& v) {
-  double s = 0.0;
-  std::size_t n = 0;
-  for (double x : v)
-    if (!std::isnan(x)) s += x, ++n;
-  return n ? s / static_cast<double>(n) : kNaN;
-}
-
-double sd_of(const std::vector<double>& v) {
-  const double m = mean_of(v);
-  double s = 0.0;
-  std::size_t n = 0;
-  for (double x : v)
-    if (!std::isnan(x)) s += (x - m) * (x - m), ++n;
-  return n > 1 ? std::sqrt(s / static_cast<double>(n - 1)) : kNaN;
-}
+double mean_of(const std::vector<double>& v) { return analysis::mean_sd(v).mean; }
+double sd_of(const std::vector<double>& v) { return analysis::mean_sd(v).sd; }
 
 bool in_window(double t, const analysis::TimeWindow& w) { return t >= w.start && t < w.until; }
 
@@ -73,7 +60,7 @@ void structure(const io::TrajectoryReader& r, const io::Config& cfg, const analy
 }  // namespace
 
 RunMeasures run_measures(const io::TrajectoryReader& r, const io::Config& cfg, const RunMeasureOptions& o) {
-  RunMeasures m{};
+  RunMeasures m;
   const double kT = cfg.mechanics.kT;
   const auto& w = o.window;
   structure(r, cfg, w, m);
@@ -103,8 +90,6 @@ RunMeasures run_measures(const io::TrajectoryReader& r, const io::Config& cfg, c
 
   // Per-cycle observables.
   const bool observables = r.has_column(io::kCyclesTable, "displacement_nm");
-  m.tension_entropy_mean = m.mean_node_connectivity_mean = m.graph_components_mean = m.displacement_mean_nm =
-      m.minimization_release_mean_kT = m.eta_displacement = m.eta_filament_median = kNaN;
   if (observables) {
     m.tension_entropy_mean = mean_of(window_values(*column("tension_entropy")));
     m.mean_node_connectivity_mean = mean_of(window_values(*column("mean_node_connectivity")));
@@ -155,8 +140,6 @@ RunMeasures run_measures(const io::TrajectoryReader& r, const io::Config& cfg, c
   // /stability: records of the window. A record of cycle c projects the motion from c to
   // c + 1 onto c's modes: it describes the interval of row c + 1 and pairs with its dU.
   const std::int64_t ns = r.has_table(io::kStabilityTable) ? r.rows(io::kStabilityTable) : 0;
-  m.spacing_histogram_max = m.unstable_fraction = m.soft_fraction = m.mean_ipr_stable_mean =
-      m.geometric_mean_stable_mean = m.mean_spacing_ratio_mean = m.components_mean = m.lambda_p_median = kNaN;
   if (ns > 0) {
     const auto st = r.column(io::kStabilityTable, "t");
     const auto cycle = r.int_column(io::kStabilityTable, "cycle");

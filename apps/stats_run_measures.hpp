@@ -8,6 +8,7 @@
 // missing (older runs have no per-cycle observables, runs without --stability no /stability).
 #include <array>
 #include <cstddef>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -24,22 +25,27 @@ namespace cytoquake::app {
 /// The observables the categories are paired with (io::kStatsCorrelateColumns).
 inline constexpr const auto& kCorrelateColumns = io::kStatsCorrelateColumns;
 
+inline constexpr double kUndefined = std::numeric_limits<double>::quiet_NaN();
+
+/// Every number is NaN (undefined) until measured; a text series has none of them.
 struct RunMeasures {
   // Structure over the snapshots whose time lies in the window.
   std::size_t snapshots = 0;
-  double rg_mean_nm, rg_sd_nm;                 ///< radius of gyration: mean, sample sd over snapshots
-  double filament_length_mean_nm, filament_length_sd_nm;  ///< over every filament of every snapshot (sd ddof 0)
-  double linkers_mean, motors_mean;            ///< bound elements, mean over snapshots
-  double largest_cluster_fraction;             ///< mean over snapshots of largest cluster / filaments
-  double spanning_fraction;                    ///< snapshots whose largest cluster spans the box
+  double rg_mean_nm = kUndefined, rg_sd_nm = kUndefined;                 ///< radius of gyration: mean, sample sd over snapshots
+  /// over every filament of every snapshot (sd ddof 0)
+  double filament_length_mean_nm = kUndefined, filament_length_sd_nm = kUndefined;
+  double linkers_mean = kUndefined, motors_mean = kUndefined;            ///< bound elements, mean over snapshots
+  double largest_cluster_fraction = kUndefined;             ///< mean over snapshots of largest cluster / filaments
+  double spanning_fraction = kUndefined;                    ///< snapshots whose largest cluster spans the box
   std::vector<double> snapshot_t, snapshot_rg_nm, snapshot_length_mean_nm, snapshot_largest_cluster;
 
   // Per-cycle observables over the window (NaN without the columns).
-  double tension_entropy_mean, mean_node_connectivity_mean, graph_components_mean, displacement_mean_nm;
-  double minimization_release_mean_kT;         ///< mean of U_before_minimization - U
-  double eta_displacement;                     ///< eta of the total displacement (the "global" one)
+  double tension_entropy_mean = kUndefined, mean_node_connectivity_mean = kUndefined;
+  double graph_components_mean = kUndefined, displacement_mean_nm = kUndefined;
+  double minimization_release_mean_kT = kUndefined;       ///< mean of U_before_minimization - U
+  double eta_displacement = kUndefined;                     ///< eta of the total displacement (the "global" one)
   std::vector<double> eta_filament;            ///< eta_f of each filament's displacements
-  double eta_filament_median;
+  double eta_filament_median = kUndefined;
 
   // Categories and correlates.
   std::map<std::string, analysis::CorrelateReport> correlates;  ///< by kCorrelateColumns name (present ones)
@@ -47,15 +53,16 @@ struct RunMeasures {
 
   // /stability over the window.
   std::size_t stability_records = 0;
-  double unstable_fraction, soft_fraction;       ///< mean over the records of n_unstable / dofs, n_soft / dofs
-  double mean_ipr_stable_mean, geometric_mean_stable_mean, mean_spacing_ratio_mean, components_mean;
-  double lambda_p_median;                        ///< pN/nm, over the records with a projection
+  double unstable_fraction = kUndefined, soft_fraction = kUndefined;       ///< mean over the records of n_unstable / dofs, n_soft / dofs
+  double mean_ipr_stable_mean = kUndefined, geometric_mean_stable_mean = kUndefined;
+  double mean_spacing_ratio_mean = kUndefined, components_mean = kUndefined;
+  double lambda_p_median = kUndefined;                        ///< pN/nm, over the records with a projection
   std::vector<double> stab_t, stab_mean_ipr, stab_geometric_mean, stab_spacing_ratio, stab_components,
       stab_graph_components;
   analysis::DensityGrid du_lambda_p_density;   ///< KDE of (dU kT, log10 lambda_P pN/nm)
   std::vector<double> qss_eigenvalues, qss_ipr;  ///< of the last record of the window
   std::vector<double> spacing_histogram_early, spacing_histogram_late;  ///< first and last record
-  double spacing_histogram_max;
+  double spacing_histogram_max = kUndefined;
 
   std::vector<double> u_t, u_kT;               ///< U(t) over the window (the study's trajectory panel)
   std::vector<std::string> notes;
