@@ -21,7 +21,12 @@ add_executable(cytoquake
   stability_stream.cpp
   stats_run_measures.cpp
   observe_command.cpp
+  forecast_command.cpp
+  forecast_plugin.cpp
 )
 target_include_directories(cytoquake PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(cytoquake PRIVATE cytoquake_sim cytoquake_io cytoquake_stability cytoquake_analysis cytoquake_allocator
-                      nlohmann_json::nlohmann_json CLI11::CLI11)
+                      nlohmann_json::nlohmann_json CLI11::CLI11 ${CMAKE_DL_LIBS})
+# `forecast` loads the libtorch model library at run time (apps/forecast_plugin.hpp).
+add_dependencies(cytoquake cytoquake_forecast_model)
+target_compile_definitions(cytoquake PRIVATE CYTOQUAKE_FORECAST_PLUGIN_PATH="$<TARGET_FILE:cytoquake_forecast_model>")

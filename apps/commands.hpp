@@ -111,6 +111,28 @@ struct ObserveOptions {
 };
 int cmd_observe(const ObserveOptions& o);
 
+struct ForecastOptions {
+  std::vector<std::string> runs;
+  double qss_start = 1000.0;  ///< s
+  std::optional<double> until;
+  std::string inputs = "lambda";     ///< analysis/forecast/input_spec.hpp
+  std::string target = "release";    ///< release or accumulation
+  double threshold = 100.0;          ///< k_B T
+  std::int64_t window = 3;           ///< cycles before an event that are labelled too
+  std::int64_t pca = 30;             ///< principal components per run (0: none)
+  std::int64_t repeats = 5, realisations = 5;
+  std::uint64_t seed = 1;
+  bool shuffle_labels = false;
+  std::string split = "random";      ///< random or blocked
+  std::string fit = "all";           ///< standardisation and PCA over all samples, or train
+  std::string model = "auto";        ///< auto, network or logistic
+  std::optional<std::string> hidden;  ///< units per layer, "30,30,30" (default: the study's)
+  std::optional<std::int64_t> epochs, batch;
+  std::string out;
+  bool force = false, as_json = false, quiet = false;
+};
+int cmd_forecast(const ForecastOptions& o);
+
 struct SimulateOptions {
   std::string condition, out, resume;
   std::optional<std::uint64_t> seed;

@@ -182,6 +182,44 @@ int main(int argc, char** argv) {
   stats->add_option("--out", sto.out, "also write every number and curve to REPORT.h5 (docs/statistics.md)");
   stats->add_flag("--force", sto.force, "overwrite an existing --out file");
 
+  app::ForecastOptions fco;
+  auto* forecast = app.add_subcommand("forecast", "Forecast cytoquakes from the Hessian spectrum and U (the study's classifier)");
+  forecast->add_option("runs", fco.runs, "run files (HDF5) of one condition")->required();
+  forecast->add_option("--qss-start", fco.qss_start, "window start, s (default 1000)")->check(CLI::NonNegativeNumber);
+  double fco_until = 0.0;
+  auto* fco_until_opt = forecast->add_option("--until", fco_until, "window end, s (exclusive; default: the end)")
+                            ->check(CLI::PositiveNumber);
+  forecast->add_option("--inputs", fco.inputs, "lambda, ipr (with lambda), soft, stiff, lambda_min, U joined by + (default lambda)");
+  forecast->add_option("--target", fco.target, "release (dU <= -T, default) or accumulation (dU >= +T)")
+      ->check(CLI::IsMember({"release", "accumulation"}));
+  forecast->add_option("--threshold", fco.threshold, "event threshold T, k_B T (default 100)")->check(CLI::PositiveNumber);
+  forecast->add_option("--window", fco.window, "cycles before an event labelled too (default 3)")
+      ->check(CLI::Range(std::int64_t{0}, std::int64_t{100000}));
+  forecast->add_option("--pca", fco.pca, "principal components per run (default 30; 0: none)")
+      ->check(CLI::Range(std::int64_t{0}, std::int64_t{100000}));
+  forecast->add_option("--repeats", fco.repeats, "train/test splits (default 5)")->check(CLI::Range(std::int64_t{1}, std::int64_t{10000}));
+  forecast->add_option("--realisations", fco.realisations, "trainings per split (default 5)")
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{10000}));
+  forecast->add_option("--seed", fco.seed, "seed of the splits, subsets and trainings (default 1)");
+  forecast->add_flag("--shuffle-labels", fco.shuffle_labels, "control: train on permuted labels (AUC near 0.5)");
+  forecast->add_option("--split", fco.split, "random (the study's 2/3 - 1/3, default) or blocked (contiguous thirds)")
+      ->check(CLI::IsMember({"random", "blocked"}));
+  forecast->add_option("--fit", fco.fit, "standardisation and PCA fitted on all samples (the study's, default) or train")
+      ->check(CLI::IsMember({"all", "train"}));
+  forecast->add_option("--model", fco.model, "auto (default: logistic for U and lambda_min), network or logistic")
+      ->check(CLI::IsMember({"auto", "network", "logistic"}));
+  std::string fco_hidden;
+  std::int64_t fco_epochs = 0, fco_batch = 0;
+  auto* fco_hidden_opt = forecast->add_option("--hidden", fco_hidden, "network: units per hidden layer, e.g. 30,30,30");
+  auto* fco_epochs_opt = forecast->add_option("--epochs", fco_epochs, "network: epochs (default 400, several runs 200)")
+                             ->check(CLI::Range(std::int64_t{1}, std::int64_t{1000000}));
+  auto* fco_batch_opt = forecast->add_option("--batch", fco_batch, "network: samples per batch (default 1000, several runs 10000)")
+                            ->check(CLI::Range(std::int64_t{1}, std::int64_t{100000000}));
+  forecast->add_option("--out", fco.out, "write the evaluations, ROC and PR curves and scores to FORECAST.h5");
+  forecast->add_flag("--force", fco.force, "overwrite an existing --out file");
+  forecast->add_flag("--json", fco.as_json, "print one JSON object");
+  forecast->add_flag("--quiet", fco.quiet, "no progress line");
+
   app::SimulateOptions so;
   std::string stability_every, so_hessian = "colored";
   std::uint64_t so_seed = 0;
@@ -239,6 +277,13 @@ int main(int argc, char** argv) {
         if (stats->count(name) > 0 && sto.series.empty())
           throw app::UsageError(std::string(name) + " applies to --series only");
       return app::cmd_stats(sto);
+    }
+    if (*forecast) {
+      if (*fco_until_opt) fco.until = fco_until;
+      if (*fco_hidden_opt) fco.hidden = fco_hidden;
+      if (*fco_epochs_opt) fco.epochs = fco_epochs;
+      if (*fco_batch_opt) fco.batch = fco_batch;
+      return app::cmd_forecast(fco);
     }
     if (*observe) {
       if (*voxel_opt) obo.voxel_nm = obo_voxel;

@@ -307,21 +307,13 @@ io::Record report_record(const analysis::EnergyStatistics& e, std::size_t input,
 // Writes the report; an output that could not be completed is removed.
 void write_report(const std::string& path, bool force, const nlohmann::json& provenance,
                   const std::vector<io::Record>& records) {
-  std::optional<io::TrajectoryWriter> w;
   try {
-    w.emplace(path, io::stats_report_schema(),
-              io::Attributes{{"provenance", provenance.dump()},
-                             {"report_version", io::kStatsReportVersion},
-                             {"program_version", std::string("cytoquake ") + kVersion}},
-              force);
-    for (const auto& r : records) w->append(0, r);
-    w->flush();
+    io::write_complete_trajectory(path, io::stats_report_schema(),
+                                  io::Attributes{{"provenance", provenance.dump()},
+                                                 {"report_version", io::kStatsReportVersion},
+                                                 {"program_version", std::string("cytoquake ") + kVersion}},
+                                  {records}, force);
   } catch (const std::exception& e) {
-    if (w) {
-      w->discard_pending();
-      w.reset();
-      io::remove_trajectory(path);
-    }
     throw std::runtime_error(std::string(e.what()) + " (no report was written)");
   }
 }

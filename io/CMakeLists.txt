@@ -7,6 +7,7 @@ add_library(cytoquake_io
   matrix_market.cpp
   text_series.cpp
   stats_report.cpp
+  forecast_report.cpp
   observables_file.cpp
   vtk.cpp
   record_fields.cpp

@@ -827,6 +827,24 @@ void remove_trajectory(const std::string& path) {
   fs::remove_all(path + ".seg", ec);
 }
 
+void write_complete_trajectory(const std::string& path, const TrajectorySchema& schema, const Attributes& attributes,
+                               const std::vector<std::vector<Record>>& records, bool overwrite) {
+  std::optional<TrajectoryWriter> w;
+  try {
+    w.emplace(path, schema, attributes, overwrite);
+    for (std::size_t t = 0; t < records.size(); ++t)
+      for (const Record& r : records[t]) w->append(t, r);
+    w->flush();
+  } catch (...) {
+    if (w) {
+      w->discard_pending();
+      w.reset();
+      remove_trajectory(path);
+    }
+    throw;
+  }
+}
+
 void hdf5_no_cleanup_at_exit() {
   H5dont_atexit();
   H5open();

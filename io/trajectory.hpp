@@ -77,6 +77,12 @@ void hdf5_no_cleanup_at_exit();
 /// command created and could not complete.
 void remove_trajectory(const std::string& path);
 
+/// Writes a whole file at once (a report): creates `path` with `records[t]` in table t and
+/// flushes it. An output that could not be completed is removed before the error propagates,
+/// so a failed report never leaves a partial file behind.
+void write_complete_trajectory(const std::string& path, const TrajectorySchema& schema, const Attributes& attributes,
+                               const std::vector<std::vector<Record>>& records, bool overwrite);
+
 inline constexpr std::size_t kMergeFanIn = 8;
 inline constexpr double kRetireSeconds = 120.0;
 

@@ -31,7 +31,7 @@ if(CYTOQUAKE_FUZZ)
   return()
 endif()
 
-cytoquake_test_folder(test_analysis_forecast analysis/forecast cytoquake_forecast_model Eigen3::Eigen)
+cytoquake_test_folder(test_analysis_forecast analysis/forecast cytoquake_forecast_model cytoquake_analysis Eigen3::Eigen)
 cytoquake_test_folder(test_stability stability cytoquake_stability cytoquake_io Eigen3::Eigen PkgConfig::LAPACK
                       ${CMAKE_DL_LIBS})
 
