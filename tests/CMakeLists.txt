@@ -47,6 +47,10 @@ add_test(NAME stats COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/apps/s
          $<TARGET_FILE:cytoquake> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(stats PROPERTIES TIMEOUT 300)
 
+add_test(NAME forecast COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/apps/forecast_test.py
+         $<TARGET_FILE:cytoquake> ${PROJECT_SOURCE_DIR}/data)
+set_tests_properties(forecast PROPERTIES TIMEOUT 600)
+
 # Serial against `mpirun -n 2` (OMPI_ALLOW_RUN_AS_ROOT is set inside: CI runs as root).
 add_test(NAME mpi COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/apps/mpi_test.py ${MPIEXEC_EXECUTABLE}
          $<TARGET_FILE:cytoquake> ${PROJECT_SOURCE_DIR}/data)
