@@ -141,6 +141,7 @@ struct SimulateOptions {
   std::optional<double> flush_interval;
   std::optional<double> memory_limit_gib;  ///< default: the machine's memory
   double cycle_time_limit = 3600.0;        ///< wall seconds of one cycle's chemistry and minimisation
+  std::vector<std::string> set;            ///< "section.key=VALUE" overrides of the condition's keys
   bool force = false;
   bool quiet = false;
   StabilitySpec stability;

@@ -232,6 +232,7 @@ int main(int argc, char** argv) {
   auto* seed_opt = simulate->add_option("--seed", so_seed, "RNG seed (overrides run.seed)");
   auto* dur_opt = simulate->add_option("--duration", so_duration, "total simulated time, s (overrides run.duration)")
                       ->check(CLI::PositiveNumber);
+  simulate->add_option("--set", so.set, "override a condition key: section.key=VALUE (repeatable)")->allow_extra_args(false);
   auto* snap_opt = simulate->add_option("--snapshot-every", so_snap, "cycles between snapshots (1: every cycle)")
                        ->check(CLI::PositiveNumber);
   auto* flush_opt = simulate->add_option("--flush-interval", so_flush, "wall seconds between flushes")
@@ -304,6 +305,8 @@ int main(int argc, char** argv) {
       if (*snap_opt) so.snapshot_every = so_snap;
       if (*flush_opt) so.flush_interval = so_flush;
       if (*memory_opt) so.memory_limit_gib = so_memory;
+      if (!so.set.empty() && !so.resume.empty())
+        throw app::UsageError("--set applies to a new run; --resume continues a run with its own parameters");
       if (!stability_every.empty()) app::StabilitySpec::parse_schedule(stability_every, so.stability);
       // The analysis options mean nothing without the analysis: no option is silently ignored.
       for (const char* name : {"--full", "--nev", "--which", "--interval", "--hessian", "--step", "--lambda-t"})

@@ -224,7 +224,7 @@ int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc
     }
   } else {
     if (out.empty()) throw UsageError("--out RUN.h5 is required for a new run");
-    cfg = io::read_config(condition);
+    cfg = io::read_config(condition, {.overrides = o.set});
     seed = o.seed ? *o.seed : static_cast<std::uint64_t>(cfg.run.seed);
     cfg.run.seed = static_cast<std::int64_t>(seed);
     if (o.snapshot_every) cfg.run.snapshot_every = *o.snapshot_every;
@@ -320,6 +320,7 @@ int cmd_simulate(const SimulateOptions& o, const std::vector<std::string>& petsc
                          {"units", io::kUnitsAttribute},
                          {"created", utc_now()}};
     if (stab.every > 0) attrs["stability"] = stab.describe();
+    if (!o.set.empty()) attrs["overrides"] = nlohmann::json(o.set).dump();
     writer.emplace(io::RunWriter::create(out, std::move(attrs), o.force));
   }
   if (stab.every > 0 && !session) session.emplace(petsc_args);

@@ -1,5 +1,7 @@
 #include "io/config_toml.hpp"
 
+#include <algorithm>
+
 #include <toml++/toml.h>
 
 #include <charconv>
@@ -19,7 +21,9 @@ std::string type_name(const toml::node& n) {
   return os.str();
 }
 
+// "FILE:LINE", or the override a value came from (`--set section.key=VALUE`, a source of one line).
 std::string at(const std::string& source, const toml::source_region& r) {
+  if (source.starts_with("--set ")) return source;
   return source + ":" + std::to_string(r.begin.line);
 }
 
@@ -106,19 +110,16 @@ void write_section(std::ostringstream& os, const std::string& section, const P& 
 
 }  // namespace
 
-Config parse_config(const std::string& text, const std::string& source, const ConfigOptions& options) {
-  toml::table root;
-  try {
-    root = toml::parse(text, source);
-  } catch (const toml::parse_error& e) {
-    throw FormatError(at(source, e.source()) + ": invalid TOML: " + std::string(e.description()));
-  }
-  Config c;
+namespace {
+
+constexpr const char* kSections[] = {"mechanics", "minimizer", "chemistry", "run", "observables"};
+
+void read_sections(const toml::table& root, const std::string& source, const ConfigOptions& options, Config& c) {
   for (const auto& [key, node] : root) {
     const std::string k(key.str());
     const auto* tbl = node.as_table();
     const std::string where = at(source, node.source()) + ": " + k;
-    if (k != "mechanics" && k != "minimizer" && k != "chemistry" && k != "run" && k != "observables")
+    if (std::find(std::begin(kSections), std::end(kSections), k) == std::end(kSections))
       throw FormatError(where + ": unknown section (valid sections: mechanics, minimizer, chemistry, run, observables)");
     if (!tbl) throw FormatError(where + ": must be a table ([" + k + "])");
     if (k == "mechanics")
@@ -133,6 +134,47 @@ Config parse_config(const std::string& text, const std::string& source, const Co
       read_section<analysis::ObservablesParams>(*tbl, k, c.observables, analysis::ObservablesParams::fields(), source,
                                                 options);
   }
+}
+
+// "section.key=VALUE" as a one-key document read over the file's values, so that a wrong
+// key, type or range is reported against the override.
+void apply_override(const std::string& entry, const ConfigOptions& options, Config& c) {
+  const std::string name = "--set " + entry;
+  const auto eq = entry.find('=');
+  const auto dot = entry.find('.');
+  if (eq == std::string::npos || dot == std::string::npos || dot > eq || dot == 0 || dot + 1 == eq)
+    throw FormatError(name + ": an override is section.key=VALUE (e.g. minimizer.force_tolerance=0.5)");
+  const std::string section = entry.substr(0, dot), key = entry.substr(dot + 1, eq - dot - 1),
+                    value = entry.substr(eq + 1);
+  if (key.find_first_of(" \t.[]\"=") != std::string::npos)
+    throw FormatError(name + ": '" + key + "' is not a key name");
+  toml::table doc;
+  try {
+    doc = toml::parse("[" + section + "]\n" + key + " = " + value, name);
+  } catch (const toml::parse_error&) {
+    std::ostringstream quoted;  // not a TOML value: the text itself, as a TOML string
+    quoted << toml::value<std::string>(value);
+    try {
+      doc = toml::parse("[" + section + "]\n" + key + " = " + quoted.str(), name);
+    } catch (const toml::parse_error& e) {
+      throw FormatError(name + ": invalid: " + std::string(e.description()));
+    }
+  }
+  read_sections(doc, name, options, c);
+}
+
+}  // namespace
+
+Config parse_config(const std::string& text, const std::string& source, const ConfigOptions& options) {
+  toml::table root;
+  try {
+    root = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    throw FormatError(at(source, e.source()) + ": invalid TOML: " + std::string(e.description()));
+  }
+  Config c;
+  read_sections(root, source, options, c);
+  for (const std::string& o : options.overrides) apply_override(o, options, c);
   // Relations between keys (min <= max windows), reported with the file name.
   try {
     c.chemistry.validate();
@@ -142,14 +184,14 @@ Config parse_config(const std::string& text, const std::string& source, const Co
   return c;
 }
 
-Config read_config(const std::string& path) {
+Config read_config(const std::string& path, const ConfigOptions& options) {
   std::string text;
   try {
     text = read_file(path);
   } catch (const std::runtime_error& e) {
     throw FormatError(e.what());
   }
-  return parse_config(text, path);
+  return parse_config(text, path, options);
 }
 
 std::string describe_config_keys() {

@@ -3,6 +3,7 @@
 // every key is optional (absent: the default). An unknown section or key, a wrong type or
 // an out-of-range value is a FormatError naming the file, the key, its line and the range.
 #include <string>
+#include <vector>
 
 #include "analysis/observables_params.hpp"
 #include "sim/chemistry/chemistry_params.hpp"
@@ -25,10 +26,15 @@ struct ConfigOptions {
   /// minimizer.preconditioner_cross_links as an integer (io/run_file.hpp). Condition files
   /// need true or false.
   bool integer_booleans = false;
+  /// Overrides "section.key=VALUE" (`simulate --set`), applied over the file's keys before
+  /// any check: VALUE is a TOML value (0.05, 3, true), read as a string when it is not one.
+  /// An override of an unknown section or key, or with a malformed entry, is a FormatError
+  /// naming the override.
+  std::vector<std::string> overrides;
 };
 
 Config parse_config(const std::string& text, const std::string& source, const ConfigOptions& options = {});
-Config read_config(const std::string& path);
+Config read_config(const std::string& path, const ConfigOptions& options = {});
 /// The configuration as a TOML document (every key, full precision), for provenance.
 std::string format_config(const Config& c);
 /// Every key at its default with its unit and valid values as comments: a condition file

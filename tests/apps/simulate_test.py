@@ -7,6 +7,7 @@ and streaming stability results equal to the offline analysis of the same snapsh
 import json
 import os
 import random
+import re
 import signal
 import subprocess
 import sys
@@ -154,6 +155,43 @@ class Simulate(unittest.TestCase):
         self.assertNotIn("bad_alloc", p.stderr)
         self.assertFalse(os.path.exists(out))
         self.assertFalse(os.path.exists(out + ".seg"))
+
+    def test_set_overrides_equal_an_edited_condition_file(self):
+        """`--set section.key=VALUE` gives the trajectory of a condition file with those values
+        (wall-clock columns aside), records the overrides, and names a bad one."""
+        with open(C33) as fh:
+            text = fh.read()
+        # The same values in a file: [run] dt edited in place, an [observables] section added.
+        edited_text = re.sub(r"(?m)^dt\s*=.*$", "dt = 0.025", text) + "\n[observables]\nvoxel_nm = 150.0\n"
+        self.assertIn("dt = 0.025", edited_text)
+        edited = os.path.join(self.d, "edited.toml")
+        with open(edited, "w") as fh:
+            fh.write(edited_text)
+        a = os.path.join(self.d, "set_a.h5")
+        b = os.path.join(self.d, "set_b.h5")
+        run("simulate", "--set", "observables.voxel_nm=150.0", C33, "--set", "run.dt=0.025", "--out", a,
+            "--duration", "0.5", "--seed", "3", "--quiet")
+        run("simulate", edited, "--out", b, "--duration", "0.5", "--seed", "3", "--quiet")
+        assert_same_tables(self, a, b)
+        with h5py.File(a, "r") as f, h5py.File(b, "r") as g:
+            self.assertEqual(f.attrs["config_toml"], g.attrs["config_toml"])
+            self.assertEqual(json.loads(f.attrs["overrides"]), ["observables.voxel_nm=150.0", "run.dt=0.025"])
+            self.assertNotIn("overrides", g.attrs)
+            self.assertEqual(int(f.attrs["num_cycles"]), 20)
+        out = os.path.join(self.d, "never_set.h5")
+        for arg, fragment in [("run.dt=abc", "--set run.dt=abc: run.dt: must be a number"),
+                              ("run.nope=1", "--set run.nope=1: run.nope: unknown key"),
+                              ("bogus.dt=1", "--set bogus.dt=1: bogus: unknown section"),
+                              ("run.dt", "an override is section.key=VALUE"),
+                              ("run.dt=-1", "run.dt = -1 is outside its valid range")]:
+            with self.subTest(arg=arg):
+                p = run("simulate", C33, "--set", arg, "--out", out, "--quiet", check=False)
+                self.assertEqual(p.returncode, 1, p.stderr)
+                self.assertIn(fragment, p.stderr)
+                self.assertFalse(os.path.exists(out))
+        p = run("simulate", "--resume", a, "--set", "run.dt=0.05", check=False)
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertIn("--set applies to a new run", p.stderr)
 
     def test_condition_values_out_of_range_fail_before_any_output(self):
         # Each of these once crashed, ran with defaults or ran zero cycles with exit 0.
