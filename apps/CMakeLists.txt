@@ -23,6 +23,7 @@ add_executable(cytoquake
   observe_command.cpp
   forecast_command.cpp
   forecast_plugin.cpp
+  campaign_command.cpp
 )
 target_include_directories(cytoquake PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(cytoquake PRIVATE cytoquake_sim cytoquake_io cytoquake_stability cytoquake_analysis cytoquake_allocator

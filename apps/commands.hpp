@@ -133,6 +133,15 @@ struct ForecastOptions {
 };
 int cmd_forecast(const ForecastOptions& o);
 
+struct CampaignOptions {
+  std::string plan, out;
+  std::int64_t jobs = 0;             ///< runs at a time (0: the number of cores)
+  std::optional<std::int64_t> only;  ///< run this one run of the plan (index from 0)
+  std::string slurm;                 ///< write an sbatch array script here instead of running
+  bool status = false, dry_run = false, force = false;
+};
+int cmd_campaign(const CampaignOptions& o);
+
 struct SimulateOptions {
   std::string condition, out, resume;
   std::optional<std::uint64_t> seed;

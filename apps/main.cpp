@@ -220,6 +220,20 @@ int main(int argc, char** argv) {
   forecast->add_flag("--json", fco.as_json, "print one JSON object");
   forecast->add_flag("--quiet", fco.quiet, "no progress line");
 
+  app::CampaignOptions cao;
+  auto* campaign = app.add_subcommand("campaign", "Run the runs of a plan (groups of conditions, seeds, sweeps): resumable, N at a time");
+  campaign->add_option("plan", cao.plan, "plan file (TOML, docs/campaigns.md)")->required();
+  campaign->add_option("--out", cao.out, "campaign folder (runs/, state/, logs/, campaign.json)")->required();
+  campaign->add_option("-j,--jobs", cao.jobs, "runs at a time (default: the number of cores)")
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{100000}));
+  std::int64_t cao_only = 0;
+  auto* cao_only_opt = campaign->add_option("--only", cao_only, "run only run K of the plan (from 0; a Slurm array task)")
+                           ->check(CLI::NonNegativeNumber);
+  campaign->add_option("--slurm", cao.slurm, "write an sbatch array script (one task per run) and exit");
+  campaign->add_flag("--status", cao.status, "print every run's state, simulated time, wall time and ETA, and exit");
+  campaign->add_flag("--dry-run", cao.dry_run, "print the runs and their commands, and exit");
+  campaign->add_flag("--force", cao.force, "start runs whose plan entry changed (or whose file is damaged) again");
+
   app::SimulateOptions so;
   std::string stability_every, so_hessian = "colored";
   std::uint64_t so_seed = 0;
@@ -278,6 +292,10 @@ int main(int argc, char** argv) {
         if (stats->count(name) > 0 && sto.series.empty())
           throw app::UsageError(std::string(name) + " applies to --series only");
       return app::cmd_stats(sto);
+    }
+    if (*campaign) {
+      if (*cao_only_opt) cao.only = cao_only;
+      return app::cmd_campaign(cao);
     }
     if (*forecast) {
       if (*fco_until_opt) fco.until = fco_until;

@@ -6,6 +6,7 @@ add_library(cytoquake_io
   config_toml.cpp
   matrix_market.cpp
   text_series.cpp
+  campaign_plan.cpp
   stats_report.cpp
   forecast_report.cpp
   observables_file.cpp

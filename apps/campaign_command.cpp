@@ -1,0 +1,462 @@
+// `cytoquake campaign PLAN.toml --out DIR`: the runs of a plan (io/campaign_plan.hpp), each
+// `cytoquake simulate` in its own process, N at a time; resumable, with each run's state kept
+// in DIR/state/<name>.json and summarised in DIR/campaign.json (docs/campaigns.md).
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/file.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <cmath>
+#include <csignal>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "apps/command_support.hpp"
+#include "apps/commands.hpp"
+#include "apps/stability_spec.hpp"
+#include "cytoquake/version.hpp"
+#include "io/atomic_file.hpp"
+#include "io/campaign_plan.hpp"
+#include "io/format_error.hpp"
+#include "io/run_file.hpp"
+#include "io/trajectory.hpp"
+
+extern char** environ;
+
+namespace cytoquake::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+volatile std::sig_atomic_t g_stop = 0;
+void on_stop(int) { g_stop = 1; }
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+struct Layout {
+  fs::path dir;
+  fs::path run_file(const io::CampaignRun& r) const { return dir / "runs" / (r.name + ".h5"); }
+  fs::path state_file(const io::CampaignRun& r) const { return dir / "state" / (r.name + ".json"); }
+  fs::path log_file(const io::CampaignRun& r) const { return dir / "logs" / (r.name + ".log"); }
+};
+
+// What a run file holds now.
+struct Progress {
+  bool exists = false;
+  bool readable = false;
+  bool writing = false;       ///< another process holds its writer lock
+  double t = 0.0;             ///< s, the last cycle's end
+  double wall = 0.0;          ///< s, the cycles' wall time
+  std::string parameters;     ///< its parameters, normalised as CampaignRun::parameters
+  std::string error;
+};
+
+// The writer's lock (io/trajectory.hpp: an exclusive flock on RUN.h5.seg/) tells whether a
+// process is writing the run now.
+bool locked_by_writer(const fs::path& run) {
+  const int fd = ::open((run.string() + ".seg").c_str(), O_RDONLY | O_DIRECTORY);
+  if (fd < 0) return false;
+  const bool busy = ::flock(fd, LOCK_EX | LOCK_NB) != 0;
+  if (!busy) ::flock(fd, LOCK_UN);
+  ::close(fd);
+  return busy;
+}
+
+Progress progress_of(const fs::path& run) {
+  Progress p;
+  p.exists = fs::exists(run);
+  if (!p.exists) return p;
+  p.writing = locked_by_writer(run);
+  try {
+    io::TrajectoryReader r(run.string());
+    io::Config cfg = io::read_run_config(r);
+    cfg.run.duration = 1.0;
+    p.parameters = io::format_config(cfg);
+    const std::int64_t n = r.rows(io::kCyclesTable);
+    if (n > 0) {
+      p.t = r.value(io::kCyclesTable, "t", n - 1);
+      for (double w : r.column(io::kCyclesTable, "wall_seconds")) p.wall += w;
+    }
+    p.readable = true;
+  } catch (const std::exception& e) {
+    p.error = e.what();
+  }
+  return p;
+}
+
+bool complete(const Progress& p, const io::CampaignRun& r) {
+  // The last cycle ends within half a time step of the duration (the simulator's own stop rule).
+  io::Config cfg = io::parse_config(r.parameters, r.name);
+  return p.readable && p.t >= r.duration - 0.5 * cfg.run.dt;
+}
+
+json read_state(const fs::path& f) {
+  if (!fs::exists(f)) return nullptr;
+  try {
+    return json::parse(io::read_file(f.string()));
+  } catch (const std::exception&) {
+    return nullptr;  // a state file cut short: the run file decides
+  }
+}
+
+void write_state(const fs::path& f, const json& j) { io::write_file_atomic(f.string(), j.dump(2) + "\n"); }
+
+std::string last_error_line(const fs::path& log) {
+  std::ifstream in(log);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (line.find("error") != std::string::npos) last = line;
+  return last;
+}
+
+// Every run's state, from its state file and its run file, as DIR/campaign.json holds it.
+json summary(const io::CampaignPlan& plan, const Layout& L) {
+  json runs = json::array();
+  for (std::size_t k = 0; k < plan.runs.size(); ++k) {
+    const auto& r = plan.runs[k];
+    const json st = read_state(L.state_file(r));
+    const Progress p = progress_of(L.run_file(r));
+    std::string state = st.is_object() ? st.value("state", "pending") : "pending";
+    if (p.writing) state = "running";
+    else if (state == "running") state = "interrupted";  // its process is gone
+    if (complete(p, r) && !p.writing && state != "failed") state = "finished";
+    runs.push_back(json{{"index", k},
+                        {"name", r.name},
+                        {"group", r.group},
+                        {"condition", r.condition},
+                        {"seed", r.seed},
+                        {"duration_s", r.duration},
+                        {"overrides", r.overrides},
+                        {"simulate_args", r.simulate_args},
+                        {"file", L.run_file(r).string()},
+                        {"state", state},
+                        {"simulated_s", p.readable ? json(p.t) : json(nullptr)},
+                        {"wall_s", p.readable ? json(p.wall) : json(nullptr)},
+                        {"error", st.is_object() ? st.value("error", "") : ""}});
+  }
+  return json{{"program_version", std::string("cytoquake ") + kVersion}, {"plan", plan.path}, {"runs", runs}};
+}
+
+// campaign.json under the directory's lock, so that processes of one campaign (Slurm tasks)
+// do not interleave their writes.
+void write_summary(const io::CampaignPlan& plan, const Layout& L) {
+  const int fd = ::open((L.dir / ".lock").c_str(), O_RDWR | O_CREAT, 0644);
+  if (fd >= 0) ::flock(fd, LOCK_EX);
+  try {
+    io::write_file_atomic((L.dir / "campaign.json").string(), summary(plan, L).dump(2) + "\n");
+  } catch (...) {
+    if (fd >= 0) ::close(fd);
+    throw;
+  }
+  if (fd >= 0) ::close(fd);
+}
+
+struct Job {
+  std::size_t index;
+  std::vector<std::string> args;  ///< of cytoquake
+  bool resume;
+};
+
+// What to do with run k: nothing (finished), start, resume; or refuse a changed entry.
+std::optional<Job> plan_job(const io::CampaignPlan& plan, std::size_t k, const Layout& L, bool force,
+                            std::vector<std::string>& refused) {
+  const auto& r = plan.runs[k];
+  const fs::path file = L.run_file(r);
+  const json st = read_state(L.state_file(r));
+  Progress p = progress_of(file);
+  if (p.writing) return std::nullopt;  // another process runs it
+  const bool changed = (st.is_object() && st.value("identity", "") != r.identity()) ||
+                       (p.readable && p.parameters != r.parameters);
+  if (p.exists && changed) {
+    if (!force) {
+      refused.push_back(r.name + ": its plan entry changed since it was started (parameters or simulate "
+                                 "arguments); --force starts it again from the beginning");
+      return std::nullopt;
+    }
+    io::remove_trajectory(file.string());
+    p = Progress{};
+  }
+  if (p.exists && !p.readable) {
+    if (!force) {
+      refused.push_back(r.name + ": " + p.error + " (--force starts it again)");
+      return std::nullopt;
+    }
+    io::remove_trajectory(file.string());
+    p = Progress{};
+  }
+  if (complete(p, r)) return std::nullopt;
+  Job j{k, {}, p.exists};
+  if (p.exists) {
+    std::ostringstream d;
+    d << std::setprecision(17) << r.duration;
+    j.args = {"simulate", "--resume", file.string(), "--duration", d.str(), "--quiet"};
+  } else {
+    j.args = r.simulate_command(file.string());
+  }
+  return j;
+}
+
+std::string self_exe() {
+  std::error_code ec;
+  const auto p = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw std::runtime_error("campaign: cannot find its own program (/proc/self/exe)");
+  return p.string();
+}
+
+// The child gets its own process group: a terminal's Ctrl-C reaches this process alone, which
+// passes exactly one SIGINT on (simulate's clean stop), whatever the signal's origin.
+pid_t spawn(const std::string& exe, const std::vector<std::string>& args, const fs::path& log) {
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attr, 0);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
+  posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  std::vector<char*> argv;
+  argv.push_back(const_cast<char*>(exe.c_str()));
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, exe.c_str(), &fa, &attr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  posix_spawnattr_destroy(&attr);
+  if (rc != 0) throw std::runtime_error("campaign: cannot start " + exe + ": " + std::strerror(rc));
+  return pid;
+}
+
+std::string command_line(const std::vector<std::string>& args) {
+  std::string s = "cytoquake";
+  for (const auto& a : args) s += " " + a;
+  return s;
+}
+
+void print_status(const io::CampaignPlan& plan, const Layout& L, std::ostream& os) {
+  const json s = summary(plan, L);
+  std::map<std::string, int> counts;
+  os << std::left << std::setw(4) << "#" << std::setw(44) << "run" << std::setw(12) << "state" << std::right
+     << std::setw(20) << "simulated (s)" << std::setw(12) << "wall (s)" << std::setw(12) << "ETA (s)" << "\n";
+  for (const auto& r : s["runs"]) {
+    const std::string state = r["state"];
+    ++counts[state];
+    const double dur = r["duration_s"];
+    std::ostringstream sim, wall, eta;
+    if (r["simulated_s"].is_number()) {
+      const double t = r["simulated_s"], w = r["wall_s"];
+      sim << std::fixed << std::setprecision(1) << t << " / " << dur;
+      wall << std::fixed << std::setprecision(0) << w;
+      if (state != "finished" && t > 0) eta << std::fixed << std::setprecision(0) << w * (dur - t) / t;
+      else eta << "n/a";
+    } else {
+      sim << "0 / " << dur;
+      wall << "n/a";
+      eta << "n/a";
+    }
+    os << std::left << std::setw(4) << r["index"].get<int>() << std::setw(44) << r["name"].get<std::string>()
+       << std::setw(12) << state << std::right << std::setw(20) << sim.str() << std::setw(12) << wall.str()
+       << std::setw(12) << eta.str() << "\n";
+    if (!r["error"].get<std::string>().empty()) os << "      " << r["error"].get<std::string>() << "\n";
+  }
+  os << plan.runs.size() << " runs:";
+  for (const auto& [k, v] : counts) os << " " << v << " " << k;
+  os << "\n";
+}
+
+// The wall time and memory to request for one run (docs/campaigns.md, "Clusters"): cycles at
+// 0.05 s each (twice the 22 ms of a C33 cycle at the quasi-steady state, docs/performance.md)
+// and 2.4 s per analysed configuration (twice the ~1.2 s of a full spectrum at 1,650 dofs);
+// 512 MB, or 1 GB with the streaming analysis (a C33 run with a full spectrum at every cycle
+// peaks at 214 MB). Slurm applies one request to every task of an array: the largest.
+struct Request {
+  double seconds = 0.0;
+  std::int64_t megabytes = 512;
+};
+Request request_of(const io::CampaignRun& r) {
+  const io::Config cfg = io::parse_config(r.parameters, r.name);
+  const double cycles = std::ceil(r.duration / cfg.run.dt);
+  Request q;
+  q.seconds = 0.05 * cycles;
+  for (std::size_t k = 0; k + 1 < r.simulate_args.size(); ++k) {
+    if (r.simulate_args[k] != "--stability") continue;
+    StabilitySpec spec;
+    StabilitySpec::parse_schedule(r.simulate_args[k + 1], spec);
+    const double from = std::max(0.0, spec.from), until = std::min(r.duration, spec.until);
+    const double analysed = until > from ? std::ceil((until - from) / cfg.run.dt / static_cast<double>(spec.every)) : 0.0;
+    q.seconds += 2.4 * analysed;
+    q.megabytes = 1024;
+  }
+  return q;
+}
+
+void write_slurm(const io::CampaignPlan& plan, const CampaignOptions& o) {
+  Request worst;
+  for (const auto& r : plan.runs) {
+    const Request q = request_of(r);
+    worst.seconds = std::max(worst.seconds, q.seconds);
+    worst.megabytes = std::max(worst.megabytes, q.megabytes);
+  }
+  const auto minutes = static_cast<std::int64_t>(std::ceil(std::max(600.0, worst.seconds) / 60.0));
+  std::ostringstream time;
+  time << minutes / (24 * 60) << "-" << std::setw(2) << std::setfill('0') << (minutes / 60) % 24 << ":"
+       << std::setw(2) << minutes % 60 << ":00";
+  const std::string exe = self_exe(), plan_path = fs::absolute(o.plan).string(), dir = fs::absolute(o.out).string();
+  std::ostringstream s;
+  s << "#!/bin/bash\n"
+    << "# Written by `cytoquake campaign " << o.plan << " --out " << o.out << " --slurm " << o.slurm << "`:\n"
+    << "# one array task per run of the plan; a task that is cut off (its time limit, a node failure)\n"
+    << "# resumes where its run stopped when the same task is submitted again. Every task runs one\n"
+    << "# `simulate` on one core. Requests: docs/campaigns.md, \"Clusters\".\n"
+    << "#SBATCH --job-name=cytoquake-" << fs::path(o.plan).stem().string() << "\n"
+    << "#SBATCH --array=0-" << plan.runs.size() - 1 << "\n"
+    << "#SBATCH --ntasks=1\n"
+    << "#SBATCH --cpus-per-task=1\n"
+    << "#SBATCH --time=" << time.str() << "\n"
+    << "#SBATCH --mem=" << worst.megabytes << "M\n"
+    << "#SBATCH --output=" << dir << "/logs/slurm-%A_%a.out\n"
+    << "export OPENBLAS_NUM_THREADS=1\n"
+    << "exec " << exe << " campaign " << plan_path << " --out " << dir << " --only \"${SLURM_ARRAY_TASK_ID}\" -j 1\n";
+  fs::create_directories(fs::absolute(o.out) / "logs");
+  io::write_file_atomic(o.slurm, s.str());
+  fs::permissions(o.slurm, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add);
+  std::cout << o.slurm << ": " << plan.runs.size() << " array tasks, --time=" << time.str() << " --mem="
+            << worst.megabytes << "M; submit with `sbatch " << o.slurm << "`\n";
+}
+
+}  // namespace
+
+int cmd_campaign(const CampaignOptions& o) {
+  const io::CampaignPlan plan = io::read_campaign_plan(o.plan);
+  Layout L{fs::path(o.out)};
+  if (o.only && *o.only >= static_cast<std::int64_t>(plan.runs.size()))
+    throw UsageError("--only " + std::to_string(*o.only) + ": the plan has runs 0 to " +
+                     std::to_string(plan.runs.size() - 1));
+  if (!o.slurm.empty()) {
+    if (o.only || o.status || o.dry_run) throw UsageError("--slurm writes the script for every run; it takes no --only, --status or --dry-run");
+    write_slurm(plan, o);
+    return 0;
+  }
+  if (o.dry_run) {
+    for (std::size_t k = 0; k < plan.runs.size(); ++k) {
+      if (o.only && static_cast<std::int64_t>(k) != *o.only) continue;
+      std::cout << k << " " << plan.runs[k].name << ": "
+                << command_line(plan.runs[k].simulate_command(L.run_file(plan.runs[k]).string())) << "\n";
+    }
+    return 0;
+  }
+  if (o.status) {
+    if (!fs::exists(L.dir / "plan.toml"))
+      throw io::FormatError(o.out + ": not a campaign folder (no plan.toml; start the campaign first)");
+    print_status(plan, L, std::cout);
+    return 0;
+  }
+  for (const char* sub : {"runs", "state", "logs"}) fs::create_directories(L.dir / sub);
+  io::write_file_atomic((L.dir / "plan.toml").string(), plan.text);
+
+  std::vector<Job> jobs;
+  std::vector<std::string> refused;
+  for (std::size_t k = 0; k < plan.runs.size(); ++k) {
+    if (o.only && static_cast<std::int64_t>(k) != *o.only) continue;
+    if (auto j = plan_job(plan, k, L, o.force, refused)) jobs.push_back(std::move(*j));
+  }
+  for (const auto& r : refused) std::cerr << "cytoquake: campaign: refused: " << r << "\n";
+
+  struct sigaction sa {};
+  sa.sa_handler = on_stop;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+
+  const std::string exe = self_exe();
+  const auto slots = static_cast<std::size_t>(o.jobs > 0 ? o.jobs : std::max(1u, std::thread::hardware_concurrency()));
+  std::map<pid_t, std::size_t> running;  // pid -> job
+  std::size_t next = 0, failed = 0, finished = 0, interrupted = 0;
+  bool forwarded = false;
+  const std::size_t total = jobs.size();
+  std::cout << o.out << ": " << plan.runs.size() << " runs, " << total << " to run (" << slots << " at a time)"
+            << (refused.empty() ? "" : ", " + std::to_string(refused.size()) + " refused") << "\n";
+  std::cout.flush();
+  while (next < jobs.size() || !running.empty()) {
+    while (!g_stop && next < jobs.size() && running.size() < slots) {
+      const Job& j = jobs[next];
+      const auto& r = plan.runs[j.index];
+      std::ofstream(L.log_file(r), std::ios::app) << "# " << utc_now() << " " << command_line(j.args) << "\n";
+      write_state(L.state_file(r), json{{"name", r.name},
+                                        {"identity", r.identity()},
+                                        {"state", "running"},
+                                        {"started", utc_now()},
+                                        {"command", command_line(j.args)},
+                                        {"error", ""}});
+      running[spawn(exe, j.args, L.log_file(r))] = next;
+      std::cout << "started " << r.name << (j.resume ? " (resumed)" : "") << "\n";
+      std::cout.flush();
+      ++next;
+    }
+    if (g_stop && !forwarded) {
+      for (const auto& [pid, k] : running) ::kill(pid, SIGINT);
+      forwarded = true;
+    }
+    if (running.empty()) break;
+    int status = 0;
+    const pid_t pid = ::waitpid(-1, &status, 0);
+    if (pid < 0) {
+      if (errno == EINTR) continue;
+      throw std::runtime_error(std::string("campaign: waitpid: ") + std::strerror(errno));
+    }
+    const auto it = running.find(pid);
+    if (it == running.end()) continue;
+    const Job& j = jobs[it->second];
+    running.erase(it);
+    const auto& r = plan.runs[j.index];
+    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    std::string state = "finished", error;
+    if (code == kExitInterrupted || (WIFSIGNALED(status) && (WTERMSIG(status) == SIGINT || WTERMSIG(status) == SIGTERM))) {
+      state = "interrupted";
+      ++interrupted;
+    } else if (code != 0 && code != kExitNotConverged) {
+      state = "failed";
+      error = last_error_line(L.log_file(r));
+      if (error.empty()) error = "exit status " + std::to_string(code) + " (see " + L.log_file(r).string() + ")";
+      ++failed;
+    } else {
+      ++finished;
+    }
+    write_state(L.state_file(r), json{{"name", r.name},
+                                      {"identity", r.identity()},
+                                      {"state", state},
+                                      {"exit_status", code},
+                                      {"ended", utc_now()},
+                                      {"command", command_line(j.args)},
+                                      {"error", error}});
+    write_summary(plan, L);
+    std::cout << state << " " << r.name << (error.empty() ? "" : ": " + error) << "\n";
+    std::cout.flush();
+  }
+  write_summary(plan, L);
+  std::cout << o.out << ": " << finished << " finished, " << failed << " failed, " << interrupted
+            << " interrupted, " << (jobs.size() - next) << " not started; campaign.json holds every run's state\n";
+  if (g_stop) return kExitInterrupted;
+  return failed > 0 || !refused.empty() ? kExitFailure : 0;
+}
+
+}  // namespace cytoquake::app
