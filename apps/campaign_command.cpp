@@ -66,7 +66,7 @@ struct Progress {
   bool writing = false;       ///< another process holds its writer lock
   double t = 0.0;             ///< s, the last cycle's end
   double wall = 0.0;          ///< s, the cycles' wall time
-  std::string parameters;     ///< its parameters, normalised as CampaignRun::parameters
+  std::string parameters;     ///< io::campaign_parameters of its configuration
   std::string error;
 };
 
@@ -88,9 +88,7 @@ Progress progress_of(const fs::path& run) {
   p.writing = locked_by_writer(run);
   try {
     io::TrajectoryReader r(run.string());
-    io::Config cfg = io::read_run_config(r);
-    cfg.run.duration = 1.0;
-    p.parameters = io::format_config(cfg);
+    p.parameters = io::campaign_parameters(io::read_run_config(r));
     const std::int64_t n = r.rows(io::kCyclesTable);
     if (n > 0) {
       p.t = r.value(io::kCyclesTable, "t", n - 1);

@@ -94,6 +94,14 @@ std::vector<std::string> resolve_conditions(const GroupReader& g, const toml::ar
 
 }  // namespace
 
+std::string campaign_parameters(Config cfg) {
+  // Not part of a run's identity: a longer plan entry extends the run, and how often it is
+  // flushed changes no value of it.
+  cfg.run.duration = 1.0;
+  cfg.run.flush_interval = sim::RunParams{}.flush_interval;
+  return format_config(cfg);
+}
+
 std::vector<std::string> CampaignRun::simulate_command(const std::string& out) const {
   std::vector<std::string> a{"simulate", condition, "--out", out, "--seed", std::to_string(seed), "--duration",
                              shortest(duration)};
@@ -137,11 +145,6 @@ CampaignPlan read_campaign_plan(const std::string& path) {
     const toml::table* t = (*groups)[gi].as_table();
     if (!t) throw FormatError(path + ": group " + std::to_string(gi + 1) + " is not a table");
     GroupReader g(path, gi, *t);
-    for (const auto& [key, node] : *t) {
-      const std::string k(key.str());
-      if (std::string(", ") .append(kGroupKeys).append(", ").find(", " + k + ", ") == std::string::npos)
-        g.fail("unknown key '" + k + "' (valid keys: " + kGroupKeys + ")");
-    }
     const auto name = t->get_as<std::string>("name");
     if (!name) g.fail("name: required, a string of letters, digits and '-'");
     const std::string gname = name->get();
@@ -150,6 +153,11 @@ CampaignPlan read_campaign_plan(const std::string& path) {
       g.fail("name: '" + gname + "' must be letters, digits and '-'");
     g.named(gname);
     if (!group_names.insert(gname).second) g.fail("name: another group has the same name");
+    for (const auto& [key, node] : *t) {
+      const std::string k(key.str());
+      if ((std::string(", ") + kGroupKeys + ", ").find(", " + k + ", ") == std::string::npos)
+        g.fail("unknown key '" + k + "' (valid keys: " + kGroupKeys + ")");
+    }
 
     const toml::array* conds = t->get_as<toml::array>("conditions");
     if (!conds) g.fail("conditions: required, an array of condition files or globs");
@@ -279,9 +287,8 @@ CampaignPlan read_campaign_plan(const std::string& path) {
           r.qss_start = qss_start;
           Config rc = cfg;
           rc.run.seed = static_cast<std::int64_t>(seed);
-          rc.run.duration = 1.0;  // not part of the identity: a longer plan entry extends the run
           if (snapshot_every) rc.run.snapshot_every = *snapshot_every;
-          r.parameters = format_config(rc);
+          r.parameters = campaign_parameters(rc);
           const auto [it, fresh] = names.emplace(r.name, gname);
           if (!fresh)
             g.fail("run '" + r.name + "' is also a run of group '" + it->second +

@@ -24,6 +24,8 @@
 #include <string>
 #include <vector>
 
+#include "io/config_toml.hpp"
+
 namespace cytoquake::io {
 
 struct CampaignRun {
@@ -36,8 +38,8 @@ struct CampaignRun {
   std::vector<std::string> overrides;      ///< "section.key=VALUE": the group's set, then its sweep values
   std::vector<std::string> simulate_args;  ///< passed to `simulate` as they are
   std::optional<double> qss_start;         ///< s, the group's [analysis] window start
-  /// The run's parameters as they will be (io::format_config of the condition with its
-  /// overrides, seed and snapshot interval; the duration left out).
+  /// The run's parameters as they will be: campaign_parameters() of the condition with its
+  /// overrides, seed and snapshot interval.
   std::string parameters;
 
   /// The arguments of `cytoquake simulate` that start this run into `out`.
@@ -53,6 +55,10 @@ struct CampaignPlan {
   std::string text;  ///< the file's content
   std::vector<CampaignRun> runs;  ///< in plan order: groups, conditions, sweep combinations, seeds
 };
+
+/// A run's parameters as plan entries and run files are compared: io::format_config with the
+/// duration and the flush interval (which leave the trajectory alone) at fixed values.
+std::string campaign_parameters(Config cfg);
 
 /// Reads and expands a plan; every condition file is read with its overrides, so that a wrong
 /// key or value is reported before any run starts. Throws FormatError.

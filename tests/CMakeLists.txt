@@ -51,6 +51,10 @@ add_test(NAME forecast COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/app
          $<TARGET_FILE:cytoquake> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(forecast PROPERTIES TIMEOUT 600)
 
+add_test(NAME campaign COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/apps/campaign_test.py
+         $<TARGET_FILE:cytoquake> ${PROJECT_SOURCE_DIR}/data ${MPIEXEC_EXECUTABLE})
+set_tests_properties(campaign PROPERTIES TIMEOUT 900 PROCESSORS 2)
+
 # Serial against `mpirun -n 2` (OMPI_ALLOW_RUN_AS_ROOT is set inside: CI runs as root).
 add_test(NAME mpi COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/apps/mpi_test.py ${MPIEXEC_EXECUTABLE}
          $<TARGET_FILE:cytoquake> ${PROJECT_SOURCE_DIR}/data)

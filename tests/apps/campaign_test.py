@@ -1,0 +1,252 @@
+#!/usr/bin/env python3
+"""`cytoquake campaign` end to end on data/campaigns/smoke.toml and small plans: run naming and
+plan errors (each naming the group and key), the local runner's trajectories equal to
+`simulate` with the same arguments, skipping finished runs, resuming after SIGINT and after a
+run is killed with SIGKILL (bit for bit the uninterrupted trajectory), refusing a changed
+plan entry without --force, --status, and the Slurm array script run task by task giving
+the local runner's files."""
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+
+import h5py
+import numpy as np
+
+BIN = os.path.abspath(sys.argv[1])
+DATA = os.path.abspath(sys.argv[2])
+MPIEXEC = sys.argv[3] if len(sys.argv) > 3 else ""
+SMOKE = os.path.join(DATA, "campaigns", "smoke.toml")
+WALL = {"wall_seconds", "chemistry_seconds", "minimization_seconds", "bookkeeping_seconds", "stability_seconds",
+        "hessian_seconds", "eigen_seconds"}
+SMOKE_RUNS = ["c33-C33-s1", "c33-C33-s2", "ftol-C22-minimizer.force_tolerance=0.5-s3",
+              "ftol-C22-minimizer.force_tolerance=2.0-s3"]
+ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+
+
+def run(*args, **kw):
+    return subprocess.run([BIN, *args], capture_output=True, text=True, env=ENV, **kw)
+
+
+def assert_same_run(test, a, b):
+    with h5py.File(a, "r") as fa, h5py.File(b, "r") as fb:
+        test.assertEqual(fa.attrs["config_toml"], fb.attrs["config_toml"])
+        for table in ("cycles", "snapshots", "stability"):
+            test.assertEqual(table in fa, table in fb, table)
+            if table not in fa:
+                continue
+            test.assertEqual(int(fa.attrs["num_" + table]), int(fb.attrs["num_" + table]), table)
+            for key in fa[table]:
+                if key not in WALL:
+                    np.testing.assert_array_equal(fa[table][key][:], fb[table][key][:], err_msg=f"{table}/{key}")
+
+
+def write_plan(d, text, name="plan.toml"):
+    path = os.path.join(d, name)
+    with open(path, "w") as fh:
+        fh.write(text.replace("@DATA@", DATA))
+    return path
+
+
+class Campaign(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.d = tempfile.mkdtemp(prefix="cq_campaign_")
+        cls.local = os.path.join(cls.d, "local")
+        p = run("campaign", SMOKE, "--out", cls.local, "-j", "2")
+        assert p.returncode == 0, p.stdout + p.stderr
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.d, ignore_errors=True)
+
+    def test_local_runs_equal_simulate(self):
+        with open(os.path.join(self.local, "campaign.json")) as fh:
+            c = json.load(fh)
+        self.assertEqual([r["name"] for r in c["runs"]], SMOKE_RUNS)
+        self.assertEqual({r["state"] for r in c["runs"]}, {"finished"})
+        # The swept run with the streaming analysis, by hand.
+        ref = os.path.join(self.d, "by_hand.h5")
+        p = run("simulate", os.path.join(DATA, "conditions", "C22.toml"), "--out", ref, "--seed", "3", "--duration",
+                "1.0", "--set", "run.dt=0.05", "--set", "minimizer.force_tolerance=2.0", "--stability", "every=10",
+                "--quiet")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        assert_same_run(self, os.path.join(self.local, "runs", SMOKE_RUNS[3] + ".h5"), ref)
+        with h5py.File(os.path.join(self.local, "runs", SMOKE_RUNS[2] + ".h5"), "r") as f:
+            self.assertIn("force_tolerance = 0.5", f.attrs["config_toml"].decode())
+            self.assertEqual(int(f.attrs["num_stability"]), 2)
+
+    def test_rerun_skips_finished_runs(self):
+        files = [os.path.join(self.local, "runs", n + ".h5") for n in SMOKE_RUNS]
+        before = [os.stat(f).st_mtime_ns for f in files]
+        p = run("campaign", SMOKE, "--out", self.local)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("4 runs, 0 to run", p.stdout)
+        self.assertEqual(before, [os.stat(f).st_mtime_ns for f in files])
+        s = run("campaign", SMOKE, "--out", self.local, "--status")
+        self.assertEqual(s.returncode, 0, s.stderr)
+        for n in SMOKE_RUNS:
+            self.assertIn(n, s.stdout)
+        self.assertIn("4 runs: 4 finished", s.stdout)
+
+    def test_dry_run_names_and_commands(self):
+        p = run("campaign", SMOKE, "--out", os.path.join(self.d, "dry"), "--dry-run")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        lines = p.stdout.splitlines()
+        self.assertEqual([l.split()[1].rstrip(":") for l in lines], SMOKE_RUNS)
+        self.assertIn("--set run.dt=0.05 --set minimizer.force_tolerance=2.0 --stability every=10", lines[3])
+        self.assertFalse(os.path.exists(os.path.join(self.d, "dry")))
+
+    def test_sigint_then_resume_and_sigkill_of_a_run(self):
+        plan = write_plan(self.d, """
+[[group]]
+name = "long"
+conditions = ["@DATA@/conditions/C33.toml"]
+seeds = [5]
+duration = 60.0
+simulate_args = ["--flush-interval", "0.2"]
+""", "long.toml")
+        out = os.path.join(self.d, "interrupted")
+        proc = subprocess.Popen([BIN, "campaign", plan, "--out", out, "-j", "1"], stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, text=True, env=ENV)
+        run_file = os.path.join(out, "runs", "long-C33-s5.h5")
+        deadline = time.time() + 120
+        while time.time() < deadline and not self._cycles_at_least(run_file, 40):
+            time.sleep(0.2)
+        proc.send_signal(signal.SIGINT)
+        stdout, stderr = proc.communicate(timeout=120)
+        self.assertEqual(proc.returncode, 130, stdout + stderr)
+        self.assertIn("interrupted long-C33-s5", stdout)
+        with open(os.path.join(out, "state", "long-C33-s5.json")) as fh:
+            self.assertEqual(json.load(fh)["state"], "interrupted")
+        # Resumed, then its simulate killed with SIGKILL: reported failed, resumed again.
+        proc = subprocess.Popen([BIN, "campaign", plan, "--out", out, "-j", "1"], stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, text=True, env=ENV)
+        with h5py.File(run_file, "r") as f:
+            first = int(f.attrs["num_cycles"])
+        deadline = time.time() + 120
+        while time.time() < deadline and not self._cycles_at_least(run_file, first + 20):
+            time.sleep(0.2)
+        child = subprocess.run(["pgrep", "-f", "simulate --resume " + run_file], capture_output=True, text=True)
+        self.assertTrue(child.stdout.strip(), "the resumed simulate runs")
+        os.kill(int(child.stdout.split()[0]), signal.SIGKILL)
+        stdout, stderr = proc.communicate(timeout=120)
+        self.assertEqual(proc.returncode, 1, stdout + stderr)
+        self.assertIn("failed long-C33-s5", stdout)
+        p = run("campaign", plan, "--out", out, "-j", "1")
+        self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
+        self.assertIn("started long-C33-s5 (resumed)", p.stdout)
+        ref = os.path.join(self.d, "long_ref.h5")
+        p = run("simulate", os.path.join(DATA, "conditions", "C33.toml"), "--out", ref, "--seed", "5", "--duration",
+                "60", "--flush-interval", "0.2", "--quiet")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        assert_same_run(self, run_file, ref)
+
+    @staticmethod
+    def _cycles_at_least(path, n):
+        try:
+            with h5py.File(path, "r") as f:
+                return int(f.attrs["num_cycles"]) >= n
+        except (OSError, KeyError):
+            return False
+
+    def test_changed_entry_is_refused_without_force(self):
+        text = """
+[[group]]
+name = "g"
+conditions = ["@DATA@/conditions/C33.toml"]
+seeds = [1]
+duration = 0.5
+[group.set]
+"minimizer.force_tolerance" = @FT@
+"""
+        plan = write_plan(self.d, text.replace("@FT@", "1.0"), "changed.toml")
+        out = os.path.join(self.d, "changed")
+        self.assertEqual(run("campaign", plan, "--out", out).returncode, 0)
+        write_plan(self.d, text.replace("@FT@", "0.5"), "changed.toml")
+        p = run("campaign", plan, "--out", out)
+        self.assertEqual(p.returncode, 1, p.stdout + p.stderr)
+        self.assertIn("g-C33-s1: its plan entry changed", p.stderr)
+        p = run("campaign", plan, "--out", out, "--force")
+        self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
+        with h5py.File(os.path.join(out, "runs", "g-C33-s1.h5"), "r") as f:
+            self.assertIn("force_tolerance = 0.5", f.attrs["config_toml"].decode())
+        # A longer duration extends the finished run (the same trajectory, continued).
+        write_plan(self.d, text.replace("@FT@", "0.5").replace("duration = 0.5", "duration = 1.0"), "changed.toml")
+        p = run("campaign", plan, "--out", out)
+        self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
+        self.assertIn("(resumed)", p.stdout)
+        with h5py.File(os.path.join(out, "runs", "g-C33-s1.h5"), "r") as f:
+            self.assertEqual(int(f.attrs["num_cycles"]), 20)
+
+    def test_slurm_array_tasks_give_the_local_files(self):
+        out = os.path.join(self.d, "slurm")
+        script = os.path.join(self.d, "array.sh")
+        p = run("campaign", SMOKE, "--out", out, "--slurm", script)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        with open(script) as fh:
+            text = fh.read()
+        self.assertIn("#SBATCH --array=0-3", text)
+        self.assertIn("#SBATCH --time=", text)
+        self.assertIn("#SBATCH --mem=", text)
+        for k in range(4):
+            t = subprocess.run(["bash", script], capture_output=True, text=True,
+                               env=dict(ENV, SLURM_ARRAY_TASK_ID=str(k)))
+            self.assertEqual(t.returncode, 0, t.stdout + t.stderr)
+        for n in SMOKE_RUNS:
+            assert_same_run(self, os.path.join(out, "runs", n + ".h5"), os.path.join(self.local, "runs", n + ".h5"))
+        with open(os.path.join(out, "campaign.json")) as fh:
+            self.assertEqual({r["state"] for r in json.load(fh)["runs"]}, {"finished"})
+
+    def test_bad_plans(self):
+        good = """
+[[group]]
+name = "g"
+conditions = ["@DATA@/conditions/C33.toml"]
+seeds = [1]
+duration = 1.0
+"""
+        cases = [
+            (good.replace('name = "g"', 'name = "g/x"'), "name: 'g/x' must be letters, digits and '-'"),
+            (good + "colour = 1\n", "group 'g': unknown key 'colour'"),
+            (good.replace("seeds = [1]", "seeds = []"), "group 'g': seeds: required"),
+            (good.replace("seeds = [1]", "seeds = [1, 1]"), "group 'g': seeds: 1 twice"),
+            (good.replace("duration = 1.0", "duration = -1.0"), "group 'g': duration: must be > 0"),
+            (good.replace("C33.toml", "C99*.toml"), "group 'g': conditions: '@DATA@/conditions/C99*.toml' matches no file"),
+            (good.replace("C33.toml", "C99.toml"), "group 'g': conditions: '@DATA@/conditions/C99.toml' is not a file"),
+            (good + 'simulate_args = ["--seed", "3"]\n', "group 'g': simulate_args: --seed is set by the campaign"),
+            (good + '[group.set]\n"run.nope" = 1\n', "group 'g': --set run.nope=1: run.nope: unknown key"),
+            (good + '[group.set]\n"run.dt" = -1.0\n', "run.dt = -1 is outside its valid range"),
+            (good + 'sweep = { "run.dt" = [0.05] }\n[group.set]\n"run.dt" = 0.05\n', "sweep: run.dt is also in [group.set]"),
+            (good + good, "group 'g': name: another group has the same name"),
+            (good.replace('name = "g"', 'name = "a"') + good.replace('name = "g"', 'name = "a-C33"').replace(
+                "seeds = [1]", "seeds = [2]"), None),
+            ("[[group]]\n", "group 1: name: required"),
+            ("title = 1\n", "unknown key 'title'"),
+            ("", "no [[group]]"),
+        ]
+        for text, fragment in cases:
+            with self.subTest(fragment=fragment):
+                plan = write_plan(self.d, text, "bad.toml")
+                p = run("campaign", plan, "--out", os.path.join(self.d, "bad"), "--dry-run")
+                if fragment is None:
+                    self.assertEqual(p.returncode, 0, p.stderr)
+                    continue
+                self.assertEqual(p.returncode, 1, p.stderr)
+                self.assertIn(fragment.replace("@DATA@", DATA), p.stderr)
+                self.assertIn("bad.toml", p.stderr)
+        p = run("campaign", SMOKE, "--out", os.path.join(self.d, "bad"), "--only", "4")
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertIn("the plan has runs 0 to 3", p.stderr)
+        p = run("campaign", SMOKE, "--out", os.path.join(self.d, "never"), "--status")
+        self.assertEqual(p.returncode, 1, p.stderr)
+        self.assertIn("not a campaign folder", p.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main(argv=sys.argv[:1], verbosity=2)
