@@ -32,6 +32,7 @@
 #include "io/format_error.hpp"
 #include "io/run_file.hpp"
 #include "io/trajectory.hpp"
+#include "stability/slepc_session.hpp"
 
 extern char** environ;
 
@@ -220,6 +221,21 @@ std::string self_exe() {
   return p.string();
 }
 
+// The environment of a run: this process's, without what an MPI launcher put there for it
+// (a simulate started with mpirun's variables would take itself for one of mpirun's
+// processes); OMPI_ALLOW_RUN_AS_ROOT* stay.
+std::vector<std::string> child_environment() {
+  std::vector<std::string> env;
+  for (char** e = environ; *e; ++e) {
+    const std::string v(*e);
+    const bool launcher = (v.starts_with("OMPI_") && !v.starts_with("OMPI_ALLOW_RUN_AS_ROOT")) ||
+                          v.starts_with("PMIX_") || v.starts_with("PMI_") || v.starts_with("HYDRA_") ||
+                          (v.starts_with("OPAL_") && !v.starts_with("OPAL_PREFIX="));
+    if (!launcher) env.push_back(v);
+  }
+  return env;
+}
+
 // The child gets its own process group: a terminal's Ctrl-C reaches this process alone, which
 // passes exactly one SIGINT on (simulate's clean stop), whatever the signal's origin.
 pid_t spawn(const std::string& exe, const std::vector<std::string>& args, const fs::path& log) {
@@ -236,8 +252,12 @@ pid_t spawn(const std::string& exe, const std::vector<std::string>& args, const 
   argv.push_back(const_cast<char*>(exe.c_str()));
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
+  static const std::vector<std::string> env = child_environment();
+  std::vector<char*> envp;
+  for (const auto& e : env) envp.push_back(const_cast<char*>(e.c_str()));
+  envp.push_back(nullptr);
   pid_t pid = 0;
-  const int rc = posix_spawn(&pid, exe.c_str(), &fa, &attr, argv.data(), environ);
+  const int rc = posix_spawn(&pid, exe.c_str(), &fa, &attr, argv.data(), envp.data());
   posix_spawn_file_actions_destroy(&fa);
   posix_spawnattr_destroy(&attr);
   if (rc != 0) throw std::runtime_error("campaign: cannot start " + exe + ": " + std::strerror(rc));
@@ -341,9 +361,89 @@ void write_slurm(const io::CampaignPlan& plan, const CampaignOptions& o) {
             << worst.megabytes << "M; submit with `sbatch " << o.slurm << "`\n";
 }
 
+// How a run's process ended.
+struct ChildEnd {
+  int code = 0;    ///< exit status (0 with a signal)
+  int signal = 0;  ///< the signal that ended it, or 0
+  std::string error;  ///< why it could not start (empty: it ran)
+  bool interrupted() const {
+    return code == kExitInterrupted || signal == SIGINT || signal == SIGTERM;
+  }
+  // A minimisation or eigensolver short of its tolerance still writes its run (exit 3).
+  bool succeeded() const { return signal == 0 && (code == 0 || code == kExitNotConverged); }
+};
+
+std::optional<ChildEnd> reap(pid_t pid, bool wait) {
+  int status = 0;
+  for (;;) {
+    const pid_t r = ::waitpid(pid, &status, wait ? 0 : WNOHANG);
+    if (r == 0) return std::nullopt;
+    if (r < 0 && errno == EINTR) continue;
+    if (r < 0) throw std::runtime_error(std::string("campaign: waitpid: ") + std::strerror(errno));
+    break;
+  }
+  if (WIFSIGNALED(status)) return ChildEnd{0, WTERMSIG(status), ""};
+  return ChildEnd{WEXITSTATUS(status), 0, ""};
+}
+
+// A process other than 0 under mpirun: runs the runs process 0 hands it, one at a time, each
+// as its own simulate process on this node, and reports how each ended.
+void campaign_worker(stability::SlepcSession& session, const std::string& exe) {
+  for (;;) {
+    std::uint64_t item = 0;
+    std::string text;
+    session.receive_work(item, text);
+    if (text.empty()) break;
+    json result{{"process", session.rank()}, {"code", 0}, {"signal", 0}};
+    try {
+      const json m = json::parse(text);
+      const pid_t pid = spawn(exe, m.at("args").get<std::vector<std::string>>(), m.at("log").get<std::string>());
+      bool forwarded = false;
+      std::optional<ChildEnd> end;
+      while (!(end = reap(pid, false))) {
+        if (g_stop && !forwarded) ::kill(pid, SIGINT), forwarded = true;
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+      result["code"] = end->code;
+      result["signal"] = end->signal;
+    } catch (const std::exception& e) {
+      // Process 0 waits for every run it handed out: a run that could not start is reported.
+      result["code"] = kExitFailure;
+      result["error"] = std::string("process ") + std::to_string(session.rank()) + ": " + e.what();
+    }
+    session.send(item, result.dump());
+  }
+  session.finish_sends();
+}
+
 }  // namespace
 
 int cmd_campaign(const CampaignOptions& o) {
+  // Under mpirun, process 0 hands the runs out and the others run them (each on its node, as
+  // its own simulate process); every process reads the plan from the shared filesystem.
+  std::optional<stability::SlepcSession> session;
+  if (launched_on_several_processes()) {
+    session.emplace();
+    if (session->rank() != 0) {
+      struct sigaction sa {};
+      sa.sa_handler = on_stop;
+      sigemptyset(&sa.sa_mask);
+      sigaction(SIGINT, &sa, nullptr);
+      sigaction(SIGTERM, &sa, nullptr);
+      campaign_worker(*session, self_exe());
+      return 0;
+    }
+  }
+  // However process 0 ends (an error included), the others are told to stop, once.
+  struct StopWorkers {
+    std::optional<stability::SlepcSession>& s;
+    ~StopWorkers() {
+      if (s)
+        for (int p = 1; p < s->size(); ++p) s->send_work(p, 0, "");
+    }
+  } stop_workers{session};
+  if (session && (o.status || o.dry_run || !o.slurm.empty() || o.only))
+    throw UsageError("--status, --dry-run, --slurm and --only run on one process (without mpirun)");
   const io::CampaignPlan plan = io::read_campaign_plan(o.plan);
   Layout L{fs::path(o.out)};
   if (o.only && *o.only >= static_cast<std::int64_t>(plan.runs.size()))
@@ -386,55 +486,45 @@ int cmd_campaign(const CampaignOptions& o) {
   sigaction(SIGTERM, &sa, nullptr);
 
   const std::string exe = self_exe();
-  const auto slots = static_cast<std::size_t>(o.jobs > 0 ? o.jobs : std::max(1u, std::thread::hardware_concurrency()));
-  std::map<pid_t, std::size_t> running;  // pid -> job
+  const int workers = session ? session->size() - 1 : 0;
+  const auto slots = static_cast<std::size_t>(
+      o.jobs > 0 ? o.jobs : (session ? 1 : std::max(1u, std::thread::hardware_concurrency())));
+  std::map<pid_t, std::size_t> local;   // pid -> job
+  std::map<int, std::size_t> remote;    // process -> job
+  std::vector<int> idle;
+  for (int p = workers; p >= 1; --p) idle.push_back(p);
   std::size_t next = 0, failed = 0, finished = 0, interrupted = 0;
   bool forwarded = false;
-  const std::size_t total = jobs.size();
-  std::cout << o.out << ": " << plan.runs.size() << " runs, " << total << " to run (" << slots << " at a time)"
-            << (refused.empty() ? "" : ", " + std::to_string(refused.size()) + " refused") << "\n";
+  std::cout << o.out << ": " << plan.runs.size() << " runs, " << jobs.size() << " to run (" << slots
+            << " at a time here" << (workers ? ", 1 on each of " + std::to_string(workers) + " other processes" : "")
+            << ")" << (refused.empty() ? "" : ", " + std::to_string(refused.size()) + " refused") << "\n";
   std::cout.flush();
-  while (next < jobs.size() || !running.empty()) {
-    while (!g_stop && next < jobs.size() && running.size() < slots) {
-      const Job& j = jobs[next];
-      const auto& r = plan.runs[j.index];
-      std::ofstream(L.log_file(r), std::ios::app) << "# " << utc_now() << " " << command_line(j.args) << "\n";
-      write_state(L.state_file(r), json{{"name", r.name},
-                                        {"identity", r.identity()},
-                                        {"state", "running"},
-                                        {"started", utc_now()},
-                                        {"command", command_line(j.args)},
-                                        {"error", ""}});
-      running[spawn(exe, j.args, L.log_file(r))] = next;
-      std::cout << "started " << r.name << (j.resume ? " (resumed)" : "") << "\n";
-      std::cout.flush();
-      ++next;
-    }
-    if (g_stop && !forwarded) {
-      for (const auto& [pid, k] : running) ::kill(pid, SIGINT);
-      forwarded = true;
-    }
-    if (running.empty()) break;
-    int status = 0;
-    const pid_t pid = ::waitpid(-1, &status, 0);
-    if (pid < 0) {
-      if (errno == EINTR) continue;
-      throw std::runtime_error(std::string("campaign: waitpid: ") + std::strerror(errno));
-    }
-    const auto it = running.find(pid);
-    if (it == running.end()) continue;
-    const Job& j = jobs[it->second];
-    running.erase(it);
+
+  auto starting = [&](const Job& j) {
     const auto& r = plan.runs[j.index];
-    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    std::ofstream(L.log_file(r), std::ios::app) << "# " << utc_now() << " " << command_line(j.args) << "\n";
+    write_state(L.state_file(r), json{{"name", r.name},
+                                      {"identity", r.identity()},
+                                      {"state", "running"},
+                                      {"started", utc_now()},
+                                      {"command", command_line(j.args)},
+                                      {"error", ""}});
+    std::cout << "started " << r.name << (j.resume ? " (resumed)" : "") << "\n";
+    std::cout.flush();
+  };
+  auto ended = [&](const Job& j, const ChildEnd& end) {
+    const auto& r = plan.runs[j.index];
     std::string state = "finished", error;
-    if (code == kExitInterrupted || (WIFSIGNALED(status) && (WTERMSIG(status) == SIGINT || WTERMSIG(status) == SIGTERM))) {
+    if (end.interrupted()) {
       state = "interrupted";
       ++interrupted;
-    } else if (code != 0 && code != kExitNotConverged) {
+    } else if (!end.succeeded()) {
       state = "failed";
-      error = last_error_line(L.log_file(r));
-      if (error.empty()) error = "exit status " + std::to_string(code) + " (see " + L.log_file(r).string() + ")";
+      error = !end.error.empty() ? end.error
+              : end.signal ? "killed by signal " + std::to_string(end.signal)
+                           : last_error_line(L.log_file(r));
+      if (error.empty()) error = "exit status " + std::to_string(end.code);
+      error += " (log: " + L.log_file(r).string() + ")";
       ++failed;
     } else {
       ++finished;
@@ -442,13 +532,57 @@ int cmd_campaign(const CampaignOptions& o) {
     write_state(L.state_file(r), json{{"name", r.name},
                                       {"identity", r.identity()},
                                       {"state", state},
-                                      {"exit_status", code},
+                                      {"exit_status", end.code},
+                                      {"signal", end.signal},
                                       {"ended", utc_now()},
                                       {"command", command_line(j.args)},
                                       {"error", error}});
     write_summary(plan, L);
     std::cout << state << " " << r.name << (error.empty() ? "" : ": " + error) << "\n";
     std::cout.flush();
+  };
+
+  while (next < jobs.size() || !local.empty() || !remote.empty()) {
+    bool busy = false;
+    while (!g_stop && next < jobs.size() && (local.size() < slots || !idle.empty())) {
+      const Job& j = jobs[next];
+      starting(j);
+      if (!idle.empty()) {
+        const int p = idle.back();
+        idle.pop_back();
+        session->send_work(p, next, json{{"args", j.args}, {"log", L.log_file(plan.runs[j.index]).string()}}.dump());
+        remote[p] = next;
+      } else {
+        local[spawn(exe, j.args, L.log_file(plan.runs[j.index]))] = next;
+      }
+      ++next;
+      busy = true;
+    }
+    if (g_stop && !forwarded) {
+      for (const auto& [pid, k] : local) ::kill(pid, SIGINT);
+      forwarded = true;
+    }
+    for (auto it = local.begin(); it != local.end();) {
+      if (const auto end = reap(it->first, false)) {
+        ended(jobs[it->second], *end);
+        it = local.erase(it);
+        busy = true;
+      } else {
+        ++it;
+      }
+    }
+    std::uint64_t item = 0;
+    std::string text;
+    while (session && session->poll(item, text)) {
+      const json m = json::parse(text);
+      const int p = m.at("process").get<int>();
+      ended(jobs[static_cast<std::size_t>(item)],
+            ChildEnd{m.at("code").get<int>(), m.at("signal").get<int>(), m.value("error", "")});
+      remote.erase(p);
+      idle.push_back(p);
+      busy = true;
+    }
+    if (!busy) std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   write_summary(plan, L);
   std::cout << o.out << ": " << finished << " finished, " << failed << " failed, " << interrupted

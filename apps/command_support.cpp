@@ -1,5 +1,7 @@
 #include "apps/command_support.hpp"
 
+#include <cstdlib>
+
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -24,6 +26,17 @@ std::string fixed(double v, int prec) {
   os.precision(prec);
   os << v;
   return os.str();
+}
+
+bool launched_on_several_processes() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"})
+    if (const char* s = std::getenv(v)) {
+      try {
+        if (std::stoi(s) > 1) return true;
+      } catch (const std::exception&) {
+      }
+    }
+  return false;
 }
 
 }  // namespace cytoquake::app

@@ -16,6 +16,9 @@ namespace cytoquake::app {
 io::Config load_config(const std::string& path);
 /// Checked before any work: an existing output needs --force, and its directory must exist.
 void refuse_overwrite(const std::string& path, bool force);
+/// Whether mpirun (OpenMPI) or a PMI launcher (MPICH, Slurm's srun) started this process as
+/// one of several, known before MPI is initialised.
+bool launched_on_several_processes();
 /// v in fixed notation with prec decimals; "n/a" for NaN.
 std::string fixed(double v, int prec = 6);
 

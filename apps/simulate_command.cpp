@@ -46,19 +46,6 @@ std::atomic<bool> g_stop{false};
 constexpr double kCancelGraceSeconds = 2.0;
 extern "C" void on_signal(int) { g_stop = true; }
 
-// Whether mpirun (OpenMPI) or a PMI launcher (MPICH, Slurm's srun) started this process as
-// one of several, known before MPI is initialised.
-bool launched_on_several_processes() {
-  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"})
-    if (const char* s = std::getenv(v)) {
-      try {
-        if (std::stoi(s) > 1) return true;
-      } catch (const std::exception&) {
-      }
-    }
-  return false;
-}
-
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 std::string clock_text(double seconds) {

@@ -203,6 +203,22 @@ duration = 0.5
         with open(os.path.join(out, "campaign.json")) as fh:
             self.assertEqual({r["state"] for r in json.load(fh)["runs"]}, {"finished"})
 
+    @unittest.skipUnless(MPIEXEC, "no mpiexec given")
+    def test_mpi_queue_gives_the_local_files(self):
+        out = os.path.join(self.d, "mpi")
+        p = subprocess.run([MPIEXEC, "--oversubscribe", "-n", "3", BIN, "campaign", SMOKE, "--out", out],
+                           capture_output=True, text=True, env=ENV, timeout=600)
+        self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
+        self.assertIn("1 on each of 2 other processes", p.stdout)
+        for n in SMOKE_RUNS:
+            assert_same_run(self, os.path.join(out, "runs", n + ".h5"), os.path.join(self.local, "runs", n + ".h5"))
+        with open(os.path.join(out, "campaign.json")) as fh:
+            self.assertEqual({r["state"] for r in json.load(fh)["runs"]}, {"finished"})
+        p = subprocess.run([MPIEXEC, "--oversubscribe", "-n", "2", BIN, "campaign", SMOKE, "--out", out, "--status"],
+                           capture_output=True, text=True, env=ENV, timeout=600)
+        self.assertEqual(p.returncode, 2, p.stdout + p.stderr)
+        self.assertIn("run on one process", p.stderr)
+
     def test_bad_plans(self):
         good = """
 [[group]]
