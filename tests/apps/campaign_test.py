@@ -94,6 +94,17 @@ class Campaign(unittest.TestCase):
             self.assertIn(n, s.stdout)
         self.assertIn("4 runs: 4 finished", s.stdout)
 
+    def test_bundled_plans_expand(self):
+        for plan, runs in [("grid", 125), ("volumes", 20), ("controls", 27), ("forecast", 5), ("smoke", 4)]:
+            with self.subTest(plan=plan):
+                p = run("campaign", os.path.join(DATA, "campaigns", plan + ".toml"), "--out",
+                        os.path.join(self.d, "never"), "--dry-run")
+                self.assertEqual(p.returncode, 0, p.stderr)
+                names = [l.split()[1].rstrip(":") for l in p.stdout.splitlines()]
+                self.assertEqual(len(names), runs)
+                self.assertEqual(len(set(names)), runs)
+        self.assertFalse(os.path.exists(os.path.join(self.d, "never")))
+
     def test_dry_run_names_and_commands(self):
         p = run("campaign", SMOKE, "--out", os.path.join(self.d, "dry"), "--dry-run")
         self.assertEqual(p.returncode, 0, p.stderr)
