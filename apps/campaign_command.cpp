@@ -140,6 +140,8 @@ json summary(const io::CampaignPlan& plan, const Layout& L) {
     if (complete(p, r) && !p.writing && state != "failed") state = "finished";
     runs.push_back(json{{"index", k},
                         {"name", r.name},
+                        {"setting", r.name.substr(0, r.name.rfind("-s"))},
+                        {"qss_start_s", r.qss_start ? json(*r.qss_start) : json(nullptr)},
                         {"group", r.group},
                         {"condition", r.condition},
                         {"seed", r.seed},

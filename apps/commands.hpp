@@ -86,6 +86,7 @@ int cmd_export(const ExportOptions& o, const std::vector<std::string>& petsc_arg
 struct StatsOptions {
   std::vector<std::string> runs;
   std::string series;                       ///< a plain text series of U instead of runs
+  std::string campaign;                     ///< a campaign folder instead of runs (docs/campaigns.md)
   std::int64_t column = 1;                  ///< its value column, from 1
   std::optional<std::int64_t> time_column;  ///< its time column (s), from 1; default index x dt
   double dt = 0.05;                         ///< s between samples of the series
@@ -93,6 +94,7 @@ struct StatsOptions {
   std::string out;                          ///< REPORT.h5, or empty
   bool force = false;
   double qss_start = 1000.0;  ///< s
+  bool qss_start_given = false;  ///< a campaign's groups have their own start unless --qss-start is given
   std::optional<double> until;
   double threshold = 100.0;   ///< k_B T
   std::int64_t coarse = 1;

@@ -165,7 +165,9 @@ int main(int argc, char** argv) {
   stats->add_option("--dt", sto.dt, "s between the series' samples (default 0.05)")->check(CLI::PositiveNumber);
   stats->add_option("--units", sto.units, "the series' energy unit (default pN_nm)")
       ->check(CLI::IsMember({"pN_nm", "kT"}));
-  stats->add_option("--qss-start", sto.qss_start, "window start, s (default 1000)")->check(CLI::NonNegativeNumber);
+  auto* sto_qss_opt = stats->add_option("--qss-start", sto.qss_start, "window start, s (default 1000; a campaign: its groups')")
+                          ->check(CLI::NonNegativeNumber);
+  stats->add_option("--campaign", sto.campaign, "a campaign folder: every setting's runs together (docs/campaigns.md)");
   double sto_until = 0.0;
   auto* until_opt = stats->add_option("--until", sto_until, "window end, s (exclusive; default: the end of the run)")
                         ->check(CLI::PositiveNumber);
@@ -286,8 +288,9 @@ int main(int argc, char** argv) {
     if (*stats) {
       if (*until_opt) sto.until = sto_until;
       if (*time_col_opt) sto.time_column = sto_time_column;
-      if (sto.runs.empty() == sto.series.empty())
-        throw app::UsageError("stats takes run files or --series FILE (one of the two)");
+      sto.qss_start_given = sto_qss_opt->count() > 0;
+      if ((!sto.runs.empty()) + (!sto.series.empty()) + (!sto.campaign.empty()) != 1)
+        throw app::UsageError("stats takes run files, --series FILE or --campaign DIR (one of the three)");
       for (const char* name : {"--column", "--time-column", "--dt", "--units"})
         if (stats->count(name) > 0 && sto.series.empty())
           throw app::UsageError(std::string(name) + " applies to --series only");

@@ -1,6 +1,7 @@
 // `cytoquake stats`: the statistics of the energy increments of one or several runs (section 1
 // of the reference study's "Statistics of dU"; analysis/energy_statistics.hpp), as a readable
 // report or one JSON object.
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -21,6 +22,7 @@
 #include "io/format_error.hpp"
 #include "io/record_fields.hpp"
 #include "io/run_file.hpp"
+#include "io/atomic_file.hpp"
 #include "io/stats_report.hpp"
 #include "io/text_series.hpp"
 #include "io/trajectory.hpp"
@@ -379,7 +381,168 @@ RunStatistics series_statistics(const StatsOptions& o, const analysis::EnergySta
   return out;
 }
 
+// Several runs together: each run's report (an entry that cannot be computed is null with its
+// reason, and a run that cannot be analysed is listed with its error), the mean and sample sd
+// over the runs of every numeric key (null where no run has a number), and the runs' samples
+// pooled and fitted as one (the study's pooled CCDFs). `first_input` numbers the report records.
+struct Ensemble {
+  json runs = json::array(), mean = json::object(), sd = json::object(), pooled = json::object();
+  std::vector<io::Record> records;
+  std::size_t analysed = 0;
+  std::vector<double> pooled_release, pooled_gain;
+};
+
+Ensemble ensemble(const std::vector<std::string>& files, std::size_t first_input,
+                  const analysis::EnergyStatisticsOptions& opt, const analysis::CorrelateOptions& correlate,
+                  std::uint64_t seed, bool print) {
+  Ensemble e;
+  std::vector<json> ok;
+  for (std::size_t k = 0; k < files.size(); ++k) {
+    const std::string& file = files[k];
+    try {
+      const RunStatistics r = run_statistics(file, opt, correlate);
+      for (const auto& c : r.stats.release.ccdf) e.pooled_release.push_back(c.x);
+      for (const auto& c : r.stats.gain.ccdf) e.pooled_gain.push_back(c.x);
+      e.records.push_back(report_record(r.stats, first_input + k, &*r.measures));
+      json j = report_json(r.stats);
+      add_measures_json(j, *r.measures);
+      j["file"] = file;
+      e.runs.push_back(j);
+      ok.push_back(j);
+      if (print) {
+        print_report(std::cout, file, r.stats);
+        print_measures(std::cout, *r.measures, correlate);
+      }
+    } catch (const std::exception& err) {
+      e.runs.push_back(json{{"file", file}, {"error", err.what()}});
+      if (print) std::cout << file << ": not analysed: " << err.what() << "\n";
+    }
+  }
+  e.analysed = ok.size();
+  if (!ok.empty())
+    for (const auto& [key, value] : ok.front().items()) {
+      if (!value.is_number()) continue;
+      std::vector<double> v;
+      for (const auto& j : ok)
+        if (j[key].is_number() && std::isfinite(j[key].get<double>())) v.push_back(j[key].get<double>());
+      const analysis::MeanSd ms = analysis::mean_sd(v);
+      e.mean[key] = ms.mean;
+      e.sd[key] = ms.sd;
+    }
+  std::mt19937_64 rng(seed);
+  std::vector<std::string> pooled_notes;
+  const analysis::TailReport pr = analysis::tail_report(e.pooled_release, opt, rng, "pooled releases", pooled_notes);
+  const analysis::TailReport pg = analysis::tail_report(e.pooled_gain, opt, rng, "pooled gains", pooled_notes);
+  for (const auto& [sign, t] : {std::pair{"neg", &pr}, std::pair{"pos", &pg}}) {
+    const std::string sg = sign;
+    e.pooled["n_" + std::string(sg == "neg" ? "release" : "gain")] = t->count;
+    e.pooled["eta_" + sg] = t->eta;
+    e.pooled["eta_" + sg + "_ci"] = interval(t->eta_ci);
+    e.pooled["sigma_" + sg + "_kT"] = t->sigma;
+    e.pooled["k_" + sg] = t->lsq.k;
+    e.pooled["lambda_" + sg + "_kT"] = t->lsq.lambda;
+    e.pooled["k_" + sg + "_mle"] = t->mle.k;
+    e.pooled["k_" + sg + "_mle_ci"] = interval(t->k_mle_ci);
+    e.pooled["lambda_" + sg + "_mle_kT"] = t->mle.lambda;
+  }
+  e.pooled["n_release_gt_threshold"] = pr.beyond_threshold;
+  e.pooled["n_accum_gt_threshold"] = pg.beyond_threshold;
+  e.pooled["notes"] = pooled_notes;
+  return e;
+}
+
+void print_ensemble(std::ostream& os, const Ensemble& e) {
+  if (e.analysed < 2) return;
+  auto num = [](const json& j, const char* key) { return j.contains(key) && j[key].is_number() ? j[key].get<double>() : kNaN; };
+  os << "over " << e.analysed << " runs (mean +- sd):";
+  for (const char* key : {"eta_neg", "eta_pos", "k_neg", "k_pos", "k_neg_mle", "k_pos_mle", "beta", "H_a"})
+    os << " " << key << " " << fixed(num(e.mean, key), 3) << " +- " << fixed(num(e.sd, key), 3) << ";";
+  const json& p = e.pooled;
+  auto ci = [&](const char* key, int side) {
+    return p[key].is_array() && p[key][side].is_number() ? p[key][side].get<double>() : kNaN;
+  };
+  os << "\npooled (" << p["n_release"] << " releases, " << p["n_gain"] << " gains): eta_neg " << fixed(num(p, "eta_neg"), 3)
+     << ", eta_pos " << fixed(num(p, "eta_pos"), 3) << ", k_neg " << fixed(num(p, "k_neg"), 3) << ", k_pos "
+     << fixed(num(p, "k_pos"), 3) << ", k_neg_mle " << fixed(num(p, "k_neg_mle"), 3) << " ["
+     << fixed(ci("k_neg_mle_ci", 0), 3) << ", " << fixed(ci("k_neg_mle_ci", 1), 3) << "], k_pos_mle "
+     << fixed(num(p, "k_pos_mle"), 3) << " [" << fixed(ci("k_pos_mle_ci", 0), 3) << ", "
+     << fixed(ci("k_pos_mle_ci", 1), 3) << "]\n";
+}
+
 }  // namespace
+
+// `stats --campaign DIR`: the finished runs of every setting of a campaign (a group's
+// condition with its swept values: the runs that differ only in their seed) as an ensemble.
+int campaign_stats(const StatsOptions& o, analysis::EnergyStatisticsOptions opt,
+                   const analysis::CorrelateOptions& correlate, json provenance) {
+  const std::string index = o.campaign + "/campaign.json";
+  json c;
+  try {
+    c = json::parse(io::read_file(index));
+  } catch (const std::exception& e) {
+    throw io::FormatError(index + ": not a campaign folder's summary (" + e.what() + ")");
+  }
+  struct Setting {
+    std::string name;
+    json first;
+    std::vector<std::string> files;
+    json unfinished = json::array();
+  };
+  std::vector<Setting> settings;
+  try {
+    for (const auto& r : c.at("runs")) {
+      const std::string name = r.at("setting");
+      auto it = std::find_if(settings.begin(), settings.end(), [&](const Setting& s) { return s.name == name; });
+      if (it == settings.end()) it = settings.insert(settings.end(), Setting{name, r, {}, json::array()});
+      if (r.at("state") == "finished")
+        it->files.push_back(r.at("file"));
+      else
+        it->unfinished.push_back(json{{"file", r.at("file")}, {"error", "not finished (" + r.at("state").get<std::string>() + ")"}});
+    }
+  } catch (const json::exception& e) {
+    throw io::FormatError(index + ": " + e.what());
+  }
+  json out = json::array(), inputs = json::array(), setting_inputs = json::array();
+  std::vector<io::Record> records;
+  bool failures = false;
+  for (const Setting& s : settings) {
+    analysis::EnergyStatisticsOptions so = opt;
+    if (!o.qss_start_given && s.first["qss_start_s"].is_number()) so.window.start = s.first["qss_start_s"].get<double>();
+    if (!o.as_json) std::cout << "== " << s.name << ": " << s.files.size() << " finished runs, window from "
+                              << so.window.start << " s\n";
+    const Ensemble e = ensemble(s.files, records.size(), so, correlate, o.seed, false);
+    json ids = json::array();
+    for (std::size_t k = 0; k < s.files.size(); ++k) ids.push_back(inputs.size() + k);
+    for (const auto& f : s.files) inputs.push_back(f);
+    records.insert(records.end(), e.records.begin(), e.records.end());
+    failures = failures || e.analysed < s.files.size();
+    json runs = e.runs;
+    for (const auto& u : s.unfinished) runs.push_back(u);
+    out.push_back(json{{"setting", s.name},
+                       {"group", s.first["group"]},
+                       {"condition", s.first["condition"]},
+                       {"overrides", s.first["overrides"]},
+                       {"window_start_s", so.window.start},
+                       {"runs", runs},
+                       {"analysed", e.analysed},
+                       {"mean", e.mean},
+                       {"sd", e.sd},
+                       {"pooled", e.pooled}});
+    setting_inputs.push_back(json{{"setting", s.name}, {"inputs", ids}, {"window_start_s", so.window.start}});
+    if (!o.as_json) {
+      if (e.analysed == 1) std::cout << "one run: its numbers are the report's (stats RUN.h5)\n";
+      print_ensemble(std::cout, e);
+      for (const auto& r : runs)
+        if (r.contains("error")) std::cout << "  " << r["file"].get<std::string>() << ": " << r["error"].get<std::string>() << "\n";
+    }
+  }
+  provenance["inputs"] = inputs;
+  provenance["campaign"] = o.campaign;
+  provenance["settings"] = setting_inputs;
+  if (!o.out.empty()) write_report(o.out, o.force, provenance, records);
+  if (o.as_json) std::cout << json{{"campaign", o.campaign}, {"settings", out}, {"provenance", provenance}}.dump() << "\n";
+  return failures ? kExitFailure : 0;
+}
 
 int cmd_stats(const StatsOptions& o) {
   if (!o.out.empty()) refuse_overwrite(o.out, o.force);
@@ -411,6 +574,7 @@ int cmd_stats(const StatsOptions& o) {
                             {"time_column", o.time_column ? json(*o.time_column) : json(nullptr)},
                             {"dt_s", o.dt},
                             {"units", o.units}};
+  if (!o.campaign.empty()) return campaign_stats(o, opt, correlate, provenance);
   if (o.runs.size() == 1 || !o.series.empty()) {
     // One run or series: every failure is the command's error (exit 1), a tail too small to
     // fit included.
@@ -433,81 +597,15 @@ int cmd_stats(const StatsOptions& o) {
     }
     return 0;
   }
-  // Several runs: an entry that cannot be computed is null with its reason; the rest proceeds.
-  json runs = json::array();
-  std::vector<json> ok;
-  std::vector<io::Record> records;
-  std::vector<double> pooled_release, pooled_gain;  // the runs' samples together
-  for (std::size_t k = 0; k < o.runs.size(); ++k) {
-    const std::string& file = o.runs[k];
-    try {
-      const RunStatistics r = run_statistics(file, opt, correlate);
-      for (const auto& c : r.stats.release.ccdf) pooled_release.push_back(c.x);
-      for (const auto& c : r.stats.gain.ccdf) pooled_gain.push_back(c.x);
-      records.push_back(report_record(r.stats, k, &*r.measures));
-      json j = report_json(r.stats);
-      add_measures_json(j, *r.measures);
-      j["file"] = file;
-      runs.push_back(j);
-      ok.push_back(j);
-      if (!o.as_json) {
-        print_report(std::cout, file, r.stats);
-        print_measures(std::cout, *r.measures, correlate);
-      }
-    } catch (const std::exception& e) {
-      runs.push_back(json{{"file", file}, {"error", e.what()}});
-      if (!o.as_json) std::cout << file << ": not analysed: " << e.what() << "\n";
-    }
-  }
-  // Mean and sample sd over the runs of every numeric key (null where no run has a number).
-  json mean = json::object(), sd = json::object();
-  if (!ok.empty())
-    for (const auto& [key, value] : ok.front().items()) {
-      if (!value.is_number()) continue;
-      std::vector<double> v;
-      for (const auto& j : ok)
-        if (j[key].is_number() && std::isfinite(j[key].get<double>())) v.push_back(j[key].get<double>());
-      const analysis::MeanSd ms = analysis::mean_sd(v);
-      mean[key] = ms.mean;
-      sd[key] = ms.sd;
-    }
-  // The pooled samples of the runs (the study's pooled CCDFs), fitted as one.
-  std::mt19937_64 rng(o.seed);
-  std::vector<std::string> pooled_notes;
-  const analysis::TailReport pr = analysis::tail_report(pooled_release, opt, rng, "pooled releases", pooled_notes);
-  const analysis::TailReport pg = analysis::tail_report(pooled_gain, opt, rng, "pooled gains", pooled_notes);
-  json pooled = json::object();
-  for (const auto& [sign, t] : {std::pair{"neg", &pr}, std::pair{"pos", &pg}}) {
-    const std::string s = sign;
-    pooled["n_" + std::string(s == "neg" ? "release" : "gain")] = t->count;
-    pooled["eta_" + s] = t->eta;
-    pooled["eta_" + s + "_ci"] = interval(t->eta_ci);
-    pooled["sigma_" + s + "_kT"] = t->sigma;
-    pooled["k_" + s] = t->lsq.k;
-    pooled["lambda_" + s + "_kT"] = t->lsq.lambda;
-    pooled["k_" + s + "_mle"] = t->mle.k;
-    pooled["k_" + s + "_mle_ci"] = interval(t->k_mle_ci);
-    pooled["lambda_" + s + "_mle_kT"] = t->mle.lambda;
-  }
-  pooled["n_release_gt_threshold"] = pr.beyond_threshold;
-  pooled["n_accum_gt_threshold"] = pg.beyond_threshold;
-  pooled["notes"] = pooled_notes;
-  if (!o.out.empty()) write_report(o.out, o.force, provenance, records);
-  if (o.as_json) {
-    std::cout << json{{"runs", runs}, {"mean", mean}, {"sd", sd}, {"pooled", pooled}, {"provenance", provenance}}.dump()
+  // Several runs.
+  const Ensemble e = ensemble(o.runs, 0, opt, correlate, o.seed, !o.as_json);
+  if (!o.out.empty()) write_report(o.out, o.force, provenance, e.records);
+  if (o.as_json)
+    std::cout << json{{"runs", e.runs}, {"mean", e.mean}, {"sd", e.sd}, {"pooled", e.pooled}, {"provenance", provenance}}.dump()
               << "\n";
-  } else if (ok.size() > 1) {
-    auto num = [](const json& j, const char* key) { return j.contains(key) ? j[key].get<double>() : kNaN; };
-    std::cout << "over " << ok.size() << " runs (mean +- sd):";
-    for (const char* key : {"eta_neg", "eta_pos", "k_neg", "k_pos", "k_neg_mle", "k_pos_mle", "beta", "H_a"})
-      std::cout << " " << key << " " << fixed(num(mean, key), 3) << " +- " << fixed(num(sd, key), 3) << ";";
-    std::cout << "\npooled (" << pr.count << " releases, " << pg.count << " gains): eta_neg " << fixed(pr.eta, 3)
-              << ", eta_pos " << fixed(pg.eta, 3) << ", k_neg " << fixed(pr.lsq.k, 3) << ", k_pos " << fixed(pg.lsq.k, 3)
-              << ", k_neg_mle " << fixed(pr.mle.k, 3) << " [" << fixed(pr.k_mle_ci.lo, 3) << ", "
-              << fixed(pr.k_mle_ci.hi, 3) << "], k_pos_mle " << fixed(pg.mle.k, 3) << " [" << fixed(pg.k_mle_ci.lo, 3)
-              << ", " << fixed(pg.k_mle_ci.hi, 3) << "]\n";
-  }
-  return ok.size() == o.runs.size() ? 0 : kExitFailure;
+  else
+    print_ensemble(std::cout, e);
+  return e.analysed == o.runs.size() ? 0 : kExitFailure;
 }
 
 }  // namespace cytoquake::app

@@ -94,6 +94,39 @@ class Campaign(unittest.TestCase):
             self.assertIn(n, s.stdout)
         self.assertIn("4 runs: 4 finished", s.stdout)
 
+    def test_stats_of_a_campaign_are_its_settings_ensembles(self):
+        """`stats --campaign DIR`: one ensemble per setting (the runs that differ in their seed),
+        each equal to `stats` of its runs together; the group's window unless --qss-start."""
+        p = run("stats", "--campaign", self.local, "--json")
+        self.assertEqual(p.returncode, 1, p.stderr)  # the c33 runs end before the default window (1000 s)
+        j = json.loads(p.stdout)
+        self.assertEqual([s["setting"] for s in j["settings"]],
+                         ["c33-C33", "ftol-C22-minimizer.force_tolerance=0.5", "ftol-C22-minimizer.force_tolerance=2.0"])
+        c33, ft = j["settings"][0], j["settings"][1]
+        self.assertEqual(c33["window_start_s"], 1000.0)
+        self.assertEqual(c33["analysed"], 0)
+        self.assertIn("no cycle ends in the window", c33["runs"][0]["error"])
+        self.assertEqual(ft["window_start_s"], 0.0)  # [group.analysis] qss_start = 0.0
+        self.assertEqual(ft["analysed"], 1)
+        out = os.path.join(self.d, "campaign_report.h5")
+        p = run("stats", "--campaign", self.local, "--qss-start", "0", "--json", "--out", out, "--force")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        j = json.loads(p.stdout)
+        files = [os.path.join(self.local, "runs", n + ".h5") for n in SMOKE_RUNS[:2]]
+        q = run("stats", *files, "--qss-start", "0", "--json")
+        self.assertEqual(q.returncode, 0, q.stderr)
+        both = json.loads(q.stdout)
+        self.assertEqual(j["settings"][0]["mean"], both["mean"])
+        self.assertEqual(j["settings"][0]["sd"], both["sd"])
+        self.assertEqual(j["settings"][0]["pooled"], both["pooled"])
+        with h5py.File(out, "r") as f:
+            self.assertEqual(len(f["runs/input"]), 4)
+            prov = json.loads(f.attrs["provenance"])
+            self.assertEqual([s["inputs"] for s in prov["settings"]], [[0, 1], [2], [3]])
+        p = run("stats", "--campaign", self.local, files[0])
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertIn("one of the three", p.stderr)
+
     def test_bundled_plans_expand(self):
         for plan, runs in [("grid", 125), ("volumes", 20), ("controls", 27), ("forecast", 5), ("smoke", 4)]:
             with self.subTest(plan=plan):

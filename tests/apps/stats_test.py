@@ -334,7 +334,7 @@ class Series(unittest.TestCase):
                 (("stats", "--series", bad), 1, bad + ":4: column 1 is 'three', not a finite number"),
                 (("stats", "--series", self.series, "--column", "3"), 1, ":2: has 2 columns, column 3 is asked for"),
                 (("stats", "--series", self.series, "--units", "eV"), 2, "--units"),
-                (("stats", self.run_file, "--series", self.series), 2, "one of the two"),
+                (("stats", self.run_file, "--series", self.series), 2, "one of the three"),
                 (("stats", self.run_file, "--column", "2"), 2, "--column applies to --series only")]:
             with self.subTest(args=args):
                 p = run(*args)
