@@ -2,13 +2,16 @@
 // of the reference study's "Statistics of dU"; analysis/energy_statistics.hpp), as a readable
 // report or one JSON object.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
 #include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <random>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -135,6 +138,9 @@ void add_measures_json(json& j, const RunMeasures& m) {
   j["mean_spacing_ratio_mean"] = m.mean_spacing_ratio_mean;
   j["components_mean"] = m.components_mean;
   j["lambda_p_median"] = m.lambda_p_median;
+  j["mean_ipr_stable_late"] = m.mean_ipr_stable_late;
+  j["geometric_mean_stable_late"] = m.geometric_mean_stable_late;
+  j["unstable_fraction_late"] = m.unstable_fraction_late;
   json corr = json::object();
   for (const auto& [name, c] : m.correlates) corr[name] = correlate_json(c);
   j["correlates"] = corr;
@@ -174,7 +180,10 @@ void print_measures(std::ostream& os, const RunMeasures& m, const analysis::Corr
        << "% of the modes, soft " << fixed(100.0 * m.soft_fraction, 1) << "%, mean IPR of the stable modes "
        << fixed(m.mean_ipr_stable_mean, 2) << ", geometric mean " << or_na(m.geometric_mean_stable_mean)
        << " pN/nm, mean spacing ratio " << or_na(m.mean_spacing_ratio_mean) << ", Hessian components "
-       << fixed(m.components_mean, 1) << ", median lambda_P " << or_na(m.lambda_p_median) << " pN/nm\n";
+       << fixed(m.components_mean, 1) << ", median lambda_P " << or_na(m.lambda_p_median)
+       << " pN/nm; over the last 500 s: unstable " << fixed(100.0 * m.unstable_fraction_late, 2)
+       << "%, mean IPR " << fixed(m.mean_ipr_stable_late, 2) << ", geometric mean "
+       << or_na(m.geometric_mean_stable_late) << " pN/nm\n";
 }
 
 void print_report(std::ostream& os, const std::string& file, const analysis::EnergyStatistics& e) {
@@ -265,6 +274,9 @@ io::Record report_record(const analysis::EnergyStatistics& e, std::size_t input,
       .f64("components_mean", r.components_mean)
       .f64("lambda_p_median", r.lambda_p_median)
       .f64("spacing_histogram_max", r.spacing_histogram_max)
+      .f64("mean_ipr_stable_late", r.mean_ipr_stable_late)
+      .f64("geometric_mean_stable_late", r.geometric_mean_stable_late)
+      .f64("unstable_fraction_late", r.unstable_fraction_late)
       .f64_array("u_t", r.u_t)
       .f64_array("u_kT", r.u_kT)
       .f64_array("snapshot_t", r.snapshot_t)
@@ -293,6 +305,7 @@ io::Record report_record(const analysis::EnergyStatistics& e, std::size_t input,
   b.f64_array("stab_t", r.stab_t)
       .f64_array("stab_mean_ipr", r.stab_mean_ipr)
       .f64_array("stab_geometric_mean", r.stab_geometric_mean)
+      .f64_array("stab_unstable_fraction", r.stab_unstable_fraction)
       .f64_array("stab_spacing_ratio", r.stab_spacing_ratio)
       .f64_array("stab_components", r.stab_components)
       .f64_array("stab_graph_components", r.stab_graph_components)
@@ -387,6 +400,10 @@ RunStatistics series_statistics(const StatsOptions& o, const analysis::EnergySta
 // pooled and fitted as one (the study's pooled CCDFs). `first_input` numbers the report records.
 struct Ensemble {
   json runs = json::array(), mean = json::object(), sd = json::object(), pooled = json::object();
+  /// The Hessian measures over time, mean and sample sd over the runs at every record time
+  /// (the runs of a setting analyse the same cycles): t, mean IPR and geometric mean of the
+  /// stable modes, unstable fraction, and how many runs have a record there.
+  json trajectory = json::object();
   std::vector<io::Record> records;
   std::size_t analysed = 0;
   std::vector<double> pooled_release, pooled_gain;
@@ -397,10 +414,17 @@ Ensemble ensemble(const std::vector<std::string>& files, std::size_t first_input
                   std::uint64_t seed, bool print) {
   Ensemble e;
   std::vector<json> ok;
+  std::map<double, std::array<std::vector<double>, 3>> at_time;  // t -> ipr, gm, unstable over runs
   for (std::size_t k = 0; k < files.size(); ++k) {
     const std::string& file = files[k];
     try {
       const RunStatistics r = run_statistics(file, opt, correlate);
+      for (std::size_t q = 0; q < r.measures->stab_t.size(); ++q) {
+        auto& v = at_time[r.measures->stab_t[q]];
+        v[0].push_back(r.measures->stab_mean_ipr[q]);
+        v[1].push_back(r.measures->stab_geometric_mean[q]);
+        v[2].push_back(r.measures->stab_unstable_fraction[q]);
+      }
       for (const auto& c : r.stats.release.ccdf) e.pooled_release.push_back(c.x);
       for (const auto& c : r.stats.gain.ccdf) e.pooled_gain.push_back(c.x);
       e.records.push_back(report_record(r.stats, first_input + k, &*r.measures));
@@ -419,6 +443,27 @@ Ensemble ensemble(const std::vector<std::string>& files, std::size_t first_input
     }
   }
   e.analysed = ok.size();
+  json t = json::array(), count = json::array();
+  std::array<json, 3> mean_of, sd_of;
+  for (auto& a : mean_of) a = json::array();
+  for (auto& a : sd_of) a = json::array();
+  for (const auto& [time, v] : at_time) {
+    t.push_back(time);
+    count.push_back(v[0].size());
+    for (std::size_t c = 0; c < 3; ++c) {
+      const analysis::MeanSd ms = analysis::mean_sd(v[c]);
+      mean_of[c].push_back(ms.mean);
+      sd_of[c].push_back(ms.sd);
+    }
+  }
+  e.trajectory = json{{"t", t},
+                      {"runs", count},
+                      {"mean_ipr_stable", mean_of[0]},
+                      {"mean_ipr_stable_sd", sd_of[0]},
+                      {"geometric_mean_stable", mean_of[1]},
+                      {"geometric_mean_stable_sd", sd_of[1]},
+                      {"unstable_fraction", mean_of[2]},
+                      {"unstable_fraction_sd", sd_of[2]}};
   if (!ok.empty())
     for (const auto& [key, value] : ok.front().items()) {
       if (!value.is_number()) continue;
@@ -502,6 +547,28 @@ int campaign_stats(const StatsOptions& o, analysis::EnergyStatisticsOptions opt,
   } catch (const json::exception& e) {
     throw io::FormatError(index + ": " + e.what());
   }
+  // The parameters that tell the settings apart (the grid's concentrations, the box sizes, the
+  // controls' F_T and dt): every key whose value differs between the settings' run files.
+  std::vector<std::map<std::string, double>> values(settings.size());
+  for (std::size_t k = 0; k < settings.size(); ++k) {
+    std::vector<std::string> files = settings[k].files;
+    for (const auto& u : settings[k].unfinished) files.push_back(u["file"]);
+    for (const auto& f : files) {
+      try {
+        io::TrajectoryReader r(f);
+        const io::Config cfg = io::read_run_config(r);
+        for (const auto& [key, v] : io::numeric_parameters(cfg))
+          if (key != "run.seed" && key != "run.duration" && key != "run.flush_interval") values[k][key] = v;
+        break;
+      } catch (const std::exception&) {
+        // a run without a readable file yet: the setting's next run tells
+      }
+    }
+  }
+  std::set<std::string> varying;
+  for (std::size_t k = 1; k < settings.size(); ++k)
+    for (const auto& [key, v] : values[k])
+      if (!values[0].count(key) || values[0].at(key) != v) varying.insert(key);
   json out = json::array(), inputs = json::array(), setting_inputs = json::array();
   std::vector<io::Record> records;
   bool failures = false;
@@ -518,7 +585,12 @@ int campaign_stats(const StatsOptions& o, analysis::EnergyStatisticsOptions opt,
     failures = failures || e.analysed < s.files.size();
     json runs = e.runs;
     for (const auto& u : s.unfinished) runs.push_back(u);
+    json parameters = json::object();
+    const std::size_t si = static_cast<std::size_t>(&s - settings.data());
+    for (const auto& key : varying)
+      parameters[key] = values[si].count(key) ? json(values[si].at(key)) : json(nullptr);
     out.push_back(json{{"setting", s.name},
+                       {"parameters", parameters},
                        {"group", s.first["group"]},
                        {"condition", s.first["condition"]},
                        {"overrides", s.first["overrides"]},
@@ -527,7 +599,8 @@ int campaign_stats(const StatsOptions& o, analysis::EnergyStatisticsOptions opt,
                        {"analysed", e.analysed},
                        {"mean", e.mean},
                        {"sd", e.sd},
-                       {"pooled", e.pooled}});
+                       {"pooled", e.pooled},
+                       {"trajectory", e.trajectory}});
     setting_inputs.push_back(json{{"setting", s.name}, {"inputs", ids}, {"window_start_s", so.window.start}});
     if (!o.as_json) {
       if (e.analysed == 1) std::cout << "one run: its numbers are the report's (stats RUN.h5)\n";

@@ -167,6 +167,7 @@ RunMeasures run_measures(const io::TrajectoryReader& r, const io::Config& cfg, c
       m.stab_spacing_ratio.push_back(ratio[kk]);
       m.stab_components.push_back(comps[kk]);
       unstable_fraction.push_back(dofs[kk] > 0 ? unstable[kk] / dofs[kk] : kNaN);
+      m.stab_unstable_fraction.push_back(unstable_fraction.back());
       soft_fraction.push_back(dofs[kk] > 0 ? soft[kk] / dofs[kk] : kNaN);
       if (!std::isnan(lambda_p[kk])) projected.push_back(lambda_p[kk]);
       const auto c = static_cast<std::size_t>(cycle[kk]);
@@ -189,6 +190,16 @@ RunMeasures run_measures(const io::TrajectoryReader& r, const io::Config& cfg, c
       m.geometric_mean_stable_mean = mean_of(m.stab_geometric_mean);
       m.mean_spacing_ratio_mean = mean_of(m.stab_spacing_ratio);
       m.components_mean = mean_of(m.stab_components);
+      std::vector<double> late_ipr, late_gm, late_unstable;
+      for (std::size_t k = 0; k < m.stab_t.size(); ++k)
+        if (m.stab_t[k] >= m.stab_t.back() - o.late_window_s) {
+          late_ipr.push_back(m.stab_mean_ipr[k]);
+          late_gm.push_back(m.stab_geometric_mean[k]);
+          late_unstable.push_back(m.stab_unstable_fraction[k]);
+        }
+      m.mean_ipr_stable_late = mean_of(late_ipr);
+      m.geometric_mean_stable_late = mean_of(late_gm);
+      m.unstable_fraction_late = mean_of(late_unstable);
       std::sort(projected.begin(), projected.end());
       m.lambda_p_median = analysis::summarize(projected).median;
       m.correlates["lambda_p"] = analysis::correlate(pair_du, pair_lp, o.correlate);

@@ -57,8 +57,12 @@ struct RunMeasures {
   double mean_ipr_stable_mean = kUndefined, geometric_mean_stable_mean = kUndefined;
   double mean_spacing_ratio_mean = kUndefined, components_mean = kUndefined;
   double lambda_p_median = kUndefined;                        ///< pN/nm, over the records with a projection
+  /// The same means over the records of the window's last `late_window_s` (the study's "last
+  /// 500 s" of the grid): mean IPR and geometric mean of the stable modes, n_unstable / dofs.
+  double mean_ipr_stable_late = kUndefined, geometric_mean_stable_late = kUndefined;
+  double unstable_fraction_late = kUndefined;
   std::vector<double> stab_t, stab_mean_ipr, stab_geometric_mean, stab_spacing_ratio, stab_components,
-      stab_graph_components;
+      stab_graph_components, stab_unstable_fraction;
   analysis::DensityGrid du_lambda_p_density;   ///< KDE of (dU kT, log10 lambda_P pN/nm)
   std::vector<double> qss_eigenvalues, qss_ipr;  ///< of the last record of the window
   std::vector<double> spacing_histogram_early, spacing_histogram_late;  ///< first and last record
@@ -71,6 +75,7 @@ struct RunMeasures {
 struct RunMeasureOptions {
   analysis::TimeWindow window;
   analysis::CorrelateOptions correlate;
+  double late_window_s = 500.0;  ///< s, the late Hessian means (the study's last 500 s)
 };
 
 RunMeasures run_measures(const io::TrajectoryReader& r, const io::Config& cfg, const RunMeasureOptions& options);

@@ -194,6 +194,32 @@ Config read_config(const std::string& path, const ConfigOptions& options) {
   return parse_config(text, path, options);
 }
 
+namespace {
+
+template <class P>
+void numeric_section(std::vector<std::pair<std::string, double>>& out, const std::string& section, const P& p,
+                     std::span<const sim::ParamField<P>> fields) {
+  for (const auto& f : fields) {
+    double v = 0.0;
+    if (auto* b = std::get_if<bool P::*>(&f.member)) v = p.**b ? 1.0 : 0.0;
+    else if (auto* m = std::get_if<double P::*>(&f.member)) v = p.**m;
+    else v = static_cast<double>(p.*std::get<std::int64_t P::*>(f.member));
+    out.emplace_back(section + "." + std::string(f.key), v);
+  }
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, double>> numeric_parameters(const Config& c) {
+  std::vector<std::pair<std::string, double>> out;
+  numeric_section<sim::MechanicsParams>(out, "mechanics", c.mechanics, sim::MechanicsParams::fields());
+  numeric_section<sim::MinimizerParams>(out, "minimizer", c.minimizer, sim::MinimizerParams::fields());
+  numeric_section<sim::ChemistryParams>(out, "chemistry", c.chemistry, sim::ChemistryParams::fields());
+  numeric_section<sim::RunParams>(out, "run", c.run, sim::RunParams::fields());
+  numeric_section<analysis::ObservablesParams>(out, "observables", c.observables, analysis::ObservablesParams::fields());
+  return out;
+}
+
 std::string describe_config_keys() {
   const Config c;
   std::ostringstream os;

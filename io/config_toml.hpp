@@ -3,6 +3,7 @@
 // every key is optional (absent: the default). An unknown section or key, a wrong type or
 // an out-of-range value is a FormatError naming the file, the key, its line and the range.
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "analysis/observables_params.hpp"
@@ -37,6 +38,9 @@ Config parse_config(const std::string& text, const std::string& source, const Co
 Config read_config(const std::string& path, const ConfigOptions& options = {});
 /// The configuration as a TOML document (every key, full precision), for provenance.
 std::string format_config(const Config& c);
+/// Every numeric and boolean key as "section.key" -> value (booleans 0 or 1): for comparing
+/// and tabulating configurations.
+std::vector<std::pair<std::string, double>> numeric_parameters(const Config& c);
 /// Every key at its default with its unit and valid values as comments: a condition file
 /// to start from (`cytoquake params`; docs/parameters.md quotes it).
 std::string describe_config_keys();

@@ -27,7 +27,8 @@ TrajectorySchema stats_report_schema() {
                   f("minimization_release_mean_kT", "kT"), f("eta_displacement"), f("eta_filament_median"),
                   i("stability_records"), f("unstable_fraction"), f("soft_fraction"), f("mean_ipr_stable_mean"),
                   f("geometric_mean_stable_mean", "pN/nm"), f("mean_spacing_ratio_mean"), f("components_mean"),
-                  f("lambda_p_median", "pN/nm"), f("spacing_histogram_max")};
+                  f("lambda_p_median", "pN/nm"), f("spacing_histogram_max"), f("mean_ipr_stable_late"),
+                  f("geometric_mean_stable_late", "pN/nm"), f("unstable_fraction_late")};
   runs.arrays = {f("ccdf_neg_x", "kT"), f("ccdf_neg_p"), f("ccdf_pos_x", "kT"), f("ccdf_pos_p"),
                  f("weibull_neg_ln_u"), f("weibull_neg_q"), f("weibull_pos_ln_u"), f("weibull_pos_q"),
                  f("psd_frequency", "Hz"), f("psd_density", "kT^2/Hz"), Column{"semivariogram_lag", ColumnType::Int64, "cycles"},
@@ -44,7 +45,7 @@ TrajectorySchema stats_report_schema() {
     runs.arrays.push_back(f(("rank_size_" + std::string(k) + "_mean").c_str(), "nm"));
     runs.arrays.push_back(f(("rank_size_" + std::string(k) + "_sd").c_str(), "nm"));
   }
-  for (const auto& c : {f("stab_t", "s"), f("stab_mean_ipr"), f("stab_geometric_mean", "pN/nm"),
+  for (const auto& c : {f("stab_t", "s"), f("stab_mean_ipr"), f("stab_geometric_mean", "pN/nm"), f("stab_unstable_fraction"),
                         f("stab_spacing_ratio"), f("stab_components"), f("stab_graph_components"),
                         f("kde_du_kT", "kT"), f("kde_log10_lambda_p"), f("kde_density"),
                         f("qss_eigenvalues", "pN/nm"), f("qss_ipr"), f("spacing_histogram_early"),

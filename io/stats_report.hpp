@@ -13,7 +13,7 @@
 namespace cytoquake::io {
 
 inline constexpr const char* kStatsRunsTable = "runs";
-inline constexpr std::int64_t kStatsReportVersion = 2;
+inline constexpr std::int64_t kStatsReportVersion = 3;
 
 /// The observables the cytoquake categories are paired with, in report order: /cycles columns,
 /// and the /stability columns lambda_p and soft_stiff_ratio (the study's n_soft / n_stiff).

@@ -119,6 +119,18 @@ class Campaign(unittest.TestCase):
         self.assertEqual(j["settings"][0]["mean"], both["mean"])
         self.assertEqual(j["settings"][0]["sd"], both["sd"])
         self.assertEqual(j["settings"][0]["pooled"], both["pooled"])
+        # The parameters that tell the settings apart, and the Hessian measures over time.
+        self.assertEqual([s["parameters"]["minimizer.force_tolerance"] for s in j["settings"]], [1.0, 0.5, 2.0])
+        self.assertEqual(j["settings"][0]["parameters"]["chemistry.motor_concentration"], 0.04)
+        self.assertNotIn("run.seed", j["settings"][0]["parameters"])
+        with h5py.File(os.path.join(self.local, "runs", SMOKE_RUNS[3] + ".h5"), "r") as f:
+            t = f["stability/t"][:]
+            ipr = f["stability/mean_ipr_stable"][:]
+        traj = j["settings"][2]["trajectory"]
+        self.assertEqual(traj["t"], list(t))
+        self.assertEqual(traj["mean_ipr_stable"], list(ipr))
+        self.assertEqual(traj["runs"], [1] * len(t))
+        self.assertEqual(j["settings"][0]["trajectory"]["t"], [])  # c33: no /stability
         with h5py.File(out, "r") as f:
             self.assertEqual(len(f["runs/input"]), 4)
             prov = json.loads(f.attrs["provenance"])

@@ -197,7 +197,7 @@ class Stats(unittest.TestCase):
             dy = arr("kde_log10_lambda_p")[1] - arr("kde_log10_lambda_p")[0]
             self.assertAlmostEqual(float(kde.sum() * dx * dy), 1.0, delta=0.05)
             np.testing.assert_array_equal(arr("u_kT"), f["cycles/U"][:][f["cycles/t"][:] >= 2.0] / 4.1)
-            self.assertEqual(int(g.attrs["report_version"]), 2)
+            self.assertEqual(int(g.attrs["report_version"]), 3)
 
     def test_figures_from_the_report(self):
         # scripts/figures.py draws every panel of a report with /stability; a report without
