@@ -95,6 +95,7 @@ struct StatsOptions {
   bool force = false;
   double qss_start = 1000.0;  ///< s
   bool qss_start_given = false;  ///< a campaign's groups have their own start unless --qss-start is given
+  std::optional<double> coarse_seconds;  ///< a campaign: sum dU over windows of this many seconds (M = S / dt per setting)
   std::optional<double> until;
   double threshold = 100.0;   ///< k_B T
   std::int64_t coarse = 1;

@@ -174,6 +174,10 @@ int main(int argc, char** argv) {
   stats->add_option("--threshold", sto.threshold, "event threshold on |dU|, k_B T (default 100)")
       ->check(CLI::PositiveNumber);
   stats->add_option("--coarse", sto.coarse, "sum dU over windows of M cycles (default 1)")->check(CLI::PositiveNumber);
+  double sto_coarse_s = 0.0;
+  auto* coarse_s_opt = stats->add_option("--coarse-seconds", sto_coarse_s,
+                                         "a campaign: sum dU over windows of S seconds (M = S / dt of each setting)")
+                           ->check(CLI::PositiveNumber);
   stats->add_option("--bootstrap", sto.bootstrap, "bootstrap resamples of the intervals (default 1000)")
       ->check(CLI::Range(std::int64_t{2}, std::int64_t{1000000}));
   stats->add_option("--subsample", sto.subsample,
@@ -289,6 +293,11 @@ int main(int argc, char** argv) {
       if (*until_opt) sto.until = sto_until;
       if (*time_col_opt) sto.time_column = sto_time_column;
       sto.qss_start_given = sto_qss_opt->count() > 0;
+      if (*coarse_s_opt) {
+        if (sto.campaign.empty()) throw app::UsageError("--coarse-seconds applies to --campaign (a run takes --coarse M)");
+        if (stats->count("--coarse") > 0) throw app::UsageError("--coarse-seconds and --coarse exclude each other");
+        sto.coarse_seconds = sto_coarse_s;
+      }
       if ((!sto.runs.empty()) + (!sto.series.empty()) + (!sto.campaign.empty()) != 1)
         throw app::UsageError("stats takes run files, --series FILE or --campaign DIR (one of the three)");
       for (const char* name : {"--column", "--time-column", "--dt", "--units"})

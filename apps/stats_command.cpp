@@ -575,6 +575,17 @@ int campaign_stats(const StatsOptions& o, analysis::EnergyStatisticsOptions opt,
   for (const Setting& s : settings) {
     analysis::EnergyStatisticsOptions so = opt;
     if (!o.qss_start_given && s.first["qss_start_s"].is_number()) so.window.start = s.first["qss_start_s"].get<double>();
+    const std::size_t si = static_cast<std::size_t>(&s - settings.data());
+    if (o.coarse_seconds) {
+      // The SI's collapse test: increments summed over the same time at every dt.
+      if (!values[si].count("run.dt"))
+        throw io::FormatError(o.campaign + ": setting " + s.name + " has no readable run file to take its dt from");
+      const double dt = values[si].at("run.dt"), m = *o.coarse_seconds / dt;
+      if (std::abs(m - std::round(m)) > 1e-9 * m || std::round(m) < 1)
+        throw UsageError("--coarse-seconds " + fixed(*o.coarse_seconds, 6) + " is not a whole number of time steps of " +
+                         s.name + " (dt = " + fixed(dt, 6) + " s)");
+      so.coarse = static_cast<std::size_t>(std::round(m));
+    }
     if (!o.as_json) std::cout << "== " << s.name << ": " << s.files.size() << " finished runs, window from "
                               << so.window.start << " s\n";
     const Ensemble e = ensemble(s.files, records.size(), so, correlate, o.seed, false);
@@ -586,7 +597,6 @@ int campaign_stats(const StatsOptions& o, analysis::EnergyStatisticsOptions opt,
     json runs = e.runs;
     for (const auto& u : s.unfinished) runs.push_back(u);
     json parameters = json::object();
-    const std::size_t si = static_cast<std::size_t>(&s - settings.data());
     for (const auto& key : varying)
       parameters[key] = values[si].count(key) ? json(values[si].at(key)) : json(nullptr);
     out.push_back(json{{"setting", s.name},
@@ -595,13 +605,15 @@ int campaign_stats(const StatsOptions& o, analysis::EnergyStatisticsOptions opt,
                        {"condition", s.first["condition"]},
                        {"overrides", s.first["overrides"]},
                        {"window_start_s", so.window.start},
+                       {"coarse", so.coarse},
                        {"runs", runs},
                        {"analysed", e.analysed},
                        {"mean", e.mean},
                        {"sd", e.sd},
                        {"pooled", e.pooled},
                        {"trajectory", e.trajectory}});
-    setting_inputs.push_back(json{{"setting", s.name}, {"inputs", ids}, {"window_start_s", so.window.start}});
+    setting_inputs.push_back(
+        json{{"setting", s.name}, {"inputs", ids}, {"window_start_s", so.window.start}, {"coarse", so.coarse}});
     if (!o.as_json) {
       if (e.analysed == 1) std::cout << "one run: its numbers are the report's (stats RUN.h5)\n";
       print_ensemble(std::cout, e);
@@ -612,6 +624,7 @@ int campaign_stats(const StatsOptions& o, analysis::EnergyStatisticsOptions opt,
   provenance["inputs"] = inputs;
   provenance["campaign"] = o.campaign;
   provenance["settings"] = setting_inputs;
+  provenance["coarse_seconds"] = o.coarse_seconds ? json(*o.coarse_seconds) : json(nullptr);
   if (!o.out.empty()) write_report(o.out, o.force, provenance, records);
   if (o.as_json) std::cout << json{{"campaign", o.campaign}, {"settings", out}, {"provenance", provenance}}.dump() << "\n";
   return failures ? kExitFailure : 0;

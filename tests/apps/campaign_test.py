@@ -135,6 +135,16 @@ class Campaign(unittest.TestCase):
             self.assertEqual(len(f["runs/input"]), 4)
             prov = json.loads(f.attrs["provenance"])
             self.assertEqual([s["inputs"] for s in prov["settings"]], [[0, 1], [2], [3]])
+        # The collapse test's windows: 0.2 s is 4 cycles of dt = 0.05 s, as `stats --coarse 4`.
+        p = run("stats", "--campaign", self.local, "--qss-start", "0", "--coarse-seconds", "0.2", "--json")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        coarse = json.loads(p.stdout)["settings"]
+        self.assertEqual([s["coarse"] for s in coarse], [4, 4, 4])
+        q = run("stats", *files, "--qss-start", "0", "--coarse", "4", "--json")
+        self.assertEqual(coarse[0]["mean"], json.loads(q.stdout)["mean"])
+        p = run("stats", "--campaign", self.local, "--coarse-seconds", "0.07")
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertIn("not a whole number of time steps", p.stderr)
         p = run("stats", "--campaign", self.local, files[0])
         self.assertEqual(p.returncode, 2, p.stderr)
         self.assertIn("one of the three", p.stderr)
