@@ -612,8 +612,12 @@ int campaign_stats(const StatsOptions& o, analysis::EnergyStatisticsOptions opt,
                        {"sd", e.sd},
                        {"pooled", e.pooled},
                        {"trajectory", e.trajectory}});
-    setting_inputs.push_back(
-        json{{"setting", s.name}, {"inputs", ids}, {"window_start_s", so.window.start}, {"coarse", so.coarse}});
+    setting_inputs.push_back(json{{"setting", s.name},
+                                  {"parameters", parameters},
+                                  {"inputs", ids},
+                                  {"window_start_s", so.window.start},
+                                  {"coarse", so.coarse}});
+
     if (!o.as_json) {
       if (e.analysed == 1) std::cout << "one run: its numbers are the report's (stats RUN.h5)\n";
       print_ensemble(std::cout, e);

@@ -149,6 +149,59 @@ class Campaign(unittest.TestCase):
         self.assertEqual(p.returncode, 2, p.stderr)
         self.assertIn("one of the three", p.stderr)
 
+    def test_campaign_figures(self):
+        """scripts/campaign_figures.py draws the grid and F_T panels from the smoke campaign's
+        report, and the volume and dt panels from a small campaign that varies box and dt."""
+        script = os.path.join(os.path.dirname(DATA), "scripts", "campaign_figures.py")
+        report = os.path.join(self.d, "smoke_report.h5")
+        self.assertEqual(run("stats", "--campaign", self.local, "--qss-start", "0", "--out", report, "--force").returncode, 0)
+        figs = os.path.join(self.d, "figs_smoke")
+        p = subprocess.run(["/usr/bin/python3", script, report, "--out", figs], capture_output=True, text=True)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertEqual(sorted(os.listdir(figs)),
+                         ["control_ccdf_ft.png", "control_ft.png", "grid_eta.png", "grid_maps.png"])
+        self.assertIn("not drawn (grid): no /stability records at the middle [NMIIA]", p.stdout)
+        self.assertIn("not drawn (volumes)", p.stdout)
+        plan = write_plan(self.d, """
+[[group]]
+name = "small"
+conditions = ["@DATA@/conditions/C33.toml"]
+seeds = [1, 2]
+duration = 2.0
+sweep = { "run.dt" = [0.05, 0.1] }
+[group.analysis]
+qss_start = 0.0
+
+[[group]]
+name = "large"
+conditions = ["@DATA@/conditions/C33.toml"]
+seeds = [1, 2]
+duration = 2.0
+[group.set]
+"run.box_size" = 1500.0
+"run.filaments" = 169
+[group.analysis]
+qss_start = 0.0
+""", "figs.toml")
+        out = os.path.join(self.d, "figs_campaign")
+        p = run("campaign", plan, "--out", out, "-j", "2")
+        self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
+        report = os.path.join(self.d, "figs_report.h5")
+        p = run("stats", "--campaign", out, "--out", report, "--force")
+        self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
+        figs = os.path.join(self.d, "figs_sizes")
+        p = subprocess.run(["/usr/bin/python3", script, report, "--out", figs], capture_output=True, text=True)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertEqual(sorted(os.listdir(figs)), ["control_ccdf_dt.png", "volume_ccdf.png", "volume_eta_filament.png",
+                                                    "volume_tails.png", "volume_weibull.png"])
+        # A report of runs, not of a campaign, is refused with its reason.
+        plain = os.path.join(self.d, "plain_report.h5")
+        files = [os.path.join(self.local, "runs", n + ".h5") for n in SMOKE_RUNS[:2]]
+        self.assertEqual(run("stats", *files, "--qss-start", "0", "--out", plain, "--force").returncode, 0)
+        p = subprocess.run(["/usr/bin/python3", script, plain, "--out", figs], capture_output=True, text=True)
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("not a campaign report", p.stderr)
+
     def test_bundled_plans_expand(self):
         for plan, runs in [("grid", 125), ("volumes", 20), ("controls", 27), ("forecast", 5), ("smoke", 4)]:
             with self.subTest(plan=plan):
