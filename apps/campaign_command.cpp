@@ -45,6 +45,13 @@ using nlohmann::json;
 
 volatile std::sig_atomic_t g_stop = 0;
 void on_stop(int) { g_stop = 1; }
+void stop_on_signals() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
 
 std::string utc_now() {
   const std::time_t t = std::time(nullptr);
@@ -427,11 +434,7 @@ int cmd_campaign(const CampaignOptions& o) {
   if (launched_on_several_processes()) {
     session.emplace();
     if (session->rank() != 0) {
-      struct sigaction sa {};
-      sa.sa_handler = on_stop;
-      sigemptyset(&sa.sa_mask);
-      sigaction(SIGINT, &sa, nullptr);
-      sigaction(SIGTERM, &sa, nullptr);
+      stop_on_signals();
       campaign_worker(*session, self_exe());
       return 0;
     }
@@ -481,12 +484,7 @@ int cmd_campaign(const CampaignOptions& o) {
   }
   for (const auto& r : refused) std::cerr << "cytoquake: campaign: refused: " << r << "\n";
 
-  struct sigaction sa {};
-  sa.sa_handler = on_stop;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-
+  stop_on_signals();
   const std::string exe = self_exe();
   const int workers = session ? session->size() - 1 : 0;
   const auto slots = static_cast<std::size_t>(

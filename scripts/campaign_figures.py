@@ -31,11 +31,10 @@ import os
 import sys
 
 import h5py
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from figures import plt, save  # noqa: E402  (the single-run panels' backend and file naming)
 
 LINKER, MOTOR = "chemistry.linker_concentration", "chemistry.motor_concentration"
 BOX, FT, DT = "run.box_size", "minimizer.force_tolerance", "run.dt"
@@ -78,15 +77,6 @@ class Report:
 
     def pooled(self, setting, name):
         return np.sort(np.concatenate([self.array(r, name) for r in setting["records"]]))
-
-
-def save(fig, out, name, pdf):
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, name + ".png"), dpi=130)
-    if pdf:
-        fig.savefig(os.path.join(out, name + ".pdf"))
-    plt.close(fig)
-    print(f"wrote {os.path.join(out, name)}.png")
 
 
 def by(report, key):
