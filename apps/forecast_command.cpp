@@ -159,13 +159,18 @@ LoadedRun load_run(const std::string& file, const ForecastOptions& o, const anal
     }
     spectra.clear();
     analysis::FeatureMatrix& m = out.run.spectral;
-    m.rows = out.cycles.size();
-    for (const auto& b : blocks) m.cols += b.cols;
-    m.values.reserve(m.rows * m.cols);
-    for (std::size_t i = 0; i < m.rows; ++i)
-      for (const auto& b : blocks)
-        m.values.insert(m.values.end(), b.values.begin() + static_cast<std::ptrdiff_t>(i * b.cols),
-                        b.values.begin() + static_cast<std::ptrdiff_t>((i + 1) * b.cols));
+    if (blocks.size() == 1) {
+      m = std::move(blocks.front());  // 20,000 spectra with IPRs are about 0.5 GB: no second copy
+    } else {
+      m.rows = out.cycles.size();
+      for (const auto& b : blocks) m.cols += b.cols;
+      m.values.reserve(m.rows * m.cols);
+      for (std::size_t i = 0; i < m.rows; ++i)
+        for (const auto& b : blocks)
+          m.values.insert(m.values.end(), b.values.begin() + static_cast<std::ptrdiff_t>(i * b.cols),
+                          b.values.begin() + static_cast<std::ptrdiff_t>((i + 1) * b.cols));
+    }
+    blocks.clear();
     for (std::size_t i = 0; i < m.values.size(); ++i)
       if (!std::isfinite(m.values[i]))
         throw io::FormatError(file + ": the spectral inputs of cycle " +
