@@ -230,7 +230,7 @@ int main(int argc, char** argv) {
   auto* campaign = app.add_subcommand("campaign", "Run the runs of a plan (groups of conditions, seeds, sweeps): resumable, N at a time");
   campaign->add_option("plan", cao.plan, "plan file (TOML, docs/campaigns.md)")->required();
   campaign->add_option("--out", cao.out, "campaign folder (runs/, state/, logs/, campaign.json)")->required();
-  campaign->add_option("-j,--jobs", cao.jobs, "runs at a time (default: the number of cores)")
+  campaign->add_option("-j,--jobs", cao.jobs, "runs at a time (default: the number of cores; under mpirun 1 on process 0)")
       ->check(CLI::Range(std::int64_t{1}, std::int64_t{100000}));
   std::int64_t cao_only = 0;
   auto* cao_only_opt = campaign->add_option("--only", cao_only, "run only run K of the plan (from 0; a Slurm array task)")
