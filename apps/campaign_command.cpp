@@ -89,11 +89,23 @@ bool locked_by_writer(const fs::path& run) {
   return busy;
 }
 
+// Opening a run file checks its seals, a read of the whole file: a file that has not changed
+// since it was last read (same size and time of the master, no writer) is not read again, so
+// that campaign.json, rewritten after every run, does not reread every finished run each time.
 Progress progress_of(const fs::path& run) {
+  static std::map<std::string, std::pair<std::string, Progress>> cache;  // path -> (stamp, progress)
   Progress p;
   p.exists = fs::exists(run);
   if (!p.exists) return p;
   p.writing = locked_by_writer(run);
+  std::error_code ec;
+  const auto size = fs::file_size(run, ec);
+  const auto time = fs::last_write_time(run, ec).time_since_epoch().count();
+  const std::string stamp = std::to_string(size) + ":" + std::to_string(time);
+  if (!p.writing && !ec) {
+    const auto it = cache.find(run.string());
+    if (it != cache.end() && it->second.first == stamp) return it->second.second;
+  }
   try {
     io::TrajectoryReader r(run.string());
     p.parameters = io::campaign_parameters(io::read_run_config(r));
@@ -106,6 +118,7 @@ Progress progress_of(const fs::path& run) {
   } catch (const std::exception& e) {
     p.error = e.what();
   }
+  if (!p.writing && !ec) cache[run.string()] = {stamp, p};
   return p;
 }
 

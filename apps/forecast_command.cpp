@@ -24,6 +24,7 @@
 #include "apps/forecast_plugin.hpp"
 #include "apps/stability_spec.hpp"
 #include "cytoquake/version.hpp"
+#include "io/campaign_plan.hpp"
 #include "io/forecast_report.hpp"
 #include "io/format_error.hpp"
 #include "io/record_fields.hpp"
@@ -55,11 +56,10 @@ struct LoadedRun {
   double lambda_t = kNaN;  ///< pN/nm, of its /stability (NaN without)
 };
 
-// The parameters that must agree between pooled runs: all but the seed and the duration.
+// The parameters that must agree between pooled runs: all but the seed, the duration and the flush interval.
 std::string pooled_parameters(io::Config cfg) {
   cfg.run.seed = 0;
-  cfg.run.duration = 1.0;
-  return io::format_config(cfg);
+  return io::campaign_parameters(cfg);  // duration and flush interval left out as for a campaign
 }
 
 std::string first_difference(const std::string& a, const std::string& b) {
