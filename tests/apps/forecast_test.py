@@ -164,6 +164,47 @@ class Forecast(unittest.TestCase):
         self.assertEqual(two["provenance"]["batch"], 10000)  # the study's sizes for several runs
         self.assertEqual(two["provenance"]["epochs"], 30)
 
+    def test_validation_script(self):
+        """scripts/forecast_validation.py: its entries are forecast's own JSON for the same
+        command, a second call does nothing, a changed command is done again, bad input exits
+        non-zero."""
+        script = os.path.join(DATA, "..", "scripts", "forecast_validation.py")
+        out = os.path.join(self.d, "validation.json")
+        quick = " ".join(a for a in QUICK if a != "--quiet")
+
+        def call(*args):
+            return subprocess.run([sys.executable, script, BIN, self.stab, "--out", out, "-j", "2",
+                                   "--forecast-args=" + quick, *args], capture_output=True, text=True)
+
+        p = call("--only", "stab/lambda", "stab/lambda-shuffled")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        with open(out) as f:
+            v = json.load(f)
+        self.assertEqual(sorted(v["experiments"]), ["stab/lambda", "stab/lambda-shuffled"])
+        direct = forecast_json(self.stab, "--inputs", "lambda", *QUICK)
+        e = v["experiments"]["stab/lambda"]
+        self.assertEqual(e["result"]["roc_auc"], direct["roc_auc"])
+        self.assertEqual(e["result"]["pr_auc_star"], direct["pr_auc_star"])
+        self.assertEqual(e["study_roc_auc"], 0.81)
+        self.assertEqual(e["command"][:4], ["cytoquake", "forecast", "stab.h5", "--inputs"])
+        self.assertTrue(v["experiments"]["stab/lambda-shuffled"]["result"]["provenance"]["shuffle_labels"])
+        before = os.path.getmtime(out)
+        p = call("--only", "stab/lambda")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertEqual(p.stdout, "")  # nothing left to do
+        self.assertEqual(os.path.getmtime(out), before)
+        p = subprocess.run([sys.executable, script, BIN, self.stab, "--out", out, "--only", "stab/lambda",
+                            "--forecast-args=" + quick.replace("--epochs 30", "--epochs 31")],
+                           capture_output=True, text=True)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        with open(out) as f:
+            self.assertIn("31", json.load(f)["experiments"]["stab/lambda"]["command"])
+        self.assertEqual(call("--only", "nothing").returncode, 2)
+        p = subprocess.run([sys.executable, script, BIN, os.path.join(self.d, "missing.h5"), "--out", out],
+                           capture_output=True, text=True)
+        self.assertEqual(p.returncode, 1)
+        self.assertIn("missing.h5", p.stderr)
+
     def test_bad_input(self):
         c22 = os.path.join(self.d, "c22.h5")
         p = run("simulate", C22, "--out", c22, "--duration", "2", "--stability", "every=1", "--full", "--quiet")
