@@ -30,7 +30,7 @@ double EnergyObjective::operator()(std::span<const double> x, std::span<double> 
 
 namespace {
 
-// Fractions of a far pair's room (FarPairModel::margin_used): an accepted step after which
+// Fractions of a far pair's room (FarPairModel::room_exceeded): an accepted step after which
 // some pair has used more than kInterruptAt ends the minimisation of the model, and every pair
 // beyond kRelinearizeAbove is then linearised afresh (so that the next step has room).
 constexpr double kInterruptAt = 0.5;
@@ -84,7 +84,7 @@ EnergyMinimizeResult minimize_with_far_pairs_linearized(ForceField& ff, std::spa
     if (hooks.on_iteration)
       inner_hooks.on_iteration = [&](std::int64_t it, double v, double fm) { hooks.on_iteration(done + it, v, fm); };
     const FarPairModel& mod = *model;
-    inner_hooks.interrupt = [&](std::span<const double> xi) { return mod.margin_used(xi) > kInterruptAt; };
+    inner_hooks.interrupt = [&](std::span<const double> xi) { return mod.room_exceeded(xi, kInterruptAt); };
     const MinimizeResult r = m ? minimize_pcg(mod, x, inner, *m, inner_hooks, &carry)
                                : minimize_cg(mod, x, inner, inner_hooks, &carry);
     res.iterations += r.iterations;

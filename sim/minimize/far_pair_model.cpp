@@ -93,6 +93,7 @@ void FarPairModel::build_model() const {
     finish(p, b.energy, b.distance);
     far_.push_back(p);
     rooms_.push_back(room_of(p));
+    note_room(rooms_.back());
     add_far(p, 1.0);
   }
 }
@@ -157,10 +158,15 @@ double FarPairModel::exact_part(std::span<const double> x, std::span<double> f) 
   return u;
 }
 
-void FarPairModel::measure_moves(std::span<const double> x) const {
+double FarPairModel::measure_moves(std::span<const double> x) const {
   const std::size_t n = moved_.size();
-  for (std::size_t b = 0; b < n; ++b) moved_[b] = norm(bead(x, b) - bead(x0_, b));
+  double largest = 0.0;
+  for (std::size_t b = 0; b < n; ++b) {
+    moved_[b] = norm(bead(x, b) - bead(x0_, b));
+    largest = std::max(largest, moved_[b]);
+  }
   for (std::size_t b = 0; b + 1 < n; ++b) moved_[b] = std::max(moved_[b], moved_[b + 1]);
+  return largest;
 }
 
 double FarPairModel::pair_use(std::span<const double> x, const FarPair& p) const {
@@ -178,6 +184,18 @@ double FarPairModel::margin_used(std::span<const double> x) const {
   for (std::size_t k = 0; k < rooms_.size(); ++k)
     if (pair_use_bound(rooms_[k]) > used) used = std::max(used, pair_use(x, far_[k]));
   return used;
+}
+
+bool FarPairModel::room_exceeded(std::span<const double> x, double fraction) const {
+  build_model();
+  const double largest = measure_moves(x);
+  // Every pair's use is at most (2 largest + its offsets) * its inverse room; the factor
+  // covers the rounding of that bound against each pair's own (summed in another order).
+  constexpr double kRounding = 1.0 + 1e-12;
+  if ((2.0 * largest + max_offsets_) * max_inv_room_ * kRounding <= fraction) return false;
+  for (std::size_t k = 0; k < rooms_.size(); ++k)
+    if (pair_use_bound(rooms_[k]) > fraction && pair_use(x, far_[k]) > fraction) return true;
+  return false;
 }
 
 std::size_t FarPairModel::relinearize(std::span<const double> x, double fraction, double* value,
@@ -213,6 +231,7 @@ std::size_t FarPairModel::relinearize(std::span<const double> x, double fraction
       }
       add_far(p, 1.0);
       rooms_[k] = room_of(p);
+      note_room(rooms_[k]);
     }
     rooms_[kept] = rooms_[k];
     far_[kept++] = p;
@@ -224,7 +243,7 @@ std::size_t FarPairModel::relinearize(std::span<const double> x, double fraction
 
 double FarPairModel::operator()(std::span<const double> x, std::span<double> grad) const {
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  if (margin_used(x) > 1.0) return kInf;  // (builds the model)
+  if (room_exceeded(x, 1.0)) return kInf;  // (builds the model)
   std::fill(grad.begin(), grad.end(), 0.0);
   const double un = exact_part(x, grad);
   if (!std::isfinite(un)) return kInf;

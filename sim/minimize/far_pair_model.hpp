@@ -51,13 +51,17 @@ class FarPairModel {
   std::span<const double> forces0() const { return forces0_; }
   std::span<const double> term_energies0() const { return term_energies0_; }
 
-  /// U~(x), grad = dU~/dx; +inf where margin_used(x) > 1 or N is not finite (the line
+  /// U~(x), grad = dU~/dx; +inf where room_exceeded(x, 1) or N is not finite (the line
   /// search then backs off).
   double operator()(std::span<const double> x, std::span<double> grad) const;
 
   /// Largest fraction of its room d_p - min_distance that any far pair has used at x: the
   /// largest bead displacements of its two cylinders since y_p, summed, over the room.
   double margin_used(std::span<const double> x) const;
+  /// margin_used(x) > fraction, decided without the maximum: false at once when no bead has
+  /// moved far enough from x0 for any pair to reach it, else true at the first pair that
+  /// does (the minimiser asks this at every evaluation and accepted step).
+  bool room_exceeded(std::span<const double> x, double fraction) const;
 
   /// Re-linearises at x every far pair that has used more than `fraction` of its room;
   /// returns how many. With `value` and `grad` holding U~ and its gradient at x before, they
@@ -111,8 +115,13 @@ class FarPairModel {
   double pair_use_bound(const Room& r) const {
     return (moved_[r.a] + r.off_a + moved_[r.b] + r.off_b) * r.inv_room;
   }
-  // moved_[b] = max(|x - x0|) over beads b and b + 1 (the cylinder starting at b).
-  void measure_moves(std::span<const double> x) const;
+  void note_room(const Room& r) const {
+    max_offsets_ = std::max(max_offsets_, r.off_a + r.off_b);
+    max_inv_room_ = std::max(max_inv_room_, r.inv_room);
+  }
+  // moved_[b] = max(|x - x0|) over beads b and b + 1 (the cylinder starting at b); returns
+  // the largest.
+  double measure_moves(std::span<const double> x) const;
   void add_far(const FarPair& p, double sign) const;  // g_far_, c_far_ += sign * p's share
   // Sorts the pairs of the exact evaluation into near and far and linearises the far ones at
   // x0, once, on the first use of the model.
@@ -126,6 +135,9 @@ class FarPairModel {
   mutable std::vector<std::size_t> near_;  ///< excluded-volume elements kept exact
   mutable std::vector<FarPair> far_;
   mutable std::vector<Room> rooms_;  ///< room_of(far_[k])
+  // Over rooms_: the largest off_a + off_b and the largest inv_room (upper bounds: they may
+  // stay above the true maxima after a re-linearisation), for room_exceeded's first test.
+  mutable double max_offsets_ = 0.0, max_inv_room_ = 0.0;
   mutable std::vector<double> g_far_;  ///< sum of the far pairs' g_p, pN
   mutable double c_far_ = 0.0;         ///< sum of their c_p, pN nm: far part = c_far_ + g_far_ . (x - x0)
   std::vector<double> x0_;

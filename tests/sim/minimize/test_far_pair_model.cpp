@@ -165,3 +165,31 @@ TEST(FarPairModel, RelinearizationAdjustsACarriedValueAndGradient) {
   std::vector<double> wrong(x.size() + 3);
   EXPECT_THROW(m.relinearize(x, 0.0, &u, wrong), std::invalid_argument);
 }
+
+// room_exceeded(x, f) is margin_used(x) > f, for displacements that leave every pair within
+// its room, that use part of it, and that exceed it, before and after a re-linearisation
+// (which gives pairs offsets from x0).
+TEST(FarPairModel, RoomExceededAgreesWithTheLargestUse) {
+  const Network net = perturbed_network50(10, 1.0);
+  ForceField ff(net, {});
+  const auto x0 = net.positions();
+  FarPairModel m(ff, x0, kFar, kMin);
+  ASSERT_GT(m.num_far_pairs(), 100u);
+  EXPECT_FALSE(m.room_exceeded(x0, 0.0));
+  int above = 0, below = 0;
+  for (int round = 0; round < 2; ++round) {
+    for (double scale : {0.01, 0.1, 0.5, 1.0, 2.0, 4.0}) {
+      for (unsigned seed = 1; seed <= 3; ++seed) {
+        const auto x = displaced(x0, scale, seed);
+        const double used = m.margin_used(x);
+        for (double f : {0.25, 0.5, 1.0}) {
+          EXPECT_EQ(m.room_exceeded(x, f), used > f) << "scale " << scale << " fraction " << f;
+          (used > f ? above : below) += 1;
+        }
+      }
+    }
+    m.relinearize(displaced(x0, 1.0, 7), 0.1);
+  }
+  EXPECT_GT(above, 5);
+  EXPECT_GT(below, 5);
+}
