@@ -2,16 +2,25 @@
 // Boundary repulsion of a hard-walled box [0, L]^3, one element per bead:
 //   U = eps_b sum over the six walls of exp(-d / lambda),
 // d the bead's (signed) distance to that wall: x, L_x - x, y, L_y - y, z, L_z - z.
+// A wall farther than kBoundaryRange screening lengths is left out: its share is below
+// e^-40 eps_b (4e-18 eps_b; 1.7e-16 pN nm and 6e-17 pN at the defaults), far below the
+// rounding of any energy or force it would be added to, and a contracted network is hundreds
+// of nanometres from every wall, where the exponentials were most of an evaluation's cost
+// outside the excluded volume.
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <utility>
 
 #include "sim/mechanics/force_term.hpp"
 #include "sim/core/network.hpp"
 #include "sim/core/vec3.hpp"
 
 namespace cytoquake::sim {
+
+/// Walls farther than this many screening lengths are left out (see above).
+inline constexpr double kBoundaryRange = 40.0;
 
 class BoundaryRepulsion final : public ElementwiseTerm<BoundaryRepulsion> {
  public:
@@ -26,8 +35,8 @@ class BoundaryRepulsion final : public ElementwiseTerm<BoundaryRepulsion> {
   bool element_curvature(std::span<const double> x, std::size_t e, std::span<double> h) const override {
     std::fill(h.begin(), h.begin() + 9, 0.0);
     for (int d = 0; d < 3; ++d) {
-      const double xd = x[3 * e + d];
-      h[4 * d] = eps_ * inv_lambda_ * inv_lambda_ * (std::exp(-xd * inv_lambda_) + std::exp(-(box_[d] - xd) * inv_lambda_));
+      const auto [lo, hi] = walls(x[3 * e + d], d);
+      h[4 * d] = eps_ * inv_lambda_ * inv_lambda_ * (lo + hi);
     }
     return true;
   }
@@ -36,9 +45,7 @@ class BoundaryRepulsion final : public ElementwiseTerm<BoundaryRepulsion> {
   double eval(std::span<const double> x, std::size_t e, std::span<double> f) const {
     double u = 0.0;
     for (int d = 0; d < 3; ++d) {
-      const double xd = x[3 * e + d];
-      const double lo = std::exp(-xd * inv_lambda_);
-      const double hi = std::exp(-(box_[d] - xd) * inv_lambda_);
+      const auto [lo, hi] = walls(x[3 * e + d], d);
       u += lo + hi;
       if constexpr (kForces) f[3 * e + d] += eps_ * inv_lambda_ * (lo - hi);
     }
@@ -46,6 +53,13 @@ class BoundaryRepulsion final : public ElementwiseTerm<BoundaryRepulsion> {
   }
 
  private:
+  // exp(-d / lambda) of the lower and the upper wall of dimension d at coordinate xd, 0
+  // beyond kBoundaryRange screening lengths.
+  std::pair<double, double> walls(double xd, int d) const {
+    const double s_lo = xd * inv_lambda_, s_hi = (box_[d] - xd) * inv_lambda_;
+    return {s_lo > kBoundaryRange ? 0.0 : std::exp(-s_lo), s_hi > kBoundaryRange ? 0.0 : std::exp(-s_hi)};
+  }
+
   double eps_, inv_lambda_;
   std::array<double, 3> box_;
   std::size_t nbeads_;

@@ -127,6 +127,25 @@ TEST(BoundaryRepulsion, ReferenceEnergy) {
   EXPECT_NEAR(f[2], -(wall(3) - wall(997)) / lam, 1e-12);  // pushed away from the z = L wall
 }
 
+// Walls beyond kBoundaryRange screening lengths are left out, nearer ones are as before.
+TEST(BoundaryRepulsion, WallsBeyondTheRangeAreLeftOut) {
+  MechanicsParams p;
+  const double lam = 2.7, eps = 41.0, reach = kBoundaryRange * lam;
+  auto wall = [&](double d) { return eps * std::exp(-d / lam); };
+  // Bead 0 just inside the range of the x = 0 wall, bead 1 just beyond it; both far from
+  // every other wall.
+  const Network net = single_cylinder({reach - 0.01, 500, 500}, {reach + 0.01, 500, 500}, 1);
+  BoundaryRepulsion t(net, p);
+  const auto x = net.positions();
+  EXPECT_DOUBLE_EQ(t.element_energy(x, 0), wall(reach - 0.01));
+  EXPECT_GT(t.element_energy(x, 0), 0.0);
+  EXPECT_EQ(t.element_energy(x, 1), 0.0);
+  std::vector<double> f(x.size(), 0.0);
+  t.add_forces(x, f);
+  EXPECT_DOUBLE_EQ(f[0], wall(reach - 0.01) / lam);
+  for (std::size_t i = 1; i < f.size(); ++i) EXPECT_EQ(f[i], 0.0) << i;
+}
+
 TEST(AllTerms, FiniteDifferenceForcesOnRandomConfigurations) {
   MechanicsParams p;
   std::mt19937_64 rng(12345);
@@ -329,7 +348,10 @@ TEST(AllTerms, CurvatureIsTheHessianWhereTheEnergyIsConvex) {
     for (std::size_t e = 0; e < t.num_elements(); ++e) {
       const auto h = curvature(t, x, e);
       const auto fd = fd_element_hessian(t, x, e, 1e-4);
-      EXPECT_LT(max_abs_diff(h, fd), 1e-6 * max_abs(fd)) << name << " element " << e;
+      if (max_abs(fd) == 0.0)  // a bead beyond the walls' range: both exactly zero
+        EXPECT_EQ(max_abs(h), 0.0) << name << " element " << e;
+      else
+        EXPECT_LT(max_abs_diff(h, fd), 1e-6 * max_abs(fd)) << name << " element " << e;
     }
   }
 }
