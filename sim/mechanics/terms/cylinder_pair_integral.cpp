@@ -463,9 +463,23 @@ inline double diff_of_products(double x, double y, double z, double w) {
 }
 // a x b with every component accurate to 1.5 ulp, also for nearly parallel a and b, where
 // the plain formula loses about log2(1 / sin(angle)) bits.
-Vec3 accurate_cross(const Vec3& a, const Vec3& b) {
+inline Vec3 accurate_cross(const Vec3& a, const Vec3& b) {
   return {diff_of_products(a.y, b.z, a.z, b.y), diff_of_products(a.z, b.x, a.x, b.z),
           diff_of_products(a.x, b.y, a.y, b.x)};
+}
+// The three cross products of a pair, a x b, P x a and P x b, in one call compiled twice:
+// with the fma instruction where the CPU has it (chosen once at load time), and for
+// baseline x86-64, where each std::fma is a libm call (18 per pair). fma is correctly
+// rounded either way, so both give the same bits; the function holds no other product
+// that the compiler could fuse.
+struct PairCrosses {
+  Vec3 n, Pxa, Pxb;
+};
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("fma", "default")))
+#endif
+PairCrosses accurate_crosses(const Vec3& P, const Vec3& a, const Vec3& b) {
+  return {accurate_cross(a, b), accurate_cross(P, a), accurate_cross(P, b)};
 }
 Vec3 abs(const Vec3& v) { return {std::abs(v.x), std::abs(v.y), std::abs(v.z)}; }
 // limit: the largest tolerated shadow / |value|
@@ -538,7 +552,7 @@ bool gradient_from(const Vec3& a, const Vec3& b, double A, double B, double C, c
 bool closed_form(const Vec3& P, const Vec3& a, const Vec3& b, CylinderPairIntegral& out) {
   const double A = dot(a, a), B = dot(b, b);
   if (!(A > 0.0 && B > 0.0)) return false;
-  const Vec3 n = accurate_cross(a, b);
+  const auto [n, Pxa, Pxb] = accurate_crosses(P, a, b);
   const double nn = dot(n, n);
   if (!(nn >= kMinSin2 * A * B)) return false;
   const double La = std::sqrt(A), Lb = std::sqrt(B);
@@ -547,7 +561,6 @@ bool closed_form(const Vec3& P, const Vec3& a, const Vec3& b, CylinderPairIntegr
   const double pn = dot(P, n);
   if (!accurate({pn, dot(abs(P), an)}, limit)) return false;
   const double Q0 = pn * pn / nn;
-  const Vec3 Pxa = accurate_cross(P, a), Pxb = accurate_cross(P, b);
   // u* = (s*, t*), whose shadows hold the cancellation in the dot products
   const Sh sc{-dot(Pxb, n) / nn, dot(abs(Pxb), an) / nn};
   const Sh tc{-dot(Pxa, n) / nn, dot(abs(Pxa), an) / nn};
