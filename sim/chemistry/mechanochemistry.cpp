@@ -493,7 +493,7 @@ void Mechanochemistry::remove_motor(std::size_t i, bool from_network) {
 
 // ---------------------------------------------------------------------------------------
 
-void Mechanochemistry::update_mechanics(ForceField& ff) {
+void Mechanochemistry::update_mechanics(ForceField& ff, const PairMemo* exact_pairs) {
   const std::vector<double> x = net_.positions();
   // Tensions at the minimised configuration, then N_bound(F) of every motor for the next step.
   for (std::size_t i = 0; i < net_.linkers.size(); ++i) {
@@ -521,12 +521,27 @@ void Mechanochemistry::update_mechanics(ForceField& ff) {
   }
   std::vector<double> fext(x.size(), 0.0);
   const std::array<const ForceTerm*, 2> load_terms{&ff.excluded_volume(), &ff.boundary()};
+  std::size_t cursor = 0;
   for (const ForceTerm* term : load_terms) {
+    const bool pairs = term == load_terms[0] && exact_pairs != nullptr;
     for (std::size_t e = 0; e < term->num_elements(); ++e) {
       const ElementBeads eb = term->element_beads(e);
       bool touches = false;
       for (auto b : eb.beads()) touches = touches || is_end[b] != 0;
-      if (touches) term->add_element_forces(x, e, fext);
+      if (!touches) continue;
+      if (pairs) {
+        // The stored gradient is minus the forces the element adds to a zeroed array: the
+        // same sums as add_element_forces.
+        PairMemo::Coords y;
+        for (std::size_t k = 0; k < 4; ++k)
+          for (std::size_t c = 0; c < 3; ++c) y[3 * k + c] = x[3 * eb.index[k] + c];
+        if (const PairMemo::Entry* hit = exact_pairs->find(y, cursor)) {
+          for (std::size_t k = 0; k < 4; ++k)
+            for (std::size_t c = 0; c < 3; ++c) fext[3 * eb.index[k] + c] += -hit->grad[3 * k + c];
+          continue;
+        }
+      }
+      term->add_element_forces(x, e, fext);
     }
   }
   for (std::size_t f = 0; f < net_.filaments.size(); ++f) {

@@ -30,6 +30,7 @@
 #include "sim/chemistry/uniform_index.hpp"
 #include "sim/chemistry/filament_dynamics.hpp"
 #include "sim/mechanics/force_field.hpp"
+#include "sim/mechanics/pair_memo.hpp"
 #include "sim/core/network.hpp"
 #include "sim/core/mechanics_params.hpp"
 
@@ -88,7 +89,10 @@ class Mechanochemistry : public ReactionSystem {
   /// motors (and the motors' N_bound(F)), compressive loads on the filament ends from the
   /// excluded-volume and boundary forces, compartments of the ends, and the free site pairs.
   /// The caller then refreshes every non-diffusion propensity (refresh_range()).
-  void update_mechanics(ForceField& ff);
+  /// `exact_pairs`: excluded-volume pair results of an exact evaluation (the minimiser's
+  /// memo); an end's pair found there, by its coordinates bit for bit, is not evaluated
+  /// again, which gives the same loads to the last bit.
+  void update_mechanics(ForceField& ff, const PairMemo* exact_pairs = nullptr);
   /// Reactions whose propensities update_mechanics() may have changed: [first, last).
   std::pair<std::size_t, std::size_t> refresh_range() const { return {diffusion_reactions_, num_reactions_}; }
 

@@ -8,7 +8,7 @@
 #include "sim/core/vec3.hpp"
 #include "sim/minimize/curvature_preconditioner.hpp"
 #include "sim/minimize/far_pair_model.hpp"
-#include "sim/minimize/pair_memo.hpp"
+#include "sim/mechanics/pair_memo.hpp"
 
 namespace cytoquake::sim {
 

@@ -10,7 +10,7 @@
 #include "sim/mechanics/force_field.hpp"
 #include "sim/core/segment_distance.hpp"
 #include "sim/mechanics/terms/excluded_volume.hpp"
-#include "sim/minimize/pair_memo.hpp"
+#include "sim/mechanics/pair_memo.hpp"
 
 namespace cytoquake::sim {
 

@@ -27,7 +27,7 @@
 #include <span>
 #include <vector>
 
-#include "sim/minimize/pair_memo.hpp"
+#include "sim/mechanics/pair_memo.hpp"
 
 namespace cytoquake::sim {
 

@@ -179,7 +179,7 @@ CycleRecord Simulation::run_cycle() {
   // (4) force-sensitive rates from the new tensions and loads.
   configuration_heads_bound_.clear();
   for (const auto& mo : net_->motors) configuration_heads_bound_.push_back(mo.heads_bound);
-  chem_->update_mechanics(ff);
+  chem_->update_mechanics(ff, &pair_memo_);
   refresh_rates();
   last_ff_ = std::move(ffp);
   rec.bookkeeping_seconds = seconds_since(t2) - rec.observer_seconds;

@@ -22,7 +22,7 @@
 #include "sim/chemistry/mechanochemistry.hpp"
 #include "sim/core/network.hpp"
 #include "sim/run/observer.hpp"
-#include "sim/minimize/pair_memo.hpp"
+#include "sim/mechanics/pair_memo.hpp"
 #include "sim/core/mechanics_params.hpp"
 #include "sim/minimize/minimizer_params.hpp"
 #include "sim/run/run_params.hpp"

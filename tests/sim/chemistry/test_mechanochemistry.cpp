@@ -11,6 +11,9 @@
 #include "sim/mechanics/force_field.hpp"
 #include "sim/chemistry/mechanochemistry.hpp"
 #include "sim/core/network_builder.hpp"
+#include "sim/mechanics/pair_memo.hpp"
+#include "sim/mechanics/terms/excluded_volume.hpp"
+#include "sim/minimize/far_pair_model.hpp"
 #include "support/chemistry.hpp"
 #include "support/networks.hpp"
 
@@ -327,4 +330,58 @@ TEST(Mechanochemistry, BindingChoosesUniformlyAmongThePairs) {
   for (const auto& [key, n] : seen) chi2 += (static_cast<double>(n) - expect) * (static_cast<double>(n) - expect) / expect;
   // npairs - 1 degrees of freedom (~33): the 0.1% quantile is about 64.
   EXPECT_LT(chi2, 70.0) << npairs << " pairs";
+}
+
+// The end loads read from an exact evaluation's pair results are the loads computed afresh,
+// bit for bit; and they are read from there (a planted result is what the load shows).
+TEST(Mechanochemistry, EndLoadsFromTheExactPairResults) {
+  MechanicsParams mech;
+  ChemistryParams chem;
+  chem.motor_concentration = 0.0;
+  // Filament 0's plus end 10 nm short of filament 1, which runs across it; filament 2 far away.
+  Network net = cqtest::cubic_box(1000.0);
+  net.filaments.push_back(cqtest::straight_filament({490.0 - 2 * cqtest::kFullCylinder, 500.0, 500.0}, {1, 0, 0}, 2));
+  net.filaments.push_back(cqtest::straight_filament({500.0, 450.0, 497.0}, {0, 1, 0}, 2));
+  net.filaments.push_back(cqtest::straight_filament({200.0, 200.0, 200.0}, {0, 0, 1}, 2));
+  net.assign_bead_ids();
+  auto loads = [&](const PairMemo* memo) {
+    std::mt19937_64 rng(3);
+    Mechanochemistry mc(net, mech, chem, rng);
+    ForceField ff(net, mech);
+    mc.update_mechanics(ff, memo);
+    return mc.state().end_load;
+  };
+  const auto fresh = loads(nullptr);
+  ASSERT_GT(fresh[1], 0.0);  // the plus end of filament 0 is pushed back
+  ForceField ff(net, mech);
+  const auto x = net.positions();
+  PairMemo memo;
+  FarPairModel(ff, x, 11.0, 5.0).store(memo);
+  ASSERT_GT(memo.size(), 0u);
+  const auto reused = loads(&memo);
+  ASSERT_EQ(reused.size(), fresh.size());
+  for (std::size_t i = 0; i < fresh.size(); ++i)
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(reused[i]), std::bit_cast<std::uint64_t>(fresh[i])) << i;
+  // Planted results for every pair (all touch an end): zero but for one pair of the tip,
+  // whose gradient is then the tip's load (the walls are out of range).
+  ff.update(x);
+  const ExcludedVolume& ev = ff.excluded_volume();
+  PairMemo planted;
+  planted.begin(ev.num_elements());
+  bool placed = false;
+  for (std::size_t el = 0; el < ev.num_elements(); ++el) {
+    const ElementBeads eb = ev.element_beads(el);
+    PairMemo::Entry e{};
+    for (std::size_t k = 0; k < 4; ++k) {
+      for (std::size_t c = 0; c < 3; ++c) e.y[3 * k + c] = x[3 * eb.index[k] + c];
+      if (eb.index[k] == 2 && !placed) {  // bead 2: filament 0's plus end
+        e.grad[3 * k] = 7.5;  // a force of -7.5 pN along x: against growth
+        placed = true;
+      }
+    }
+    planted.add(e);
+  }
+  planted.commit();
+  ASSERT_TRUE(placed);
+  EXPECT_EQ(loads(&planted)[1], 7.5);
 }

@@ -10,7 +10,7 @@
 #include "sim/minimize/energy_minimizer.hpp"
 #include "sim/minimize/far_pair_model.hpp"
 #include "sim/mechanics/force_field.hpp"
-#include "sim/minimize/pair_memo.hpp"
+#include "sim/mechanics/pair_memo.hpp"
 #include "sim/minimize/minimizer_params.hpp"
 #include "sim/mechanics/terms/excluded_volume.hpp"
 #include "support/networks.hpp"

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstddef>
 
-#include "sim/minimize/pair_memo.hpp"
+#include "sim/mechanics/pair_memo.hpp"
 
 using namespace cytoquake::sim;
 
