@@ -188,6 +188,18 @@ TEST(FarPairModel, RoomExceededAgreesWithTheLargestUse) {
         }
       }
     }
+    // A few beads moved far, the rest not at all: the pairs of the moved cylinders decide.
+    for (double step : {1.0, 3.0, 6.0, 12.0}) {
+      for (std::size_t first : {0u, 60u, 200u}) {
+        auto x = x0;
+        for (std::size_t i = 3 * first; i < 3 * (first + 4) && i < x.size(); i += 3) x[i] += step;
+        const double used = m.margin_used(x);
+        for (double f : {0.25, 0.5, 1.0}) {
+          EXPECT_EQ(m.room_exceeded(x, f), used > f) << "step " << step << " first " << first << " fraction " << f;
+          (used > f ? above : below) += 1;
+        }
+      }
+    }
     m.relinearize(displaced(x0, 1.0, 7), 0.1);
   }
   EXPECT_GT(above, 5);
