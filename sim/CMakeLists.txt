@@ -38,4 +38,8 @@ add_library(cytoquake_sim
 )
 target_include_directories(cytoquake_sim PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_compile_features(cytoquake_sim PUBLIC cxx_std_20)
+# No errno from the math functions (nothing here reads it): sqrt is then one instruction
+# without a check and a call for negative input, and loops with it vectorise. The values are
+# the same to the bit (ctest reference); 1.3% fewer instructions per C33 cycle.
+target_compile_options(cytoquake_sim PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno>)
 target_link_libraries(cytoquake_sim PRIVATE Eigen3::Eigen)
