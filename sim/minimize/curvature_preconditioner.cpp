@@ -34,7 +34,8 @@ struct CurvaturePreconditioner::Impl {
   void collect(std::span<const double> x) {
     const bool first = !patterned;
     std::size_t k = 0;
-    values.clear();
+    // Rebuilds write the same number of blocks as the first build (checked below).
+    if (first) values.clear();
     const auto filament = ff->bead_filaments();
     for (const auto& term : ff->terms()) {
       const std::size_t ne = term->num_elements();
@@ -47,12 +48,17 @@ struct CurvaturePreconditioner::Impl {
           for (std::uint32_t q = 0; q < eb.count; ++q) {
             if (eb.index[p] != eb.index[q] && p > q) continue;
             if (!cross_links && filament[eb.index[p]] != filament[eb.index[q]]) continue;
-            if (first) blocks.push_back({eb.index[p], eb.index[q], {}});
-            else if (k >= blocks.size() || blocks[k].i != eb.index[p] || blocks[k].j != eb.index[q])
+            if (first) {
+              blocks.push_back({eb.index[p], eb.index[q], {}});
+              values.resize(values.size() + 9);
+            } else if (k >= blocks.size() || blocks[k].i != eb.index[p] || blocks[k].j != eb.index[q]) {
               throw std::logic_error("CurvaturePreconditioner: the element lists changed between builds");
-            ++k;
+            }
+            double* out = &values[9 * k];
+            const double* in = &h[3 * p * dim + 3 * q];
             for (std::size_t r = 0; r < 3; ++r)
-              for (std::size_t c = 0; c < 3; ++c) values.push_back(h[(3 * p + r) * dim + 3 * q + c]);
+              for (std::size_t c = 0; c < 3; ++c) out[3 * r + c] = in[r * dim + c];
+            ++k;
           }
       }
     }
