@@ -86,6 +86,10 @@ set_tests_properties(reference PROPERTIES TIMEOUT 600)
 # The module map of docs/architecture.md on every #include of the sources.
 add_test(NAME layering COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/layering_test.py ${PROJECT_SOURCE_DIR})
 
+# The before/after comparison of simulator changes (scripts/physics_comparison.py).
+add_test(NAME physics_comparison COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/physics_comparison_test.py
+         ${PROJECT_SOURCE_DIR})
+
 # The figures docs/ quotes from commands, rerun (scripts/doc_figures.py; `make doc-figures`
 # rewrites them).
 add_test(NAME doc_figures COMMAND ${DEBIAN_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/doc_figures.py ${CMAKE_BINARY_DIR}
