@@ -16,6 +16,8 @@
 #include "sim/chemistry/mechanochemistry.hpp"
 #include "sim/run/simulation.hpp"
 #include "sim/mechanics/terms/excluded_volume.hpp"
+#include "sim/mechanics/pair_memo.hpp"
+#include "sim/minimize/far_pair_model.hpp"
 
 namespace {
 
@@ -144,7 +146,7 @@ void register_cycle_benchmarks() {
 // the pair set (no list rebuild: the positions do not move).
 void BM_C33ExcludedVolume(benchmark::State& state) {
   const io::Config cfg = bench_config();
-  const sim::SimulationState s0 = bench_state(cfg, std::getenv("CQ_EVSTATE") ? std::getenv("CQ_EVSTATE") : "C33_seed3_t1208_checkpoint.json");
+  const sim::SimulationState s0 = bench_state(cfg, "C33_seed3_t1208_checkpoint.json");
   sim::ExcludedVolume ev(s0.network, cfg.mechanics);
   const auto x = s0.network.positions();
   ev.update(x);
@@ -176,7 +178,11 @@ void BM_C33RateUpdate(benchmark::State& state) {
   chem.copies[static_cast<std::size_t>(sim::Species::Motor)][0] += 1;  // a free minifilament
   sim::Mechanochemistry mc(net, cfg.mechanics, cfg.chemistry, rng, chem);
   sim::ForceField ff(net, cfg.mechanics);
-  for (auto _ : state) mc.update_mechanics(ff);
+  // As in a cycle, the end loads read the pairs of the minimiser's last exact evaluation.
+  sim::PairMemo memo;
+  sim::FarPairModel(ff, net.positions(), cfg.minimizer.far_pair_distance, cfg.minimizer.far_pair_min_distance)
+      .store(memo);
+  for (auto _ : state) mc.update_mechanics(ff, &memo);
   state.counters["linker_pairs"] = static_cast<double>(mc.free_pairs(sim::Species::Linker));
   state.counters["motor_pairs"] = static_cast<double>(mc.free_pairs(sim::Species::Motor));
   // The candidates binding draws from (valid / candidates: the share of draws that bind).
