@@ -552,7 +552,9 @@ bool gradient_from(const Vec3& a, const Vec3& b, double A, double B, double C, c
 bool closed_form(const Vec3& P, const Vec3& a, const Vec3& b, CylinderPairIntegral& out) {
   const double A = dot(a, a), B = dot(b, b);
   if (!(A > 0.0 && B > 0.0)) return false;
-  const auto [n, Pxa, Pxb] = accurate_crosses(P, a, b);
+  // (named references, not a structured binding: the lambdas below capture them)
+  const PairCrosses crosses = accurate_crosses(P, a, b);
+  const Vec3 &n = crosses.n, &Pxa = crosses.Pxa, &Pxb = crosses.Pxb;
   const double nn = dot(n, n);
   if (!(nn >= kMinSin2 * A * B)) return false;
   const double La = std::sqrt(A), Lb = std::sqrt(B);
