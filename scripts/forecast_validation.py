@@ -5,8 +5,8 @@ NNResults) as a set of `cytoquake forecast` runs, with the leakage controls besi
     scripts/forecast_validation.py CYTOQUAKE RUN.h5 [RUN.h5 ...] --out forecast.json [-j 2]
         [--only ID ...] [--pooled-trainings REPEATS,REALISATIONS] [--forecast-args ARGS]
 
-Each run alone gets the study's single-run experiment (`--inputs lambda`, the study's 0.81) and
-its controls; all runs together get every input variant of the study's Figure NNResults D
+Each run alone gets the study's single-run experiment (`--inputs lambda`, the study's 0.81),
+its controls, U alone and the study's best input set; all runs together get every input variant of the study's Figure NNResults D
 (0.70 lambda, 0.71 soft, 0.68 stiff, 0.72 lambda+ipr, 0.74 U, 0.79 lambda+ipr+U, 0.74 for the
 accumulation target) and the controls of the best one. Every experiment's JSON (`cytoquake
 forecast --json`), command line and wall time go into --out, which is rewritten after each
@@ -30,6 +30,8 @@ SINGLE = [
                                                                                        "train"], None),
     ("lambda-blocked", "λ, time-blocked splits", ["--inputs", "lambda", "--split", "blocked"], None),
     ("lambda-shuffled", "λ, training labels shuffled", ["--inputs", "lambda", "--shuffle-labels"], None),
+    ("U", "U (logistic regression, one run)", ["--inputs", "U"], None),
+    ("lambda+ipr+U", "λ, r and U (one run)", ["--inputs", "lambda+ipr+U"], None),
 ]
 POOLED = [
     ("lambda", "λ", ["--inputs", "lambda"], 0.70),
