@@ -380,6 +380,33 @@ def fig_validation_voxel(build):
     return "\n".join(rows) + "\n"
 
 
+def fig_validation_forecast(build):
+    with open(os.path.join(VALIDATION, "forecast.json")) as f:
+        ex = json.load(f)["experiments"]
+    rows = ["| experiment | runs | samples (events) | variance in 30 PCs | ROC AUC | PR AUC* | study's ROC AUC | command (besides the run files) |",
+            "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+
+    def pm(r, key, digits=3):
+        return "%s ± %s" % (fmt(r[key], digits), fmt(r[key + "_sd"], digits))
+
+    def variance(r):
+        v = [x for x in r["explained_variance"] if x is not None]
+        if not v:
+            return "n/a"
+        return fmt(min(v), 3) if len(v) == 1 else "%s-%s" % (fmt(min(v), 3), fmt(max(v), 3))
+
+    order = sorted(ex, key=lambda k: (ex[k]["group"] == "pooled", k.split("/")[1] != "lambda", k))
+    for k in order:
+        e = ex[k]
+        r = e["result"]
+        flags = " ".join(a for a in e["command"][2:] if not a.endswith(".h5") and a != "--json")
+        rows.append("| %s | %s | %s (%s) | %s | %s | %s | %s | `%s` |" % (
+            e["label"], e["run"], fmt(r["samples"]), fmt(r["events"]), variance(r), pm(r, "roc_auc"),
+            pm(r, "pr_auc_star"), fmt(e["study_roc_auc"], 2) if e["study_roc_auc"] is not None else "",
+            flags))
+    return "\n".join(rows) + "\n"
+
+
 FIGURES = {
     "params": fig_params,
     "param-bounds": fig_param_bounds,
@@ -395,6 +422,7 @@ FIGURES = {
     "validation-c33": fig_validation_c33,
     "validation-c33-correlates": fig_validation_c33_correlates,
     "validation-voxel": fig_validation_voxel,
+    "validation-forecast": fig_validation_forecast,
 }
 
 
