@@ -532,10 +532,7 @@ void Mechanochemistry::update_mechanics(ForceField& ff, const PairMemo* exact_pa
       if (pairs) {
         // The stored gradient is minus the forces the element adds to a zeroed array: the
         // same sums as add_element_forces.
-        PairMemo::Coords y;
-        for (std::size_t k = 0; k < 4; ++k)
-          for (std::size_t c = 0; c < 3; ++c) y[3 * k + c] = x[3 * eb.index[k] + c];
-        if (const PairMemo::Entry* hit = exact_pairs->find(y, cursor)) {
+        if (const PairMemo::Entry* hit = exact_pairs->find(PairMemo::coords_of(x, eb.index), cursor)) {
           for (std::size_t k = 0; k < 4; ++k)
             for (std::size_t c = 0; c < 3; ++c) fext[3 * eb.index[k] + c] += -hit->grad[3 * k + c];
           continue;

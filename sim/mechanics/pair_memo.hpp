@@ -13,6 +13,7 @@
 #include <array>
 #include <bit>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace cytoquake::sim {
@@ -20,6 +21,13 @@ namespace cytoquake::sim {
 class PairMemo {
  public:
   using Coords = std::array<double, 12>;  ///< the four beads' coordinates, nm
+  /// A pair's key: the coordinates at x of its beads, in element order.
+  static Coords coords_of(std::span<const double> x, const std::array<std::uint32_t, 4>& beads) {
+    Coords y;
+    for (std::size_t k = 0; k < 4; ++k)
+      for (std::size_t c = 0; c < 3; ++c) y[3 * k + c] = x[3 * beads[k] + c];
+    return y;
+  }
   struct Entry {
     Coords y;
     double energy;                ///< pN nm

@@ -107,8 +107,7 @@ void FarPairModel::store(PairMemo& memo) const {
 void FarPairModel::locate(std::span<const double> x, std::size_t e, FarPair& p) const {
   p.element = e;
   p.beads = ev_->element_beads(e).index;
-  for (std::size_t k = 0; k < 4; ++k)
-    for (std::size_t c = 0; c < 3; ++c) p.y[3 * k + c] = x[3 * p.beads[k] + c];
+  p.y = PairMemo::coords_of(x, p.beads);
 }
 
 double FarPairModel::evaluate(std::span<const double> x, FarPair& p) {

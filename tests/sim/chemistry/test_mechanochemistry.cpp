@@ -372,8 +372,8 @@ TEST(Mechanochemistry, EndLoadsFromTheExactPairResults) {
   for (std::size_t el = 0; el < ev.num_elements(); ++el) {
     const ElementBeads eb = ev.element_beads(el);
     PairMemo::Entry e{};
+    e.y = PairMemo::coords_of(x, eb.index);
     for (std::size_t k = 0; k < 4; ++k) {
-      for (std::size_t c = 0; c < 3; ++c) e.y[3 * k + c] = x[3 * eb.index[k] + c];
       if (eb.index[k] == 2 && !placed) {  // bead 2: filament 0's plus end
         e.grad[3 * k] = 7.5;  // a force of -7.5 pN along x: against growth
         placed = true;
