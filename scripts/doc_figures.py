@@ -383,8 +383,8 @@ def fig_validation_voxel(build):
 def fig_validation_forecast(build):
     with open(os.path.join(VALIDATION, "forecast.json")) as f:
         ex = json.load(f)["experiments"]
-    rows = ["| experiment | runs | samples (events) | variance in 30 PCs | ROC AUC | PR AUC* | study's ROC AUC | command (besides the run files) |",
-            "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    rows = ["| experiment | runs | samples (events) | variance in 30 PCs | ROC AUC | trainings with ROC AUC exactly 0.5 | PR AUC* | study's ROC AUC | command (besides the run files) |",
+            "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
 
     def pm(r, key, digits=3):
         return "%s ± %s" % (fmt(r[key], digits), fmt(r[key + "_sd"], digits))
@@ -400,9 +400,10 @@ def fig_validation_forecast(build):
         e = ex[k]
         r = e["result"]
         flags = " ".join(a for a in e["command"][2:] if not a.endswith(".h5") and a != "--json")
-        rows.append("| %s | %s | %s (%s) | %s | %s | %s | %s | `%s` |" % (
+        constant = sum(1 for v in r["evaluations"] if v["roc_auc"] == 0.5)  # a constant score
+        rows.append("| %s | %s | %s (%s) | %s | %s | %d of %d | %s | %s | `%s` |" % (
             e["label"], e["run"], fmt(r["samples"]), fmt(r["events"]), variance(r), pm(r, "roc_auc"),
-            pm(r, "pr_auc_star"), fmt(e["study_roc_auc"], 2) if e["study_roc_auc"] is not None else "",
+            constant, len(r["evaluations"]), pm(r, "pr_auc_star"), fmt(e["study_roc_auc"], 2) if e["study_roc_auc"] is not None else "",
             flags))
     return "\n".join(rows) + "\n"
 
