@@ -18,6 +18,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -74,6 +75,12 @@ struct Progress {
   bool writing = false;       ///< another process holds its writer lock
   double t = 0.0;             ///< s, the last cycle's end
   double wall = 0.0;          ///< s, the cycles' wall time
+  std::int64_t cycles = 0;    ///< rows of /cycles
+  /// Measured rates for the ETA (NaN: nothing measured yet): the wall time of a cycle without
+  /// its analysis over the last kRateCycles cycles (the cost grows towards the quasi-steady
+  /// state), and of one analysis over the last kRateAnalyses analysed cycles, s.
+  double cycle_seconds = std::numeric_limits<double>::quiet_NaN();
+  double analysis_seconds = std::numeric_limits<double>::quiet_NaN();
   std::string parameters;     ///< io::campaign_parameters of its configuration
   std::string error;
 };
@@ -89,10 +96,52 @@ bool locked_by_writer(const fs::path& run) {
   return busy;
 }
 
+constexpr std::size_t kRateCycles = 2000;   // 100 s at dt = 0.05 s
+constexpr std::size_t kRateAnalyses = 200;
+
+// The --stability schedules among a run's simulate arguments.
+std::vector<StabilitySpec> schedules_of(const io::CampaignRun& r) {
+  std::vector<StabilitySpec> out;
+  for (std::size_t k = 0; k + 1 < r.simulate_args.size(); ++k) {
+    if (r.simulate_args[k] != "--stability") continue;
+    StabilitySpec spec;
+    StabilitySpec::parse_schedule(r.simulate_args[k + 1], spec);
+    out.push_back(spec);
+  }
+  return out;
+}
+
+bool analysed(const std::vector<StabilitySpec>& schedules, std::int64_t cycle, double t) {
+  for (const auto& s : schedules)
+    if (s.analyses(cycle, t)) return true;
+  return false;
+}
+
+// Cycle i of /cycles is cycle i of the run; its stability_seconds is the observer's time,
+// which is not zero in a cycle without an analysis: the schedule tells the analysed ones.
+void measure_rates(const std::vector<double>& t, const std::vector<double>& wall, const std::vector<double>& stab,
+                   const std::vector<StabilitySpec>& schedules, Progress& p) {
+  double cycle_sum = 0.0, analysis_sum = 0.0;
+  std::size_t cycles = 0, analyses = 0;
+  for (std::size_t i = wall.size(); i-- > 0 && (cycles < kRateCycles || analyses < kRateAnalyses);) {
+    const bool with_analysis = analysed(schedules, static_cast<std::int64_t>(i), t[i]);
+    if (cycles < kRateCycles) {
+      cycle_sum += wall[i] - (with_analysis ? stab[i] : 0.0);
+      ++cycles;
+    }
+    if (with_analysis && analyses < kRateAnalyses) {
+      analysis_sum += stab[i];
+      ++analyses;
+    }
+  }
+  if (cycles > 0) p.cycle_seconds = cycle_sum / static_cast<double>(cycles);
+  if (analyses > 0) p.analysis_seconds = analysis_sum / static_cast<double>(analyses);
+}
+
 // Opening a run file checks its seals, a read of the whole file: a file that has not changed
 // since it was last read (same size and time of the master, no writer) is not read again, so
 // that campaign.json, rewritten after every run, does not reread every finished run each time.
-Progress progress_of(const fs::path& run) {
+Progress progress_of(const fs::path& run, const io::CampaignRun& plan_entry) {
   static std::map<std::string, std::pair<std::string, Progress>> cache;  // path -> (stamp, progress)
   Progress p;
   p.exists = fs::exists(run);
@@ -110,9 +159,16 @@ Progress progress_of(const fs::path& run) {
     io::TrajectoryReader r(run.string());
     p.parameters = io::campaign_parameters(io::read_run_config(r));
     const std::int64_t n = r.rows(io::kCyclesTable);
+    p.cycles = n;
     if (n > 0) {
       p.t = r.value(io::kCyclesTable, "t", n - 1);
-      for (double w : r.column(io::kCyclesTable, "wall_seconds")) p.wall += w;
+      const std::vector<double> wall = r.column(io::kCyclesTable, "wall_seconds");
+      // Before version 7 the analysis had no column of its own: the ETA then counts it as cycle time.
+      const std::vector<double> stab = r.has_column(io::kCyclesTable, "stability_seconds")
+                                           ? r.column(io::kCyclesTable, "stability_seconds")
+                                           : std::vector<double>(wall.size(), 0.0);
+      for (double w : wall) p.wall += w;
+      measure_rates(r.column(io::kCyclesTable, "t"), wall, stab, schedules_of(plan_entry), p);
     }
     p.readable = true;
   } catch (const std::exception& e) {
@@ -126,6 +182,47 @@ bool complete(const Progress& p, const io::CampaignRun& r) {
   // The last cycle ends within half a time step of the duration (the simulator's own stop rule).
   io::Config cfg = io::parse_config(r.parameters, r.name);
   return p.readable && p.t >= r.duration - 0.5 * cfg.run.dt;
+}
+
+// The cost model of a run (docs/campaigns.md): a C33 cycle at the quasi-steady state and a
+// full spectrum with IPRs of ~1,650 dofs, one core each (docs/performance.md). The ETA uses
+// it for what a run has not measured yet; --slurm requests twice it.
+constexpr double kModelCycleSeconds = 0.025;
+constexpr double kModelAnalysisSeconds = 1.2;
+
+// The work a run has left after its first `cycles_done` cycles: cycle c ends at (c + 1) dt,
+// the last one within half a step of the duration (the simulator's stop rule), and is
+// analysed when a --stability schedule of its simulate arguments says so.
+struct Workload {
+  std::int64_t cycles = 0;
+  std::int64_t analyses = 0;
+  bool analysed = false;  ///< the run has a streaming analysis at all
+};
+Workload remaining_work(const io::CampaignRun& r, std::int64_t cycles_done) {
+  const io::Config cfg = io::parse_config(r.parameters, r.name);
+  const auto total = static_cast<std::int64_t>(std::llround(r.duration / cfg.run.dt));
+  Workload w;
+  w.cycles = std::max<std::int64_t>(0, total - cycles_done);
+  const std::vector<StabilitySpec> schedules = schedules_of(r);
+  w.analysed = !schedules.empty();
+  if (w.analysed)
+    for (std::int64_t c = cycles_done; c < total; ++c)
+      if (analysed(schedules, c, static_cast<double>(c + 1) * cfg.run.dt)) ++w.analyses;
+  return w;
+}
+
+// Seconds of wall time a run has left on one core: its measured rates where it has them, the
+// cost model where not; `basis` says which ("measured", "model", or "measured+model").
+double eta_seconds(const io::CampaignRun& r, const Progress& p, std::string& basis) {
+  const Workload w = remaining_work(r, p.readable ? p.cycles : 0);
+  const bool cycle_measured = std::isfinite(p.cycle_seconds);
+  const bool analysis_measured = std::isfinite(p.analysis_seconds);
+  const bool any_model = (w.cycles > 0 && !cycle_measured) || (w.analyses > 0 && !analysis_measured);
+  const bool any_measured = (w.cycles > 0 && cycle_measured) || (w.analyses > 0 && analysis_measured);
+  basis = any_model ? (any_measured ? "measured+model" : "model") : "measured";
+  const double per_cycle = cycle_measured ? p.cycle_seconds : kModelCycleSeconds;
+  const double per_analysis = analysis_measured ? p.analysis_seconds : kModelAnalysisSeconds;
+  return per_cycle * static_cast<double>(w.cycles) + per_analysis * static_cast<double>(w.analyses);
 }
 
 json read_state(const fs::path& f) {
@@ -153,11 +250,12 @@ json summary(const io::CampaignPlan& plan, const Layout& L) {
   for (std::size_t k = 0; k < plan.runs.size(); ++k) {
     const auto& r = plan.runs[k];
     const json st = read_state(L.state_file(r));
-    const Progress p = progress_of(L.run_file(r));
+    const Progress p = progress_of(L.run_file(r), r);
     std::string state = st.is_object() ? st.value("state", "pending") : "pending";
     if (p.writing) state = "running";
     else if (state == "running") state = "interrupted";  // its process is gone
     if (complete(p, r) && !p.writing && state != "failed") state = "finished";
+    else if (state == "finished" && !complete(p, r)) state = "pending";  // the plan's duration grew since
     runs.push_back(json{{"index", k},
                         {"name", r.name},
                         {"setting", r.name.substr(0, r.name.rfind("-s"))},
@@ -172,7 +270,14 @@ json summary(const io::CampaignPlan& plan, const Layout& L) {
                         {"state", state},
                         {"simulated_s", p.readable ? json(p.t) : json(nullptr)},
                         {"wall_s", p.readable ? json(p.wall) : json(nullptr)},
+                        {"eta_s", nullptr},
+                        {"eta_basis", nullptr},
                         {"error", st.is_object() ? st.value("error", "") : ""}});
+    if (state != "finished" && state != "failed") {
+      std::string basis;
+      runs.back()["eta_s"] = eta_seconds(r, p, basis);
+      runs.back()["eta_basis"] = basis;
+    }
   }
   return json{{"program_version", std::string("cytoquake ") + kVersion}, {"plan", plan.path}, {"runs", runs}};
 }
@@ -203,7 +308,7 @@ std::optional<Job> plan_job(const io::CampaignPlan& plan, std::size_t k, const L
   const auto& r = plan.runs[k];
   const fs::path file = L.run_file(r);
   const json st = read_state(L.state_file(r));
-  Progress p = progress_of(file);
+  Progress p = progress_of(file, r);
   if (p.writing) return std::nullopt;  // another process runs it
   const bool changed = (st.is_object() && st.value("identity", "") != r.identity()) ||
                        (p.readable && p.parameters != r.parameters);
@@ -292,9 +397,15 @@ std::string command_line(const std::vector<std::string>& args) {
   return s;
 }
 
-void print_status(const io::CampaignPlan& plan, const Layout& L, std::ostream& os) {
+void print_status(const io::CampaignPlan& plan, const Layout& L, bool as_json, std::ostream& os) {
   const json s = summary(plan, L);
+  if (as_json) {
+    os << s.dump(2) << "\n";
+    return;
+  }
   std::map<std::string, int> counts;
+  double remaining = 0.0;
+  bool modelled = false;
   os << std::left << std::setw(4) << "#" << std::setw(44) << "run" << std::setw(12) << "state" << std::right
      << std::setw(20) << "simulated (s)" << std::setw(12) << "wall (s)" << std::setw(12) << "ETA (s)" << "\n";
   for (const auto& r : s["runs"]) {
@@ -303,15 +414,19 @@ void print_status(const io::CampaignPlan& plan, const Layout& L, std::ostream& o
     const double dur = r["duration_s"];
     std::ostringstream sim, wall, eta;
     if (r["simulated_s"].is_number()) {
-      const double t = r["simulated_s"], w = r["wall_s"];
-      sim << std::fixed << std::setprecision(1) << t << " / " << dur;
-      wall << std::fixed << std::setprecision(0) << w;
-      if (state != "finished" && t > 0) eta << std::fixed << std::setprecision(0) << w * (dur - t) / t;
-      else eta << "n/a";
+      sim << std::fixed << std::setprecision(1) << r["simulated_s"].get<double>() << " / " << dur;
+      wall << std::fixed << std::setprecision(0) << r["wall_s"].get<double>();
     } else {
       sim << "0 / " << dur;
       wall << "n/a";
-      eta << "n/a";
+    }
+    if (r["eta_s"].is_number()) {
+      const bool model = r["eta_basis"] != "measured";
+      eta << std::fixed << std::setprecision(0) << r["eta_s"].get<double>() << (model ? "*" : " ");
+      remaining += r["eta_s"].get<double>();
+      modelled = modelled || model;
+    } else {
+      eta << "n/a ";
     }
     os << std::left << std::setw(4) << r["index"].get<int>() << std::setw(44) << r["name"].get<std::string>()
        << std::setw(12) << state << std::right << std::setw(20) << sim.str() << std::setw(12) << wall.str()
@@ -320,33 +435,28 @@ void print_status(const io::CampaignPlan& plan, const Layout& L, std::ostream& o
   }
   os << plan.runs.size() << " runs:";
   for (const auto& [k, v] : counts) os << " " << v << " " << k;
+  os << "; " << std::fixed << std::setprecision(0) << remaining << " s of one core's time left\n";
+  os << "ETA: each run's measured seconds per cycle (its last " << kRateCycles << " cycles) and per analysis (its last "
+     << kRateAnalyses << ") times what it has left";
+  if (modelled)
+    os << "; * in part from the cost model (" << std::defaultfloat << std::setprecision(3) << kModelCycleSeconds << " s per cycle, "
+       << kModelAnalysisSeconds << " s per analysis) where nothing is measured yet";
   os << "\n";
 }
 
-// The wall time and memory to request for one run (docs/campaigns.md, "Clusters"): cycles at
-// 0.05 s each (twice the 22 ms of a C33 cycle at the quasi-steady state, docs/performance.md)
-// and 2.4 s per analysed configuration (twice the ~1.2 s of a full spectrum at 1,650 dofs);
-// 512 MB, or 1 GB with the streaming analysis (a C33 run with a full spectrum at every cycle
-// peaks at 214 MB). Slurm applies one request to every task of an array: the largest.
+// The wall time and memory to request for one run (docs/campaigns.md, "Clusters"): twice the
+// cost model's time for the whole run; 512 MB, or 1 GB with the streaming analysis (a C33 run
+// with a full spectrum at every cycle peaks at 214 MB). Slurm applies one request to every
+// task of an array: the largest.
 struct Request {
   double seconds = 0.0;
   std::int64_t megabytes = 512;
 };
 Request request_of(const io::CampaignRun& r) {
-  const io::Config cfg = io::parse_config(r.parameters, r.name);
-  const double cycles = std::ceil(r.duration / cfg.run.dt);
-  Request q;
-  q.seconds = 0.05 * cycles;
-  for (std::size_t k = 0; k + 1 < r.simulate_args.size(); ++k) {
-    if (r.simulate_args[k] != "--stability") continue;
-    StabilitySpec spec;
-    StabilitySpec::parse_schedule(r.simulate_args[k + 1], spec);
-    const double from = std::max(0.0, spec.from), until = std::min(r.duration, spec.until);
-    const double analysed = until > from ? std::ceil((until - from) / cfg.run.dt / static_cast<double>(spec.every)) : 0.0;
-    q.seconds += 2.4 * analysed;
-    q.megabytes = 1024;
-  }
-  return q;
+  const Workload w = remaining_work(r, 0);
+  return {2.0 * (kModelCycleSeconds * static_cast<double>(w.cycles) +
+                 kModelAnalysisSeconds * static_cast<double>(w.analyses)),
+          w.analysed ? std::int64_t{1024} : std::int64_t{512}};
 }
 
 void write_slurm(const io::CampaignPlan& plan, const CampaignOptions& o) {
@@ -483,7 +593,7 @@ int cmd_campaign(const CampaignOptions& o) {
   if (o.status) {
     if (!fs::exists(L.dir / "plan.toml"))
       throw io::FormatError(o.out + ": not a campaign folder (no plan.toml; start the campaign first)");
-    print_status(plan, L, std::cout);
+    print_status(plan, L, o.json, std::cout);
     return 0;
   }
   for (const char* sub : {"runs", "state", "logs"}) fs::create_directories(L.dir / sub);

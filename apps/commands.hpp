@@ -142,6 +142,7 @@ struct CampaignOptions {
   std::optional<std::int64_t> only;  ///< run this one run of the plan (index from 0)
   std::string slurm;                 ///< write an sbatch array script here instead of running
   bool status = false, dry_run = false, force = false;
+  bool json = false;  ///< --status as JSON
 };
 int cmd_campaign(const CampaignOptions& o);
 

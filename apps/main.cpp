@@ -236,7 +236,8 @@ int main(int argc, char** argv) {
   auto* cao_only_opt = campaign->add_option("--only", cao_only, "run only run K of the plan (from 0; a Slurm array task)")
                            ->check(CLI::NonNegativeNumber);
   campaign->add_option("--slurm", cao.slurm, "write an sbatch array script (one task per run) and exit");
-  campaign->add_flag("--status", cao.status, "print every run's state, simulated time, wall time and ETA, and exit");
+  auto* cao_status_opt = campaign->add_flag("--status", cao.status, "print every run's state, simulated time, wall time and ETA, and exit");
+  campaign->add_flag("--json", cao.json, "with --status: the same as JSON (campaign.json's content, as of now)")->needs(cao_status_opt);
   campaign->add_flag("--dry-run", cao.dry_run, "print the runs and their commands, and exit");
   campaign->add_flag("--force", cao.force, "start runs whose plan entry changed (or whose file is damaged) again");
 

@@ -338,6 +338,72 @@ duration = 0.5
         self.assertEqual(p.returncode, 2, p.stdout + p.stderr)
         self.assertIn("run on one process", p.stderr)
 
+    def test_status_eta_counts_what_is_left(self):
+        """--status's ETA: each run's measured seconds per cycle (without its analyses) and per
+        analysis, times the cycles and the analysed cycles its schedule leaves; the cost model
+        (0.025 s per cycle, 1.2 s per analysis) for what is not measured yet."""
+        def plan(duration, window_from, name):
+            return write_plan(self.d, f"""
+[[group]]
+name = "eta"
+conditions = ["@DATA@/conditions/C22.toml"]
+seeds = [4, 5]
+duration = {duration}
+simulate_args = ["--stability", "every=2,from={window_from}"]
+[group.set]
+"run.dt" = 0.05
+""", name)
+
+        def status(plan_file, out):
+            p = run("campaign", plan_file, "--out", out, "--status", "--json")
+            self.assertEqual(p.returncode, 0, p.stderr)
+            return json.loads(p.stdout)["runs"]
+
+        def rates(h5, window_from):
+            with h5py.File(h5, "r") as f:
+                t, wall, stab = (f["cycles"][k][:] for k in ("t", "wall_seconds", "stability_seconds"))
+            analysed = np.array([i % 2 == 0 and t[i] >= window_from for i in range(len(t))])
+            cycle = float(np.mean(wall - np.where(analysed, stab, 0.0)))
+            analysis = float(np.mean(stab[analysed])) if analysed.any() else None
+            return cycle, analysis
+
+        # Analysed cycles c: even, ending at (c + 1) dt >= from.
+        def analyses(first, last, window_from):
+            return sum(1 for c in range(first, last) if c % 2 == 0 and (c + 1) * 0.05 >= window_from)
+
+        for window_from in (0.5, 1.5):
+            with self.subTest(window_from=window_from):
+                out = os.path.join(self.d, f"eta{window_from}")
+                short, long = plan(1.0, window_from, "eta_short.toml"), plan(2.0, window_from, "eta_long.toml")
+                p = run("campaign", short, "--out", out, "--only", "0")
+                self.assertEqual(p.returncode, 0, p.stderr)
+                r, pending = status(short, out)
+                self.assertEqual(r["state"], "finished")
+                self.assertIsNone(r["eta_s"])
+                self.assertEqual((pending["state"], pending["eta_basis"]), ("pending", "model"))
+                self.assertAlmostEqual(pending["eta_s"], 20 * 0.025 + analyses(0, 20, window_from) * 1.2, places=9)
+                # The same run, longer: 20 cycles left, of which analyses(20, 40) analysed.
+                r = status(long, out)[0]
+                self.assertNotEqual(r["state"], "finished")
+                cycle, analysis = rates(os.path.join(out, "runs", "eta-C22-s4.h5"), window_from)
+                left = analyses(20, 40, window_from)
+                if analysis is None:
+                    self.assertEqual(r["eta_basis"], "measured+model")
+                    self.assertAlmostEqual(r["eta_s"], 20 * cycle + left * 1.2, places=9)
+                else:
+                    self.assertEqual(r["eta_basis"], "measured")
+                    self.assertAlmostEqual(r["eta_s"], 20 * cycle + left * analysis, places=9)
+                    # Twice the analyses of the first half are left: more than the extrapolation
+                    # of the simulated time's rate (wall x left / done = wall) would say.
+                    self.assertGreater(r["eta_s"], r["wall_s"])
+                text = run("campaign", long, "--out", out, "--status").stdout
+                self.assertIn("of one core's time left", text)
+                (line,) = [x for x in text.splitlines() if "eta-C22-s4" in x]
+                self.assertEqual(line.rstrip().endswith("*"), analysis is None, line)
+                (line,) = [x for x in text.splitlines() if "eta-C22-s5" in x]
+                self.assertTrue(line.rstrip().endswith("*"), line)
+                self.assertIn("in part from the cost model", text)
+
     def test_bad_plans(self):
         good = """
 [[group]]
