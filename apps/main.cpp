@@ -14,6 +14,32 @@
 
 using namespace cytoquake;
 
+namespace {
+
+// CLI11's PositiveNumber and NonNegativeNumber say "Value 0 not in range 0.000000 to 1.8e308";
+// these say what the value must be. A number that does not parse is left to the option's own
+// conversion, which names the expected type.
+CLI::Validator number_check(bool allow_zero) {
+  return CLI::Validator(
+      [allow_zero](std::string& text) -> std::string {
+        double v = 0.0;
+        try {
+          std::size_t used = 0;
+          v = std::stod(text, &used);
+          if (used != text.size()) return std::string();
+        } catch (const std::exception&) {
+          return std::string();
+        }
+        if (allow_zero ? v >= 0.0 : v > 0.0) return std::string();
+        return "must be " + std::string(allow_zero ? ">= 0" : "> 0") + " (got " + text + ")";
+      },
+      allow_zero ? "NONNEGATIVE" : "POSITIVE");
+}
+const CLI::Validator kPositive = number_check(false);
+const CLI::Validator kNonNegative = number_check(true);
+
+}  // namespace
+
 int main(int argc, char** argv) {
   cytoquake::io::hdf5_no_cleanup_at_exit();
   app::configure_allocator();
@@ -46,9 +72,9 @@ int main(int argc, char** argv) {
   minimize->add_option("--out", mno.out, "output network JSON file")->required();
   minimize->add_option("--config", mno.config, "parameter file (TOML)");
   minimize->add_option("--ftol", mno.ftol, "force tolerance F_T in pN (overrides the config)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   minimize->add_option("--max-iterations", mno.max_iterations, "iteration cap (overrides the config)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   minimize->add_flag("--force", mno.force, "overwrite an existing output file");
   minimize->add_flag("--json", mno.as_json, "print one JSON object");
 
@@ -58,16 +84,16 @@ int main(int argc, char** argv) {
   auto* generate = app.add_subcommand("generate", "Write a reproducible random network");
   generate->add_option("--out", go.out, "output network JSON file")->required();
   generate->add_option("--seed", go.seed, "RNG seed")->capture_default_str();
-  generate->add_option("--box", box_side, "cubic box side, nm")->capture_default_str()->check(CLI::PositiveNumber);
+  generate->add_option("--box", box_side, "cubic box side, nm")->capture_default_str()->check(kPositive);
   generate->add_option("--filaments", spec.filaments, "number of filaments")->capture_default_str();
   generate->add_option("--cylinders", spec.cylinders_per_filament, "full cylinders per filament")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   generate->add_option("--linkers", spec.linkers, "bound alpha-actinin linkers")->capture_default_str();
   generate->add_option("--motors", spec.motors, "bound NMIIA minifilaments")->capture_default_str();
   generate->add_option("--hinge-sd", spec.hinge_angle_sd, "hinge deflection standard deviation, rad")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   generate->add_option("--config", go.config, "parameter file (TOML)");
   generate->add_flag("--force", go.force, "overwrite an existing output file");
 
@@ -80,15 +106,15 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"full", "minimal"}));
   modes->add_option("--config", mo.cfg_path, "parameter file (TOML)");
   modes->add_flag("--full", mo.spectrum.full, "full spectrum (the default up to 6000 dofs, else the 100 smallest)");
-  modes->add_option("--nev", mo.spectrum.nev, "number of eigenpairs of a partial spectrum")->check(CLI::PositiveNumber);
+  modes->add_option("--nev", mo.spectrum.nev, "number of eigenpairs of a partial spectrum")->check(kPositive);
   modes->add_option("--which", mo.spectrum.which, "with --nev: smallest (the default), largest or target:X");
   modes->add_option("--interval", mo.spectrum.interval, "every eigenpair in A:B (pN/nm), by spectrum slicing");
   modes->add_option("--hessian", mo.hessian, "assembly: colored (default) or naive")
       ->check(CLI::IsMember({"colored", "naive"}));
-  modes->add_option("--step", mo.step, "finite-difference step, nm")->capture_default_str()->check(CLI::PositiveNumber);
+  modes->add_option("--step", mo.step, "finite-difference step, nm")->capture_default_str()->check(kPositive);
   modes->add_option("--lambda-t", mo.lambda_t, "soft/stiff threshold, pN/nm")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   modes->add_option("--spacing-lambda-max", mo.spacing.lambda_max, "level spacings: modes below this, pN/nm")
       ->capture_default_str();
   modes->add_option("--spacing-ipr-min", mo.spacing.ipr_min, "level spacings: modes with IPR above this")
@@ -96,23 +122,23 @@ int main(int argc, char** argv) {
   modes->add_option("--spacing-floppy-fraction", mo.component_spacing.floppy_fraction,
                     "level spacings per component: modes below this fraction of lambda_T are floppy, left out")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   modes->add_option("--spacing-window", mo.component_spacing.unfolding_window,
                     "level spacings per component: spacings in the local mean that unfolds each")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   modes->add_option("--spacing-min-levels", mo.component_spacing.min_levels,
                     "level spacings per component: components with fewer levels are not pooled")
       ->capture_default_str()
       ->check(CLI::Range(3, 1000000));
   modes->add_option("--dos-bins", mo.dos_bins, "density-of-states bins")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   auto* distributed_opt =
       modes->add_option("--distributed-dofs", mo.distributed_dofs,
                         "under mpirun: components from this many dofs on are solved by all processes together "
                         "(default 4000 for partial spectra, 20000 for dense ones)")
-          ->check(CLI::PositiveNumber);
+          ->check(kPositive);
   modes->add_option("--export-hessian", mo.export_hessian, "write the symmetrised Hessian (Matrix Market)");
   modes->add_flag("--force", mo.force, "overwrite an existing --export-hessian or --out file");
   modes->add_flag("--json", mo.as_json, "print one JSON object");
@@ -122,7 +148,7 @@ int main(int argc, char** argv) {
   cross->add_option("input", co.input, "network JSON file or HDF5 trajectory")->required();
   cross->add_option("--snapshot", co.snapshot, "trajectory snapshot I (default: the last)");
   cross->add_option("--config", co.config, "parameter file (TOML)");
-  cross->add_option("--nev", co.nev, "number of smallest eigenpairs")->capture_default_str()->check(CLI::PositiveNumber);
+  cross->add_option("--nev", co.nev, "number of smallest eigenpairs")->capture_default_str()->check(kPositive);
   cross->add_option("--solvers", co.solvers,
                     "comma-separated: lapack, slicing, krylovschur, lanczos, arnoldi, lobpcg, rqcg, gd, jd")
       ->capture_default_str();
@@ -138,10 +164,10 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"vtk", "json"}));
   exporter->add_option("--mode", eo.mode, "add mode K (0 = lowest eigenvalue) as point vectors");
   exporter->add_option("--animate", eo.animate, "write N frames oscillating along the mode")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   exporter->add_option("--amplitude", eo.amplitude, "largest bead displacement of the animation, nm")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   exporter->add_option("--config", eo.cfg_path, "parameter file (TOML)");
   exporter->add_flag("--force", eo.force, "overwrite existing output files");
 
@@ -158,31 +184,31 @@ int main(int argc, char** argv) {
   auto* stats = app.add_subcommand("stats", "Statistics of the energy increments of runs (tails, Weibull fits, PSD, semivariogram)");
   stats->add_option("runs", sto.runs, "run files (HDF5)");
   stats->add_option("--series", sto.series, "a plain text series of U instead of runs (one value a line, or columns)");
-  stats->add_option("--column", sto.column, "the series' value column, from 1 (default 1)")->check(CLI::PositiveNumber);
+  stats->add_option("--column", sto.column, "the series' value column, from 1 (default 1)")->check(kPositive);
   std::int64_t sto_time_column = 0;
   auto* time_col_opt = stats->add_option("--time-column", sto_time_column, "the series' time column (s), from 1")
-                           ->check(CLI::PositiveNumber);
-  stats->add_option("--dt", sto.dt, "s between the series' samples (default 0.05)")->check(CLI::PositiveNumber);
+                           ->check(kPositive);
+  stats->add_option("--dt", sto.dt, "s between the series' samples (default 0.05)")->check(kPositive);
   stats->add_option("--units", sto.units, "the series' energy unit (default pN_nm)")
       ->check(CLI::IsMember({"pN_nm", "kT"}));
   auto* sto_qss_opt = stats->add_option("--qss-start", sto.qss_start, "window start, s (default 1000; a campaign: its groups')")
-                          ->check(CLI::NonNegativeNumber);
+                          ->check(kNonNegative);
   stats->add_option("--campaign", sto.campaign, "a campaign folder: every setting's runs together (docs/campaigns.md)");
   double sto_until = 0.0;
   auto* until_opt = stats->add_option("--until", sto_until, "window end, s (exclusive; default: the end of the run)")
-                        ->check(CLI::PositiveNumber);
+                        ->check(kPositive);
   stats->add_option("--threshold", sto.threshold, "event threshold on |dU|, k_B T (default 100)")
-      ->check(CLI::PositiveNumber);
-  stats->add_option("--coarse", sto.coarse, "sum dU over windows of M cycles (default 1)")->check(CLI::PositiveNumber);
+      ->check(kPositive);
+  stats->add_option("--coarse", sto.coarse, "sum dU over windows of M cycles (default 1)")->check(kPositive);
   double sto_coarse_s = 0.0;
   auto* coarse_s_opt = stats->add_option("--coarse-seconds", sto_coarse_s,
                                          "a campaign: sum dU over windows of S seconds (M = S / dt of each setting)")
-                           ->check(CLI::PositiveNumber);
+                           ->check(kPositive);
   stats->add_option("--bootstrap", sto.bootstrap, "bootstrap resamples of the intervals (default 1000)")
       ->check(CLI::Range(std::int64_t{2}, std::int64_t{1000000}));
   stats->add_option("--subsample", sto.subsample,
                     "cycles the two middle categories are drawn down to for the rank-sum tests (default 300; 0: all)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   stats->add_option("--seed", sto.seed, "seed of the bootstrap and the subsample (default 1)");
   stats->add_flag("--json", sto.as_json, "print one JSON object");
   stats->add_option("--out", sto.out, "also write every number and curve to REPORT.h5 (docs/statistics.md)");
@@ -191,14 +217,14 @@ int main(int argc, char** argv) {
   app::ForecastOptions fco;
   auto* forecast = app.add_subcommand("forecast", "Forecast cytoquakes from the Hessian spectrum and U (the study's classifier)");
   forecast->add_option("runs", fco.runs, "run files (HDF5) of one condition")->required();
-  forecast->add_option("--qss-start", fco.qss_start, "window start, s (default 1000)")->check(CLI::NonNegativeNumber);
+  forecast->add_option("--qss-start", fco.qss_start, "window start, s (default 1000)")->check(kNonNegative);
   double fco_until = 0.0;
   auto* fco_until_opt = forecast->add_option("--until", fco_until, "window end, s (exclusive; default: the end)")
-                            ->check(CLI::PositiveNumber);
+                            ->check(kPositive);
   forecast->add_option("--inputs", fco.inputs, "lambda, ipr (with lambda), soft, stiff, lambda_min, U joined by + (default lambda)");
   forecast->add_option("--target", fco.target, "release (dU <= -T, default) or accumulation (dU >= +T)")
       ->check(CLI::IsMember({"release", "accumulation"}));
-  forecast->add_option("--threshold", fco.threshold, "event threshold T, k_B T (default 100)")->check(CLI::PositiveNumber);
+  forecast->add_option("--threshold", fco.threshold, "event threshold T, k_B T (default 100)")->check(kPositive);
   forecast->add_option("--window", fco.window, "cycles before an event labelled too (default 3)")
       ->check(CLI::Range(std::int64_t{0}, std::int64_t{100000}));
   forecast->add_option("--pca", fco.pca, "principal components per run (default 30; 0: none)")
@@ -234,7 +260,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(std::int64_t{1}, std::int64_t{100000}));
   std::int64_t cao_only = 0;
   auto* cao_only_opt = campaign->add_option("--only", cao_only, "run only run K of the plan (from 0; a Slurm array task)")
-                           ->check(CLI::NonNegativeNumber);
+                           ->check(kNonNegative);
   campaign->add_option("--slurm", cao.slurm, "write an sbatch array script (one task per run) and exit");
   auto* cao_status_opt = campaign->add_flag("--status", cao.status, "print every run's state, simulated time, wall time and ETA, and exit");
   campaign->add_flag("--json", cao.json, "with --status: the same as JSON (campaign.json's content, as of now)")->needs(cao_status_opt);
@@ -252,32 +278,32 @@ int main(int argc, char** argv) {
   simulate->add_option("--resume", so.resume, "continue the run in this trajectory from its last checkpoint");
   auto* seed_opt = simulate->add_option("--seed", so_seed, "RNG seed (overrides run.seed)");
   auto* dur_opt = simulate->add_option("--duration", so_duration, "total simulated time, s (overrides run.duration)")
-                      ->check(CLI::PositiveNumber);
+                      ->check(kPositive);
   simulate->add_option("--set", so.set, "override a condition key: section.key=VALUE (repeatable)")->allow_extra_args(false);
   auto* snap_opt = simulate->add_option("--snapshot-every", so_snap, "cycles between snapshots (1: every cycle)")
-                       ->check(CLI::PositiveNumber);
+                       ->check(kPositive);
   auto* flush_opt = simulate->add_option("--flush-interval", so_flush, "wall seconds between flushes")
-                        ->check(CLI::PositiveNumber);
+                        ->check(kPositive);
   simulate->add_option("--stability", stability_every,
                        "streaming stability analysis: every=N[,from=S][,until=S][,store=full|minimal]");
   simulate->add_flag("--full", so.stability.spectrum.full, "stability: full spectrum");
   simulate->add_option("--nev", so.stability.spectrum.nev, "stability: eigenpairs of a partial spectrum")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   simulate->add_option("--which", so.stability.spectrum.which, "stability: smallest, largest or target:X");
   simulate->add_option("--interval", so.stability.spectrum.interval, "stability: eigenpairs in A:B (pN/nm)");
   simulate->add_option("--hessian", so_hessian, "stability: colored (default) or naive")
       ->check(CLI::IsMember({"colored", "naive"}));
   simulate->add_option("--step", so.stability.options.hessian.step, "stability: finite-difference step, nm")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   simulate->add_option("--lambda-t", so.stability.options.lambda_t, "stability: soft/stiff threshold, pN/nm")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   double so_memory = 0.0;
   auto* memory_opt = simulate->add_option("--memory-limit", so_memory,
                                           "GiB the run's memory estimate may reach (default: the machine's memory)")
-                         ->check(CLI::PositiveNumber);
+                         ->check(kPositive);
   simulate->add_option("--cycle-time-limit", so.cycle_time_limit,
                        "wall seconds one cycle's chemistry and minimisation may take (default 3600)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   simulate->add_flag("--force", so.force, "overwrite an existing output trajectory");
   simulate->add_flag("--quiet", so.quiet, "no progress line");
 

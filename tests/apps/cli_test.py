@@ -86,6 +86,11 @@ class Cli(unittest.TestCase):
                                                    ("every=5,store=some", "'store=some' is not full or minimal"),
                                                    ("every=5,colour=1", "'colour=1' is not every, from, until"),
                                                    ("every=5,until=-1", "'until=-1' is not a time >= 0 s"))],
+                               # numeric ranges say what the value must be
+                               (("modes", net, "--nev", "0"), "--nev: must be > 0 (got 0)"),
+                               (("modes", net, "--step", "-1e-3"), "--step: must be > 0 (got -1e-3)"),
+                               (("stats", "r.h5", "--qss-start", "-5"), "--qss-start: must be >= 0 (got -5)"),
+                               (("modes", net, "--nev", "x"), "--nev"),
                                # no option is silently ignored
                                (("modes", net, "--which", "largest"), "needs --nev"),
                                (("simulate", "--full", "--out", self.path("r.h5"),
