@@ -153,6 +153,8 @@ RunMeasures run_measures(const io::TrajectoryReader& r, const io::Config& cfg, c
     const auto dofs = as_double(r.int_column(io::kStabilityTable, "dofs"));
     const auto unstable = as_double(r.int_column(io::kStabilityTable, "n_unstable"));
     const auto soft = as_double(r.int_column(io::kStabilityTable, "n_soft"));
+    const auto converged = as_double(r.int_column(io::kStabilityTable, "n_converged"));
+    std::size_t partial = 0;
     std::vector<double> unstable_fraction, soft_fraction, projected;
     std::vector<double> pair_du, pair_lp, pair_ss, kde_du, kde_lp;
     std::int64_t first = -1, last = -1;
@@ -162,27 +164,36 @@ RunMeasures run_measures(const io::TrajectoryReader& r, const io::Config& cfg, c
       if (first < 0) first = k;
       last = k;
       m.stab_t.push_back(st[kk]);
-      m.stab_mean_ipr.push_back(ipr[kk]);
-      m.stab_geometric_mean.push_back(gm[kk]);
-      m.stab_spacing_ratio.push_back(ratio[kk]);
+      // A partial spectrum (--nev, --interval): its means over the computed pairs are not the
+      // whole spectrum's, which these measures are; its mode counts are (by inertia).
+      const bool whole = converged[kk] >= dofs[kk];
+      if (!whole) ++partial;
+      m.stab_mean_ipr.push_back(whole ? ipr[kk] : kNaN);
+      m.stab_geometric_mean.push_back(whole ? gm[kk] : kNaN);
+      m.stab_spacing_ratio.push_back(whole ? ratio[kk] : kNaN);
       m.stab_components.push_back(comps[kk]);
       unstable_fraction.push_back(dofs[kk] > 0 ? unstable[kk] / dofs[kk] : kNaN);
       m.stab_unstable_fraction.push_back(unstable_fraction.back());
       soft_fraction.push_back(dofs[kk] > 0 ? soft[kk] / dofs[kk] : kNaN);
-      if (!std::isnan(lambda_p[kk])) projected.push_back(lambda_p[kk]);
+      if (whole && !std::isnan(lambda_p[kk])) projected.push_back(lambda_p[kk]);
       const auto c = static_cast<std::size_t>(cycle[kk]);
       m.stab_graph_components.push_back(graph && c < graph->size() ? (*graph)[c] : kNaN);
       if (c + 1 < t.size() && in_window(t[c + 1], w)) {
         pair_du.push_back(dU[c + 1] / kT);
-        pair_lp.push_back(lambda_p[kk]);
-        pair_ss.push_back(soft_stiff[kk]);
-        if (lambda_p[kk] > 0.0 && std::isfinite(lambda_p[kk])) {
+        pair_lp.push_back(whole ? lambda_p[kk] : kNaN);
+        pair_ss.push_back(whole ? soft_stiff[kk] : kNaN);
+        if (whole && lambda_p[kk] > 0.0 && std::isfinite(lambda_p[kk])) {
           kde_du.push_back(dU[c + 1] / kT);
           kde_lp.push_back(std::log10(lambda_p[kk]));
         }
       }
     }
     m.stability_records = m.stab_t.size();
+    if (partial > 0)
+      m.notes.push_back(std::to_string(partial) + " of the window's " + std::to_string(m.stability_records) +
+                        " /stability records hold a partial spectrum: their mean IPR, geometric mean, spacing ratio, "
+                        "lambda_p and soft_stiff_ratio are left out (n/a where no record has the whole spectrum); "
+                        "their mode counts are the whole spectrum's");
     if (m.stability_records > 0) {
       m.unstable_fraction = mean_of(unstable_fraction);
       m.soft_fraction = mean_of(soft_fraction);

@@ -199,6 +199,31 @@ class Stats(unittest.TestCase):
             np.testing.assert_array_equal(arr("u_kT"), f["cycles/U"][:][f["cycles/t"][:] >= 2.0] / 4.1)
             self.assertEqual(int(g.attrs["report_version"]), 3)
 
+    def test_partial_spectra_give_counts_but_no_spectral_means(self):
+        """Records of a partial spectrum (--nev) count the whole spectrum's modes (by inertia),
+        so the unstable fraction is the full-spectrum run's; the means defined over the whole
+        spectrum (mean IPR, geometric mean, spacing ratio, lambda_P) are n/a, with a note."""
+        part = os.path.join(self.d, "partial.h5")
+        p = run("simulate", C33, "--out", part, "--duration", "12", "--snapshot-every", "10",
+                "--stability", "every=10", "--nev", "2", "--quiet")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        reports = []
+        for f in (self.stab_file, part):
+            q = run("stats", f, "--qss-start", "2", "--bootstrap", "20", "--json")
+            self.assertEqual(q.returncode, 0, q.stderr)
+            reports.append(json.loads(q.stdout))
+        full, partial = reports
+        self.assertEqual(partial["stability_records"], full["stability_records"])
+        self.assertEqual(partial["unstable_fraction"], full["unstable_fraction"])
+        self.assertEqual(partial["soft_fraction"], full["soft_fraction"])
+        for k in ("mean_ipr_stable_mean", "geometric_mean_stable_mean", "lambda_p_median", "mean_ipr_stable_late"):
+            self.assertIsNotNone(full[k], k)
+            self.assertIsNone(partial[k], k)
+        self.assertIsNone(partial["mean_spacing_ratio_mean"])
+        self.assertEqual(sum(partial["correlates"]["lambda_p"]["cycles"]), 0)
+        self.assertTrue(any("hold a partial spectrum" in n for n in partial["notes"]), partial["notes"])
+        self.assertFalse(any("partial spectrum" in n for n in full.get("notes", [])))
+
     def test_figures_from_the_report(self):
         # scripts/figures.py draws every panel of a report with /stability; a report without
         # it gets the panels it can and says which it skipped.
