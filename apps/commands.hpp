@@ -131,6 +131,7 @@ struct ForecastOptions {
   std::string model = "auto";        ///< auto, network or logistic
   std::optional<std::string> hidden;  ///< units per layer, "30,30,30" (default: the study's)
   std::optional<std::int64_t> epochs, batch;
+  std::optional<double> l2;  ///< network: penalty on the weight matrices (default: the study's 0.05)
   std::string out;
   bool force = false, as_json = false, quiet = false;
 };

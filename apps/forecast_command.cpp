@@ -297,9 +297,10 @@ int cmd_forecast(const ForecastOptions& o) {
   mo.hidden = o.hidden ? parse_hidden(*o.hidden) : std::vector<std::int64_t>(3, several ? 100 : 30);
   mo.epochs = o.epochs ? *o.epochs : (several ? 200 : 400);
   mo.batch = o.batch ? *o.batch : (several ? 10000 : 1000);
+  if (o.l2) mo.l2 = *o.l2;
   eo.bias_column = !logistic;  // the logistic regression has its own (unpenalised) intercept
   if (logistic) {
-    const char* flag = o.hidden ? "--hidden" : o.epochs ? "--epochs" : o.batch ? "--batch" : nullptr;
+    const char* flag = o.hidden ? "--hidden" : o.epochs ? "--epochs" : o.batch ? "--batch" : o.l2 ? "--l2" : nullptr;
     if (flag)
       throw UsageError(std::string(flag) + " applies to the network; the inputs " + inputs.name() +
                        " are fitted by the logistic regression (--model network for the network)");
@@ -346,7 +347,8 @@ int cmd_forecast(const ForecastOptions& o) {
                         {"shuffle_labels", o.shuffle_labels},
                         {"hidden", mo.kind == analysis::ModelKind::Logistic ? json(nullptr) : json(mo.hidden)},
                         {"epochs", mo.kind == analysis::ModelKind::Logistic ? json(nullptr) : json(mo.epochs)},
-                        {"batch", mo.kind == analysis::ModelKind::Logistic ? json(nullptr) : json(mo.batch)}};
+                        {"batch", mo.kind == analysis::ModelKind::Logistic ? json(nullptr) : json(mo.batch)},
+                        {"l2", mo.kind == analysis::ModelKind::Logistic ? json(nullptr) : json(mo.l2)}};
   json explained = json::array(), per_run = json::array();
   for (std::size_t k = 0; k < runs.size(); ++k) {
     const auto& rr = res.runs[k];
@@ -390,7 +392,8 @@ int cmd_forecast(const ForecastOptions& o) {
   auto& os = std::cout;
   os << "forecast of " << (target == "release" ? "releases (dU <= -" : "accumulations (dU >= +") << o.threshold
      << " kT within " << o.window + 1 << " cycles) from " << inputs.name() << "; " << model_name(mo);
-  if (mo.kind == analysis::ModelKind::FeedForward) os << ", " << mo.epochs << " epochs, batches of " << mo.batch;
+  if (mo.kind == analysis::ModelKind::FeedForward)
+    os << ", " << mo.epochs << " epochs, batches of " << mo.batch << ", L2 " << mo.l2;
   os << "\n";
   os << "samples " << res.samples << ", events " << res.events << " (base rate " << fixed(res.base_rate, 3) << "), "
      << res.inputs << " model inputs\n";

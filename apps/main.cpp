@@ -242,11 +242,14 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"auto", "network", "logistic"}));
   std::string fco_hidden;
   std::int64_t fco_epochs = 0, fco_batch = 0;
+  double fco_l2 = 0.0;
   auto* fco_hidden_opt = forecast->add_option("--hidden", fco_hidden, "network: units per hidden layer, e.g. 30,30,30");
   auto* fco_epochs_opt = forecast->add_option("--epochs", fco_epochs, "network: epochs (default 400, several runs 200)")
                              ->check(CLI::Range(std::int64_t{1}, std::int64_t{1000000}));
   auto* fco_batch_opt = forecast->add_option("--batch", fco_batch, "network: samples per batch (default 1000, several runs 10000)")
                             ->check(CLI::Range(std::int64_t{1}, std::int64_t{100000000}));
+  auto* fco_l2_opt = forecast->add_option("--l2", fco_l2, "network: penalty L2 * sum w^2 on the weight matrices (default 0.05, the study's)")
+                         ->check(kNonNegative);
   forecast->add_option("--out", fco.out, "write the evaluations, ROC and PR curves and scores to FORECAST.h5");
   forecast->add_flag("--force", fco.force, "overwrite an existing --out file");
   forecast->add_flag("--json", fco.as_json, "print one JSON object");
@@ -341,6 +344,7 @@ int main(int argc, char** argv) {
       if (*fco_hidden_opt) fco.hidden = fco_hidden;
       if (*fco_epochs_opt) fco.epochs = fco_epochs;
       if (*fco_batch_opt) fco.batch = fco_batch;
+      if (*fco_l2_opt) fco.l2 = fco_l2;
       return app::cmd_forecast(fco);
     }
     if (*observe) {

@@ -119,6 +119,10 @@ class Forecast(unittest.TestCase):
         self.assertNotEqual(a["evaluations"], c["evaluations"])
         self.assertEqual(a["inputs"], "lambda+ipr+U")
         self.assertEqual(a["model_inputs"], 5 + 2)  # components, U, bias
+        self.assertEqual(a["provenance"]["l2"], 0.05)  # the study's penalty
+        d = forecast_json(self.stab, *QUICK, "--inputs", "lambda+ipr+U", "--l2", "0")
+        self.assertEqual(d["provenance"]["l2"], 0.0)
+        self.assertNotEqual(a["evaluations"], d["evaluations"])
 
     def test_variants(self):
         for args, inputs, model in [(("--inputs", "soft"), "soft", "network 8x8"),
@@ -222,6 +226,8 @@ class Forecast(unittest.TestCase):
                 ((self.stab, "--inputs", "ipr"), 2, "'ipr' goes with 'lambda'"),
                 ((self.stab, "--until", "0.5", "--qss-start", "1"), 2, "must be after --qss-start"),
                 ((self.stab, "--inputs", "U", "--hidden", "8"), 2, "--hidden applies to the network"),
+                ((self.stab, "--inputs", "U", "--l2", "0.1"), 2, "--l2 applies to the network"),
+                ((self.stab, "--l2", "-0.1"), 2, "--l2: must be >= 0 (got -0.1)"),
                 ((self.stab, "--hidden", "8,x"), 2, "--hidden '8,x'"),
                 ((self.stab, "--target", "up"), 2, "--target"),
                 ((self.stab, "--qss-start", "1000"), 1, "no /stability record in the window [1000, end) s"),
