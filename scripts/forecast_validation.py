@@ -32,6 +32,12 @@ SINGLE = [
     ("lambda-shuffled", "λ, training labels shuffled", ["--inputs", "lambda", "--shuffle-labels"], None),
     ("U", "U (logistic regression, one run)", ["--inputs", "U"], None),
     ("lambda+ipr+U", "λ, r and U (one run)", ["--inputs", "lambda+ipr+U"], None),
+    # The study's L2 penalty (0.05 Σw²) makes some trainings fall to a constant output; how
+    # the score depends on it, and how much of a weaker penalty's gain survives blocked splits.
+    ("lambda-l2=0.01", "λ, L2 penalty 0.01 (the study's: 0.05)", ["--inputs", "lambda", "--l2", "0.01"], None),
+    ("lambda-l2=0", "λ, no L2 penalty", ["--inputs", "lambda", "--l2", "0"], None),
+    ("lambda-l2=0-blocked", "λ, no L2 penalty, time-blocked splits", ["--inputs", "lambda", "--l2", "0", "--split",
+                                                                     "blocked"], None),
 ]
 POOLED = [
     ("lambda", "λ", ["--inputs", "lambda"], 0.70),
@@ -49,6 +55,9 @@ POOLED = [
      None),
     ("lambda+ipr+U-shuffled", "λ, r and U, training labels shuffled", ["--inputs", "lambda+ipr+U",
                                                                        "--shuffle-labels"], None),
+    ("lambda-l2=0", "λ, no L2 penalty", ["--inputs", "lambda", "--l2", "0"], None),
+    ("lambda-l2=0-blocked", "λ, no L2 penalty, time-blocked splits", ["--inputs", "lambda", "--l2", "0", "--split",
+                                                                     "blocked"], None),
 ]
 
 
