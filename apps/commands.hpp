@@ -85,6 +85,9 @@ int cmd_export(const ExportOptions& o, const std::vector<std::string>& petsc_arg
 
 struct StatsOptions {
   std::vector<std::string> runs;
+  /// /stability records of each run from elsewhere (`modes RUN.h5 --snapshot ... --out R.h5`),
+  /// one per run in the same order; empty: the runs' own
+  std::vector<std::string> stability;
   std::string series;                       ///< a plain text series of U instead of runs
   std::string campaign;                     ///< a campaign folder instead of runs (docs/campaigns.md)
   std::int64_t column = 1;                  ///< its value column, from 1

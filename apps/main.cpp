@@ -184,6 +184,8 @@ int main(int argc, char** argv) {
   auto* stats = app.add_subcommand("stats", "Statistics of the energy increments of runs (tails, Weibull fits, PSD, semivariogram)");
   stats->add_option("runs", sto.runs, "run files (HDF5)");
   stats->add_option("--series", sto.series, "a plain text series of U instead of runs (one value a line, or columns)");
+  stats->add_option("--stability", sto.stability,
+                    "each run's /stability records from `modes RUN.h5 --snapshot ... --out R.h5` (one per run, in order)");
   stats->add_option("--column", sto.column, "the series' value column, from 1 (default 1)")->check(kPositive);
   std::int64_t sto_time_column = 0;
   auto* time_col_opt = stats->add_option("--time-column", sto_time_column, "the series' time column (s), from 1")
@@ -330,6 +332,10 @@ int main(int argc, char** argv) {
       }
       if ((!sto.runs.empty()) + (!sto.series.empty()) + (!sto.campaign.empty()) != 1)
         throw app::UsageError("stats takes run files, --series FILE or --campaign DIR (one of the three)");
+      if (!sto.stability.empty() && sto.stability.size() != sto.runs.size())
+        throw app::UsageError("--stability: one records file per run, in the runs' order (" +
+                              std::to_string(sto.runs.size()) + " runs, " + std::to_string(sto.stability.size()) +
+                              " files)");
       for (const char* name : {"--column", "--time-column", "--dt", "--units"})
         if (stats->count(name) > 0 && sto.series.empty())
           throw app::UsageError(std::string(name) + " applies to --series only");

@@ -339,8 +339,9 @@ struct RunStatistics {
   double end_time = kNaN;
 };
 
+// stability_file: the run's /stability records from a `modes --out` file (empty: its own).
 RunStatistics run_statistics(const std::string& file, const analysis::EnergyStatisticsOptions& opt,
-                             const analysis::CorrelateOptions& correlate) {
+                             const analysis::CorrelateOptions& correlate, const std::string& stability_file = "") {
   io::TrajectoryReader r(file);
   if (!r.has_attribute("config_toml"))
     throw io::FormatError(file + ": not a run file (it has no config_toml attribute; stats reads the files "
@@ -360,7 +361,14 @@ RunStatistics run_statistics(const std::string& file, const analysis::EnergyStat
       << ") s (the run ends at t = " << out.end_time << " s; --qss-start and --until choose the window)";
     throw io::FormatError(w.str());
   }
-  out.measures = run_measures(r, cfg, {opt.window, correlate});
+  std::optional<io::TrajectoryReader> records;
+  if (!stability_file.empty()) {
+    records.emplace(stability_file);
+    if (!records->has_table(io::kStabilityTable) || records->rows(io::kStabilityTable) == 0)
+      throw io::FormatError(stability_file + ": has no /stability records (--stability takes the --out file of "
+                                             "`cytoquake modes " + file + " --snapshot ...`)");
+  }
+  out.measures = run_measures(r, cfg, {opt.window, correlate}, records ? &*records : nullptr);
   return out;
 }
 
@@ -411,14 +419,14 @@ struct Ensemble {
 
 Ensemble ensemble(const std::vector<std::string>& files, std::size_t first_input,
                   const analysis::EnergyStatisticsOptions& opt, const analysis::CorrelateOptions& correlate,
-                  std::uint64_t seed, bool print) {
+                  std::uint64_t seed, bool print, const std::vector<std::string>& stability = {}) {
   Ensemble e;
   std::vector<json> ok;
   std::map<double, std::array<std::vector<double>, 3>> at_time;  // t -> ipr, gm, unstable over runs
   for (std::size_t k = 0; k < files.size(); ++k) {
     const std::string& file = files[k];
     try {
-      const RunStatistics r = run_statistics(file, opt, correlate);
+      const RunStatistics r = run_statistics(file, opt, correlate, stability.empty() ? "" : stability[k]);
       for (std::size_t q = 0; q < r.measures->stab_t.size(); ++q) {
         auto& v = at_time[r.measures->stab_t[q]];
         v[0].push_back(r.measures->stab_mean_ipr[q]);
@@ -659,6 +667,7 @@ int cmd_stats(const StatsOptions& o) {
                         {"bootstrap", opt.bootstrap_resamples},
                         {"seed", opt.seed},
                         {"subsample", correlate.subsample}};
+  if (!o.stability.empty()) provenance["stability_inputs"] = o.stability;
   if (!o.series.empty())
     provenance["series"] = {{"column", o.column},
                             {"time_column", o.time_column ? json(*o.time_column) : json(nullptr)},
@@ -669,7 +678,9 @@ int cmd_stats(const StatsOptions& o) {
     // One run or series: every failure is the command's error (exit 1), a tail too small to
     // fit included.
     const std::string file = o.series.empty() ? o.runs[0] : o.series;
-    const RunStatistics r = o.series.empty() ? run_statistics(file, opt, correlate) : series_statistics(o, opt);
+    const RunStatistics r = o.series.empty()
+                                ? run_statistics(file, opt, correlate, o.stability.empty() ? "" : o.stability[0])
+                                : series_statistics(o, opt);
     for (const auto& n : r.stats.notes)
       if (n.find("fewer than") != std::string::npos)
         throw io::FormatError(file + ": " + n + " (a longer window, or --qss-start earlier)");
@@ -688,7 +699,7 @@ int cmd_stats(const StatsOptions& o) {
     return 0;
   }
   // Several runs.
-  const Ensemble e = ensemble(o.runs, 0, opt, correlate, o.seed, !o.as_json);
+  const Ensemble e = ensemble(o.runs, 0, opt, correlate, o.seed, !o.as_json, o.stability);
   if (!o.out.empty()) write_report(o.out, o.force, provenance, e.records);
   if (o.as_json)
     std::cout << json{{"runs", e.runs}, {"mean", e.mean}, {"sd", e.sd}, {"pooled", e.pooled}, {"provenance", provenance}}.dump()

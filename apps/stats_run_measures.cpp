@@ -3,11 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <iomanip>
 #include <optional>
+#include <sstream>
 
 #include "analysis/network_structure.hpp"
 #include "analysis/sample_moments.hpp"
 #include "analysis/tail_statistics.hpp"
+#include "io/format_error.hpp"
 #include "io/run_file.hpp"
 
 namespace cytoquake::app {
@@ -59,7 +62,8 @@ void structure(const io::TrajectoryReader& r, const io::Config& cfg, const analy
 
 }  // namespace
 
-RunMeasures run_measures(const io::TrajectoryReader& r, const io::Config& cfg, const RunMeasureOptions& o) {
+RunMeasures run_measures(const io::TrajectoryReader& r, const io::Config& cfg, const RunMeasureOptions& o,
+                         const io::TrajectoryReader* stability) {
   RunMeasures m;
   const double kT = cfg.mechanics.kT;
   const auto& w = o.window;
@@ -139,27 +143,44 @@ RunMeasures run_measures(const io::TrajectoryReader& r, const io::Config& cfg, c
 
   // /stability: records of the window. A record of cycle c projects the motion from c to
   // c + 1 onto c's modes: it describes the interval of row c + 1 and pairs with its dU.
-  const std::int64_t ns = r.has_table(io::kStabilityTable) ? r.rows(io::kStabilityTable) : 0;
+  const io::TrajectoryReader& sr = stability ? *stability : r;
+  const std::int64_t ns = sr.has_table(io::kStabilityTable) ? sr.rows(io::kStabilityTable) : 0;
   if (ns > 0) {
-    const auto st = r.column(io::kStabilityTable, "t");
-    const auto cycle = r.int_column(io::kStabilityTable, "cycle");
-    const auto ipr = r.column(io::kStabilityTable, "mean_ipr_stable");
-    const auto gm = r.column(io::kStabilityTable, "geometric_mean_stable");
-    const auto ratio = r.column(io::kStabilityTable, "mean_spacing_ratio");
-    const auto comps = as_double(r.int_column(io::kStabilityTable, "components"));
-    const auto lambda_p = r.column(io::kStabilityTable, "lambda_p");
-    const auto soft_stiff = r.column(io::kStabilityTable, "soft_stiff_ratio");
+    const auto st = sr.column(io::kStabilityTable, "t");
+    const auto cycle = sr.int_column(io::kStabilityTable, "cycle");
+    const auto ipr = sr.column(io::kStabilityTable, "mean_ipr_stable");
+    const auto gm = sr.column(io::kStabilityTable, "geometric_mean_stable");
+    const auto ratio = sr.column(io::kStabilityTable, "mean_spacing_ratio");
+    const auto comps = as_double(sr.int_column(io::kStabilityTable, "components"));
+    const auto lambda_p = sr.column(io::kStabilityTable, "lambda_p");
+    const auto soft_stiff = sr.column(io::kStabilityTable, "soft_stiff_ratio");
     const auto graph = column("graph_components");
-    const auto dofs = as_double(r.int_column(io::kStabilityTable, "dofs"));
-    const auto unstable = as_double(r.int_column(io::kStabilityTable, "n_unstable"));
-    const auto soft = as_double(r.int_column(io::kStabilityTable, "n_soft"));
-    const auto converged = as_double(r.int_column(io::kStabilityTable, "n_converged"));
+    const auto dofs = as_double(sr.int_column(io::kStabilityTable, "dofs"));
+    const auto unstable = as_double(sr.int_column(io::kStabilityTable, "n_unstable"));
+    const auto soft = as_double(sr.int_column(io::kStabilityTable, "n_soft"));
+    const auto converged = as_double(sr.int_column(io::kStabilityTable, "n_converged"));
+    const auto beads = column("beads");
     std::size_t partial = 0;
     std::vector<double> unstable_fraction, soft_fraction, projected;
     std::vector<double> pair_du, pair_lp, pair_ss, kde_du, kde_lp;
     std::int64_t first = -1, last = -1;
     for (std::int64_t k = 0; k < ns; ++k) {
       const auto kk = static_cast<std::size_t>(k);
+      if (stability) {
+        // A record of this run is of one of its cycles: that cycle's end time, bit for bit, and
+        // three dofs per bead of the network then (runs of one dt share their times).
+        const bool known = cycle[kk] >= 0 && static_cast<std::size_t>(cycle[kk]) < t.size();
+        const auto c = known ? static_cast<std::size_t>(cycle[kk]) : 0;
+        if (!known || t[c] != st[kk] || dofs[kk] != 3.0 * (*beads)[c]) {
+          std::ostringstream e;
+          e << std::setprecision(17) << stability->path() << ": /stability record " << k << " (cycle " << cycle[kk]
+            << ", t = " << st[kk] << " s, " << dofs[kk] << " dofs) is not of " << r.path() << " (";
+          if (known) e << "its cycle " << cycle[kk] << " ends at t = " << t[c] << " s with " << (*beads)[c] << " beads";
+          else e << "it has " << t.size() << " cycles";
+          e << "); --stability takes the records `cytoquake modes` wrote for that run";
+          throw io::FormatError(e.str());
+        }
+      }
       if (!in_window(st[kk], w)) continue;
       if (first < 0) first = k;
       last = k;
@@ -216,12 +237,12 @@ RunMeasures run_measures(const io::TrajectoryReader& r, const io::Config& cfg, c
       m.correlates["lambda_p"] = analysis::correlate(pair_du, pair_lp, o.correlate);
       m.correlates["soft_stiff_ratio"] = analysis::correlate(pair_du, pair_ss, o.correlate);
       m.du_lambda_p_density = analysis::gaussian_kde_2d(kde_du, kde_lp);
-      m.qss_eigenvalues = r.array(io::kStabilityTable, "eigenvalues", last);
-      m.qss_ipr = r.array(io::kStabilityTable, "ipr", last);
-      if (r.has_column(io::kStabilityTable, "spacing_histogram")) {
-        m.spacing_histogram_early = r.array(io::kStabilityTable, "spacing_histogram", first);
-        m.spacing_histogram_late = r.array(io::kStabilityTable, "spacing_histogram", last);
-        m.spacing_histogram_max = r.value(io::kStabilityTable, "spacing_histogram_max", last);
+      m.qss_eigenvalues = sr.array(io::kStabilityTable, "eigenvalues", last);
+      m.qss_ipr = sr.array(io::kStabilityTable, "ipr", last);
+      if (sr.has_column(io::kStabilityTable, "spacing_histogram")) {
+        m.spacing_histogram_early = sr.array(io::kStabilityTable, "spacing_histogram", first);
+        m.spacing_histogram_late = sr.array(io::kStabilityTable, "spacing_histogram", last);
+        m.spacing_histogram_max = sr.value(io::kStabilityTable, "spacing_histogram_max", last);
       }
     }
   }

@@ -78,6 +78,10 @@ struct RunMeasureOptions {
   double late_window_s = 500.0;  ///< s, the late Hessian means (the study's last 500 s)
 };
 
-RunMeasures run_measures(const io::TrajectoryReader& r, const io::Config& cfg, const RunMeasureOptions& options);
+/// `stability`: the /stability records to use instead of the run's own (a `modes --out` file
+/// of this run; null: the run's). Throws io::FormatError when a record is not of one of the
+/// run's cycles (its cycle's end time differs), naming both files.
+RunMeasures run_measures(const io::TrajectoryReader& r, const io::Config& cfg, const RunMeasureOptions& options,
+                         const io::TrajectoryReader* stability = nullptr);
 
 }  // namespace cytoquake::app

@@ -224,6 +224,48 @@ class Stats(unittest.TestCase):
         self.assertTrue(any("hold a partial spectrum" in n for n in partial["notes"]), partial["notes"])
         self.assertFalse(any("partial spectrum" in n for n in full.get("notes", [])))
 
+    def test_records_from_modes(self):
+        """--stability R.h5: the Hessian measures from `modes RUN.h5 --snapshot all --out R.h5`
+        equal those of the run's own streamed records (the offline records are the streamed
+        ones); records of another run, a file without records and a count that does not match
+        the runs are refused."""
+        rec = os.path.join(self.d, "records.h5")
+        p = run("modes", self.stab_file, "--snapshot", "all", "--out", rec)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        own = run("stats", self.stab_file, "--qss-start", "2", "--bootstrap", "20", "--json")
+        other = run("stats", self.stab_file, "--qss-start", "2", "--bootstrap", "20", "--json", "--stability", rec)
+        self.assertEqual(own.returncode, 0, own.stderr)
+        self.assertEqual(other.returncode, 0, other.stderr)
+        a, b = json.loads(own.stdout), json.loads(other.stdout)
+        self.assertGreater(b["stability_records"], 0)
+        # Every snapshot (every 10 cycles) against the streamed records (every 10 cycles).
+        self.assertEqual(b["stability_records"], a["stability_records"])
+        for k in ("unstable_fraction", "soft_fraction", "mean_ipr_stable_mean", "geometric_mean_stable_mean"):
+            self.assertEqual(a[k], b[k], k)
+        self.assertEqual(b["provenance"]["stability_inputs"], [rec])
+        # The records of another seed's run (same dt, so the same cycle times) are refused, as
+        # are those of a shorter run.
+        seed2 = os.path.join(self.d, "seed2.h5")
+        p = run("simulate", C33, "--out", seed2, "--duration", "12", "--seed", "2", "--snapshot-every", "200", "--quiet")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        p = run("stats", seed2, "--qss-start", "2", "--json", "--stability", rec)
+        self.assertEqual(p.returncode, 1, p.stderr)
+        self.assertIn("records.h5: /stability record", p.stderr)
+        self.assertIn("is not of " + seed2 + " (its cycle", p.stderr)
+        self.assertIn("beads", p.stderr)
+        short = os.path.join(self.d, "short.h5")
+        p = run("simulate", C33, "--out", short, "--duration", "3", "--snapshot-every", "200", "--quiet")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        p = run("stats", short, "--qss-start", "2", "--json", "--stability", rec)
+        self.assertEqual(p.returncode, 1, p.stderr)
+        self.assertIn("(it has 60 cycles)", p.stderr)
+        p = run("stats", self.run_file, "--qss-start", "2", "--stability", self.run_file)
+        self.assertEqual(p.returncode, 1, p.stderr)
+        self.assertIn("has no /stability records", p.stderr)
+        p = run("stats", self.run_file, self.stab_file, "--qss-start", "2", "--stability", rec)
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertIn("one records file per run, in the runs' order (2 runs, 1 files)", p.stderr)
+
     def test_figures_from_the_report(self):
         # scripts/figures.py draws every panel of a report with /stability; a report without
         # it gets the panels it can and says which it skipped.
