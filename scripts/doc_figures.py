@@ -408,6 +408,14 @@ def fig_validation_forecast(build):
     return "\n".join(rows) + "\n"
 
 
+def fig_physics_comparison(build):
+    """Issue 19's check that the faster simulator keeps the physics, from the committed
+    `stats --json` reports of the five runs before and after (docs/performance.md)."""
+    return run(sys.executable, os.path.join(ROOT, "scripts", "physics_comparison.py"),
+               os.path.join(VALIDATION, "physics_before_c168f74.json"),
+               os.path.join(VALIDATION, "physics_after_bac6233.json"))
+
+
 FIGURES = {
     "params": fig_params,
     "param-bounds": fig_param_bounds,
@@ -424,6 +432,7 @@ FIGURES = {
     "validation-c33-correlates": fig_validation_c33_correlates,
     "validation-voxel": fig_validation_voxel,
     "validation-forecast": fig_validation_forecast,
+    "physics-comparison": fig_physics_comparison,
 }
 
 
