@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -117,25 +118,34 @@ bool analysed(const std::vector<StabilitySpec>& schedules, std::int64_t cycle, d
   return false;
 }
 
+// The mean of the values without those beyond kOutlierFactor times their median: a run
+// stopped (SIGSTOP, a suspended job) in a cycle books the pause in that cycle's wall time,
+// which would otherwise dominate the rate.
+constexpr double kOutlierFactor = 20.0;
+double robust_mean(std::vector<double> v) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> sorted = v;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+  const double median = sorted[sorted.size() / 2];
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (double x : v)
+    if (x <= kOutlierFactor * median) sum += x, ++n;
+  return n ? sum / static_cast<double>(n) : median;
+}
+
 // Cycle i of /cycles is cycle i of the run; its stability_seconds is the observer's time,
 // which is not zero in a cycle without an analysis: the schedule tells the analysed ones.
 void measure_rates(const std::vector<double>& t, const std::vector<double>& wall, const std::vector<double>& stab,
                    const std::vector<StabilitySpec>& schedules, Progress& p) {
-  double cycle_sum = 0.0, analysis_sum = 0.0;
-  std::size_t cycles = 0, analyses = 0;
-  for (std::size_t i = wall.size(); i-- > 0 && (cycles < kRateCycles || analyses < kRateAnalyses);) {
+  std::vector<double> cycles, analyses;
+  for (std::size_t i = wall.size(); i-- > 0 && (cycles.size() < kRateCycles || analyses.size() < kRateAnalyses);) {
     const bool with_analysis = analysed(schedules, static_cast<std::int64_t>(i), t[i]);
-    if (cycles < kRateCycles) {
-      cycle_sum += wall[i] - (with_analysis ? stab[i] : 0.0);
-      ++cycles;
-    }
-    if (with_analysis && analyses < kRateAnalyses) {
-      analysis_sum += stab[i];
-      ++analyses;
-    }
+    if (cycles.size() < kRateCycles) cycles.push_back(wall[i] - (with_analysis ? stab[i] : 0.0));
+    if (with_analysis && analyses.size() < kRateAnalyses) analyses.push_back(stab[i]);
   }
-  if (cycles > 0) p.cycle_seconds = cycle_sum / static_cast<double>(cycles);
-  if (analyses > 0) p.analysis_seconds = analysis_sum / static_cast<double>(analyses);
+  p.cycle_seconds = robust_mean(cycles);
+  p.analysis_seconds = robust_mean(analyses);
 }
 
 // Opening a run file checks its seals, a read of the whole file: a file that has not changed

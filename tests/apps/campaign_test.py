@@ -363,8 +363,11 @@ simulate_args = ["--stability", "every=2,from={window_from}"]
             with h5py.File(h5, "r") as f:
                 t, wall, stab = (f["cycles"][k][:] for k in ("t", "wall_seconds", "stability_seconds"))
             analysed = np.array([i % 2 == 0 and t[i] >= window_from for i in range(len(t))])
-            cycle = float(np.mean(wall - np.where(analysed, stab, 0.0)))
-            analysis = float(np.mean(stab[analysed])) if analysed.any() else None
+            def robust_mean(v):  # the mean without values beyond 20 times the median (pauses)
+                med = np.sort(v)[len(v) // 2]
+                return float(np.mean(v[v <= 20 * med]))
+            cycle = robust_mean(wall - np.where(analysed, stab, 0.0))
+            analysis = robust_mean(stab[analysed]) if analysed.any() else None
             return cycle, analysis
 
         # Analysed cycles c: even, ending at (c + 1) dt >= from.
