@@ -407,6 +407,55 @@ simulate_args = ["--stability", "every=2,from={window_from}"]
                 self.assertTrue(line.rstrip().endswith("*"), line)
                 self.assertIn("in part from the cost model", text)
 
+    def test_status_rates_leave_out_a_pause(self):
+        """A run stopped for a while (SIGSTOP) books the pause in the wall time of one cycle;
+        the ETA's rate leaves that cycle out (values beyond 20 times the median)."""
+        def plan(duration, name):
+            return write_plan(self.d, f"""
+[[group]]
+name = "pause"
+conditions = ["@DATA@/conditions/C33.toml"]
+seeds = [6]
+duration = {duration}
+""", name)
+
+        out = os.path.join(self.d, "pause")
+        short, long = plan(6.0, "pause_short.toml"), plan(8.0, "pause_long.toml")
+        run_file = os.path.join(out, "runs", "pause-C33-s6.h5")
+        proc = subprocess.Popen([BIN, "campaign", short, "--out", out, "-j", "1"], env=ENV,
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        child, deadline = None, time.time() + 60
+        while child is None and time.time() < deadline:
+            for pid in os.listdir("/proc"):
+                if not pid.isdigit():
+                    continue
+                try:
+                    with open(f"/proc/{pid}/cmdline", "rb") as fh:
+                        cmd = fh.read().split(b"\0")
+                except OSError:
+                    continue
+                if b"simulate" in cmd and run_file.encode() in cmd:
+                    child = int(pid)
+            time.sleep(0.05)
+        self.assertIsNotNone(child, "the campaign's simulate process")
+        time.sleep(1.0)  # into its cycles (a 6 s C33 run takes several seconds)
+        os.kill(child, signal.SIGSTOP)
+        time.sleep(3.0)
+        os.kill(child, signal.SIGCONT)
+        self.assertEqual(proc.wait(timeout=300), 0)
+        with h5py.File(run_file, "r") as f:
+            wall = f["cycles/wall_seconds"][:]
+        self.assertGreater(wall.max(), 2.5)  # the pause, in one cycle
+        p = run("campaign", long, "--out", out, "--status", "--json")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        (r,) = json.loads(p.stdout)["runs"]
+        med = np.sort(wall)[len(wall) // 2]
+        kept = wall[wall <= 20 * med]
+        self.assertEqual(len(kept), len(wall) - 1)
+        self.assertEqual(r["eta_basis"], "measured")
+        self.assertAlmostEqual(r["eta_s"], 40 * float(np.mean(kept)), places=9)
+        self.assertLess(r["eta_s"], 0.5 * 40 * float(np.mean(wall)))
+
     def test_bad_plans(self):
         good = """
 [[group]]
