@@ -159,7 +159,10 @@ RunMeasures run_measures(const io::TrajectoryReader& r, const io::Config& cfg, c
     const auto unstable = as_double(sr.int_column(io::kStabilityTable, "n_unstable"));
     const auto soft = as_double(sr.int_column(io::kStabilityTable, "n_soft"));
     const auto converged = as_double(sr.int_column(io::kStabilityTable, "n_converged"));
-    const auto beads = column("beads");
+    // Only records from elsewhere are checked against the run (its bead counts, below).
+    const auto beads = stability ? column("beads") : std::nullopt;
+    if (stability && !beads)
+      throw io::FormatError(r.path() + ": has no /cycles/beads column to check the --stability records against");
     std::size_t partial = 0;
     std::vector<double> unstable_fraction, soft_fraction, projected;
     std::vector<double> pair_du, pair_lp, pair_ss, kde_du, kde_lp;
