@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/analysis_queue.hpp"
 #include "apps/record_transport.hpp"
 #include "io/network_json.hpp"
 #include "io/record_fields.hpp"
@@ -98,7 +99,7 @@ class DistributedStability : public StreamingStability {
   DistributedStability(io::RunWriter& w, const StabilitySpec& spec, stability::SlepcSession& session,
                        const io::Config& cfg)
       : StreamingStability(w), spec_(spec), options_(stream_options(spec)), session_(session),
-        in_flight_(static_cast<std::size_t>(session.size()), 0) {
+        queue_(session.size(), kInFlight) {
     options_.local = true;  // its own analyses on this process alone, like the others' 
     const std::string setup = kSetup + json{{"config_toml", io::format_config(cfg)}, {"stability", spec.describe()}}.dump();
     for (int p = 1; p < session.size(); ++p) session.send_work(p, 0, setup);
@@ -176,14 +177,9 @@ class DistributedStability : public StreamingStability {
     int worker;
   };
   // To the next process with room; when every one is full, this process analyses it itself
-  // rather than wait (the simulation is ahead of the analysis).
+  // (apps/analysis_queue.hpp).
   void dispatch(const sim::Network& net, const sim::MechanicsParams& p, std::int64_t cycle, double t) {
-    const int workers = session_.size() - 1;
-    int w = 0;
-    for (int k = 0; k < workers && w == 0; ++k) {
-      const int candidate = 1 + (next_worker_ + k) % workers;
-      if (in_flight_[static_cast<std::size_t>(candidate)] < kInFlight) w = candidate;
-    }
+    const int w = queue_.dispatch();
     order_.push_back(cycle);
     ++analyzed_;
     if (w == 0) {
@@ -191,11 +187,9 @@ class DistributedStability : public StreamingStability {
       ++analyzed_here_;
       return;
     }
-    next_worker_ = w % workers;  // the one after w next time
     // The time on the first line, then the network document as format_network writes it.
     session_.send_work(w, static_cast<std::uint64_t>(cycle),
                        kConfiguration + json(t).dump() + "\n" + io::format_network({net, json::object()}));
-    ++in_flight_[static_cast<std::size_t>(w)];
     worker_of_[cycle] = w;
     pending_ = Dispatched{cycle, w};
   }
@@ -213,7 +207,7 @@ class DistributedStability : public StreamingStability {
         throw std::runtime_error("an analysis process could not start: " + j["error"].get<std::string>());
       return true;
     }
-    --in_flight_[static_cast<std::size_t>(from->second)];
+    queue_.returned(from->second);
     worker_of_.erase(from);
     if (j.contains("error"))
       throw std::runtime_error("the stability analysis of cycle " + std::to_string(cycle) + " failed on another process: " +
@@ -232,9 +226,8 @@ class DistributedStability : public StreamingStability {
   StabilitySpec spec_;
   stability::AnalysisOptions options_;         // of this process's own analyses
   stability::SlepcSession& session_;
-  int next_worker_ = 0;                        // round robin, from 0 for process 1
   std::optional<Analysed> own_;                // analysed here, waiting for the next configuration
-  std::vector<int> in_flight_;                 // by process
+  AnalysisQueue queue_;                        // who analyses the next configuration
   std::map<std::int64_t, int> worker_of_;      // cycle -> process, while in flight
   std::deque<std::int64_t> order_;             // dispatched cycles not yet written, in order
   std::map<std::int64_t, io::Record> results_; // arrived, not yet written

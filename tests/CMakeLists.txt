@@ -25,6 +25,9 @@ cytoquake_test_folder(test_sim_chemistry sim/chemistry cytoquake_sim)
 cytoquake_test_folder(test_sim_run sim/run cytoquake_sim cytoquake_io)
 cytoquake_test_folder(test_io io cytoquake_sim cytoquake_io)
 cytoquake_test_folder(test_analysis analysis cytoquake_analysis PkgConfig::FFTW3 PkgConfig::IGRAPH Eigen3::Eigen)
+# The command line's own units (header-only), beside its end-to-end tests in tests/apps/*.py.
+cytoquake_test_folder(test_apps apps)
+target_include_directories(test_apps PRIVATE ${PROJECT_SOURCE_DIR})
 if(CYTOQUAKE_FUZZ)
   # The sanitized build (docs/reliability.md): the fuzz targets and the programs above only.
   add_subdirectory(fuzz)

@@ -143,13 +143,12 @@ class MpiStreaming(unittest.TestCase):
                     par = os.path.join(d, f"par{nproc}.h5")
                     r = self.simulate(self.C33, "--out", par, "--duration", "1.2", "--stability", "every=1", nproc=nproc)
                     self.assert_same_run(ser, par)
-                    # An analysis takes ten times a cycle or more: one other process fills up
-                    # and process 0 analyses some configurations itself.
+                    # Which process analyses a cycle depends on when results come back (process
+                    # 0 takes one itself when the others are full: tests/apps/test_analysis_queue.cpp);
+                    # the first always goes to process 1, and the records are the same either way.
                     m = re.search(r"24 configurations analysed in this session \((\d+) by process 0", r.stdout)
                     self.assertIsNotNone(m, r.stdout)
                     self.assertLess(int(m.group(1)), 24)
-                    if nproc == 2:
-                        self.assertGreater(int(m.group(1)), 0)
             # Half serially, the rest resumed under mpirun (and the other way round).
             half = os.path.join(d, "half.h5")
             self.simulate(self.C33, "--out", half, "--duration", "0.5", "--stability", "every=1")
