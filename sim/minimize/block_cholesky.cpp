@@ -228,7 +228,11 @@ void BlockCholesky::solve(std::span<const double> b, std::span<double> x) const 
   if (b.size() != 3 * n || x.size() != 3 * n)
     throw std::invalid_argument("BlockCholesky::solve: expected " + std::to_string(3 * n) + " entries");
   double* y = y_.data();
-  for (std::size_t k = 0; k < n; ++k) std::copy_n(&b[3 * order_[k]], 3, &y[3 * k]);
+  // (Triples copied element by element: std::copy_n of three doubles became a memcpy call.)
+  for (std::size_t k = 0; k < n; ++k) {
+    const double* from = &b[3 * order_[k]];
+    y[3 * k] = from[0], y[3 * k + 1] = from[1], y[3 * k + 2] = from[2];
+  }
   for (std::size_t j = 0; j < n; ++j) {
     double v[3];
     mulv(&dinv_[9 * j], &y[3 * j], v);
@@ -242,7 +246,10 @@ void BlockCholesky::solve(std::span<const double> b, std::span<double> x) const 
     mulv_t(&dinv_[9 * j], yj, v);
     std::copy_n(v, 3, yj);
   }
-  for (std::size_t k = 0; k < n; ++k) std::copy_n(&y[3 * k], 3, &x[3 * order_[k]]);
+  for (std::size_t k = 0; k < n; ++k) {
+    double* to = &x[3 * order_[k]];
+    to[0] = y[3 * k], to[1] = y[3 * k + 1], to[2] = y[3 * k + 2];
+  }
 }
 
 }  // namespace cytoquake::sim

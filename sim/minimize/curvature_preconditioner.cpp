@@ -25,6 +25,12 @@ struct CurvaturePreconditioner::Impl {
   std::vector<double> values;           // 9 per block, row-major
   std::vector<std::uint32_t> diagonal;  // slot index of each bead's diagonal block
   std::vector<double> h;
+  // h sized for the first element of `term`.
+  std::span<double> scratch_for(const ForceTerm& term) {
+    const std::size_t dim = 3 * term.element_beads(0).count;
+    h.resize(dim * dim);
+    return h;
+  }
   bool patterned = false;
   bool cross_links = true;
 
@@ -35,7 +41,19 @@ struct CurvaturePreconditioner::Impl {
     const bool first = !patterned;
     std::size_t k = 0;
     // Rebuilds write the same number of blocks as the first build (checked below).
-    if (first) values.clear();
+    if (first) {
+      values.clear();
+      // Room for one block per unordered bead pair of every element, diagonal included, as
+      // each term's first element has beads (a hint: the vectors still grow if it is short).
+      std::size_t bound = 0;
+      for (const auto& term : ff->terms())
+        if (term->num_elements() > 0 && term->element_curvature(x, 0, scratch_for(*term))) {
+          const std::size_t c = term->element_beads(0).count;
+          bound += term->num_elements() * c * (c + 1) / 2;
+        }
+      blocks.reserve(bound);
+      values.reserve(9 * bound);
+    }
     const auto filament = ff->bead_filaments();
     for (const auto& term : ff->terms()) {
       const std::size_t ne = term->num_elements();

@@ -134,7 +134,8 @@ MinimizeResult minimize_pcg(F&& f, std::span<double> x, const MinimizerParams& p
   constexpr double kUndefined = std::numeric_limits<double>::max();  // value of a non-finite trial
 
   const std::size_t n = x.size();
-  std::vector<double> g(n), gnew(n), d(n), xt(n), gt(n), z(n), znew(n);
+  // best_x, best_g: the best trial of the current line search, swapped with xt, gt (no copies).
+  std::vector<double> g(n), gnew(n), d(n), xt(n), gt(n), z(n), znew(n), best_x(n), best_g(n);
   MinimizeResult res;
   double fx = 0.0;
   if (carry != nullptr && !carry->gradient.empty()) {
@@ -192,7 +193,6 @@ MinimizeResult minimize_pcg(F&& f, std::span<double> x, const MinimizerParams& p
     Trial lo{0.0, fx, slope0}, hi{0.0, 0.0, 0.0};
     bool found = false, bracketed = false;
     double best_alpha = 0.0, best_f = fx;  // best sufficient-decrease point seen
-    std::vector<double> best_x, best_g;
     // Evaluates phi at a; a non-finite value (e.g. overlapping cylinders) counts as too high.
     auto trial = [&](double a) {
       double slope = 0.0;
@@ -205,8 +205,8 @@ MinimizeResult minimize_pcg(F&& f, std::span<double> x, const MinimizerParams& p
       if (t.value < best_f) {
         best_f = t.value;
         best_alpha = t.alpha;
-        best_x = xt;
-        best_g = gt;
+        std::swap(best_x, xt);  // phi writes every entry of xt and gt at the next trial
+        std::swap(best_g, gt);
       }
     };
     auto curvature_ok = [&](const Trial& t) { return std::abs(t.slope) <= -c2 * slope0; };
@@ -269,7 +269,7 @@ MinimizeResult minimize_pcg(F&& f, std::span<double> x, const MinimizerParams& p
     }
     // Accept the best sufficient-decrease point found.
     std::copy(best_x.begin(), best_x.end(), x.begin());
-    std::copy(best_g.begin(), best_g.end(), gnew.begin());
+    std::swap(gnew, best_g);
     fx = best_f;
     fmax = max_bead_norm(gnew);
     ++res.iterations;
