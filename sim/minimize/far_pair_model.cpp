@@ -96,6 +96,27 @@ void FarPairModel::build_model() const {
     note_room(rooms_.back());
     add_far(p, 1.0);
   }
+  index_rooms();
+}
+
+void FarPairModel::index_rooms() const {
+  const std::size_t n = moved_.size();
+  cyl_start_.assign(n + 1, 0);
+  for (const Room& r : rooms_) ++cyl_start_[r.a + 1], ++cyl_start_[r.b + 1];
+  for (std::size_t c = 0; c < n; ++c) cyl_start_[c + 1] += cyl_start_[c];
+  cyl_pairs_.resize(cyl_start_[n]);
+  cyl_room_min_.assign(n, std::numeric_limits<double>::infinity());
+  cyl_offsets_max_.assign(n, 0.0);
+  std::vector<std::uint32_t> next(cyl_start_.begin(), cyl_start_.end() - 1);
+  for (std::size_t k = 0; k < rooms_.size(); ++k) {
+    const Room& r = rooms_[k];
+    const double room = 1.0 / r.inv_room, offsets = r.off_a + r.off_b;
+    for (const std::uint32_t c : {r.a, r.b}) {
+      cyl_pairs_[next[c]++] = static_cast<std::uint32_t>(k);
+      cyl_room_min_[c] = std::min(cyl_room_min_[c], room);
+      cyl_offsets_max_[c] = std::max(cyl_offsets_max_[c], offsets);
+    }
+  }
 }
 
 void FarPairModel::store(PairMemo& memo) const {
@@ -192,8 +213,15 @@ bool FarPairModel::room_exceeded(std::span<const double> x, double fraction) con
   // covers the rounding of that bound against each pair's own (summed in another order).
   constexpr double kRounding = 1.0 + 1e-12;
   if ((2.0 * largest + max_offsets_) * max_inv_room_ * kRounding <= fraction) return false;
-  for (std::size_t k = 0; k < rooms_.size(); ++k)
-    if (pair_use_bound(rooms_[k]) > fraction && pair_use(x, far_[k]) > fraction) return true;
+  // The pairs of the cylinders that moved beyond their cold bound (a pair of two such
+  // cylinders is looked at twice, which costs less than telling whether it was).
+  for (std::size_t c = 0; c + 1 < cyl_start_.size(); ++c) {
+    if (cyl_start_[c] == cyl_start_[c + 1] || !(moved_[c] > cold_below(c, fraction))) continue;
+    for (std::uint32_t q = cyl_start_[c]; q < cyl_start_[c + 1]; ++q) {
+      const std::uint32_t k = cyl_pairs_[q];
+      if (pair_use_bound(rooms_[k]) > fraction && pair_use(x, far_[k]) > fraction) return true;
+    }
+  }
   return false;
 }
 
@@ -237,6 +265,7 @@ std::size_t FarPairModel::relinearize(std::span<const double> x, double fraction
   }
   far_.resize(kept);
   rooms_.resize(kept);
+  if (count > 0) index_rooms();
   return count;
 }
 

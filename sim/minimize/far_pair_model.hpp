@@ -126,6 +126,18 @@ class FarPairModel {
   // Sorts the pairs of the exact evaluation into near and far and linearises the far ones at
   // x0, once, on the first use of the model.
   void build_model() const;
+  // Lists the far pairs by cylinder (after build_model and every re-linearisation), for
+  // room_exceeded: a pair's bound stays within a fraction f of its room while both of its
+  // cylinders have moved at most (f room - its offsets) / 2, so only the pairs of cylinders
+  // that moved more than that for their least roomy pair need a look.
+  void index_rooms() const;
+  // Below this the bound of every pair of the cylinder starting at bead c is at most f (a lower
+  // bound of (f room - offsets) / 2 over its pairs; the factor covers the rounding of the
+  // bound's own sums).
+  double cold_below(std::size_t c, double f) const {
+    constexpr double kMargin = 1.0 - 1e-9;
+    return 0.5 * (f * cyl_room_min_[c] * kMargin - cyl_offsets_max_[c]);
+  }
 
   const ForceField* ff_;
   const ForceTerm* ev_ = nullptr;
@@ -147,6 +159,11 @@ class FarPairModel {
   std::vector<double> scratch_;  ///< zero outside element evaluations
   std::vector<PairMemo::Entry> built_;  ///< every pair's exact result at x0, in element order
   mutable std::vector<double> moved_;  ///< cylinder displacements from x0 (scratch), nm
+  // index_rooms: by the first bead c of a cylinder, its far pairs (indices into rooms_) at
+  // cyl_pairs_[cyl_start_[c] .. cyl_start_[c + 1]), the smallest room of those pairs (nm) and
+  // their largest off_a + off_b (nm).
+  mutable std::vector<std::uint32_t> cyl_start_, cyl_pairs_;
+  mutable std::vector<double> cyl_room_min_, cyl_offsets_max_;
 };
 
 }  // namespace cytoquake::sim
