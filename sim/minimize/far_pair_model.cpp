@@ -231,9 +231,13 @@ std::size_t FarPairModel::relinearize(std::span<const double> x, double fraction
     throw std::invalid_argument("FarPairModel::relinearize: the gradient has the wrong size");
   build_model();
   std::size_t count = 0, kept = 0;
+  // The bound from the cylinders' moves first (pair_use <= pair_use_bound; the factor covers
+  // their rounding), the exact use only where it could pass the fraction.
+  constexpr double kRounding = 1.0 + 1e-12;
+  measure_moves(x);
   for (std::size_t k = 0; k < far_.size(); ++k) {
     FarPair& p = far_[k];
-    if (pair_use(x, p) > fraction) {
+    if (pair_use_bound(rooms_[k]) * kRounding > fraction && pair_use(x, p) > fraction) {
       add_far(p, -1.0);
       // The pair's old linear share at x, to be replaced by its exact value there (which the
       // new linearisation, or the exact set, gives at x).
@@ -260,8 +264,11 @@ std::size_t FarPairModel::relinearize(std::span<const double> x, double fraction
       rooms_[k] = room_of(p);
       note_room(rooms_[k]);
     }
-    rooms_[kept] = rooms_[k];
-    far_[kept++] = p;
+    if (kept != k) {
+      rooms_[kept] = rooms_[k];
+      far_[kept] = p;
+    }
+    ++kept;
   }
   far_.resize(kept);
   rooms_.resize(kept);
