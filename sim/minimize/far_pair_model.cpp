@@ -37,6 +37,7 @@ FarPairModel::FarPairModel(ForceField& ff, std::span<const double> x0, double fa
       ut = t->add_forces(x0, forces0_);
     } else {
       built_.reserve(ev_->num_elements());
+      built_beads_.reserve(ev_->num_elements());
       std::size_t cursor = 0;
       // In element order, as the term's own sum: the same energy to the last bit. The model
       // (which pairs are far, their linear shares) is made from these results only when it
@@ -55,6 +56,7 @@ FarPairModel::FarPairModel(ForceField& ff, std::span<const double> x0, double fa
           d = pair_distance(p);
         }
         built_.push_back({p.y, up, p.g, d});
+        built_beads_.push_back(p.beads);
         ut += up;
         for (std::size_t k = 0; k < 4; ++k)
           for (std::size_t c = 0; c < 3; ++c) forces0_[3 * p.beads[k] + c] -= p.g[3 * k + c];
@@ -87,10 +89,12 @@ void FarPairModel::build_model() const {
     }
     FarPair p;
     p.element = e;
-    p.beads = ev_->element_beads(e).index;
-    p.y = b.y;  // = x0 at the pair's beads
+    p.beads = built_beads_[e];
+    p.y = b.y;  // = x0 at the pair's beads: finish() with no offsets and no shift
     p.g = b.grad;
-    finish(p, b.energy, b.distance);
+    p.offset = {0.0, 0.0, 0.0, 0.0};
+    p.c = b.energy;
+    p.inv_room = 1.0 / (b.distance - min_distance_);
     far_.push_back(p);
     rooms_.push_back(room_of(p));
     note_room(rooms_.back());

@@ -158,6 +158,7 @@ class FarPairModel {
   std::vector<double> term_energies0_;
   std::vector<double> scratch_;  ///< zero outside element evaluations
   std::vector<PairMemo::Entry> built_;  ///< every pair's exact result at x0, in element order
+  std::vector<std::array<std::uint32_t, 4>> built_beads_;  ///< and its beads
   mutable std::vector<double> moved_;  ///< cylinder displacements from x0 (scratch), nm
   // index_rooms: by the first bead c of a cylinder, its far pairs (indices into rooms_) at
   // cyl_pairs_[cyl_start_[c] .. cyl_start_[c + 1]), the smallest room of those pairs (nm) and
