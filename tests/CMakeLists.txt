@@ -92,6 +92,9 @@ add_test(NAME layering COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/arc
 # The before/after comparison of simulator changes (scripts/physics_comparison.py).
 add_test(NAME physics_comparison COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/physics_comparison_test.py
          ${PROJECT_SOURCE_DIR})
+# The campaign validation tables (scripts/campaign_tables.py).
+add_test(NAME campaign_tables COMMAND ${DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/campaign_tables_test.py
+         ${PROJECT_SOURCE_DIR})
 
 # The figures docs/ quotes from commands, rerun (scripts/doc_figures.py; `make doc-figures`
 # rewrites them).

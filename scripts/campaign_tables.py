@@ -1,0 +1,262 @@
+#!/usr/bin/env python3
+"""The validation tables of the study's campaigns, from `cytoquake stats --campaign DIR --json`.
+
+    scripts/campaign_tables.py REPORT.json --kind grid|controls|volumes [--group NAME ...]
+        [--coarse COARSE.json]
+
+One row per setting (the runs of a campaign that differ only in their seed; docs/campaigns.md,
+"Aggregates"): the mean over its analysed runs with the sample sd when there are two or more,
+n/a where no run has a value (the report's notes say why). Below each table, the study's
+findings (SI and main text) next to what these settings show, computed here and reported as
+they come out:
+
+- grid: eta of releases falls as [M] rises (Spearman's rho of eta against [M] per
+  [alpha-actinin]); <r_k> non-monotonic in [M] and tracking the mean node connectivity
+  (where its largest value lies per [alpha-actinin]; Pearson's r over the conditions);
+- controls: weak F_T dependence, more negative eigenvalues at larger F_T (rho of the unstable
+  fraction against F_T); strong dt dependence (rho of eta against dt) that collapses when the
+  increments are summed to 0.2 s windows (--coarse: the report of `stats --campaign DIR
+  --coarse-seconds 0.2`, its eta per dt beside the plain one);
+- volumes: distributions more Gaussian with V (rho of eta against V).
+
+--group keeps the settings of the named plan groups only. Rank correlations are given with their n; with fewer than three settings a trend is n/a.
+Python 3 standard library only. Exit 1 on a report that cannot be read or holds no setting
+of the kind asked for, naming the file; 2 on a usage error.
+"""
+import argparse
+import json
+import math
+import sys
+
+LINKER, MOTOR = "chemistry.linker_concentration", "chemistry.motor_concentration"
+BOX, FILAMENTS, FT, DT = "run.box_size", "run.filaments", "minimizer.force_tolerance", "run.dt"
+
+
+class TableError(Exception):
+    pass
+
+
+def number(x):
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+
+
+def fmt(x, digits):
+    return "%.*f" % (digits, x) if number(x) else "n/a"
+
+
+def cell(setting, key, digits):
+    """mean ± sd over the setting's analysed runs (the mean alone for one run)."""
+    m = setting.get("mean", {}).get(key)
+    if not number(m):
+        return "n/a"
+    sd = setting.get("sd", {}).get(key)
+    if setting.get("analysed", 0) >= 2 and number(sd):
+        return "%s ± %s" % (fmt(m, digits), fmt(sd, digits))
+    return fmt(m, digits)
+
+
+def ranks(v):
+    order = sorted(range(len(v)), key=lambda i: v[i])
+    r = [0.0] * len(v)
+    i = 0
+    while i < len(order):
+        j = i
+        while j + 1 < len(order) and v[order[j + 1]] == v[order[i]]:
+            j += 1
+        for k in range(i, j + 1):
+            r[order[k]] = 0.5 * (i + j) + 1.0  # ties share their mean rank
+        i = j + 1
+    return r
+
+
+def pearson(x, y):
+    n = len(x)
+    if n < 3:
+        return None
+    mx, my = sum(x) / n, sum(y) / n
+    sxy = sum((a - mx) * (b - my) for a, b in zip(x, y))
+    sxx = sum((a - mx) ** 2 for a in x)
+    syy = sum((b - my) ** 2 for b in y)
+    if sxx == 0.0 or syy == 0.0:
+        return None
+    return sxy / math.sqrt(sxx * syy)
+
+
+def spearman(x, y):
+    """Spearman's rho (Pearson's r of the ranks, ties at their mean rank), None below n = 3."""
+    pairs = [(a, b) for a, b in zip(x, y) if number(a) and number(b)]
+    if len(pairs) < 3:
+        return None
+    return pearson(ranks([a for a, _ in pairs]), ranks([b for _, b in pairs]))
+
+
+def trend(x, y):
+    pairs = [(a, b) for a, b in zip(x, y) if number(a) and number(b)]
+    rho = spearman([a for a, _ in pairs], [b for _, b in pairs])
+    return "n/a (%d settings)" % len(pairs) if rho is None else "ρ = %+.2f (n = %d)" % (rho, len(pairs))
+
+
+def load(path):
+    try:
+        with open(path) as f:
+            report = json.load(f)
+    except (OSError, ValueError) as e:
+        raise TableError("%s: cannot read the report: %s" % (path, e))
+    if not isinstance(report, dict) or not isinstance(report.get("settings"), list):
+        raise TableError("%s: not a `cytoquake stats --campaign --json` report (no \"settings\" list)" % path)
+    return report
+
+
+def with_params(report, path, keys, kind):
+    out = [s for s in report["settings"] if all(number(s.get("parameters", {}).get(k)) for k in keys)]
+    if not out:
+        raise TableError("%s: no setting has the parameters of the %s tables (%s)" % (path, kind, ", ".join(keys)))
+    return out
+
+
+def mean_of(s, key):
+    return s.get("mean", {}).get(key)
+
+
+TAIL_COLUMNS = [("η of abs(ΔU-)", "eta_neg", 2), ("η of ΔU+", "eta_pos", 2), ("k of abs(ΔU-)", "k_neg", 2),
+                ("k of ΔU+", "k_pos", 2)]
+
+
+def table(header, rows):
+    lines = ["| " + " | ".join(header) + " |", "| " + " | ".join("---" for _ in header) + " |"]
+    lines += ["| " + " | ".join(r) + " |" for r in rows]
+    return "\n".join(lines) + "\n"
+
+
+def grid(report, path):
+    settings = sorted(with_params(report, path, [LINKER, MOTOR], "grid"),
+                      key=lambda s: (s["parameters"][LINKER], s["parameters"][MOTOR]))
+    header = ["[α] (µM)", "[M] (µM)", "runs"] + [c[0] for c in TAIL_COLUMNS] + [
+        "<r_k> stable, last 500 s", "geometric mean stable, last 500 s (pN/nm)", "mean node connectivity",
+        "unstable fraction"]
+    rows = []
+    for s in settings:
+        p = s["parameters"]
+        rows.append([fmt(p[LINKER], 3), fmt(p[MOTOR], 4), "%d" % s.get("analysed", 0)] +
+                    [cell(s, k, d) for _, k, d in TAIL_COLUMNS] +
+                    [cell(s, "mean_ipr_stable_late", 1), cell(s, "geometric_mean_stable_late", 2),
+                     cell(s, "mean_node_connectivity_mean", 2), cell(s, "unstable_fraction", 4)])
+    out = table(header, rows)
+    findings = []
+    linkers = sorted({s["parameters"][LINKER] for s in settings})
+    for a in linkers:
+        row = [s for s in settings if s["parameters"][LINKER] == a]
+        m = [s["parameters"][MOTOR] for s in row]
+        ipr = [(mean_of(s, "mean_ipr_stable_late"), s["parameters"][MOTOR]) for s in row
+               if number(mean_of(s, "mean_ipr_stable_late"))]
+        where = "n/a"
+        if ipr:
+            best = max(ipr)[1]
+            inner = min(x[1] for x in ipr) < best < max(x[1] for x in ipr)
+            where = "[M] = %s µM (%s)" % (fmt(best, 4), "inside the range" if inner else "at its edge")
+        findings.append("[α] = %s µM: η of abs(ΔU-) against [M] %s; <r_k> largest at %s" % (
+            fmt(a, 3), trend(m, [mean_of(s, "eta_neg") for s in row]), where))
+    both = [(mean_of(s, "mean_ipr_stable_late"), mean_of(s, "mean_node_connectivity_mean")) for s in settings]
+    both = [(x, y) for x, y in both if number(x) and number(y)]
+    r = pearson([x for x, _ in both], [y for _, y in both])
+    findings.append("<r_k> of the stable modes (last 500 s) against the mean node connectivity over the conditions: %s" % (
+        "n/a (%d conditions)" % len(both) if r is None else "Pearson r = %+.2f (n = %d)" % (r, len(both))))
+    for label, key in (("abs(ΔU-)", "eta_neg"), ("ΔU+", "eta_pos")):
+        v = [mean_of(s, key) for s in settings if number(mean_of(s, key))]
+        findings.append("η of %s over the conditions: %s" % (
+            label, "%s-%s" % (fmt(min(v), 2), fmt(max(v), 2)) if v else "n/a"))
+    out += "\n" + "".join("- %s\n" % f for f in findings)
+    return out
+
+
+def controls(report, path, coarse=None):
+    out = []
+    ft = [s for s in report["settings"] if number(s.get("parameters", {}).get(FT))]
+    dt = [s for s in report["settings"] if number(s.get("parameters", {}).get(DT))]
+    # A control group varies one of the two; the other is fixed across it.
+    ft = [s for s in ft if len({x["parameters"][FT] for x in ft if x["group"] == s["group"]}) > 1]
+    dt = [s for s in dt if len({x["parameters"][DT] for x in dt if x["group"] == s["group"]}) > 1]
+    if not ft and not dt:
+        raise TableError("%s: no group of settings varies %s or %s" % (path, FT, DT))
+    header_tail = [c[0] for c in TAIL_COLUMNS]
+    if ft:
+        ft.sort(key=lambda s: s["parameters"][FT])
+        rows = [[fmt(s["parameters"][FT], 3), s["group"], "%d" % s.get("analysed", 0)] +
+                [cell(s, k, d) for _, k, d in TAIL_COLUMNS] + [cell(s, "unstable_fraction", 4)] for s in ft]
+        out.append(table(["F_T (pN)", "group", "runs"] + header_tail + ["unstable fraction"], rows))
+        x = [s["parameters"][FT] for s in ft]
+        out.append("\n- against F_T: η of abs(ΔU-) %s; η of ΔU+ %s; unstable fraction %s\n" % (
+            trend(x, [mean_of(s, "eta_neg") for s in ft]), trend(x, [mean_of(s, "eta_pos") for s in ft]),
+            trend(x, [mean_of(s, "unstable_fraction") for s in ft])))
+    if dt:
+        dt.sort(key=lambda s: s["parameters"][DT])
+        by_setting = {}
+        if coarse is not None:
+            by_setting = {s["setting"]: s for s in coarse["settings"]}
+        header = ["dt (s)", "group", "runs"] + header_tail
+        if coarse is not None:
+            header += ["η of abs(ΔU-), 0.2 s windows", "η of ΔU+, 0.2 s windows"]
+        rows = []
+        for s in dt:
+            r = [fmt(s["parameters"][DT], 4), s["group"], "%d" % s.get("analysed", 0)] + [
+                cell(s, k, d) for _, k, d in TAIL_COLUMNS]
+            if coarse is not None:
+                c = by_setting.get(s["setting"])
+                r += [cell(c, "eta_neg", 2), cell(c, "eta_pos", 2)] if c else ["n/a", "n/a"]
+            rows.append(r)
+        out.append(("\n" if out else "") + table(header, rows))
+        x = [s["parameters"][DT] for s in dt]
+        line = "\n- against dt: η of abs(ΔU-) %s; η of ΔU+ %s" % (
+            trend(x, [mean_of(s, "eta_neg") for s in dt]), trend(x, [mean_of(s, "eta_pos") for s in dt]))
+        if coarse is not None:
+            cs = [by_setting.get(s["setting"]) for s in dt]
+            line += "; over 0.2 s windows η of abs(ΔU-) %s" % trend(x, [mean_of(c, "eta_neg") if c else None for c in cs])
+        out.append(line + "\n")
+    return "".join(out)
+
+
+def volumes(report, path):
+    settings = sorted(with_params(report, path, [BOX], "volumes"), key=lambda s: s["parameters"][BOX])
+    rows = []
+    for s in settings:
+        p = s["parameters"]
+        v = (p[BOX] / 1000.0) ** 3
+        rows.append([fmt(p[BOX] / 1000.0, 2), fmt(v, 3), fmt(p.get(FILAMENTS), 0), "%d" % s.get("analysed", 0)] +
+                    [cell(s, k, d) for _, k, d in TAIL_COLUMNS] + [cell(s, "eta_filament_median", 2)])
+    out = table(["box edge (µm)", "V (µm³)", "filaments", "runs"] + [c[0] for c in TAIL_COLUMNS] +
+                ["median η_f of single filaments"], rows)
+    x = [(s["parameters"][BOX] / 1000.0) ** 3 for s in settings]
+    out += "\n- against V: η of abs(ΔU-) %s; η of ΔU+ %s\n" % (
+        trend(x, [mean_of(s, "eta_neg") for s in settings]), trend(x, [mean_of(s, "eta_pos") for s in settings]))
+    return out
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("report")
+    ap.add_argument("--kind", required=True, choices=["grid", "controls", "volumes"])
+    ap.add_argument("--group", nargs="+", help="only the settings of these plan groups")
+    ap.add_argument("--coarse", help="controls: the report of `stats --campaign DIR --coarse-seconds 0.2 --json`")
+    a = ap.parse_args(argv)
+    if a.coarse and a.kind != "controls":
+        ap.error("--coarse: only for --kind controls")
+    try:
+        report = load(a.report)
+        if a.group:
+            report = dict(report, settings=[s for s in report["settings"] if s.get("group") in a.group])
+            if not report["settings"]:
+                raise TableError("%s: no setting of the groups %s" % (a.report, ", ".join(a.group)))
+        if a.kind == "grid":
+            sys.stdout.write(grid(report, a.report))
+        elif a.kind == "volumes":
+            sys.stdout.write(volumes(report, a.report))
+        else:
+            sys.stdout.write(controls(report, a.report, load(a.coarse) if a.coarse else None))
+    except TableError as e:
+        print("campaign_tables.py: %s" % e, file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
