@@ -22,6 +22,7 @@ add_library(cytoquake_analysis
   series_scaling.cpp
   energy_statistics.cpp
   filament_graph.cpp
+  unit_capacity_flow.cpp
   network_structure.cpp
   filament_displacement.cpp
   tension_entropy.cpp

@@ -1,5 +1,7 @@
 #include "analysis/filament_graph.hpp"
 
+#include "analysis/unit_capacity_flow.hpp"
+
 #include <igraph.h>
 
 #include <algorithm>
@@ -35,14 +37,6 @@ struct IntVector {
   ~IntVector() { igraph_vector_int_destroy(&v); }
   IntVector(const IntVector&) = delete;
   IntVector& operator=(const IntVector&) = delete;
-};
-
-struct RealVector {
-  igraph_vector_t v;
-  explicit RealVector(igraph_integer_t n) { check(igraph_vector_init(&v, n), "igraph_vector_init"); }
-  ~RealVector() { igraph_vector_destroy(&v); }
-  RealVector(const RealVector&) = delete;
-  RealVector& operator=(const RealVector&) = delete;
 };
 
 struct Graph {
@@ -136,39 +130,18 @@ double sum_of_path_minima(std::size_t n, std::vector<TreeEdge> edges) {
 }
 
 // Sum of the local edge connectivities of all pairs of a connected 2-edge-core's nodes
-// (0 .. n-1, edges a < b): Gusfield's equivalent flow tree, n - 1 minimum cuts by igraph's
-// max-flow on the graph with both arcs of every edge (capacity 1 each, which is the undirected
-// unit-capacity flow). igraph_gomory_hu_tree would rebuild that directed graph for every cut.
+// (0 .. n-1, edges a < b): Gusfield's equivalent flow tree, n - 1 minimum cuts of the
+// unit-capacity flow (unit_capacity_flow.hpp). Any minimum cut gives a valid tree, and every
+// tree gives the same connectivities, so the sum does not depend on which cut a flow returns.
 double core_connectivity_sum(std::size_t n, const std::vector<std::pair<std::size_t, std::size_t>>& edges) {
-  IntVector arcs(static_cast<igraph_integer_t>(4 * edges.size()));
-  for (std::size_t i = 0; i < edges.size(); ++i) {
-    const auto a = static_cast<igraph_integer_t>(edges[i].first), b = static_cast<igraph_integer_t>(edges[i].second);
-    VECTOR(arcs.v)[4 * i] = a, VECTOR(arcs.v)[4 * i + 1] = b;
-    VECTOR(arcs.v)[4 * i + 2] = b, VECTOR(arcs.v)[4 * i + 3] = a;
-  }
-  Graph g;
-  check(igraph_create(&g.g, &arcs.v, static_cast<igraph_integer_t>(n), IGRAPH_DIRECTED), "igraph_create");
-  g.made = true;
-  RealVector capacity(static_cast<igraph_integer_t>(2 * edges.size()));
-  igraph_vector_fill(&capacity.v, 1.0);
+  UnitCapacityFlow flows(n, edges);
   std::vector<std::size_t> p(n, 0);
   std::vector<TreeEdge> tree;
-  IntVector side(0);
-  std::vector<char> in_side(n);
+  std::vector<char> in_side;
   for (std::size_t s = 1; s < n; ++s) {
     const std::size_t t = p[s];
-    igraph_real_t flow = 0.0;
-    check(igraph_maxflow(&g.g, &flow, nullptr, nullptr, &side.v, nullptr, static_cast<igraph_integer_t>(s),
-                         static_cast<igraph_integer_t>(t), &capacity.v, nullptr),
-          "igraph_maxflow");
-    tree.push_back({s, t, flow});
-    std::fill(in_side.begin(), in_side.end(), 0);
-    for (igraph_integer_t k = 0; k < igraph_vector_int_size(&side.v); ++k)
-      in_side[static_cast<std::size_t>(VECTOR(side.v)[k])] = 1;
-    if (!in_side[s]) {  // igraph's first partition is the source's side; guard the assumption
-      for (auto& c : in_side) c = !c;
-      if (!in_side[s] || in_side[t]) throw std::logic_error("igraph_maxflow: a cut that separates neither side");
-    }
+    const std::size_t flow = flows.max_flow(s, t, in_side);
+    tree.push_back({s, t, static_cast<double>(flow)});
     for (std::size_t i = s + 1; i < n; ++i)
       if (in_side[i] && p[i] == t) p[i] = s;
   }

@@ -3,7 +3,8 @@
 // by at least `edge_threshold` elements (alpha-actinin linkers, and motors when asked). The
 // reference study's connectivity paragraph uses linkers only with a threshold of 1; the
 // largest cross-linked cluster (network_structure.hpp) counts motors too (both couple
-// filaments mechanically). Graph algorithms are igraph's.
+// filaments mechanically). Graph algorithms are igraph's but for the unit-capacity flows of the
+// mean node connectivity (unit_capacity_flow.hpp).
 #include <cstddef>
 #include <cstdint>
 #include <utility>
@@ -44,9 +45,9 @@ Components connected_components(const FilamentGraph& g);
 /// local edge connectivity (the least number of edges whose removal disconnects the pair;
 /// unit-capacity max-flow), pairs in different components counting 0. Nodes outside a
 /// component's 2-core have connectivity 1 to every other node of their component; the pairs
-/// of each core come from Gusfield's equivalent flow tree (k - 1 max-flows of igraph for k
-/// core nodes; a pair's connectivity is the least flow on its tree path). NaN for fewer than
-/// 2 nodes.
+/// of each core come from Gusfield's equivalent flow tree (k - 1 unit-capacity max-flows for k
+/// core nodes, unit_capacity_flow.hpp; a pair's connectivity is the least flow on its tree
+/// path). NaN for fewer than 2 nodes.
 double mean_node_connectivity(const FilamentGraph& g);
 /// The same with the graph's components already computed (connected_components(g)).
 double mean_node_connectivity(const FilamentGraph& g, const Components& components);
