@@ -32,7 +32,7 @@
 namespace cytoquake::sim {
 
 class ForceField;
-class ForceTerm;
+class ExcludedVolume;
 
 class FarPairModel {
  public:
@@ -140,7 +140,7 @@ class FarPairModel {
   }
 
   const ForceField* ff_;
-  const ForceTerm* ev_ = nullptr;
+  const ExcludedVolume* ev_ = nullptr;  // the concrete type: its element calls are not virtual
   double far_distance_, min_distance_;
   // The model, built from built_ on first use (build_model; mutable for that alone).
   mutable bool modelled_ = false;
