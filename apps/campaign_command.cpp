@@ -124,9 +124,9 @@ bool analysed(const std::vector<StabilitySpec>& schedules, std::int64_t cycle, d
 constexpr double kOutlierFactor = 20.0;
 double robust_mean(std::vector<double> v) {
   if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::vector<double> sorted = v;
-  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
-  const double median = sorted[sorted.size() / 2];
+  // (the mean does not need the order, so the copy taken by value is reordered in place)
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  const double median = v[v.size() / 2];
   double sum = 0.0;
   std::size_t n = 0;
   for (double x : v)
@@ -144,8 +144,8 @@ void measure_rates(const std::vector<double>& t, const std::vector<double>& wall
     if (cycles.size() < kRateCycles) cycles.push_back(wall[i] - (with_analysis ? stab[i] : 0.0));
     if (with_analysis && analyses.size() < kRateAnalyses) analyses.push_back(stab[i]);
   }
-  p.cycle_seconds = robust_mean(cycles);
-  p.analysis_seconds = robust_mean(analyses);
+  p.cycle_seconds = robust_mean(std::move(cycles));
+  p.analysis_seconds = robust_mean(std::move(analyses));
 }
 
 // Opening a run file checks its seals, a read of the whole file: a file that has not changed
