@@ -573,10 +573,18 @@ int campaign_stats(const StatsOptions& o, analysis::EnergyStatisticsOptions opt,
       }
     }
   }
+  // Settings without a readable file yet (a campaign in progress) take no part: compared with
+  // an empty setting, every key would look varying.
   std::set<std::string> varying;
-  for (std::size_t k = 1; k < settings.size(); ++k)
-    for (const auto& [key, v] : values[k])
-      if (!values[0].count(key) || values[0].at(key) != v) varying.insert(key);
+  const auto known = std::find_if(values.begin(), values.end(), [](const auto& m) { return !m.empty(); });
+  if (known != values.end())
+    for (const auto& m : values) {
+      if (m.empty()) continue;
+      for (const auto& [key, v] : m)
+        if (!known->count(key) || known->at(key) != v) varying.insert(key);
+      for (const auto& [key, v] : *known)
+        if (!m.count(key)) varying.insert(key);
+    }
   json out = json::array(), inputs = json::array(), setting_inputs = json::array();
   std::vector<io::Record> records;
   bool failures = false;

@@ -149,6 +149,32 @@ class Campaign(unittest.TestCase):
         self.assertEqual(p.returncode, 2, p.stderr)
         self.assertIn("one of the three", p.stderr)
 
+    def test_stats_of_a_campaign_in_progress(self):
+        """A campaign partly run (runs taken with --only): the settings without a run file are
+        listed with their runs not finished and no parameters; the others' parameters are the
+        keys that tell them apart, not every key."""
+        plan = write_plan(self.d, """
+[[group]]
+name = "part"
+conditions = ["@DATA@/conditions/C1[1-3].toml"]
+seeds = [1]
+duration = 0.5
+[group.analysis]
+qss_start = 0.0
+""", "part.toml")
+        out = os.path.join(self.d, "in_progress")
+        for k in ("1", "2"):
+            p = run("campaign", plan, "--out", out, "--only", k)
+            self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
+        p = run("stats", "--campaign", out, "--json")
+        self.assertEqual(p.returncode, 0, p.stderr)  # runs not finished yet are no failure
+        s = json.loads(p.stdout)["settings"]
+        self.assertEqual([x["setting"] for x in s], ["part-C11", "part-C12", "part-C13"])
+        self.assertEqual(s[0]["analysed"], 0)
+        self.assertIn("not finished", s[0]["runs"][0]["error"])
+        self.assertEqual(sorted(s[1]["parameters"]), ["chemistry.motor_concentration"])
+        self.assertEqual([x["parameters"]["chemistry.motor_concentration"] for x in s], [None, 0.0215, 0.04])
+
     def test_campaign_figures(self):
         """scripts/campaign_figures.py draws the grid and F_T panels from the smoke campaign's
         report, and the volume and dt panels from a small campaign that varies box and dt."""
