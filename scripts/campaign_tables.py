@@ -17,7 +17,9 @@ they come out:
   fraction against F_T); strong dt dependence (rho of eta against dt) that collapses when the
   increments are summed to 0.2 s windows (--coarse: the report of `stats --campaign DIR
   --coarse-seconds 0.2`, its eta per dt beside the plain one);
-- volumes: distributions more Gaussian with V (rho of eta against V).
+- volumes: distributions more Gaussian with V (rho of eta against V, the exponents of power
+  laws eta ~ V^a fitted in log-log), eta of releases a roughly constant factor (about 3) above
+  that of gains, Kohlrausch k growing slowly with V (rho of k against V).
 
 --group keeps the settings of the named plan groups only. Rank correlations are given with their n; with fewer than three settings a trend is n/a.
 Python 3 standard library only. Exit 1 on a report that cannot be read or holds no setting
@@ -215,6 +217,30 @@ def controls(report, path, coarse=None):
     return "".join(out)
 
 
+def loglog_slope(x, y):
+    """Least-squares slope of log y against log x over the pairs with both positive (the
+    exponent of a power law y ~ x^a), with its n; None below two pairs."""
+    pairs = [(math.log(a), math.log(b)) for a, b in zip(x, y) if number(a) and number(b) and a > 0 and b > 0]
+    if len(pairs) < 2:
+        return None, len(pairs)
+    mx = sum(a for a, _ in pairs) / len(pairs)
+    my = sum(b for _, b in pairs) / len(pairs)
+    sxx = sum((a - mx) ** 2 for a, _ in pairs)
+    if sxx == 0.0:
+        return None, len(pairs)
+    return sum((a - mx) * (b - my) for a, b in pairs) / sxx, len(pairs)
+
+
+def power_law(x, y):
+    a, n = loglog_slope(x, y)
+    return "n/a (%d settings)" % n if a is None else "V^%+.2f (n = %d)" % (a, n)
+
+
+def ratio(s, num, den):
+    a, b = mean_of(s, num), mean_of(s, den)
+    return a / b if number(a) and number(b) and b != 0.0 else None
+
+
 def volumes(report, path):
     settings = sorted(with_params(report, path, [BOX], "volumes"), key=lambda s: s["parameters"][BOX])
     rows = []
@@ -222,12 +248,21 @@ def volumes(report, path):
         p = s["parameters"]
         v = (p[BOX] / 1000.0) ** 3
         rows.append([fmt(p[BOX] / 1000.0, 2), fmt(v, 3), fmt(p.get(FILAMENTS), 0), "%d" % s.get("analysed", 0)] +
-                    [cell(s, k, d) for _, k, d in TAIL_COLUMNS] + [cell(s, "eta_filament_median", 2)])
+                    [cell(s, k, d) for _, k, d in TAIL_COLUMNS] +
+                    [fmt(ratio(s, "eta_neg", "eta_pos"), 2), cell(s, "eta_filament_median", 2)])
     out = table(["box edge (µm)", "V (µm³)", "filaments", "runs"] + [c[0] for c in TAIL_COLUMNS] +
-                ["median η_f of single filaments"], rows)
+                ["η of abs(ΔU-) / η of ΔU+", "median η_f of single filaments"], rows)
     x = [(s["parameters"][BOX] / 1000.0) ** 3 for s in settings]
-    out += "\n- against V: η of abs(ΔU-) %s; η of ΔU+ %s\n" % (
-        trend(x, [mean_of(s, "eta_neg") for s in settings]), trend(x, [mean_of(s, "eta_pos") for s in settings]))
+    neg, pos = [mean_of(s, "eta_neg") for s in settings], [mean_of(s, "eta_pos") for s in settings]
+    out += "\n- against V: η of abs(ΔU-) %s; η of ΔU+ %s\n" % (trend(x, neg), trend(x, pos))
+    out += "- power laws (least squares in log-log): η of abs(ΔU-) ~ %s; η of ΔU+ ~ %s\n" % (
+        power_law(x, neg), power_law(x, pos))
+    r = [ratio(s, "eta_neg", "eta_pos") for s in settings]
+    r = [v for v in r if number(v)]
+    out += "- η of abs(ΔU-) / η of ΔU+ over the sizes: %s\n" % (
+        "%s-%s (n = %d)" % (fmt(min(r), 2), fmt(max(r), 2), len(r)) if r else "n/a")
+    out += "- against V: k of abs(ΔU-) %s; k of ΔU+ %s\n" % (
+        trend(x, [mean_of(s, "k_neg") for s in settings]), trend(x, [mean_of(s, "k_pos") for s in settings]))
     return out
 
 

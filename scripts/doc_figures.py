@@ -416,6 +416,21 @@ def fig_physics_comparison(build):
                os.path.join(VALIDATION, "physics_after_bac6233.json"))
 
 
+def campaign_table(report, kind):
+    """A campaign's validation table (docs/validation.md), from its committed `stats --campaign
+    --json` report, by scripts/campaign_tables.py."""
+    return run(sys.executable, os.path.join(ROOT, "scripts", "campaign_tables.py"),
+               os.path.join(VALIDATION, report), "--kind", kind)
+
+
+def fig_validation_grid(build):
+    return campaign_table("grid_campaign.json", "grid")
+
+
+def fig_validation_volumes(build):
+    return campaign_table("volumes_campaign.json", "volumes")
+
+
 FIGURES = {
     "params": fig_params,
     "param-bounds": fig_param_bounds,
@@ -433,6 +448,8 @@ FIGURES = {
     "validation-voxel": fig_validation_voxel,
     "validation-forecast": fig_validation_forecast,
     "physics-comparison": fig_physics_comparison,
+    "validation-grid": fig_validation_grid,
+    "validation-volumes": fig_validation_volumes,
 }
 
 

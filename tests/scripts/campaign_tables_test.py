@@ -77,8 +77,15 @@ class CampaignTables(unittest.TestCase):
                      {"eta_neg": 30.0 / b * 1000.0, "eta_pos": 2.0, "eta_filament_median": 1.1})
              for b, n in ((1000, 50), (1500, 169), (2000, 400))]
         out = ct.volumes({"settings": v}, "r.json")
-        self.assertIn("| 1.50 | 3.375 | 169 | 1 | 20.00 | 2.00 | n/a | n/a | 1.10 |", out)
+        self.assertIn("| 1.50 | 3.375 | 169 | 1 | 20.00 | 2.00 | n/a | n/a | 10.00 | 1.10 |", out)
         self.assertIn("against V: η of abs(ΔU-) ρ = -1.00 (n = 3)", out)
+        # eta_neg ~ 1 / edge = V^(-1/3) exactly; eta_pos constant: V^+0.00
+        self.assertIn("η of abs(ΔU-) ~ V^-0.33 (n = 3); η of ΔU+ ~ V^+0.00 (n = 3)", out)
+        self.assertIn("over the sizes: 7.50-15.00 (n = 3)", out)
+        self.assertIn("k of abs(ΔU-) n/a (0 settings)", out)
+        a, n = ct.loglog_slope([1.0, 8.0], [2.0, None])
+        self.assertEqual((a, n), (None, 1))
+        self.assertAlmostEqual(ct.loglog_slope([1.0, 2.0, 4.0], [3.0, 12.0, 48.0])[0], 2.0)
 
     def test_command_line_and_bad_input(self):
         with tempfile.TemporaryDirectory() as d:
