@@ -95,7 +95,7 @@ def spearman(x, y):
 def trend(x, y):
     pairs = [(a, b) for a, b in zip(x, y) if number(a) and number(b)]
     rho = spearman([a for a, _ in pairs], [b for _, b in pairs])
-    return "n/a (%d settings)" % len(pairs) if rho is None else "ρ = %+.2f (n = %d)" % (rho, len(pairs))
+    return "n/a (%d setting%s)" % (len(pairs), "" if len(pairs) == 1 else "s") if rho is None else "ρ = %+.2f (n = %d)" % (rho, len(pairs))
 
 
 def load(path):
@@ -148,6 +148,8 @@ def grid(report, path):
     linkers = sorted({s["parameters"][LINKER] for s in settings})
     for a in linkers:
         row = [s for s in settings if s["parameters"][LINKER] == a]
+        if len(row) < 2:
+            continue  # a single condition at this [alpha-actinin]: no trend in [M]
         m = [s["parameters"][MOTOR] for s in row]
         ipr = [(mean_of(s, "mean_ipr_stable_late"), s["parameters"][MOTOR]) for s in row
                if number(mean_of(s, "mean_ipr_stable_late"))]
@@ -158,6 +160,16 @@ def grid(report, path):
             where = "[M] = %s µM (%s)" % (fmt(best, 4), "inside the range" if inner else "at its edge")
         findings.append("[α] = %s µM: η of abs(ΔU-) against [M] %s; <r_k> largest at %s" % (
             fmt(a, 3), trend(m, [mean_of(s, "eta_neg") for s in row]), where))
+    # Along [alpha-actinin] at a fixed [M] (a column of the grid; the study's trajectories of
+    # C23..C53 are the middle one).
+    for m in sorted({s["parameters"][MOTOR] for s in settings}):
+        column = [s for s in settings if s["parameters"][MOTOR] == m]
+        if len(column) < 2:
+            continue
+        a = [s["parameters"][LINKER] for s in column]
+        findings.append("[M] = %s µM: η of abs(ΔU-) against [α] %s; <r_k> (last 500 s) against [α] %s" % (
+            fmt(m, 4), trend(a, [mean_of(s, "eta_neg") for s in column]),
+            trend(a, [mean_of(s, "mean_ipr_stable_late") for s in column])))
     both = [(mean_of(s, "mean_ipr_stable_late"), mean_of(s, "mean_node_connectivity_mean")) for s in settings]
     both = [(x, y) for x, y in both if number(x) and number(y)]
     r = pearson([x for x, _ in both], [y for _, y in both])

@@ -54,6 +54,19 @@ class CampaignTables(unittest.TestCase):
         self.assertIn("[α] = 1.000 µM: η of abs(ΔU-) against [M] ρ = -1.00 (n = 3); <r_k> largest at [M] = 0.0200 "
                       "µM (inside the range)", out)
         self.assertIn("Pearson r = +1.00 (n = 6)", out)
+        # columns: [alpha-actinin] 1 and 2 at each [M]; <r_k> = 100 + 10 [alpha] (+20) rises with it
+        self.assertIn("[M] = 0.0200 µM: η of abs(ΔU-) against [α] n/a (2 settings); <r_k> (last 500 s) against [α] "
+                      "n/a (2 settings)", out)
+        self.assertEqual(ct.trend([1], [2]), "n/a (1 setting)")
+        # A condition alone at its [alpha-actinin] has no [M] trend line; a column of three has one
+        # (eta 7, 7, 1: ranks 2.5, 2.5, 1 against 1, 2, 3, rho = -1.5 / sqrt(2 * 1.5)).
+        extra = grid_report()
+        extra["settings"].append(setting("grid", "grid-C30", {ct.LINKER: 3.0, ct.MOTOR: 0.02},
+                                         {"eta_neg": 1.0, "mean_ipr_stable_late": 200.0}))
+        out = ct.grid(extra, "r.json")
+        self.assertNotIn("[α] = 3.000 µM", out)
+        self.assertIn("[M] = 0.0200 µM: η of abs(ΔU-) against [α] ρ = -0.87 (n = 3); <r_k> (last 500 s) against [α] "
+                      "ρ = +1.00 (n = 3)", out)
         self.assertIn("η of abs(ΔU-) over the conditions: 4.00-10.00", out)
 
     def test_controls(self):
