@@ -63,10 +63,10 @@ class CampaignTables(unittest.TestCase):
         extra = grid_report()
         extra["settings"].append(setting("grid", "grid-C30", {ct.LINKER: 3.0, ct.MOTOR: 0.02},
                                          {"eta_neg": 1.0, "mean_ipr_stable_late": 200.0}))
-        out = ct.grid(extra, "r.json")
-        self.assertNotIn("[α] = 3.000 µM", out)
+        more = ct.grid(extra, "r.json")
+        self.assertNotIn("[α] = 3.000 µM", more)
         self.assertIn("[M] = 0.0200 µM: η of abs(ΔU-) against [α] ρ = -0.87 (n = 3); <r_k> (last 500 s) against [α] "
-                      "ρ = +1.00 (n = 3)", out)
+                      "ρ = +1.00 (n = 3)", more)
         self.assertIn("η of abs(ΔU-) over the conditions: 4.00-10.00", out)
 
     def test_controls(self):
