@@ -12,7 +12,8 @@ they come out:
 
 - grid: eta of releases falls as [M] rises (Spearman's rho of eta against [M] per
   [alpha-actinin]); <r_k> non-monotonic in [M] and tracking the mean node connectivity
-  (where its largest value lies per [alpha-actinin]; Pearson's r over the conditions);
+  (where its largest value lies per [alpha-actinin]; Pearson's r over the conditions); eta and
+  <r_k> against [alpha-actinin] per [M] (the grid's columns);
 - controls: weak F_T dependence, more negative eigenvalues at larger F_T (rho of the unstable
   fraction against F_T); strong dt dependence (rho of eta against dt) that collapses when the
   increments are summed to 0.2 s windows (--coarse: the report of `stats --campaign DIR
