@@ -302,7 +302,9 @@ class Stats(unittest.TestCase):
                            capture_output=True, text=True)
         self.assertEqual(p.returncode, 0, p.stderr)
         self.assertNotIn("not drawn", p.stdout)
-        self.assertEqual(sorted(os.listdir(out)), sorted(os.listdir(os.path.join(root, "docs", "figures"))))
+        figures = os.path.join(root, "docs", "figures")  # its subfolders hold other reports' panels (campaigns/)
+        self.assertEqual(sorted(os.listdir(out)),
+                         sorted(f for f in os.listdir(figures) if os.path.isfile(os.path.join(figures, f))))
 
     def test_older_runs_say_what_is_missing(self):
         # A run of format 7 (no per-cycle observables), continued to 10 s in its own format.
