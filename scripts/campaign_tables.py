@@ -96,7 +96,9 @@ def spearman(x, y):
 def trend(x, y):
     pairs = [(a, b) for a, b in zip(x, y) if number(a) and number(b)]
     rho = spearman([a for a, _ in pairs], [b for _, b in pairs])
-    return "n/a (%d setting%s)" % (len(pairs), "" if len(pairs) == 1 else "s") if rho is None else "ρ = %+.2f (n = %d)" % (rho, len(pairs))
+    if rho is None:
+        return "n/a (%d setting%s)" % (len(pairs), "" if len(pairs) == 1 else "s")
+    return "ρ = %+.2f (n = %d)" % (rho, len(pairs))
 
 
 def load(path):
