@@ -186,13 +186,33 @@ def grid(report, path):
     return out
 
 
+def series(settings, varied, fixed):
+    """The settings of the groups that vary `varied` at one value of `fixed`, with the settings of
+    other groups at that value of `fixed` and a value of `varied` the group lacks: the plan's
+    dt = 0.05 s at F_T = 1 pN is a run of the F_T group, and belongs to the dt series too."""
+    groups = {}
+    for s in settings:
+        groups.setdefault(s["group"], []).append(s)
+    out = []
+    for members in groups.values():
+        values = {s["parameters"][varied] for s in members}
+        at = {s["parameters"].get(fixed) for s in members}
+        if len(values) < 2:
+            continue
+        out += members
+        if len(at) == 1 and number(next(iter(at))):
+            f = next(iter(at))
+            out += [s for s in settings if s not in out and s["parameters"].get(fixed) == f
+                    and s["parameters"][varied] not in values]
+    return out
+
+
 def controls(report, path, coarse=None):
     out = []
     ft = [s for s in report["settings"] if number(s.get("parameters", {}).get(FT))]
     dt = [s for s in report["settings"] if number(s.get("parameters", {}).get(DT))]
     # A control group varies one of the two; the other is fixed across it.
-    ft = [s for s in ft if len({x["parameters"][FT] for x in ft if x["group"] == s["group"]}) > 1]
-    dt = [s for s in dt if len({x["parameters"][DT] for x in dt if x["group"] == s["group"]}) > 1]
+    ft, dt = series(ft, FT, DT), series(dt, DT, FT)
     if not ft and not dt:
         raise TableError("%s: no group of settings varies %s or %s" % (path, FT, DT))
     header_tail = [c[0] for c in TAIL_COLUMNS]

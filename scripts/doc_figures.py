@@ -416,11 +416,11 @@ def fig_physics_comparison(build):
                os.path.join(VALIDATION, "physics_after_bac6233.json"))
 
 
-def campaign_table(report, kind):
+def campaign_table(report, kind, *extra):
     """A campaign's validation table (docs/validation.md), from its committed `stats --campaign
     --json` report, by scripts/campaign_tables.py."""
     return run(sys.executable, os.path.join(ROOT, "scripts", "campaign_tables.py"),
-               os.path.join(VALIDATION, report), "--kind", kind)
+               os.path.join(VALIDATION, report), "--kind", kind, *extra)
 
 
 def fig_validation_grid(build):
@@ -429,6 +429,11 @@ def fig_validation_grid(build):
 
 def fig_validation_volumes(build):
     return campaign_table("volumes_campaign.json", "volumes")
+
+
+def fig_validation_controls(build):
+    return campaign_table("controls_campaign.json", "controls",
+                          "--coarse", os.path.join(VALIDATION, "controls_coarse.json"))
 
 
 FIGURES = {
@@ -450,6 +455,7 @@ FIGURES = {
     "physics-comparison": fig_physics_comparison,
     "validation-grid": fig_validation_grid,
     "validation-volumes": fig_validation_volumes,
+    "validation-controls": fig_validation_controls,
 }
 
 

@@ -72,18 +72,23 @@ class CampaignTables(unittest.TestCase):
     def test_controls(self):
         ft = [setting("ftol", "ftol-%g" % f, {ct.FT: f, ct.DT: 0.05},
                       {"eta_neg": 8.0 + f, "eta_pos": 2.0, "unstable_fraction": 0.001 * f}) for f in (0.5, 1.0, 2.0)]
-        dt = [setting("dt", "dt-%g" % d, {ct.FT: 1.0, ct.DT: d}, {"eta_neg": 20.0 - 50.0 * d, "eta_pos": 3.0})
-              for d in (0.025, 0.05, 0.1)]
-        coarse = {"settings": [setting("dt", "dt-%g" % d, {ct.FT: 1.0, ct.DT: d}, {"eta_neg": 6.0, "eta_pos": 1.5})
-                               for d in (0.025, 0.05)]}
+        # As the bundled plan: dt = 0.05 s at F_T = 1 pN is the F_T group's run, not the dt group's.
+        dt = [setting("dt", "dt-%g" % d, {ct.FT: 1.0, ct.DT: d}, {"eta_neg": 9.0 + 20.0 * (0.05 - d), "eta_pos": 3.0})
+              for d in (0.025, 0.1)]
+        coarse = {"settings": [setting("dt", "dt-0.025", {ct.FT: 1.0, ct.DT: 0.025}, {"eta_neg": 6.0, "eta_pos": 1.5}),
+                               setting("ftol", "ftol-1", {ct.FT: 1.0, ct.DT: 0.05}, {"eta_neg": 5.0, "eta_pos": 1.0})]}
         out = ct.controls({"settings": ft + dt}, "r.json", coarse)
         self.assertIn("| 0.500 | ftol | 1 | 8.50 | 2.00 | n/a | n/a | 0.0005 |", out)
         self.assertIn("unstable fraction ρ = +1.00 (n = 3)", out)
-        self.assertIn("| 0.0250 | dt | 1 | 18.75 | 3.00 | n/a | n/a | 6.00 | 1.50 |", out)
-        self.assertIn("| 0.1000 | dt | 1 | 15.00 | 3.00 | n/a | n/a | n/a | n/a |", out)  # not in the coarse report
+        self.assertIn("| 0.0250 | dt | 1 | 9.50 | 3.00 | n/a | n/a | 6.00 | 1.50 |", out)
+        self.assertIn("| 0.0500 | ftol | 1 | 9.00 | 2.00 | n/a | n/a | 5.00 | 1.00 |", out)  # the F_T group's run
+        self.assertIn("| 0.1000 | dt | 1 | 8.00 | 3.00 | n/a | n/a | n/a | n/a |", out)  # not in the coarse report
+        self.assertNotIn("| 0.0500 | dt |", out)
         self.assertIn("against dt: η of abs(ΔU-) ρ = -1.00 (n = 3)", out)
         self.assertIn("over 0.2 s windows η of abs(ΔU-) n/a (2 settings)", out)
         self.assertNotIn("0.2 s windows", ct.controls({"settings": ft + dt}, "r.json"))
+        # The F_T table has no setting of the dt group (none is at dt = 0.05 s).
+        self.assertEqual(out.split("\n\n")[0].count("| dt |"), 0)
 
     def test_volumes(self):
         v = [setting("v%d" % b, "v%d" % b, {ct.BOX: float(b), ct.FILAMENTS: n},
