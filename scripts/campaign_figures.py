@@ -22,7 +22,8 @@ Panels (DIR/<name>.png, and .pdf with --pdf):
   volume_eta_filament    eta_f of single filaments per V against the global eta
   control_ccdf_ft        CCDFs of |dU-| per F_T
   control_ft             eta of both tails and the unstable fraction against F_T
-  control_ccdf_dt        CCDFs of |dU| / dt per dt (of the report's coarse windows, if any)
+  control_ccdf_dt        CCDFs of |dU| / dt per dt (a report of single increments)
+  control_ccdf_dt_coarse the same for a report made with --coarse-seconds (its summed windows)
 """
 import argparse
 import json
@@ -249,7 +250,8 @@ def controls(report, out, pdf):
             ax.set_xlabel(f"{label} / Δt (k_BT/s)" + (f", increments summed over {window:g} s" if window else ""))
             ax.set_ylabel("P(X ≥ x)")
             ax.legend(fontsize=7)
-        save(fig, out, "control_ccdf_dt", pdf)
+        # The coarse report's panel is the study's Figure S6 C, beside the plain report's B.
+        save(fig, out, "control_ccdf_dt_coarse" if window else "control_ccdf_dt", pdf)
     else:
         notes.append("the dt panel needs settings that differ in run.dt")
     return "; ".join(notes) or None

@@ -220,6 +220,13 @@ qss_start = 0.0
         self.assertEqual(p.returncode, 0, p.stderr)
         self.assertEqual(sorted(os.listdir(figs)), ["control_ccdf_dt.png", "volume_ccdf.png", "volume_eta_filament.png",
                                                     "volume_tails.png", "volume_weibull.png"])
+        # A report of windows summed over 0.1 s draws the coarse panel under its own name.
+        coarse = os.path.join(self.d, "figs_coarse.h5")
+        p = run("stats", "--campaign", out, "--coarse-seconds", "0.1", "--out", coarse, "--force")
+        self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
+        p = subprocess.run(["/usr/bin/python3", script, coarse, "--out", figs], capture_output=True, text=True)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("control_ccdf_dt_coarse.png", os.listdir(figs))
         # A report of runs, not of a campaign, is refused with its reason.
         plain = os.path.join(self.d, "plain_report.h5")
         files = [os.path.join(self.local, "runs", n + ".h5") for n in SMOKE_RUNS[:2]]
