@@ -108,6 +108,7 @@ def grid(report, out, pdf):
                 ax.errorbar(x, m, yerr=e, marker="o", capsize=2, label=f"[α] = {a:g} µM")
         ax.set_xlabel("[NMIIA] (µM)")
         ax.set_ylabel(label)
+        ax.set_yscale("log")  # η spans two decades between the phases
         ax.legend(fontsize=7)
     save(fig, out, "grid_eta", pdf)
 
