@@ -174,6 +174,13 @@ qss_start = 0.0
         self.assertIn("not finished", s[0]["runs"][0]["error"])
         self.assertEqual(sorted(s[1]["parameters"]), ["chemistry.motor_concentration"])
         self.assertEqual([x["parameters"]["chemistry.motor_concentration"] for x in s], [None, 0.0215, 0.04])
+        # So with windows summed over a time (the controls' collapse test): the setting without a
+        # run takes no part and its window length is undefined.
+        p = run("stats", "--campaign", out, "--coarse-seconds", "0.1", "--json")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        s = json.loads(p.stdout)["settings"]
+        self.assertEqual([x["coarse"] for x in s], [None, 2, 2])
+        self.assertEqual([x["analysed"] for x in s], [0, 1, 1])
 
     def test_campaign_figures(self):
         """scripts/campaign_figures.py draws the grid and F_T panels from the smoke campaign's
