@@ -85,6 +85,20 @@ def by(report, key):
                   key=lambda s: s["parameters"][key])
 
 
+def dt_series(report):
+    """The settings of the dt panels: in a campaign that varies F_T too, those at the F_T with
+    the most time steps (the controls plan's dt group and its dt = 0.05 s run of the F_T
+    group), not every F_T at dt = 0.05 s."""
+    pts = by(report, DT)
+    if report.varying(FT):
+        dts = {}
+        for s in pts:
+            dts.setdefault(s["parameters"].get(FT), set()).add(s["parameters"][DT])
+        ft = max(dts, key=lambda k: len(dts[k]))
+        pts = [s for s in pts if s["parameters"].get(FT) == ft]
+    return pts
+
+
 def ccdf_axes(ax, x, label):
     x = np.sort(x[x > 0])
     if len(x) == 0:
@@ -242,7 +256,7 @@ def controls(report, out, pdf):
         notes.append("the F_T panels need settings that differ in minimizer.force_tolerance")
     if report.varying(DT):
         fig, axes = plt.subplots(1, 2, figsize=(10, 4))
-        for s in by(report, DT):
+        for s in dt_series(report):
             dt = s["parameters"][DT] * s["coarse"]
             for ax, sign in ((axes[0], "neg"), (axes[1], "pos")):
                 ccdf_axes(ax, report.pooled(s, f"ccdf_{sign}_x") / dt, f"dt = {s['parameters'][DT]:g} s")
