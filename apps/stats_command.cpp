@@ -594,19 +594,20 @@ int campaign_stats(const StatsOptions& o, analysis::EnergyStatisticsOptions opt,
     const std::size_t si = static_cast<std::size_t>(&s - settings.data());
     // The windows' length in time steps; undefined (null) for a setting with no finished run.
     json coarse = so.coarse;
-    if (o.coarse_seconds && !values[si].count("run.dt")) {
-      // A setting of a campaign in progress without a readable file takes no part.
-      if (!s.files.empty())
-        throw io::FormatError(o.campaign + ": setting " + s.name + " has no readable run file to take its dt from");
-      coarse = nullptr;
-    } else if (o.coarse_seconds) {
+    if (o.coarse_seconds) {
       // The SI's collapse test: increments summed over the same time at every dt.
-      const double dt = values[si].at("run.dt"), m = *o.coarse_seconds / dt;
-      if (std::abs(m - std::round(m)) > 1e-9 * m || std::round(m) < 1)
-        throw UsageError("--coarse-seconds " + fixed(*o.coarse_seconds, 6) + " is not a whole number of time steps of " +
-                         s.name + " (dt = " + fixed(dt, 6) + " s)");
-      so.coarse = static_cast<std::size_t>(std::round(m));
-      coarse = so.coarse;
+      if (!values[si].count("run.dt")) {
+        if (!s.files.empty())
+          throw io::FormatError(o.campaign + ": setting " + s.name + " has no readable run file to take its dt from");
+        coarse = nullptr;  // a setting of a campaign in progress without a readable file takes no part
+      } else {
+        const double dt = values[si].at("run.dt"), m = *o.coarse_seconds / dt;
+        if (std::abs(m - std::round(m)) > 1e-9 * m || std::round(m) < 1)
+          throw UsageError("--coarse-seconds " + fixed(*o.coarse_seconds, 6) + " is not a whole number of time steps of " +
+                           s.name + " (dt = " + fixed(dt, 6) + " s)");
+        so.coarse = static_cast<std::size_t>(std::round(m));
+        coarse = so.coarse;
+      }
     }
     if (!o.as_json) std::cout << "== " << s.name << ": " << s.files.size() << " finished runs, window from "
                               << so.window.start << " s\n";

@@ -36,6 +36,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from figures import plt, save  # noqa: E402  (the single-run panels' backend and file naming)
+import campaign_tables  # noqa: E402  (the control series, as the tables take them)
 
 LINKER, MOTOR = "chemistry.linker_concentration", "chemistry.motor_concentration"
 BOX, FT, DT = "run.box_size", "minimizer.force_tolerance", "run.dt"
@@ -83,20 +84,6 @@ class Report:
 def by(report, key):
     return sorted([s for s in report.settings if s["parameters"].get(key) is not None],
                   key=lambda s: s["parameters"][key])
-
-
-def dt_series(report):
-    """The settings of the dt panels: in a campaign that varies F_T too, those at the F_T with
-    the most time steps (the controls plan's dt group and its dt = 0.05 s run of the F_T
-    group), not every F_T at dt = 0.05 s."""
-    pts = by(report, DT)
-    if report.varying(FT):
-        dts = {}
-        for s in pts:
-            dts.setdefault(s["parameters"].get(FT), set()).add(s["parameters"][DT])
-        ft = max(dts, key=lambda k: len(dts[k]))
-        pts = [s for s in pts if s["parameters"].get(FT) == ft]
-    return pts
 
 
 def ccdf_axes(ax, x, label):
@@ -256,7 +243,8 @@ def controls(report, out, pdf):
         notes.append("the F_T panels need settings that differ in minimizer.force_tolerance")
     if report.varying(DT):
         fig, axes = plt.subplots(1, 2, figsize=(10, 4))
-        for s in dt_series(report):
+        # In a campaign that varies F_T too: the dt series at one F_T, not every F_T at 0.05 s.
+        for s in campaign_tables.series(report.settings, DT, FT):
             dt = s["parameters"][DT] * s["coarse"]
             for ax, sign in ((axes[0], "neg"), (axes[1], "pos")):
                 ccdf_axes(ax, report.pooled(s, f"ccdf_{sign}_x") / dt, f"dt = {s['parameters'][DT]:g} s")

@@ -187,37 +187,30 @@ def grid(report, path):
 
 
 def series(settings, varied, fixed):
-    """The settings of the groups that vary `varied` at one value of `fixed`, with the settings of
-    other groups at that value of `fixed` and a value of `varied` the group lacks: the plan's
-    dt = 0.05 s at F_T = 1 pN is a run of the F_T group, and belongs to the dt series too."""
-    groups = {}
+    """One control series: the settings with a value of `varied`, at the value of `fixed` that has
+    the most distinct values of it (the bundled plan's dt series is its dt group and the F_T
+    group's run at dt = 0.05 s, F_T = 1 pN); empty when no value of `fixed` has two. Sorted by `varied`; also used
+    by campaign_figures.py, on the settings of an HDF5 report."""
+    values = {}
     for s in settings:
-        groups.setdefault(s["group"], []).append(s)
-    out = []
-    for members in groups.values():
-        values = {s["parameters"][varied] for s in members}
-        at = {s["parameters"].get(fixed) for s in members}
-        if len(values) < 2:
-            continue
-        out += members
-        if len(at) == 1 and number(next(iter(at))):
-            f = next(iter(at))
-            out += [s for s in settings if s not in out and s["parameters"].get(fixed) == f
-                    and s["parameters"][varied] not in values]
-    return out
+        p = s.get("parameters", {})
+        if number(p.get(varied)):
+            values.setdefault(p.get(fixed), set()).add(p[varied])
+    at = max(values, key=lambda k: len(values[k]), default=None)
+    if at is None or len(values[at]) < 2:
+        return []
+    return sorted((s for s in settings if number(s.get("parameters", {}).get(varied)) and s["parameters"].get(fixed) == at),
+                  key=lambda s: s["parameters"][varied])
 
 
 def controls(report, path, coarse=None):
     out = []
-    ft = [s for s in report["settings"] if number(s.get("parameters", {}).get(FT))]
-    dt = [s for s in report["settings"] if number(s.get("parameters", {}).get(DT))]
-    # A control group varies one of the two; the other is fixed across it.
-    ft, dt = series(ft, FT, DT), series(dt, DT, FT)
+    # A control series varies one of the two at a fixed value of the other.
+    ft, dt = series(report["settings"], FT, DT), series(report["settings"], DT, FT)
     if not ft and not dt:
         raise TableError("%s: no group of settings varies %s or %s" % (path, FT, DT))
     header_tail = [c[0] for c in TAIL_COLUMNS]
     if ft:
-        ft.sort(key=lambda s: s["parameters"][FT])
         rows = [[fmt(s["parameters"][FT], 3), s["group"], "%d" % s.get("analysed", 0)] +
                 [cell(s, k, d) for _, k, d in TAIL_COLUMNS] + [cell(s, "unstable_fraction", 4)] for s in ft]
         out.append(table(["F_T (pN)", "group", "runs"] + header_tail + ["unstable fraction"], rows))
@@ -226,7 +219,6 @@ def controls(report, path, coarse=None):
             trend(x, [mean_of(s, "eta_neg") for s in ft]), trend(x, [mean_of(s, "eta_pos") for s in ft]),
             trend(x, [mean_of(s, "unstable_fraction") for s in ft])))
     if dt:
-        dt.sort(key=lambda s: s["parameters"][DT])
         by_setting = {}
         if coarse is not None:
             by_setting = {s["setting"]: s for s in coarse["settings"]}
