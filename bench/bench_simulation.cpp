@@ -17,6 +17,7 @@
 #include "sim/run/simulation.hpp"
 #include "sim/mechanics/terms/excluded_volume.hpp"
 #include "sim/mechanics/pair_memo.hpp"
+#include "sim/minimize/energy_minimizer.hpp"
 #include "sim/minimize/far_pair_model.hpp"
 
 namespace {
@@ -116,11 +117,86 @@ void BM_C33CycleObservables(benchmark::State& state, const char* checkpoint) {
   state.counters["linkers"] = benchmark::Counter(linkers / n);
 }
 
+// Minimiser settings compared on the same minimisation problems: the trajectory is the
+// default minimiser's (BM_C33Cycle's cycles), and before each of its minimisations a copy of
+// the starting positions is minimised with the variant's settings (the same force field and
+// pair memo), timed alone. Every variant thus solves the same problems, which trajectories
+// of their own could not give: a different stop point sends the next cycles elsewhere, and
+// the cost of 100 cycles moves by 10-15% with that luck (docs/performance.md).
+struct MinimizerVariant {
+  const char* name;
+  void (*apply)(sim::MinimizerParams&);
+};
+constexpr MinimizerVariant kMinimizerVariants[] = {
+    {"default", [](sim::MinimizerParams&) {}},
+    {"far_pair_distance=9,far_pair_min_distance=4",
+     [](sim::MinimizerParams& m) { m.far_pair_distance = 9.0, m.far_pair_min_distance = 4.0; }},
+    {"far_pair_distance=7,far_pair_min_distance=4",
+     [](sim::MinimizerParams& m) { m.far_pair_distance = 7.0, m.far_pair_min_distance = 4.0; }},
+    {"far_pair_distance=7,far_pair_min_distance=4,max_initial_displacement=4",
+     [](sim::MinimizerParams& m) {
+       m.far_pair_distance = 7.0, m.far_pair_min_distance = 4.0, m.max_initial_displacement = 4.0;
+     }},
+    {"max_initial_displacement=4", [](sim::MinimizerParams& m) { m.max_initial_displacement = 4.0; }},
+    {"preconditioner_refresh=16", [](sim::MinimizerParams& m) { m.preconditioner_refresh = 16; }},
+};
+
+// (not inlined: `valgrind --tool=callgrind --toggle-collect='*minimize_variant*'` counts the
+// variant's instructions alone)
+[[gnu::noinline]] sim::EnergyMinimizeResult minimize_variant(sim::ForceField& ff, std::vector<double>& x,
+                                                             const sim::MinimizerParams& p, sim::PairMemo& memo) {
+  return sim::minimize(ff, std::span<double>(x), p, {}, &memo);
+}
+
+class VariantMinimizations : public sim::Observer {
+ public:
+  explicit VariantMinimizations(const sim::MinimizerParams& p) : params_(p) {}
+  void on_minimization_start(std::int64_t, const sim::Network&, sim::ForceField& ff, std::span<const double> x,
+                             const sim::PairMemo& memo) override {
+    std::vector<double> y(x.begin(), x.end());
+    sim::PairMemo lookups = memo;  // the variant's last evaluation must not replace the cycle's
+    const auto t0 = std::chrono::steady_clock::now();
+    const sim::EnergyMinimizeResult r = minimize_variant(ff, y, params_, lookups);
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    iterations += static_cast<double>(r.iterations);
+    evaluations += static_cast<double>(r.evaluations);
+    if (r.reason != sim::StopReason::ForceTolerance) ++unconverged;
+    ++problems;
+  }
+  double seconds = 0.0, iterations = 0.0, evaluations = 0.0, unconverged = 0.0, problems = 0.0;
+
+ private:
+  sim::MinimizerParams params_;
+};
+
+void BM_C33MinimizerVariant(benchmark::State& state, const char* checkpoint, const MinimizerVariant* variant) {
+  const auto kCycles = static_cast<int>(state.range(0));
+  const io::Config cfg = bench_config();
+  const sim::SimulationParams p{cfg.mechanics, cfg.minimizer, cfg.chemistry, cfg.run};
+  sim::MinimizerParams vp = cfg.minimizer;
+  variant->apply(vp);
+  vp.validate();
+  const sim::SimulationState s0 = bench_state(cfg, checkpoint);
+  double reference_evaluations = 0.0;
+  VariantMinimizations v(vp);
+  for (auto _ : state) {
+    sim::Simulation sim(p, s0);
+    sim.add_observer(v);
+    for (int k = 0; k < kCycles; ++k) reference_evaluations += static_cast<double>(sim.run_cycle().minimizer_evaluations);
+  }
+  state.counters["variant_ms"] = benchmark::Counter(1e3 * v.seconds / v.problems);
+  state.counters["variant_cg_iterations"] = benchmark::Counter(v.iterations / v.problems);
+  state.counters["variant_evaluations"] = benchmark::Counter(v.evaluations / v.problems);
+  state.counters["default_evaluations"] = benchmark::Counter(reference_evaluations / v.problems);
+  state.counters["unconverged"] = benchmark::Counter(v.unconverged);
+}
+
 // seed 1 at t = 214.8 s (contracting), seed 3 at t = 426.9 s (contracted, about 2,400
 // excluded-volume pairs against 1,500) and at t = 1208.4 s (filaments near their final
 // length, about 3,700 pairs); all runs have the parameters of C33_seed1_config.toml (the seed
 // is not used: the engine's state comes from the checkpoint).
-// Registered in main(): each state with 10 cycles (three iterations) and 100 cycles (one).
+// Registered in main(): each state with 10 cycles (three iterations) and 100 cycles (one), and
+// with every minimiser variant (100 cycles).
 void register_cycle_benchmarks() {
   const std::pair<const char*, const char*> states[] = {{"seed1_t214", "C33_seed1_checkpoint.json"},
                                                         {"seed3_t427", "C33_seed3_checkpoint.json"},
@@ -132,6 +208,14 @@ void register_cycle_benchmarks() {
         ->Arg(100)
         ->Unit(benchmark::kMillisecond)
         ->Iterations(1);
+  for (const auto& [name, file] : states)
+    for (const MinimizerVariant& v : kMinimizerVariants)
+      benchmark::RegisterBenchmark((std::string("BM_C33MinimizerVariant/") + name + "/" + v.name).c_str(),
+                                   BM_C33MinimizerVariant, file, &v)
+          ->ArgName("cycles")
+          ->Arg(100)
+          ->Unit(benchmark::kMillisecond)
+          ->Iterations(1);
   for (const int cycles : {10, 100})
     for (const auto& [name, file] : states)
       benchmark::RegisterBenchmark((std::string("BM_C33Cycle/") + name).c_str(), BM_C33Cycle, file)

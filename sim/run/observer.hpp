@@ -3,9 +3,11 @@
 // module, tests' recorders). The simulator depends on no observer.
 #include <array>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "sim/mechanics/force_field.hpp"
+#include "sim/mechanics/pair_memo.hpp"
 #include "sim/chemistry/mechanochemistry.hpp"
 #include "sim/minimize/minimizer.hpp"
 #include "sim/core/network.hpp"
@@ -32,7 +34,7 @@ struct CycleRecord {
   std::int64_t free_actin = 0;     ///< G-actin copies in the whole box
   // Wall-clock seconds spent in this cycle and its parts (not reproducible; never compared):
   // bookkeeping is the simulator's own work after minimisation, observer the time in the
-  // observers' on_configuration (analyses, snapshot output).
+  // observers' on_minimization_start and on_configuration (analyses, snapshot output).
   double wall_seconds = 0.0, chemistry_seconds = 0.0, minimization_seconds = 0.0, bookkeeping_seconds = 0.0;
   double observer_seconds = 0.0;
 };
@@ -45,6 +47,17 @@ class Observer {
   /// (valid only during the call; the field may be evaluated at any positions).
   virtual void on_configuration(const CycleRecord& record, const Network& net, ForceField& ff) {
     (void)record, (void)net, (void)ff;
+  }
+  /// Before cycle `cycle`'s minimisation: the network as the chemistry step left it, the
+  /// positions x the minimisation starts from, its force field and the pair results of the
+  /// previous cycle's last exact evaluation that its first evaluation looks up (all valid
+  /// only during the call). The field may be evaluated or minimised at any positions (the
+  /// benchmarks minimise copies of x with other minimiser settings): its active pairs at a
+  /// point do not depend on where it was evaluated before, so the cycle's numbers do not
+  /// change (tests/sim/run/test_simulation.cpp).
+  virtual void on_minimization_start(std::int64_t cycle, const Network& net, ForceField& ff,
+                                     std::span<const double> x, const PairMemo& memo) {
+    (void)cycle, (void)net, (void)ff, (void)x, (void)memo;
   }
 };
 

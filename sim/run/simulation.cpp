@@ -148,11 +148,15 @@ CycleRecord Simulation::run_cycle() {
   ForceField& ff = *ffp;
   if (last_ff_) ff.adopt_neighbor_lists(*last_ff_);
   std::vector<double> x = net_->positions();
+  // (observers' time here is theirs, not the minimisation's)
+  const auto t_probe = clock::now();
+  for (Observer* o : observers_) o->on_minimization_start(cycle_, *net_, ff, x, pair_memo_);
+  const double probe_seconds = seconds_since(t_probe);
   // (a non-finite state from the chemistry throws a named error at the first evaluation)
   EnergyMinimizeResult m =
       minimize(ff, std::span<double>(x), p_.minimizer, cancel_hooks("cycle " + std::to_string(cycle_)), &pair_memo_);
   net_->set_positions(x);
-  rec.minimization_seconds = seconds_since(t1);
+  rec.minimization_seconds = seconds_since(t1) - probe_seconds;
   const auto t2 = clock::now();
   rec.t = t_end;
   rec.terms = std::move(m.terms);
@@ -175,14 +179,15 @@ CycleRecord Simulation::run_cycle() {
   rec.wall_seconds = seconds_since(t0);
   const auto t_observers = clock::now();
   for (Observer* o : observers_) o->on_configuration(rec, *net_, ff);
-  rec.observer_seconds = seconds_since(t_observers);
+  const double configuration_seconds = seconds_since(t_observers);
+  rec.observer_seconds = probe_seconds + configuration_seconds;
   // (4) force-sensitive rates from the new tensions and loads.
   configuration_heads_bound_.clear();
   for (const auto& mo : net_->motors) configuration_heads_bound_.push_back(mo.heads_bound);
   chem_->update_mechanics(ff, &pair_memo_);
   refresh_rates();
   last_ff_ = std::move(ffp);
-  rec.bookkeeping_seconds = seconds_since(t2) - rec.observer_seconds;
+  rec.bookkeeping_seconds = seconds_since(t2) - configuration_seconds;
   rec.wall_seconds = seconds_since(t0);
   for (Observer* o : observers_) o->on_cycle(rec);
   return rec;

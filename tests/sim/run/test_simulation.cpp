@@ -8,6 +8,7 @@
 #include "io/format_error.hpp"
 #include "io/run_file.hpp"
 #include "io/trajectory.hpp"
+#include "sim/minimize/energy_minimizer.hpp"
 #include "sim/run/simulation.hpp"
 #include "support/simulation.hpp"
 
@@ -66,6 +67,48 @@ TEST(Simulation, ObserversSeeEveryMinimizedCycle) {
   // Filaments grew: polymerisation dominates at 13.3 uM G-actin.
   EXPECT_GT(rec.cycles.back().events[static_cast<std::size_t>(ReactionKind::PolymerizationPlus)], 0);
   EXPECT_GT(rec.cycles.back().beads, 100);
+}
+
+namespace {
+// Minimises a copy of each cycle's starting positions with other settings (as the minimiser
+// benchmarks do) and keeps what it saw.
+struct MinimizingProbe : Observer {
+  std::vector<std::int64_t> cycles;
+  std::vector<double> start_energies;
+  std::int64_t converged = 0;
+  void on_minimization_start(std::int64_t cycle, const Network& net, ForceField& ff, std::span<const double> x,
+                             const PairMemo& memo) override {
+    cycles.push_back(cycle);
+    EXPECT_EQ(x.size(), 3 * net.num_beads());
+    start_energies.push_back(ff.energy(x));
+    std::vector<double> y(x.begin(), x.end());
+    PairMemo copy = memo;
+    MinimizerParams other;
+    other.far_pair_distance = 7.0;
+    other.far_pair_min_distance = 4.0;
+    other.max_initial_displacement = 3.0;
+    if (minimize(ff, std::span<double>(y), other, {}, &copy).reason == StopReason::ForceTolerance) ++converged;
+  }
+};
+}  // namespace
+
+TEST(Simulation, MinimizationStartObserversSeeTheChemistrysStateAndChangeNoNumber) {
+  Simulation plain(small_run(), 5), probed(small_run(), 5);
+  MinimizingProbe probe;
+  probed.add_observer(probe);
+  for (int k = 0; k < 6; ++k) {
+    const CycleRecord a = plain.run_cycle(), b = probed.run_cycle();
+    expect_same(a, b);
+    EXPECT_EQ(a.minimizer_evaluations, b.minimizer_evaluations);
+    EXPECT_EQ(a.energy_before_minimization, b.energy_before_minimization);
+    ASSERT_EQ(probe.cycles.size(), static_cast<std::size_t>(k + 1));
+    EXPECT_EQ(probe.cycles.back(), a.cycle);
+    // The probe saw the configuration the minimisation started from.
+    EXPECT_NEAR(probe.start_energies.back(), a.energy_before_minimization,
+                1e-9 * std::max(1.0, std::abs(a.energy_before_minimization)));
+  }
+  EXPECT_EQ(plain.network(), probed.network());
+  EXPECT_EQ(probe.converged, 6);
 }
 
 TEST(Simulation, SameSeedSameTrajectory) {
