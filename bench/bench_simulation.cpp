@@ -130,12 +130,12 @@ struct MinimizerVariant {
 constexpr MinimizerVariant kMinimizerVariants[] = {
     {"default", [](sim::MinimizerParams&) {}},
     {"far_pair_distance=9,far_pair_min_distance=4",
-     [](sim::MinimizerParams& m) { m.far_pair_distance = 9.0, m.far_pair_min_distance = 4.0; }},
+     [](sim::MinimizerParams& m) { m.far_pair_distance = 9.0; m.far_pair_min_distance = 4.0; }},
     {"far_pair_distance=7,far_pair_min_distance=4",
-     [](sim::MinimizerParams& m) { m.far_pair_distance = 7.0, m.far_pair_min_distance = 4.0; }},
+     [](sim::MinimizerParams& m) { m.far_pair_distance = 7.0; m.far_pair_min_distance = 4.0; }},
     {"far_pair_distance=7,far_pair_min_distance=4,max_initial_displacement=4",
      [](sim::MinimizerParams& m) {
-       m.far_pair_distance = 7.0, m.far_pair_min_distance = 4.0, m.max_initial_displacement = 4.0;
+       m.far_pair_distance = 7.0; m.far_pair_min_distance = 4.0; m.max_initial_displacement = 4.0;
      }},
     {"max_initial_displacement=4", [](sim::MinimizerParams& m) { m.max_initial_displacement = 4.0; }},
     {"preconditioner_refresh=16", [](sim::MinimizerParams& m) { m.preconditioner_refresh = 16; }},
