@@ -5,7 +5,9 @@
 #include <benchmark/benchmark.h>
 
 
+#include <algorithm>
 #include <chrono>
+#include <string_view>
 
 #include "analysis/cycle_observables.hpp"
 #include "io/atomic_file.hpp"
@@ -27,7 +29,9 @@ using namespace cytoquake;
 const std::string kDir = std::string(CYTOQUAKE_DATA_DIR) + "/benchmarks/";
 
 // All states have the parameters of C33_seed1_config.toml (see BM_C33Cycle).
-io::Config bench_config() { return io::read_config(kDir + "C33_seed1_config.toml"); }
+io::Config bench_config(const io::ConfigOptions& options = {}) {
+  return io::read_config(kDir + "C33_seed1_config.toml", options);
+}
 sim::SimulationState bench_state(const io::Config& cfg, const std::string& checkpoint) {
   return io::parse_checkpoint(io::read_file(kDir + checkpoint), cfg.mechanics, "bench");
 }
@@ -123,23 +127,26 @@ void BM_C33CycleObservables(benchmark::State& state, const char* checkpoint) {
 // pair memo), timed alone. Every variant thus solves the same problems, which trajectories
 // of their own could not give: a different stop point sends the next cycles elsewhere, and
 // the cost of 100 cycles moves by 10-15% with that luck (docs/performance.md).
-struct MinimizerVariant {
-  const char* name;
-  void (*apply)(sim::MinimizerParams&);
+// Each variant is a list of minimizer keys with values, "KEY=VALUE,..." (the benchmark's name),
+// applied as `simulate --set minimizer.KEY=VALUE` overrides of the bench's config.
+constexpr const char* kMinimizerVariants[] = {
+    "default",
+    "far_pair_distance=9,far_pair_min_distance=4",
+    "far_pair_distance=7,far_pair_min_distance=4",
+    "far_pair_distance=7,far_pair_min_distance=4,max_initial_displacement=4",
+    "max_initial_displacement=4",
+    "preconditioner_refresh=16",
 };
-constexpr MinimizerVariant kMinimizerVariants[] = {
-    {"default", [](sim::MinimizerParams&) {}},
-    {"far_pair_distance=9,far_pair_min_distance=4",
-     [](sim::MinimizerParams& m) { m.far_pair_distance = 9.0; m.far_pair_min_distance = 4.0; }},
-    {"far_pair_distance=7,far_pair_min_distance=4",
-     [](sim::MinimizerParams& m) { m.far_pair_distance = 7.0; m.far_pair_min_distance = 4.0; }},
-    {"far_pair_distance=7,far_pair_min_distance=4,max_initial_displacement=4",
-     [](sim::MinimizerParams& m) {
-       m.far_pair_distance = 7.0; m.far_pair_min_distance = 4.0; m.max_initial_displacement = 4.0;
-     }},
-    {"max_initial_displacement=4", [](sim::MinimizerParams& m) { m.max_initial_displacement = 4.0; }},
-    {"preconditioner_refresh=16", [](sim::MinimizerParams& m) { m.preconditioner_refresh = 16; }},
-};
+io::ConfigOptions variant_overrides(std::string_view variant) {
+  io::ConfigOptions o;
+  if (variant == "default") return o;
+  for (std::size_t at = 0; at <= variant.size();) {
+    const std::size_t comma = std::min(variant.find(',', at), variant.size());
+    o.overrides.push_back("minimizer." + std::string(variant.substr(at, comma - at)));
+    at = comma + 1;
+  }
+  return o;
+}
 
 // (not inlined: `valgrind --tool=callgrind --toggle-collect='*minimize_variant*'` counts the
 // variant's instructions alone)
@@ -169,16 +176,13 @@ class VariantMinimizations : public sim::Observer {
   sim::MinimizerParams params_;
 };
 
-void BM_C33MinimizerVariant(benchmark::State& state, const char* checkpoint, const MinimizerVariant* variant) {
+void BM_C33MinimizerVariant(benchmark::State& state, const char* checkpoint, const char* variant) {
   const auto kCycles = static_cast<int>(state.range(0));
   const io::Config cfg = bench_config();
   const sim::SimulationParams p{cfg.mechanics, cfg.minimizer, cfg.chemistry, cfg.run};
-  sim::MinimizerParams vp = cfg.minimizer;
-  variant->apply(vp);
-  vp.validate();
   const sim::SimulationState s0 = bench_state(cfg, checkpoint);
   double reference_evaluations = 0.0;
-  VariantMinimizations v(vp);
+  VariantMinimizations v(bench_config(variant_overrides(variant)).minimizer);
   for (auto _ : state) {
     sim::Simulation sim(p, s0);
     sim.add_observer(v);
@@ -209,9 +213,9 @@ void register_cycle_benchmarks() {
         ->Unit(benchmark::kMillisecond)
         ->Iterations(1);
   for (const auto& [name, file] : states)
-    for (const MinimizerVariant& v : kMinimizerVariants)
-      benchmark::RegisterBenchmark((std::string("BM_C33MinimizerVariant/") + name + "/" + v.name).c_str(),
-                                   BM_C33MinimizerVariant, file, &v)
+    for (const char* v : kMinimizerVariants)
+      benchmark::RegisterBenchmark((std::string("BM_C33MinimizerVariant/") + name + "/" + v).c_str(),
+                                   BM_C33MinimizerVariant, file, v)
           ->ArgName("cycles")
           ->Arg(100)
           ->Unit(benchmark::kMillisecond)
