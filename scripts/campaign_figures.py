@@ -216,8 +216,14 @@ def volumes(report, out, pdf):
 
 def controls(report, out, pdf):
     notes = []
-    if report.varying(FT):
-        fts = by(report, FT)
+    window = report.prov.get("coarse_seconds")
+    # The F_T series at one dt (the bundled plan's F_T group, not the dt group's runs at 1 pN).
+    fts = campaign_tables.series(report.settings, FT, DT)
+    if window:
+        # Summed windows are the dt panel's collapse test; the F_T panels are the plain report's
+        # and keep their names.
+        notes.append("the F_T panels are drawn from a report of single increments (no --coarse-seconds)")
+    elif fts:
         fig, ax = plt.subplots(figsize=(5, 4))
         for s in fts:
             ccdf_axes(ax, report.pooled(s, "ccdf_neg_x"), f"F_T = {s['parameters'][FT]:g} pN")
@@ -240,7 +246,7 @@ def controls(report, out, pdf):
             ax.set_xlabel("F_T (pN)")
         save(fig, out, "control_ft", pdf)
     else:
-        notes.append("the F_T panels need settings that differ in minimizer.force_tolerance")
+        notes.append("the F_T panels need settings that differ in minimizer.force_tolerance at one run.dt")
     if report.varying(DT):
         fig, axes = plt.subplots(1, 2, figsize=(10, 4))
         # In a campaign that varies F_T too: the dt series at one F_T, not every F_T at 0.05 s.
@@ -248,7 +254,6 @@ def controls(report, out, pdf):
             dt = s["parameters"][DT] * s["coarse"]
             for ax, sign in ((axes[0], "neg"), (axes[1], "pos")):
                 ccdf_axes(ax, report.pooled(s, f"ccdf_{sign}_x") / dt, f"dt = {s['parameters'][DT]:g} s")
-        window = report.prov.get("coarse_seconds")
         for ax, label in ((axes[0], "|ΔU-|"), (axes[1], "ΔU+")):
             ax.set_xlabel(f"{label} / Δt (k_BT/s)" + (f", increments summed over {window:g} s" if window else ""))
             ax.set_ylabel("P(X ≥ x)")

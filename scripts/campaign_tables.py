@@ -191,15 +191,20 @@ def series(settings, varied, fixed):
     the most distinct values of it (the bundled plan's dt series is its dt group and the F_T
     group's run at dt = 0.05 s, F_T = 1 pN); empty when no value of `fixed` has two. Sorted by `varied`; also used
     by campaign_figures.py, on the settings of an HDF5 report."""
+    # A report may leave out a key every setting shares (an HDF5 report's parameters are the
+    # varied ones): its settings then form one series.
+    absent = object()
     values = {}
     for s in settings:
         p = s.get("parameters", {})
         if number(p.get(varied)):
-            values.setdefault(p.get(fixed), set()).add(p[varied])
-    at = max(values, key=lambda k: len(values[k]), default=None)
-    if at is None or len(values[at]) < 2:
+            values.setdefault(p.get(fixed, absent), set()).add(p[varied])
+    if not values:
         return []
-    return sorted((s for s in settings if number(s.get("parameters", {}).get(varied)) and s["parameters"].get(fixed) == at),
+    at = max(values, key=lambda k: len(values[k]))
+    if len(values[at]) < 2:
+        return []
+    return sorted((s for s in settings if number(s.get("parameters", {}).get(varied)) and s["parameters"].get(fixed, absent) == at),
                   key=lambda s: s["parameters"][varied])
 
 

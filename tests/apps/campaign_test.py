@@ -195,6 +195,17 @@ qss_start = 0.0
                          ["control_ccdf_ft.png", "control_ft.png", "grid_eta.png", "grid_maps.png"])
         self.assertIn("not drawn (grid): no /stability records at the middle [NMIIA]", p.stdout)
         self.assertIn("not drawn (volumes)", p.stdout)
+        # A report of summed windows leaves the F_T panels to the plain report (drawn after it
+        # into the same folder, it must not replace them).
+        coarse = os.path.join(self.d, "smoke_coarse.h5")
+        p = run("stats", "--campaign", self.local, "--qss-start", "0", "--coarse-seconds", "0.1", "--out", coarse, "--force")
+        self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
+        before = {n: os.path.getmtime(os.path.join(figs, n)) for n in os.listdir(figs)}
+        p = subprocess.run(["/usr/bin/python3", script, coarse, "--out", figs], capture_output=True, text=True)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("the F_T panels are drawn from a report of single increments", p.stdout)
+        for name in ("control_ccdf_ft.png", "control_ft.png"):
+            self.assertEqual(os.path.getmtime(os.path.join(figs, name)), before[name], name)
         plan = write_plan(self.d, """
 [[group]]
 name = "small"
