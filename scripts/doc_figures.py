@@ -416,6 +416,14 @@ def fig_physics_comparison(build):
                os.path.join(VALIDATION, "physics_after_bac6233.json"))
 
 
+def fig_physics_comparison_far7(build):
+    """The same check for the minimiser defaults of 2026-12-18 (far pairs 7 / 4 nm, first trial
+    4 nm) against the five runs of bac6233 (11 / 5 / 1 nm)."""
+    return run(sys.executable, os.path.join(ROOT, "scripts", "physics_comparison.py"),
+               os.path.join(VALIDATION, "physics_after_bac6233.json"),
+               os.path.join(VALIDATION, "physics_far7_cap4.json"))
+
+
 def campaign_table(report, kind, *extra):
     """A campaign's validation table (docs/validation.md), from its committed `stats --campaign
     --json` report, by scripts/campaign_tables.py."""
@@ -453,6 +461,7 @@ FIGURES = {
     "validation-voxel": fig_validation_voxel,
     "validation-forecast": fig_validation_forecast,
     "physics-comparison": fig_physics_comparison,
+    "physics-comparison-far7": fig_physics_comparison_far7,
     "validation-grid": fig_validation_grid,
     "validation-volumes": fig_validation_volumes,
     "validation-controls": fig_validation_controls,

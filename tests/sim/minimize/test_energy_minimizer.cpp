@@ -58,10 +58,14 @@ TEST(EnergyMinimizer, MeetsTheToleranceOnTheExactForces) {
     // wherever the network's soft modes leave them (62 and 66 pN nm here, on a slope that
     // goes down to 31), so both are driven to 0.03 pN, where they must agree to 1%, with the
     // cross-linked preconditioner (without it the every-pair-exact minimisation's line search
-    // stops at 0.06 pN here, and the collective modes relax more slowly).
+    // stops at 0.06 pN here, and the collective modes relax more slowly). Both with the 1 nm
+    // cap of the first trial step: with the default 4 nm the every-pair-exact minimisation's
+    // first steps from this strongly perturbed start take it to another minimum (37.5 against
+    // 31.0 pN nm with 1 nm, at 0.03 pN; 37.5 again at 0.02 pN), which says nothing about the model.
     if (refresh == 0) continue;
     MinimizerParams tight = p;
     tight.force_tolerance = 0.03;
+    tight.max_initial_displacement = 1.0;
     tight.preconditioner_cross_links = true;
     tight.max_iterations = 20000;
     MinimizerParams exact_p = tight;

@@ -84,9 +84,9 @@ struct MinimizingProbe : Observer {
     std::vector<double> y(x.begin(), x.end());
     PairMemo copy = memo;
     MinimizerParams other;
-    other.far_pair_distance = 7.0;
-    other.far_pair_min_distance = 4.0;
-    other.max_initial_displacement = 3.0;
+    other.far_pair_distance = 11.0;  // (the defaults are 7, 4 and 4 nm)
+    other.far_pair_min_distance = 5.0;
+    other.max_initial_displacement = 1.0;
     if (minimize(ff, std::span<double>(y), other, {}, &copy).reason == StopReason::ForceTolerance) ++converged;
   }
 };
