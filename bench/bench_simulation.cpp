@@ -131,13 +131,7 @@ void BM_C33CycleObservables(benchmark::State& state, const char* checkpoint) {
 // applied as `simulate --set minimizer.KEY=VALUE` overrides of the bench's config.
 constexpr const char* kMinimizerVariants[] = {
     "default",
-    "far_pair_distance=11,far_pair_min_distance=5,max_initial_displacement=1",  // the defaults before 2026-12-18
-    "max_initial_displacement=1",
-    "far_pair_distance=9,far_pair_min_distance=4",
-    "far_pair_distance=7,far_pair_min_distance=3",
-    "far_pair_distance=6,far_pair_min_distance=3",
-    "preconditioner_refresh=5",
-    "preconditioner_refresh=12",
+    "far_pair_distance=11,far_pair_min_distance=5,max_initial_displacement=1",  // the defaults before 6deb2be
 };
 io::ConfigOptions variant_overrides(std::string_view variant) {
   io::ConfigOptions o;

@@ -409,16 +409,9 @@ def fig_validation_forecast(build):
 
 
 def fig_physics_comparison(build):
-    """Issue 19's check that the faster simulator keeps the physics, from the committed
-    `stats --json` reports of the five runs before and after (docs/performance.md)."""
-    return run(sys.executable, os.path.join(ROOT, "scripts", "physics_comparison.py"),
-               os.path.join(VALIDATION, "physics_before_c168f74.json"),
-               os.path.join(VALIDATION, "physics_after_bac6233.json"))
-
-
-def fig_physics_comparison_far7(build):
-    """The same check for the minimiser defaults of 2026-12-18 (far pairs 7 / 4 nm, first trial
-    4 nm) against the five runs of bac6233 (11 / 5 / 1 nm)."""
+    """Issue 19's check that the current minimiser defaults (7 / 4 / 4 nm) keep the physics of
+    the ones before (11 / 5 / 1 nm), from the committed `stats --json` reports of five runs each
+    (docs/performance.md)."""
     return run(sys.executable, os.path.join(ROOT, "scripts", "physics_comparison.py"),
                os.path.join(VALIDATION, "physics_after_bac6233.json"),
                os.path.join(VALIDATION, "physics_far7_cap4.json"))
@@ -461,7 +454,6 @@ FIGURES = {
     "validation-voxel": fig_validation_voxel,
     "validation-forecast": fig_validation_forecast,
     "physics-comparison": fig_physics_comparison,
-    "physics-comparison-far7": fig_physics_comparison_far7,
     "validation-grid": fig_validation_grid,
     "validation-volumes": fig_validation_volumes,
     "validation-controls": fig_validation_controls,
