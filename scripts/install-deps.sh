@@ -11,7 +11,8 @@ set -euo pipefail
 # clang, libclang-rt-14-dev: the sanitized fuzz build of sim/ and io/ (libFuzzer, ASan, UBSan;
 # docs/reliability.md), part of `make test`.
 # libgsl-dev, libfftw3-dev: analysis/'s nonlinear fits and root finding (Weibull LSQ and
-# MLE) and its spectra (Welch PSD); libigraph-dev: its filament graphs (components, the
+# MLE) and its spectra (Welch PSD), and in sim/ the Gauss-Legendre nodes of the excluded
+# volume's tensor rule; libigraph-dev: its filament graphs (components, the
 # Gomory-Hu trees of the mean node connectivity); libtorch-dev: the forecast's classifiers
 # (PyTorch's C++ frontend).
 # xz-utils: the stored run files of older format versions (tests/io/data/run_files) are .tar.xz.

@@ -42,4 +42,5 @@ target_compile_features(cytoquake_sim PUBLIC cxx_std_20)
 # without a check and a call for negative input, and loops with it vectorise. The values are
 # the same to the bit (ctest reference); 1.3% fewer instructions per C33 cycle.
 target_compile_options(cytoquake_sim PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno>)
-target_link_libraries(cytoquake_sim PRIVATE Eigen3::Eigen)
+# GSL: the Gauss-Legendre nodes of the excluded volume's tensor rule.
+target_link_libraries(cytoquake_sim PRIVATE Eigen3::Eigen PkgConfig::GSL)

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include <gsl/gsl_integration.h>
+
 #include "sim/core/segment_distance.hpp"
 #include "sim/mechanics/terms/fast_atan2.hpp"
 
@@ -668,6 +670,108 @@ bool gradient_from(const Vec3& a, const Vec3& b, double A, double B, double C, c
   return true;
 }
 
+// ---- Tensor Gauss-Legendre rule for distant pairs ------------------------------------
+//
+// Two segments at least kTensorDistanceRatio times the longer one's length apart (segment
+// distance d): for every real t the zeros of Q(s, t) in s lie at distance >= d / |a| from
+// [0, 1], and those of the inner integral int Q^-k ds in t at distance >= d / |b|. A point at
+// distance delta (in half-lengths of the interval) lies outside the Bernstein ellipse of
+// parameter rho = delta + sqrt(delta^2 + 1), so n-point Gauss-Legendre converges like
+// rho^-2n in each direction. The error of the tensor rule is at most the sum of the two
+// one-dimensional ones (the s-rule at the real t nodes, the t-rule applied to the exact inner
+// integral), so no joint complex (s, t) enters. n per direction is the smallest with
+// rho^-2n <= kTensorRhoPower: five orders of magnitude below kCylinderPairRelTol, which
+// covers the constant of the bound (the poles of Q^-3 are of third order); measured against
+// the certified quadrature the results stay below 1e-12 (tests/sim/mechanics/terms/
+// test_cylinder_pair_integral.cpp). These are the near-parallel pairs of bundles that the
+// closed form refuses (their u* lies far outside the square): 14-21 nodes per direction
+// against about 43 outer nodes, each with an inner closed form, in the adaptive rule.
+constexpr double kTensorDistanceRatio = 0.5;
+constexpr double kTensorRhoPower = 1e-16;
+constexpr int kMaxTensorNodes = 24;
+
+struct TensorRules {
+  // nodes and weights of the n-point rule on [0, 1], n = 1..kMaxTensorNodes
+  std::array<std::array<double, kMaxTensorNodes>, kMaxTensorNodes + 1> s{}, w{};
+};
+const TensorRules& tensor_rules() {
+  static const TensorRules rules = [] {
+    TensorRules r;
+    for (int n = 1; n <= kMaxTensorNodes; ++n) {
+      gsl_integration_glfixed_table* t = gsl_integration_glfixed_table_alloc(static_cast<std::size_t>(n));
+      for (int i = 0; i < n; ++i)
+        gsl_integration_glfixed_point(0.0, 1.0, static_cast<std::size_t>(i), &r.s[n][i], &r.w[n][i], t);
+      gsl_integration_glfixed_table_free(t);
+    }
+    return r;
+  }();
+  return rules;
+}
+
+// Nodes per direction for a segment of length L at distance d from the other one; 0 when
+// the pair is too close for the rule (or the count would exceed kMaxTensorNodes).
+int tensor_nodes(double d, double L) {
+  if (!(d >= kTensorDistanceRatio * L) || !(L > 0.0)) return 0;
+  const double delta = 2.0 * d / L, rho = delta + std::sqrt(delta * delta + 1.0);
+  const int n = static_cast<int>(std::ceil(std::log(1.0 / kTensorRhoPower) / (2.0 * std::log(rho))));
+  return n <= kMaxTensorNodes ? std::max(n, 2) : 0;
+}
+
+// The seven integrals of the quadrature (I, M00, M10, M20, M01, M11, M02) by the tensor rule.
+std::array<double, 7> tensor_integrals(const Vec3& P, const Vec3& a, const Vec3& b, int ns, int nt) {
+  const TensorRules& r = tensor_rules();
+  const auto &ss = r.s[ns], &ws = r.w[ns], &st = r.s[nt], &wt = r.w[nt];
+  std::array<double, 7> v{};
+  for (int j = 0; j < nt; ++j) {
+    const double t = st[j];
+    const Vec3 base = P - t * b;
+    double k2 = 0.0, k3 = 0.0, s3 = 0.0, t3 = 0.0;
+    for (int i = 0; i < ns; ++i) {
+      const double s = ss[i];
+      const double vx = base.x + s * a.x, vy = base.y + s * a.y, vz = base.z + s * a.z;
+      const double iq = 1.0 / (vx * vx + vy * vy + vz * vz);
+      const double w2 = ws[i] * iq * iq, w3 = w2 * iq;
+      k2 += w2;
+      k3 += w3;
+      s3 += w3 * s;
+      t3 += w3 * s * s;
+    }
+    const double w = wt[j];
+    v[0] += w * k2;
+    v[1] += w * k3;
+    v[2] += w * s3;
+    v[3] += w * t3;
+    v[4] += w * t * k3;
+    v[5] += w * t * s3;
+    v[6] += w * t * t * k3;
+  }
+  return v;
+}
+
+// I and the moments by the tensor rule when the pair is distant enough; false otherwise.
+bool tensor_rule(const Vec3& P, const Vec3& a, const Vec3& b, CylinderPairIntegral& out) {
+  const double d = segment_distance(P, a, Vec3{0.0, 0.0, 0.0}, b);
+  const int ns = tensor_nodes(d, norm(a)), nt = tensor_nodes(d, norm(b));
+  if (ns == 0 || nt == 0) return false;
+  const std::array<double, 7> v = tensor_integrals(P, a, b, ns, nt);
+  out.I = v[0];
+  out.m00 = v[1];
+  out.m10 = v[2];
+  out.m20 = v[3];
+  out.m01 = v[4];
+  out.m11 = v[5];
+  out.m02 = v[6];
+  out.tensor_nodes = ns * nt;
+  return true;
+}
+
+// dI/d(P, a, b) by the chain rule through Q = |P + s a - t b|^2 (dQ^-2 = -2 Q^-3 dQ).
+void gradient_from_moments(const Vec3& P, const Vec3& a, const Vec3& b, CylinderPairIntegral& out) {
+  out.dP = -4.0 * (out.m00 * P + out.m10 * a - out.m01 * b);
+  out.da = -4.0 * (out.m10 * P + out.m20 * a - out.m11 * b);
+  out.db = 4.0 * (out.m01 * P + out.m11 * a - out.m02 * b);
+}
+
 }  // namespace
 
 CylinderPairIntegral cylinder_pair_integral(const Vec3& P, const Vec3& a, const Vec3& b, bool with_moments) {
@@ -676,10 +780,15 @@ CylinderPairIntegral cylinder_pair_integral(const Vec3& P, const Vec3& a, const 
   // and the energy with its gradient have to be the same function), so the acceptance test
   // always covers the gradient.
   if (!closed_form(P, a, b, out)) {
-    // The adaptive rule refines until I and the moments all meet the tolerance; with I
-    // alone it would stop elsewhere and give a different last digit, so it always runs
-    // with the moments: I is then the same number whether or not the gradient is wanted.
-    out = cylinder_pair_integral_quadrature(P, a, b, true);
+    out = CylinderPairIntegral{};
+    if (tensor_rule(P, a, b, out)) {
+      gradient_from_moments(P, a, b, out);
+    } else {
+      // The adaptive rule refines until I and the moments all meet the tolerance; with I
+      // alone it would stop elsewhere and give a different last digit, so it always runs
+      // with the moments: I is then the same number whether or not the gradient is wanted.
+      out = cylinder_pair_integral_quadrature(P, a, b, true);
+    }
   }
   if (!with_moments) out.dP = out.da = out.db = Vec3{};
   return out;
@@ -696,10 +805,7 @@ CylinderPairIntegral cylinder_pair_integral_quadrature(const Vec3& P, const Vec3
     out.m01 = v[4];
     out.m11 = v[5];
     out.m02 = v[6];
-    // dI/d(P, a, b) by the chain rule through Q = |P + s a - t b|^2 (dQ^-2 = -2 Q^-3 dQ)
-    out.dP = -4.0 * (out.m00 * P + out.m10 * a - out.m01 * b);
-    out.da = -4.0 * (out.m10 * P + out.m20 * a - out.m11 * b);
-    out.db = 4.0 * (out.m01 * P + out.m11 * a - out.m02 * b);
+    gradient_from_moments(P, a, b, out);
   } else {
     out.I = adaptive<1>(P, a, b, out.panels)[0];
   }

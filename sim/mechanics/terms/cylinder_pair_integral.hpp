@@ -5,14 +5,18 @@
 //
 // with cylinder i from r_i to r_i + a, cylinder j from r_j to r_j + b, P = r_i - r_j.
 //
-// Two methods. (1) Closed form: the divergence theorem on the parameter square reduces I
+// Three methods. (1) Closed form: the divergence theorem on the parameter square reduces I
 // and the moments below to point-to-segment integrals along its four edges (derivation in
 // cylinder_pair_integral.cpp and docs/model.md). It divides by the squared distance of the
 // two infinite lines and by |a x b|^2; where the lines nearly meet outside the cylinders,
 // the same integrals written with the in-plane part of the distance take over. Either is
 // used only when the cancellation it suffers, bounded for each pair by a running error
 // bound, keeps its relative error near 1e-11 (the tolerance of the quadrature).
-// (2) Otherwise (near-parallel, collinear, ...) the certified quadrature:
+// (2) Otherwise, for cylinders at least half the longer one's length apart (the
+// near-parallel pairs of bundles): a tensor Gauss-Legendre rule whose node counts follow
+// from the distance (the integrand's singularities bound its convergence, a-priori; see
+// tensor_rule() in cylinder_pair_integral.cpp).
+// (3) Otherwise (close near-parallel, collinear, ...) the certified quadrature:
 // the inner integral over s is done in closed form, written in an angle variable so
 // that it stays accurate for parallel, collinear and near-collinear geometries (no 1/Delta
 // cancellation), or by 16-point Gauss-Legendre when the point r_j(t) is at least one
@@ -20,7 +24,7 @@
 // integral over t is globally adaptive Gauss-Kronrod 10-21, bisecting until the
 // |K21 - G10| estimate of every integral is below kRelTol of its value.
 //
-// For forces both methods give the gradient of I with respect to P, a and b through the
+// For forces every method gives the gradient of I with respect to P, a and b through the
 // moments M_mn = int int s^m t^n Q^-3, Q = |...|^2, m + n <= 2 (dQ^-2 = -2 Q^-3 dQ).
 #include "sim/core/vec3.hpp"
 
@@ -34,6 +38,7 @@ struct CylinderPairIntegral {
   /// them about the lines' closest points, see cylinder_pair_integral.cpp).
   double m00 = 0.0, m10 = 0.0, m01 = 0.0, m20 = 0.0, m11 = 0.0, m02 = 0.0;
   int panels = 0;            ///< t-subintervals used by the adaptive rule (diagnostic)
+  int tensor_nodes = 0;      ///< nodes of the tensor Gauss rule, when it was used (diagnostic)
   bool closed_form = false;  ///< true when the closed form was used (diagnostic)
 };
 

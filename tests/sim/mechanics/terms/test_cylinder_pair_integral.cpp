@@ -263,3 +263,52 @@ TEST(CylinderPairIntegral, LinesMeetingOutsideTheCylinders) {
   EXPECT_GT(agree.accepted, 0.9 * tried) << agree.accepted << " of " << tried;
   agree.record();
 }
+
+TEST(CylinderPairIntegral, DistantPairsTheClosedFormRefusesUseTheTensorRule) {
+  // Bundled filaments at least half a cylinder length apart, angles 0.01 to 6 degrees, any
+  // stagger, lengths 1 to 20 monomers: the closed form refuses many of them (u* lies far
+  // outside the square); the tensor Gauss rule takes those, and I and its gradient agree with
+  // the certified quadrature. The energy alone is the same number as with the gradient.
+  std::mt19937_64 rng(4242);
+  std::uniform_real_distribution<double> ang(0.01 * M_PI / 180, 6.0 * M_PI / 180), off(-70.0, 70.0),
+      gap(20.0, 60.0), len(2.7, 54.0), unit01(0.0, 1.0);
+  QuadratureAgreement agree;
+  int tensor = 0, tried = 0;
+  for (int k = 0; k < 4000; ++k) {
+    const double th = ang(rng), la = len(rng), lb = k % 3 == 0 ? len(rng) : la;
+    const double phi = 2.0 * M_PI * unit01(rng);
+    const Vec3 a = la * X, b = lb * Vec3{std::cos(th), std::sin(th) * std::cos(phi), std::sin(th) * std::sin(phi)};
+    const Vec3 P{off(rng), gap(rng) * std::cos(phi + 1.0), gap(rng) * std::sin(phi + 1.0)};
+    const double d = segment_distance(P, a, Vec3{0, 0, 0}, b);
+    if (d < 0.5 * std::max(la, lb) || d > 60.0) continue;
+    ++tried;
+    const CylinderPairIntegral c = cylinder_pair_integral(P, a, b, true);
+    const CylinderPairIntegral e = cylinder_pair_integral(P, a, b, false);
+    ASSERT_EQ(c.I, e.I) << k;
+    if (c.closed_form) continue;
+    EXPECT_GT(c.tensor_nodes, 0) << "pair " << k << " went to the adaptive quadrature";
+    ++tensor;
+    agree.check(P, a, b, c, k);
+  }
+  EXPECT_GT(tensor, 300) << tensor << " of " << tried;
+  EXPECT_LT(agree.worst, 1e-12);
+  agree.record();
+  std::printf("tensor rule: %d of %d distant pairs, worst relative difference %.3e\n", tensor, tried, agree.worst);
+}
+
+TEST(CylinderPairIntegral, TensorRuleMatchesIndependentQuadrature) {
+  // Parallel and near-parallel pairs at the rule's closest distance (half the longer length)
+  // and beyond, against the long-double nested quadrature of the test support.
+  const double L = 54.0;
+  int used = 0;
+  for (const double d : {27.0, 30.0, 40.0, 50.0})
+    for (const double stagger : {0.0, 13.5, 27.0, 54.0, -40.0})
+      for (const double th : {0.0, 1e-4, 0.02}) {
+        const Geometry g{"bundle", {0, 0, 0}, L * X, {stagger, d, 0}, L * Vec3{std::cos(th), 0, std::sin(th)}};
+        const CylinderPairIntegral c = cylinder_pair_integral(g.ri - g.rj, g.ai, g.bj, true);
+        if (c.tensor_nodes > 0) ++used;
+        const double ref = ref_I(g);
+        EXPECT_NEAR(c.I, ref, 1e-12 * ref) << "d " << d << " stagger " << stagger << " angle " << th;
+      }
+  EXPECT_GT(used, 20);
+}
