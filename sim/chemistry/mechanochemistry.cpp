@@ -128,6 +128,7 @@ Mechanochemistry::Mechanochemistry(Network& net, const MechanicsParams& mech, co
     motor_slot_ = st.motor_slot;
     end_load_ = st.end_load;
   }
+  set_end_ratchets();
   for (std::size_t i = 0; i < linker_slot_.size(); ++i) {
     const auto s = static_cast<std::size_t>(linker_slot_[i]);
     if (s >= linker_slots_ || linker_of_slot_[s] >= 0) throw std::invalid_argument("chemistry checkpoint: bad linker slot");
@@ -181,7 +182,7 @@ double Mechanochemistry::propensity(std::size_t r) const {
       const int end = k == 0 ? kPlus : kMinus;
       const double k0 = end == kPlus ? chem_.polymerization_plus : chem_.polymerization_minus;
       const auto n = static_cast<double>(copies(Species::Actin, end_comp_[2 * f + end]));
-      return ratchet_rate(k0 / copies_per_uM_ * n, end_load_[2 * f + end], chem_.ratchet_force);
+      return k0 / copies_per_uM_ * n * end_ratchet_[2 * f + end];
     }
     if (!can_depolymerize(net_, f)) return 0.0;
     return k == 2 ? chem_.depolymerization_plus : chem_.depolymerization_minus;
@@ -550,10 +551,16 @@ void Mechanochemistry::update_mechanics(ForceField& ff, const PairMemo* exact_pa
       update_end_compartment(f, e);
     }
   }
+  set_end_ratchets();
   std::fill(cylinder_shift_.begin(), cylinder_shift_.end(), 0);
   build_pairs(Species::Linker);
   if (free_total(Species::Motor) > 0) build_pairs(Species::Motor);
   else motor_pairs_.clear();
+}
+
+void Mechanochemistry::set_end_ratchets() {
+  end_ratchet_.resize(end_load_.size());
+  for (std::size_t k = 0; k < end_load_.size(); ++k) end_ratchet_[k] = ratchet_factor(end_load_[k], chem_.ratchet_force);
 }
 
 ChemistryState Mechanochemistry::state() const {

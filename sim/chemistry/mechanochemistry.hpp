@@ -164,6 +164,11 @@ class Mechanochemistry : public ReactionSystem {
   std::vector<double> linker_slot_rate_, motor_unbind_rate_, motor_walk_rate_;  ///< per slot, 1/s
 
   std::vector<double> end_load_;             ///< [2 f + end]
+  /// ratchet_factor(end_load_, ratchet_force), kept with end_load_: the polymerisation
+  /// propensities are re-read after every diffusion step of actin, the loads change only in
+  /// update_mechanics().
+  std::vector<double> end_ratchet_;
+  void set_end_ratchets();
   std::vector<std::uint32_t> end_comp_;      ///< [2 f + end]
   std::vector<std::vector<std::uint32_t>> ends_in_comp_;  ///< poly reactions per compartment
   std::vector<std::int32_t> cylinder_shift_;  ///< per filament: minus-end cylinders added since the pairs were built

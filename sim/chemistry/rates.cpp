@@ -5,9 +5,9 @@
 
 namespace cytoquake::sim {
 
-double ratchet_rate(double k0, double compressive_load, double f0) {
-  return k0 * std::exp(-std::max(0.0, compressive_load) / f0);
-}
+double ratchet_factor(double compressive_load, double f0) { return std::exp(-std::max(0.0, compressive_load) / f0); }
+
+double ratchet_rate(double k0, double compressive_load, double f0) { return k0 * ratchet_factor(compressive_load, f0); }
 
 double linker_unbinding_rate(const ChemistryParams& p, double tension) {
   return p.linker_unbinding * std::exp(tensile_load(tension) / p.linker_slip_force);

@@ -15,6 +15,9 @@ inline double tensile_load(double tension) { return tension > 0.0 ? tension : 0.
 /// Brownian ratchet: k0 exp(-F / F0), F the compressive load on the growing end along its
 /// direction (>= 0; a pulled end has F = 0).
 double ratchet_rate(double k0, double compressive_load, double f0);
+/// exp(-F / F0) of ratchet_rate: ratchet_rate(k0, F, F0) == k0 * ratchet_factor(F, F0) to the
+/// bit (the chemistry keeps one factor per end between mechanical updates).
+double ratchet_factor(double compressive_load, double f0);
 
 /// alpha-actinin slip bond: k0 exp(F / F0), F = max(0, T).
 double linker_unbinding_rate(const ChemistryParams& p, double tension);

@@ -31,6 +31,7 @@
 // decrease that round-off can resolve. The reported reason is checked at the returned
 // point: force_tolerance is never reported for a point that does not meet it.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <concepts>
 #include <cstdint>
@@ -102,6 +103,10 @@ struct MinimizeCarry {
   double value = 0.0;             ///< f at x
   std::vector<double> gradient;   ///< grad f at x (x.size() entries), or empty
   double previous_decrease = 0.0; ///< alpha (grad f . d) of the last accepted step (< 0), or 0
+  /// The iteration's vectors, kept between calls so that a caller running many short
+  /// minimisations does not allocate and zero them each time (every entry is written before
+  /// it is read, so their contents on entry do not matter).
+  std::array<std::vector<double>, 9> workspace;
 };
 
 /// M = I: plain conjugate gradients.
@@ -135,7 +140,11 @@ MinimizeResult minimize_pcg(F&& f, std::span<double> x, const MinimizerParams& p
 
   const std::size_t n = x.size();
   // best_x, best_g: the best trial of the current line search, swapped with xt, gt (no copies).
-  std::vector<double> g(n), gnew(n), d(n), xt(n), gt(n), z(n), znew(n), best_x(n), best_g(n);
+  std::array<std::vector<double>, 9> local;
+  auto& ws = carry != nullptr ? carry->workspace : local;
+  for (auto& v : ws) v.resize(n);
+  auto &g = ws[0], &gnew = ws[1], &d = ws[2], &xt = ws[3], &gt = ws[4], &z = ws[5], &znew = ws[6], &best_x = ws[7],
+       &best_g = ws[8];
   MinimizeResult res;
   double fx = 0.0;
   if (carry != nullptr && !carry->gradient.empty()) {
