@@ -91,20 +91,41 @@ void CylinderNeighborList::add_fresh(std::span<const double> x) {
   const std::size_t nc = cyl_.size();
   std::vector<Vec3> mid(nc);
   std::vector<double> half(nc);
+  double half_max = 0.0;
+  Vec3 lo{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(), std::numeric_limits<double>::max()};
+  Vec3 hi = -lo;
   for (std::size_t c = 0; c < nc; ++c) {
     const Vec3 r0 = bead(x_at_build_, cyl_[c].b0), r1 = bead(x_at_build_, cyl_[c].b0 + 1);
     mid[c] = 0.5 * (r0 + r1);
     half[c] = 0.5 * norm(r1 - r0);
+    half_max = std::max(half_max, half[c]);
+    for (int d = 0; d < 3; ++d) {
+      lo[d] = std::min(lo[d], mid[c][d]);
+      hi[d] = std::max(hi[d], mid[c][d]);
+    }
   }
-  for (const std::uint32_t i : fresh_) {
-    const Vec3 ri = bead(x_at_build_, cyl_[i].b0), ai = bead(x_at_build_, cyl_[i].b0 + 1) - ri;
-    for (std::uint32_t j = 0; j < nc; ++j) {
-      if ((is_fresh[j] && j <= i) || !pair_allowed(i, j)) continue;  // pairs of two fresh ones once
-      const double reach = range + half[i] + half[j];
-      if (norm2(mid[j] - mid[i]) > reach * reach * (1.0 + kDistanceMargin)) continue;
-      const Vec3 rj = bead(x_at_build_, cyl_[j].b0);
-      const double d = segment_distance(ri, ai, rj, bead(x_at_build_, cyl_[j].b0 + 1) - rj);
-      if (d < range) found.push_back({{std::min(i, j), std::max(i, j)}, d});
+  auto consider = [&](std::uint32_t i, const Vec3& ri, const Vec3& ai, std::uint32_t j) {
+    if ((is_fresh[j] && j <= i) || !pair_allowed(i, j)) return;  // pairs of two fresh ones once
+    const double reach = range + half[i] + half[j];
+    if (norm2(mid[j] - mid[i]) > reach * reach * (1.0 + kDistanceMargin)) return;
+    const Vec3 rj = bead(x_at_build_, cyl_[j].b0);
+    const double d = segment_distance(ri, ai, rj, bead(x_at_build_, cyl_[j].b0 + 1) - rj);
+    if (d < range) found.push_back({{std::min(i, j), std::max(i, j)}, d});
+  };
+  if (fresh_.size() < kFreshCellListFrom) {
+    for (const std::uint32_t i : fresh_) {
+      const Vec3 ri = bead(x_at_build_, cyl_[i].b0), ai = bead(x_at_build_, cyl_[i].b0 + 1) - ri;
+      for (std::uint32_t j = 0; j < nc; ++j) consider(i, ri, ai, j);
+    }
+  } else {
+    // Many fresh cylinders: the others from the cells around each one. Every partner that
+    // can pass the midpoint test lies within range + 2 half_max of it (the margin aside, far
+    // below the cells' extra width), so the pairs found are the same as by the full scan.
+    const double cell = (range + 2.0 * half_max) * (1.0 + 1e-6);
+    const CellList cells(lo, {hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]}, cell, mid);
+    for (const std::uint32_t i : fresh_) {
+      const Vec3 ri = bead(x_at_build_, cyl_[i].b0), ai = bead(x_at_build_, cyl_[i].b0 + 1) - ri;
+      cells.for_each_near(cells.cell_of(mid[i]), [&](std::uint32_t j) { consider(i, ri, ai, j); });
     }
   }
   std::sort(found.begin(), found.end());

@@ -33,6 +33,9 @@ class CylinderNeighborList {
   /// Relative safety margin (of the cut-off) on the distance bound that lets update() skip
   /// the distance test of a candidate; far above the rounding of a segment distance.
   static constexpr double kDistanceMargin = 1e-9;
+  /// From this many cylinders to search afresh on (beads moved beyond half the skin), their
+  /// partners come from a cell list instead of a scan of every cylinder (the same pairs).
+  static constexpr std::size_t kFreshCellListFrom = 8;
 
   /// The cylinders of net (filament order); cutoff in nm. No pairs until update().
   CylinderNeighborList(const Network& net, double cutoff);

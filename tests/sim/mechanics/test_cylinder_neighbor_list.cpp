@@ -75,6 +75,43 @@ TEST(CylinderNeighborList, PairSetEqualsBruteForceAlongAWalk) {
   EXPECT_GT(near_cutoff, 100u);
 }
 
+TEST(CylinderNeighborList, ManyFreshCylindersFoundThroughCellsAsByTheFullScan) {
+  // Between kFreshCellListFrom and 1/kPartialFraction of the cylinders searched afresh per
+  // update (the partners come from a cell list): the pair set is still the brute-force one.
+  MechanicsParams p;
+  std::mt19937_64 rng(23);
+  const Network net = random_two_cylinder_filaments(200, 500.0, rng);
+  ExcludedVolume ev(net, p);
+  auto x = net.positions();
+  const std::size_t nb = x.size() / 3;
+  std::uniform_int_distribution<std::size_t> pick(0, nb - 1);
+  std::normal_distribution<double> jump(0.0, 6.0);
+  ev.update(x);
+  const std::size_t rebuilds = ev.neighbor_list().num_rebuilds();
+  for (int it = 0; it < 12; ++it) {
+    for (int k = 0; k < 12; ++k) {  // 12 beads jump ~10 nm: their 12-24 cylinders go fresh
+      const std::size_t b = pick(rng);
+      for (int c = 0; c < 3; ++c) x[3 * b + c] += jump(rng);
+    }
+    ev.update(x);
+    std::set<std::pair<std::uint32_t, std::uint32_t>> got, want;
+    for (std::size_t e = 0; e < ev.num_elements(); ++e) {
+      const ElementBeads b = ev.element_beads(e);
+      got.insert({b.index[0], b.index[2]});
+    }
+    for (std::uint32_t i = 0; i + 1 < nb; ++i)
+      for (std::uint32_t j = i + 1; j + 1 < nb; ++j) {
+        if (i % 3 == 2 || j % 3 == 2 || j == i + 1) continue;
+        const Vec3 ri = bead(x, i), rj = bead(x, j);
+        if (segment_distance(ri, bead(x, i + 1) - ri, rj, bead(x, j + 1) - rj) < p.excluded_volume_cutoff)
+          want.insert({i, j});
+      }
+    ASSERT_EQ(got, want) << "step " << it;
+  }
+  EXPECT_EQ(ev.neighbor_list().num_rebuilds(), rebuilds);  // partial searches only
+  EXPECT_GT(ev.neighbor_list().num_fresh_searches(), 12u * CylinderNeighborList::kFreshCellListFrom);
+}
+
 TEST(CylinderNeighborList, AdoptedCandidatesSurviveAddedAndRemovedCylinders) {
   // The previous cycle's list, taken over after cylinders were added (a new plus-end bead, a
   // new minus-end bead), removed (a plus-end cylinder, a whole filament) and beads moved,
