@@ -123,6 +123,17 @@ void FarPairModel::index_rooms() const {
   }
 }
 
+void FarPairModel::index_cylinder(std::uint32_t c) const {
+  double room_min = std::numeric_limits<double>::infinity(), offsets_max = 0.0;
+  for (std::uint32_t q = cyl_start_[c]; q < cyl_start_[c + 1]; ++q) {
+    const Room& r = rooms_[cyl_pairs_[q]];
+    room_min = std::min(room_min, 1.0 / r.inv_room);
+    offsets_max = std::max(offsets_max, r.off_a + r.off_b);
+  }
+  cyl_room_min_[c] = room_min;
+  cyl_offsets_max_[c] = offsets_max;
+}
+
 void FarPairModel::store(PairMemo& memo) const {
   memo.begin(built_.size());
   for (const PairMemo::Entry& e : built_) memo.add(e);
@@ -235,6 +246,8 @@ std::size_t FarPairModel::relinearize(std::span<const double> x, double fraction
     throw std::invalid_argument("FarPairModel::relinearize: the gradient has the wrong size");
   build_model();
   std::size_t count = 0, kept = 0;
+  bool dropped = false;
+  touched_.clear();
   // The bound from the cylinders' moves first (pair_use <= pair_use_bound; the factor covers
   // their rounding), the exact use only where it could pass the fraction.
   constexpr double kRounding = 1.0 + 1e-12;
@@ -262,11 +275,14 @@ std::size_t FarPairModel::relinearize(std::span<const double> x, double fraction
       ++count;
       if (d < far_distance_ || !std::isfinite(p.c)) {
         near_.push_back(p.element);
+        dropped = true;
         continue;
       }
       add_far(p, 1.0);
       rooms_[k] = room_of(p);
       note_room(rooms_[k]);
+      touched_.push_back(rooms_[k].a);
+      touched_.push_back(rooms_[k].b);
     }
     if (kept != k) {
       rooms_[kept] = rooms_[k];
@@ -276,7 +292,12 @@ std::size_t FarPairModel::relinearize(std::span<const double> x, double fraction
   }
   far_.resize(kept);
   rooms_.resize(kept);
-  if (count > 0) index_rooms();
+  if (dropped) {
+    index_rooms();
+  } else {
+    // Same pairs at the same places: only the bounds of the cylinders whose pairs changed.
+    for (const std::uint32_t c : touched_) index_cylinder(c);
+  }
   return count;
 }
 

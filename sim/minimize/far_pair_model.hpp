@@ -131,6 +131,9 @@ class FarPairModel {
   // cylinders have moved at most (f room - its offsets) / 2, so only the pairs of cylinders
   // that moved more than that for their least roomy pair need a look.
   void index_rooms() const;
+  // The smallest room and largest offsets of the pairs of cylinder c again (after a
+  // re-linearisation that kept every pair far and in its place: the lists stay as they are).
+  void index_cylinder(std::uint32_t c) const;
   // Below this the bound of every pair of the cylinder starting at bead c is at most f (a lower
   // bound of (f room - offsets) / 2 over its pairs; the factor covers the rounding of the
   // bound's own sums).
@@ -165,6 +168,7 @@ class FarPairModel {
   // their largest off_a + off_b (nm).
   mutable std::vector<std::uint32_t> cyl_start_, cyl_pairs_;
   mutable std::vector<double> cyl_room_min_, cyl_offsets_max_;
+  std::vector<std::uint32_t> touched_;  ///< relinearize: the cylinders of its re-linearised pairs
 };
 
 }  // namespace cytoquake::sim
