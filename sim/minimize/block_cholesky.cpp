@@ -76,17 +76,47 @@ void inv_lower3(const double* l, double* v) {
 }  // namespace
 
 void BlockCholesky::analyze(std::size_t n, std::span<const std::pair<std::uint32_t, std::uint32_t>> pairs) {
+  // The ordering and the symbolic factorisation depend on the set of blocks alone: the same
+  // set as the last analyze() (a network whose filaments kept their beads) keeps them, and
+  // only where each input pair is stored is looked up again. The sets are equal when every
+  // input block is in the stored pattern and they fill all of its off-diagonal blocks.
+  for (const auto& [i, j] : pairs)
+    if (i >= n || j >= n || i == j)
+      throw std::invalid_argument("BlockCholesky: block (" + std::to_string(i) + ", " + std::to_string(j) +
+                                  ") is not an off-diagonal block of a " + std::to_string(n) + "-bead matrix");
+  if (analyzed_ && n == n_) {
+    seen_.resize(ai_.size(), 0);
+    if (++stamp_ == 0) {  // (after 2^32 calls)
+      std::fill(seen_.begin(), seen_.end(), 0u);
+      stamp_ = 1;
+    }
+    std::size_t distinct = 0;
+    bool inside = true;
+    pair_slots_.resize(pairs.size());
+    for (std::size_t q = 0; q < pairs.size() && inside; ++q) {
+      const std::uint32_t a = pos_[pairs[q].first], b = pos_[pairs[q].second];
+      const std::uint32_t col = std::max(a, b), row = std::min(a, b);
+      const auto first = ai_.begin() + ap_[col], last = ai_.begin() + ap_[col + 1];
+      const auto it = std::lower_bound(first, last, row);
+      inside = it != last && *it == row;
+      if (!inside) break;
+      const auto index = static_cast<std::uint32_t>(it - ai_.begin());
+      if (seen_[index] != stamp_) seen_[index] = stamp_, ++distinct;
+      pair_slots_[q] = {index, a > b};
+    }
+    if (inside && distinct + n == ai_.size()) {
+      clear_values();
+      std::fill(x_.begin(), x_.end(), 0.0);  // (factorize expects it zero; a failed one may not leave it so)
+      return;
+    }
+  }
+  analyzed_ = false;
   n_ = n;
   const auto ni = static_cast<int>(n);
   // Fill-reducing order of the bead graph.
   std::vector<Eigen::Triplet<double, int>> t;
   t.reserve(pairs.size() + n);
-  for (const auto& [i, j] : pairs) {
-    if (i >= n || j >= n || i == j)
-      throw std::invalid_argument("BlockCholesky: block (" + std::to_string(i) + ", " + std::to_string(j) +
-                                  ") is not an off-diagonal block of a " + std::to_string(n) + "-bead matrix");
-    t.emplace_back(static_cast<int>(std::max(i, j)), static_cast<int>(std::min(i, j)), 1.0);
-  }
+  for (const auto& [i, j] : pairs) t.emplace_back(static_cast<int>(std::max(i, j)), static_cast<int>(std::min(i, j)), 1.0);
   for (int i = 0; i < ni; ++i) t.emplace_back(i, i, 1.0);
   Eigen::SparseMatrix<double, Eigen::ColMajor, int> g(ni, ni);
   g.setFromTriplets(t.begin(), t.end());
@@ -165,6 +195,7 @@ void BlockCholesky::analyze(std::size_t n, std::span<const std::pair<std::uint32
   x_.assign(9 * n, 0.0);
   fill_.assign(n, 0);
   y_.assign(3 * n, 0.0);
+  analyzed_ = true;
 }
 
 BlockCholesky::Slot BlockCholesky::slot(std::uint32_t i, std::uint32_t j) const {

@@ -50,6 +50,9 @@ class BlockCholesky {
 
  private:
   std::size_t n_ = 0;
+  bool analyzed_ = false;
+  std::vector<std::uint32_t> seen_;  // analyze: the stored blocks an input pair maps to, by stamp
+  std::uint32_t stamp_ = 0;
   std::vector<std::uint32_t> order_, pos_;  // order_[new] = old bead, pos_[old] = new
   // A in the permuted order, upper triangle by columns: column k holds rows i <= k.
   std::vector<std::uint32_t> ap_, ai_;

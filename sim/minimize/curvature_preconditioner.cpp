@@ -13,7 +13,8 @@ namespace cytoquake::sim {
 
 struct CurvaturePreconditioner::Impl {
   const ForceField* ff;
-  BlockCholesky chol;
+  BlockCholesky own;
+  BlockCholesky* chol = &own;  // or the caller's, kept between preconditioners
   // The 3 x 3 blocks the elements add, in assembly order: the beads they couple (needed once,
   // for the pattern), where they go in the factor's storage, and their values at the last
   // assembly.
@@ -86,8 +87,8 @@ struct CurvaturePreconditioner::Impl {
 
   // The collected blocks, plus sigma on the diagonal, into the factor's storage.
   void scatter() {
-    chol.clear_values();
-    std::span<double> v = chol.values();
+    chol->clear_values();
+    std::span<double> v = chol->values();
     for (std::size_t b = 0; b < blocks.size(); ++b) {
       const BlockCholesky::Slot s = blocks[b].slot;
       double* out = &v[9 * s.index];
@@ -104,7 +105,7 @@ struct CurvaturePreconditioner::Impl {
 };
 
 CurvaturePreconditioner::CurvaturePreconditioner(const ForceField& ff, std::span<const double> x,
-                                                 std::int64_t refresh_every, bool cross_links)
+                                                 std::int64_t refresh_every, bool cross_links, BlockCholesky* factor)
     : impl_(std::make_unique<Impl>()), refresh_every_(refresh_every) {
   if (refresh_every < 1)
     throw std::invalid_argument("CurvaturePreconditioner: refresh_every = " + std::to_string(refresh_every) +
@@ -112,17 +113,18 @@ CurvaturePreconditioner::CurvaturePreconditioner(const ForceField& ff, std::span
   Impl& d = *impl_;
   d.ff = &ff;
   d.cross_links = cross_links;
+  if (factor != nullptr) d.chol = factor;
   d.collect(x);
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
   for (const auto& b : d.blocks)
     if (b.i != b.j) pairs.emplace_back(b.i, b.j);
-  d.chol.analyze(ff.num_beads(), pairs);
-  const auto slots = d.chol.pair_slots();
+  d.chol->analyze(ff.num_beads(), pairs);
+  const auto slots = d.chol->pair_slots();
   std::size_t q = 0;
-  for (auto& b : d.blocks) b.slot = b.i != b.j ? slots[q++] : d.chol.diagonal_slot(b.i);
-  for (std::uint32_t b = 0; b < ff.num_beads(); ++b) d.diagonal.push_back(d.chol.diagonal_slot(b).index);
+  for (auto& b : d.blocks) b.slot = b.i != b.j ? slots[q++] : d.chol->diagonal_slot(b.i);
+  for (std::uint32_t b = 0; b < ff.num_beads(); ++b) d.diagonal.push_back(d.chol->diagonal_slot(b).index);
   d.scatter();
-  d.chol.factorize();
+  d.chol->factorize();
   ++builds_;
 }
 
@@ -134,11 +136,11 @@ bool CurvaturePreconditioner::refresh(std::span<const double> x, std::int64_t it
   if (iteration % refresh_every_ != 0) return false;
   impl_->collect(x);
   impl_->scatter();
-  impl_->chol.factorize();
+  impl_->chol->factorize();
   ++builds_;
   return true;
 }
 
-void CurvaturePreconditioner::apply(std::span<const double> g, std::span<double> z) const { impl_->chol.solve(g, z); }
+void CurvaturePreconditioner::apply(std::span<const double> g, std::span<double> z) const { impl_->chol->solve(g, z); }
 
 }  // namespace cytoquake::sim

@@ -19,6 +19,7 @@
 
 namespace cytoquake::sim {
 
+class BlockCholesky;
 class ForceField;
 
 class CurvaturePreconditioner {
@@ -29,9 +30,12 @@ class CurvaturePreconditioner {
   static constexpr double kShift = 0.05;
 
   /// Builds M at x. refresh_every: CG iterations between rebuilds at the current point (>= 1);
-  /// cross_links: keep the couplings between filaments (above).
+  /// cross_links: keep the couplings between filaments (above). factor: a factorisation kept by
+  /// the caller between preconditioners (one simulation cycle to the next), used instead of an
+  /// own one; its ordering and symbolic factorisation serve again while the block pattern is
+  /// the same (BlockCholesky::analyze), which changes no number. It must outlive this object.
   CurvaturePreconditioner(const ForceField& ff, std::span<const double> x, std::int64_t refresh_every,
-                          bool cross_links = true);
+                          bool cross_links = true, BlockCholesky* factor = nullptr);
   ~CurvaturePreconditioner();
   CurvaturePreconditioner(CurvaturePreconditioner&&) noexcept;
   CurvaturePreconditioner& operator=(CurvaturePreconditioner&&) noexcept;

@@ -42,7 +42,7 @@ constexpr double kRelinearizeAbove = 0.25;
 // reason, energy, largest force and the terms' energies are the exact ones at x.
 EnergyMinimizeResult minimize_with_far_pairs_linearized(ForceField& ff, std::span<double> x,
                                                         const MinimizerParams& params, const MinimizerHooks& hooks,
-                                                        PairMemo* memo) {
+                                                        PairMemo* memo, BlockCholesky* factor) {
   auto exact_model = [&](const PairMemo* lookup = nullptr) {
     return std::make_unique<FarPairModel>(ff, std::span<const double>(x), params.far_pair_distance,
                                           params.far_pair_min_distance, lookup);
@@ -67,7 +67,7 @@ EnergyMinimizeResult minimize_with_far_pairs_linearized(ForceField& ff, std::spa
   std::unique_ptr<CurvaturePreconditioner> m;
   if (params.preconditioner_refresh > 0)
     m = std::make_unique<CurvaturePreconditioner>(ff, std::span<const double>(x), params.preconditioner_refresh,
-                                                  params.preconditioner_cross_links);
+                                                  params.preconditioner_cross_links, factor);
   for (;;) {
     if (exact && max_bead_norm(model->forces0()) <= params.force_tolerance) {
       res.reason = StopReason::ForceTolerance;
@@ -124,16 +124,16 @@ EnergyMinimizeResult minimize_with_far_pairs_linearized(ForceField& ff, std::spa
 }  // namespace
 
 EnergyMinimizeResult minimize(ForceField& ff, std::span<double> x, const MinimizerParams& params,
-                              const MinimizerHooks& hooks, PairMemo* memo) {
+                              const MinimizerHooks& hooks, PairMemo* memo, BlockCholesky* factor) {
   params.validate();
-  if (params.far_pair_distance > 0.0) return minimize_with_far_pairs_linearized(ff, x, params, hooks, memo);
+  if (params.far_pair_distance > 0.0) return minimize_with_far_pairs_linearized(ff, x, params, hooks, memo, factor);
   EnergyMinimizeResult res;
   if (params.preconditioner_refresh == 0) {
     static_cast<MinimizeResult&>(res) = minimize_cg(EnergyObjective(ff), x, params, hooks);
   } else {
     // The curvature terms' element lists are fixed for a ForceField, so one preconditioner
     // (one symbolic factorisation) serves the whole minimisation.
-    CurvaturePreconditioner m(ff, x, params.preconditioner_refresh, params.preconditioner_cross_links);
+    CurvaturePreconditioner m(ff, x, params.preconditioner_refresh, params.preconditioner_cross_links, factor);
     static_cast<MinimizeResult&>(res) = minimize_pcg(EnergyObjective(ff), x, params, m, hooks);
   }
   res.terms = ff.energy_by_term(x);

@@ -19,6 +19,7 @@
 
 namespace cytoquake::sim {
 
+class BlockCholesky;
 class PairMemo;
 
 /// The force field as a minimiser objective: value = energy, gradient = -forces. The first
@@ -45,8 +46,10 @@ struct EnergyMinimizeResult : MinimizeResult {
 /// Minimises ff's energy from x (overwritten with the result). A starting point with a
 /// non-finite energy throws NonFiniteEnergy naming the element. A memo carries
 /// excluded-volume pair results from one call to the next (one simulation cycle to the
-/// next); it changes no number.
+/// next), and a factor the preconditioner's ordering and symbolic factorisation while the
+/// block pattern stays the same (CurvaturePreconditioner); neither changes a number.
 EnergyMinimizeResult minimize(ForceField& ff, std::span<double> x, const MinimizerParams& params,
-                              const MinimizerHooks& hooks = {}, PairMemo* memo = nullptr);
+                              const MinimizerHooks& hooks = {}, PairMemo* memo = nullptr,
+                              BlockCholesky* factor = nullptr);
 
 }  // namespace cytoquake::sim

@@ -154,7 +154,8 @@ CycleRecord Simulation::run_cycle() {
   const double probe_seconds = seconds_since(t_probe);
   // (a non-finite state from the chemistry throws a named error at the first evaluation)
   EnergyMinimizeResult m =
-      minimize(ff, std::span<double>(x), p_.minimizer, cancel_hooks("cycle " + std::to_string(cycle_)), &pair_memo_);
+      minimize(ff, std::span<double>(x), p_.minimizer, cancel_hooks("cycle " + std::to_string(cycle_)), &pair_memo_,
+               &factor_memory_);
   net_->set_positions(x);
   rec.minimization_seconds = seconds_since(t1) - probe_seconds;
   const auto t2 = clock::now();

@@ -23,6 +23,7 @@
 #include "sim/core/network.hpp"
 #include "sim/run/observer.hpp"
 #include "sim/mechanics/pair_memo.hpp"
+#include "sim/minimize/block_cholesky.hpp"
 #include "sim/core/mechanics_params.hpp"
 #include "sim/minimize/minimizer_params.hpp"
 #include "sim/run/run_params.hpp"
@@ -114,6 +115,7 @@ class Simulation {
   /// Excluded-volume pair results of the last exact evaluation, for the next cycle's first
   /// (a cache of numbers the evaluation would recompute bit for bit: not part of the state).
   PairMemo pair_memo_;
+  BlockCholesky factor_memory_;  ///< the preconditioner's factorisation, kept between cycles (minimize)
   /// The last cycle's force field, whose neighbour lists the next one takes over when the
   /// cylinders are the same (also a cache: not part of the state).
   std::unique_ptr<ForceField> last_ff_;

@@ -3,6 +3,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <set>
 #include <stdexcept>
@@ -136,4 +137,83 @@ TEST(BlockCholesky, RejectsIndefiniteMatricesAndBadPatterns) {
   BlockCholesky g;
   g.analyze(3, pairs);
   EXPECT_THROW(g.slot(0, 2), std::invalid_argument);  // (0, 2) not in the pattern
+}
+
+namespace {
+
+// Writes into f (analyzed with a pattern holding `blocks`) the same deterministic SPD matrix
+// for the same blocks: a spring per block plus 0.1 I.
+void fill_springs(BlockCholesky& f, std::size_t n, const std::set<std::pair<std::uint32_t, std::uint32_t>>& blocks) {
+  f.clear_values();
+  auto v = f.values();
+  auto add = [&](std::uint32_t i, std::uint32_t j, double w) {
+    const BlockCholesky::Slot s = f.slot(i, j);
+    for (int k : {0, 4, 8}) v[9 * s.index + k] += w;
+    v[9 * s.index + 1] += 0.01 * w;  // a little off-diagonal, the same in both orientations
+    v[9 * s.index + 3] += 0.01 * w;
+  };
+  for (std::uint32_t i = 0; i < n; ++i) add(i, i, 0.1);
+  for (const auto& [i, j] : blocks) {
+    const double w = 1.0 + 0.001 * (i + 7 * j % 13);
+    add(i, i, w);
+    add(j, j, w);
+    add(i, j, -w);
+  }
+}
+
+std::vector<double> solve_with(BlockCholesky& f, std::size_t n,
+                               const std::set<std::pair<std::uint32_t, std::uint32_t>>& blocks) {
+  fill_springs(f, n, blocks);
+  f.factorize();
+  std::vector<double> b(3 * n), x(3 * n);
+  for (std::size_t k = 0; k < b.size(); ++k) b[k] = std::sin(0.37 * static_cast<double>(k));
+  f.solve(b, x);
+  return x;
+}
+
+}  // namespace
+
+TEST(BlockCholesky, AnalyzingAgainGivesTheFactorOfAFreshAnalysisBitForBit) {
+  // analyze() keeps its ordering and symbolic factorisation when the block set is the same
+  // (in any order, with duplicates); any other set (one block fewer, one more, another bead
+  // count) is analysed afresh. Either way every number equals a fresh object's.
+  const std::size_t n = 80;
+  std::mt19937_64 rng(29);
+  std::uniform_int_distribution<std::uint32_t> bead(0, n - 1);
+  std::set<std::pair<std::uint32_t, std::uint32_t>> a;
+  for (std::uint32_t i = 0; i + 1 < n; ++i) a.insert({i, i + 1});
+  while (a.size() < 160) {
+    const std::uint32_t i = bead(rng), j = bead(rng);
+    if (i != j) a.insert({std::min(i, j), std::max(i, j)});
+  }
+  std::set<std::pair<std::uint32_t, std::uint32_t>> fewer = a, more = a;
+  fewer.erase(std::next(fewer.begin(), 40));
+  more.insert({0, n - 1});
+  auto listed = [&](const std::set<std::pair<std::uint32_t, std::uint32_t>>& s, bool shuffled) {
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> v(s.begin(), s.end());
+    if (shuffled) {
+      std::shuffle(v.begin(), v.end(), rng);
+      v.insert(v.end(), v.begin(), v.begin() + 10);
+      for (std::size_t q = 0; q < v.size(); q += 4) std::swap(v[q].first, v[q].second);
+    }
+    return v;
+  };
+  BlockCholesky kept;
+  for (const auto* s : {&a, &a, &fewer, &a, &more, &more}) {
+    const auto pairs = listed(*s, true);
+    kept.analyze(n, pairs);
+    const std::vector<double> got = solve_with(kept, n, *s);
+    BlockCholesky fresh;
+    fresh.analyze(n, listed(*s, false));
+    EXPECT_EQ(got, solve_with(fresh, n, *s));
+    for (std::size_t q = 0; q < pairs.size(); ++q) {
+      EXPECT_EQ(kept.pair_slots()[q].index, kept.slot(pairs[q].first, pairs[q].second).index);
+      EXPECT_EQ(kept.pair_slots()[q].transposed, kept.slot(pairs[q].first, pairs[q].second).transposed);
+    }
+  }
+  // Another bead count: analysed afresh (the pattern's indices would not fit).
+  kept.analyze(n + 1, listed(a, true));
+  BlockCholesky fresh;
+  fresh.analyze(n + 1, listed(a, false));
+  EXPECT_EQ(solve_with(kept, n + 1, a), solve_with(fresh, n + 1, a));
 }
