@@ -14,6 +14,7 @@
 #include <bit>
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 namespace cytoquake::sim {
@@ -76,6 +77,28 @@ class PairMemo {
       }
       if (same(next_entries_[static_cast<std::size_t>(k)].y, e.y)) return;
     }
+  }
+  /// A new generation made of `entries` (taken over, not copied) replaces the old at once:
+  /// the same as begin(n), add() of each entry and commit(). (A repeated key stays in the
+  /// list, where only the order-following lookup can meet it; a key's result is a function of
+  /// the key, so either copy is the same.)
+  void replace(std::vector<Entry>&& entries) {
+    std::size_t cap = 16;
+    while (cap < 2 * entries.size()) cap *= 2;
+    next_slots_.assign(cap, -1);
+    const std::size_t mask = cap - 1;
+    for (std::size_t k = 0; k < entries.size(); ++k)
+      for (std::size_t s = hash(entries[k].y) & mask;; s = (s + 1) & mask) {
+        const std::int32_t q = next_slots_[s];
+        if (q < 0) {
+          next_slots_[s] = static_cast<std::int32_t>(k);
+          break;
+        }
+        if (same(entries[static_cast<std::size_t>(q)].y, entries[k].y)) break;
+      }
+    entries_ = std::move(entries);
+    slots_.swap(next_slots_);
+    next_entries_.clear();
   }
   /// The new generation replaces the old.
   void commit() {

@@ -43,23 +43,21 @@ FarPairModel::FarPairModel(ForceField& ff, std::span<const double> x0, double fa
       // (which pairs are far, their linear shares) is made from these results only when it
       // is used (build_model): most exact evaluations end a minimisation.
       for (std::size_t e = 0; e < ev_->num_elements(); ++e) {
-        FarPair p;
-        locate(x0, e, p);
-        const PairMemo::Entry* hit = memo != nullptr ? memo->find(p.y, cursor) : nullptr;
-        double up = 0.0, d = 0.0;
-        if (hit != nullptr) {
-          p.g = hit->grad;
-          up = hit->energy;
-          d = hit->distance;
+        const std::array<std::uint32_t, 4> beads = ev_->element_beads(e).index;
+        PairMemo::Entry& b = built_.emplace_back();
+        b.y = PairMemo::coords_of(x0, beads);
+        if (const PairMemo::Entry* hit = memo != nullptr ? memo->find(b.y, cursor) : nullptr) {
+          b.grad = hit->grad;
+          b.energy = hit->energy;
+          b.distance = hit->distance;
         } else {
-          up = evaluate(x0, p);
-          d = pair_distance(p);
+          b.energy = evaluate(x0, e, beads, b.grad);
+          b.distance = pair_distance(b.y);
         }
-        built_.push_back({p.y, up, p.g, d});
-        built_beads_.push_back(p.beads);
-        ut += up;
+        built_beads_.push_back(beads);
+        ut += b.energy;
         for (std::size_t k = 0; k < 4; ++k)
-          for (std::size_t c = 0; c < 3; ++c) forces0_[3 * p.beads[k] + c] -= p.g[3 * k + c];
+          for (std::size_t c = 0; c < 3; ++c) forces0_[3 * beads[k] + c] -= b.grad[3 * k + c];
       }
     }
     term_energies0_.push_back(ut);
@@ -77,6 +75,7 @@ FarPairModel::FarPairModel(ForceField& ff, std::span<const double> x0, double fa
 
 void FarPairModel::build_model() const {
   if (modelled_) return;
+  if (stored_) throw std::logic_error("FarPairModel: the pair results were moved to a memo (store)");
   modelled_ = true;
   g_far_.assign(x0_.size(), 0.0);
   far_.reserve(built_.size());
@@ -134,10 +133,10 @@ void FarPairModel::index_cylinder(std::uint32_t c) const {
   cyl_offsets_max_[c] = offsets_max;
 }
 
-void FarPairModel::store(PairMemo& memo) const {
-  memo.begin(built_.size());
-  for (const PairMemo::Entry& e : built_) memo.add(e);
-  memo.commit();
+void FarPairModel::store(PairMemo& memo) {
+  if (!modelled_) stored_ = true;  // (a built model keeps what it needs in far_ and near_)
+  memo.replace(std::move(built_));
+  built_.clear();
 }
 
 void FarPairModel::locate(std::span<const double> x, std::size_t e, FarPair& p) const {
@@ -146,22 +145,23 @@ void FarPairModel::locate(std::span<const double> x, std::size_t e, FarPair& p) 
   p.y = PairMemo::coords_of(x, p.beads);
 }
 
-double FarPairModel::evaluate(std::span<const double> x, FarPair& p) {
+double FarPairModel::evaluate(std::span<const double> x, std::size_t e, const std::array<std::uint32_t, 4>& beads,
+                              std::array<double, 12>& g) {
   // The scratch array is zero outside this call; the four beads are distinct (the pair's
   // cylinders share no bead).
-  const double u = ev_->add_element_forces(x, p.element, scratch_);
+  const double u = ev_->add_element_forces(x, e, scratch_);
   for (std::size_t k = 0; k < 4; ++k)
     for (std::size_t c = 0; c < 3; ++c) {
-      const std::size_t i = 3 * p.beads[k] + c;
-      p.g[3 * k + c] = -scratch_[i];
+      const std::size_t i = 3 * beads[k] + c;
+      g[3 * k + c] = -scratch_[i];
       scratch_[i] = 0.0;
     }
   return u;
 }
 
-double FarPairModel::pair_distance(const FarPair& p) {
-  const Vec3 ri{p.y[0], p.y[1], p.y[2]}, rj{p.y[6], p.y[7], p.y[8]};
-  return segment_distance(ri, Vec3{p.y[3], p.y[4], p.y[5]} - ri, rj, Vec3{p.y[9], p.y[10], p.y[11]} - rj);
+double FarPairModel::pair_distance(const PairMemo::Coords& y) {
+  const Vec3 ri{y[0], y[1], y[2]}, rj{y[6], y[7], y[8]};
+  return segment_distance(ri, Vec3{y[3], y[4], y[5]} - ri, rj, Vec3{y[9], y[10], y[11]} - rj);
 }
 
 void FarPairModel::finish(FarPair& p, double u, double d) const {
@@ -264,13 +264,13 @@ std::size_t FarPairModel::relinearize(std::span<const double> x, double fraction
           for (std::size_t c = 0; c < 3; ++c) old_share += p.g[3 * b + c] * (x[3 * p.beads[b] + c] - x0_[3 * p.beads[b] + c]);
       const std::array<double, 12> old_g = p.g;
       locate(x, p.element, p);
-      const double u = evaluate(x, p);
+      const double u = evaluate(x, p.element, p.beads, p.g);
       if (value != nullptr) {
         *value += u - old_share;
         for (std::size_t b = 0; b < 4; ++b)
           for (std::size_t c = 0; c < 3; ++c) grad[3 * p.beads[b] + c] += p.g[3 * b + c] - old_g[3 * b + c];
       }
-      const double d = pair_distance(p);
+      const double d = pair_distance(p.y);
       finish(p, u, d);
       ++count;
       if (d < far_distance_ || !std::isfinite(p.c)) {

@@ -43,8 +43,10 @@ class FarPairModel {
   FarPairModel(ForceField& ff, std::span<const double> x0, double far_distance, double min_distance,
                const PairMemo* memo = nullptr);
 
-  /// Replaces memo's contents by the pair results of the exact evaluation at x0.
-  void store(PairMemo& memo) const;
+  /// Replaces memo's contents by the pair results of the exact evaluation at x0, moved
+  /// there (no copy): a model not yet built (first used) can then no longer be built, and
+  /// using it throws std::logic_error; energy0, forces0 and term_energies0 stay.
+  void store(PairMemo& memo);
 
   /// The exact energy (pN nm) and forces (pN) at x0, and the energy of each term of ff there.
   double energy0() const { return energy0_; }
@@ -91,9 +93,10 @@ class FarPairModel {
   double exact_part(std::span<const double> x, std::span<double> f) const;  // N(x), f -= dN/dx
   // Sets p's element, beads and y to pair e at x.
   void locate(std::span<const double> x, std::size_t e, FarPair& p) const;
-  // Evaluates p exactly at x (its y): g; returns the energy.
-  double evaluate(std::span<const double> x, FarPair& p);
-  static double pair_distance(const FarPair& p);  // segment distance at y, nm
+  // Evaluates element e (these beads) exactly at x: g, the gradient; returns the energy.
+  double evaluate(std::span<const double> x, std::size_t e, const std::array<std::uint32_t, 4>& beads,
+                  std::array<double, 12>& g);
+  static double pair_distance(const PairMemo::Coords& y);  // segment distance at y, nm
   // With p's energy u and segment distance d at y: c, offsets, room.
   void finish(FarPair& p, double u, double d) const;
   double pair_use(std::span<const double> x, const FarPair& p) const;
@@ -147,6 +150,7 @@ class FarPairModel {
   double far_distance_, min_distance_;
   // The model, built from built_ on first use (build_model; mutable for that alone).
   mutable bool modelled_ = false;
+  bool stored_ = false;  ///< built_ was moved out by store()
   mutable std::vector<std::size_t> near_;  ///< excluded-volume elements kept exact
   mutable std::vector<FarPair> far_;
   mutable std::vector<Room> rooms_;  ///< room_of(far_[k])
