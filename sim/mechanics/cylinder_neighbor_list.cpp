@@ -1,6 +1,7 @@
 #include "sim/mechanics/cylinder_neighbor_list.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <unordered_map>
@@ -25,6 +26,7 @@ CylinderNeighborList::CylinderNeighborList(const Network& net, double cutoff)
 
 bool CylinderNeighborList::adopt(const CylinderNeighborList& other) {
   if (other.cutoff_ != cutoff_ || other.x_at_build_.empty() || !other.fresh_.empty()) return false;
+  updated_at_.clear();  // the next update() recomputes the active pairs
   if (other.cyl_ == cyl_ && other.bead_ids_ == bead_ids_) {
     candidates_ = other.candidates_;
     build_distance_ = other.build_distance_;
@@ -152,6 +154,13 @@ void CylinderNeighborList::add_fresh(std::span<const double> x) {
 }
 
 void CylinderNeighborList::update(std::span<const double> x) {
+  // The same x as the last update (the minimiser's last exact evaluation, then the loads on
+  // the ends): the same active pairs, and nothing left to do (its beads have their build
+  // points, or moved less than half the skin from them).
+  if (!add_fresh_pending_ && updated_at_.size() == x.size() && std::equal(x.begin(), x.end(), updated_at_.begin(),
+      [](double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }))
+    return;
+  updated_at_.assign(x.begin(), x.end());
   active_.clear();
   if (cyl_.size() < 2) return;
   for (double v : x)

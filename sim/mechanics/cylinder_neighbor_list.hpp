@@ -80,6 +80,7 @@ class CylinderNeighborList {
   std::vector<Cylinder> cyl_;
   std::vector<std::uint64_t> bead_ids_;        ///< network bead id of each bead index
   std::vector<std::uint32_t> cyl_from_bead_;  ///< the cylinder starting at each bead, or kNoCylinder
+  std::vector<double> updated_at_;            ///< x of the last update()
   std::vector<std::uint32_t> fresh_;          ///< cylinders to search afresh, ascending
   std::vector<std::uint32_t> fresh_beads_;    ///< beads whose build point is to be set
   bool add_fresh_pending_ = false;             ///< an adoption left fresh_ for the next update()

@@ -55,6 +55,7 @@ TEST(CylinderNeighborList, PairSetEqualsBruteForceAlongAWalk) {
     for (std::size_t b = 0; b < 9; ++b) x[3 * b] += 1.0;  // three filaments drift through the others
     for (std::size_t b : {11, 14, 17}) x[3 * b + 1] += 1.0;  // and three plus ends alone
     ev.update(x);
+    if (it % 2 == 0) ev.update(x);  // the same x again (as the end loads after the last exact evaluation)
     std::set<std::pair<std::uint32_t, std::uint32_t>> got, want;
     for (std::size_t e = 0; e < ev.num_elements(); ++e) {
       const ElementBeads b = ev.element_beads(e);
