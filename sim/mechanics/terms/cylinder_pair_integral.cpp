@@ -681,14 +681,16 @@ bool gradient_from(const Vec3& a, const Vec3& b, double A, double B, double C, c
 // one-dimensional ones (the s-rule at the real t nodes, the t-rule applied to the exact inner
 // integral), so no joint complex (s, t) enters. n per direction is the smallest with
 // rho^-2n <= kTensorRhoPower: five orders of magnitude below kCylinderPairRelTol, which
-// covers the constant of the bound (the poles of Q^-3 are of third order); measured against
-// the certified quadrature the results stay below 1e-12 (tests/sim/mechanics/terms/
-// test_cylinder_pair_integral.cpp). These are the near-parallel pairs of bundles that the
-// closed form refuses (their u* lies far outside the square): 14-21 nodes per direction
-// against about 43 outer nodes, each with an inner closed form, in the adaptive rule.
-constexpr double kTensorDistanceRatio = 0.5;
+// covers the constant of the bound (the poles of Q^-3 are of third order, and the constant
+// grows as they approach the interval: at 1/4 of the length apart the same rule errs by 2e-11,
+// which is why the rule starts at 3/8); measured against the certified quadrature the results
+// stay below 1e-12 (tests/sim/mechanics/terms/test_cylinder_pair_integral.cpp). These are the
+// near-parallel pairs of bundles that the closed form refuses (their u* lies far outside the
+// square): 14-29 nodes per direction against 43-70 outer nodes, each with an inner closed
+// form, in the adaptive rule.
+constexpr double kTensorDistanceRatio = kTensorRuleDistanceRatio;
 constexpr double kTensorRhoPower = 1e-16;
-constexpr int kMaxTensorNodes = 24;
+constexpr int kMaxTensorNodes = 64;
 
 struct TensorRules {
   // nodes and weights of the n-point rule on [0, 1], n = 1..kMaxTensorNodes

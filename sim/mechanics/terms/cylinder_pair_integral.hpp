@@ -12,7 +12,7 @@
 // the same integrals written with the in-plane part of the distance take over. Either is
 // used only when the cancellation it suffers, bounded for each pair by a running error
 // bound, keeps its relative error near 1e-11 (the tolerance of the quadrature).
-// (2) Otherwise, for cylinders at least half the longer one's length apart (the
+// (2) Otherwise, for cylinders at least 3/8 of the longer one's length apart (the
 // near-parallel pairs of bundles): a tensor Gauss-Legendre rule whose node counts follow
 // from the distance (the integrand's singularities bound its convergence, a-priori; see
 // tensor_rule() in cylinder_pair_integral.cpp).
@@ -44,6 +44,9 @@ struct CylinderPairIntegral {
 
 /// Relative accuracy the adaptive outer rule is driven to, for I and for every moment.
 inline constexpr double kCylinderPairRelTol = 1e-11;
+/// The tensor rule takes the pairs the closed form refuses whose segment distance is at least
+/// this fraction of the longer cylinder's length (and the quadrature the closer ones).
+inline constexpr double kTensorRuleDistanceRatio = 0.375;
 
 /// I alone (with_moments = false: the gradient is left zero) or I and its gradient; I is the
 /// same number either way. Returns +inf in I when the cylinders intersect.

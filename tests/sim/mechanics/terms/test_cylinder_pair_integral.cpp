@@ -265,22 +265,27 @@ TEST(CylinderPairIntegral, LinesMeetingOutsideTheCylinders) {
 }
 
 TEST(CylinderPairIntegral, DistantPairsTheClosedFormRefusesUseTheTensorRule) {
-  // Bundled filaments at least half a cylinder length apart, angles 0.01 to 6 degrees, any
-  // stagger, lengths 1 to 20 monomers: the closed form refuses many of them (u* lies far
-  // outside the square); the tensor Gauss rule takes those, and I and its gradient agree with
-  // the certified quadrature. The energy alone is the same number as with the gradient.
+  // Bundled filaments at least kTensorRuleDistanceRatio of the longer length apart, angles
+  // 0.01 to 6 degrees, any stagger, lengths 1 to 20 monomers, and as many 54 nm pairs just
+  // beyond that distance (where the rule needs the most nodes and errs the most): the closed
+  // form refuses many of them (u* lies far outside the square); the tensor Gauss rule takes
+  // those, and I and its gradient agree with the certified quadrature. The energy alone is the
+  // same number as with the gradient.
   std::mt19937_64 rng(4242);
   std::uniform_real_distribution<double> ang(0.01 * M_PI / 180, 6.0 * M_PI / 180), off(-70.0, 70.0),
-      gap(20.0, 60.0), len(2.7, 54.0), unit01(0.0, 1.0);
+      gap(10.0, 60.0), len(2.7, 54.0), unit01(0.0, 1.0);
   QuadratureAgreement agree;
-  int tensor = 0, tried = 0;
-  for (int k = 0; k < 4000; ++k) {
-    const double th = ang(rng), la = len(rng), lb = k % 3 == 0 ? len(rng) : la;
+  int tensor = 0, tried = 0, near_threshold = 0;
+  for (int k = 0; k < 8000; ++k) {
+    const bool edge = k % 2 == 1;  // 54 nm pairs at 1-1.6 times the rule's closest distance
+    const double th = ang(rng), la = edge ? 54.0 : len(rng), lb = edge || k % 3 != 0 ? la : len(rng);
     const double phi = 2.0 * M_PI * unit01(rng);
     const Vec3 a = la * X, b = lb * Vec3{std::cos(th), std::sin(th) * std::cos(phi), std::sin(th) * std::sin(phi)};
-    const Vec3 P{off(rng), gap(rng) * std::cos(phi + 1.0), gap(rng) * std::sin(phi + 1.0)};
+    const double g = edge ? kTensorRuleDistanceRatio * la * (1.0 + 0.6 * unit01(rng)) : gap(rng);
+    const Vec3 P = edge ? Vec3{0.8 * off(rng), g * std::cos(phi + 1.0), g * std::sin(phi + 1.0)}
+                        : Vec3{off(rng), gap(rng) * std::cos(phi + 1.0), gap(rng) * std::sin(phi + 1.0)};
     const double d = segment_distance(P, a, Vec3{0, 0, 0}, b);
-    if (d < 0.5 * std::max(la, lb) || d > 60.0) continue;
+    if (d < kTensorRuleDistanceRatio * std::max(la, lb) || d > 60.0) continue;
     ++tried;
     const CylinderPairIntegral c = cylinder_pair_integral(P, a, b, true);
     const CylinderPairIntegral e = cylinder_pair_integral(P, a, b, false);
@@ -288,20 +293,23 @@ TEST(CylinderPairIntegral, DistantPairsTheClosedFormRefusesUseTheTensorRule) {
     if (c.closed_form) continue;
     EXPECT_GT(c.tensor_nodes, 0) << "pair " << k << " went to the adaptive quadrature";
     ++tensor;
+    if (d < 0.5 * std::max(la, lb)) ++near_threshold;
     agree.check(P, a, b, c, k);
   }
-  EXPECT_GT(tensor, 300) << tensor << " of " << tried;
+  EXPECT_GT(tensor, 1000) << tensor << " of " << tried;
+  EXPECT_GT(near_threshold, 300);
   EXPECT_LT(agree.worst, 1e-12);
   agree.record();
-  std::printf("tensor rule: %d of %d distant pairs, worst relative difference %.3e\n", tensor, tried, agree.worst);
+  std::printf("tensor rule: %d of %d distant pairs (%d closer than half the length), worst relative difference %.3e\n",
+              tensor, tried, near_threshold, agree.worst);
 }
 
 TEST(CylinderPairIntegral, TensorRuleMatchesIndependentQuadrature) {
-  // Parallel and near-parallel pairs at the rule's closest distance (half the longer length)
+  // Parallel and near-parallel pairs at the rule's closest distance (3/8 of the longer length)
   // and beyond, against the long-double nested quadrature of the test support.
   const double L = 54.0;
   int used = 0;
-  for (const double d : {27.0, 30.0, 40.0, 50.0})
+  for (const double d : {kTensorRuleDistanceRatio * L, 27.0, 30.0, 40.0, 50.0})
     for (const double stagger : {0.0, 13.5, 27.0, 54.0, -40.0})
       for (const double th : {0.0, 1e-4, 0.02}) {
         const Geometry g{"bundle", {0, 0, 0}, L * X, {stagger, d, 0}, L * Vec3{std::cos(th), 0, std::sin(th)}};
