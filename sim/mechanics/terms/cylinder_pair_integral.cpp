@@ -724,20 +724,14 @@ std::array<double, 7> tensor_integrals(const Vec3& P, const Vec3& a, const Vec3&
   const TensorRules& r = tensor_rules();
   const auto &ss = r.s[ns], &ws = r.w[ns], &st = r.s[nt], &wt = r.w[nt];
   std::array<double, 7> v{};
-  std::array<double, kMaxTensorNodes> iqs;
   for (int j = 0; j < nt; ++j) {
     const double t = st[j];
     const Vec3 base = P - t * b;
-    // The reciprocals first, in a loop of independent divisions (which the compiler packs two
-    // to an instruction: the rule's cost is its divisions), then the sums in node order.
+    double k2 = 0.0, k3 = 0.0, s3 = 0.0, t3 = 0.0;
     for (int i = 0; i < ns; ++i) {
       const double s = ss[i];
       const double vx = base.x + s * a.x, vy = base.y + s * a.y, vz = base.z + s * a.z;
-      iqs[i] = 1.0 / (vx * vx + vy * vy + vz * vz);
-    }
-    double k2 = 0.0, k3 = 0.0, s3 = 0.0, t3 = 0.0;
-    for (int i = 0; i < ns; ++i) {
-      const double s = ss[i], iq = iqs[i];
+      const double iq = 1.0 / (vx * vx + vy * vy + vz * vz);
       const double w2 = ws[i] * iq * iq, w3 = w2 * iq;
       k2 += w2;
       k3 += w3;
