@@ -191,6 +191,31 @@ void BM_C33MinimizerVariant(benchmark::State& state, const char* checkpoint, con
   state.counters["unconverged"] = benchmark::Counter(v.unconverged);
 }
 
+// The excluded-volume forces alone on a stored state (pair list prepared once): the largest
+// part of a cycle's exact evaluations. `update` measures the per-evaluation refresh of the
+// pair set (no list rebuild: the positions do not move). Registered in main() for the
+// t = 1208 s and t = 2000 s states.
+void BM_C33ExcludedVolume(benchmark::State& state, const char* checkpoint) {
+  const io::Config cfg = bench_config();
+  const sim::SimulationState s0 = bench_state(cfg, checkpoint);
+  sim::ExcludedVolume ev(s0.network, cfg.mechanics);
+  const auto x = s0.network.positions();
+  ev.update(x);
+  std::vector<double> f(x.size());
+  const bool refresh = state.range(0) != 0;
+  for (auto _ : state) {
+    if (refresh)
+      ev.update(x);
+    else
+      benchmark::DoNotOptimize(ev.add_forces(x, f));
+  }
+  state.counters["pairs"] = static_cast<double>(ev.num_elements());
+  state.counters["candidates"] = static_cast<double>(ev.neighbor_list().num_candidates());
+  state.counters["ns_per_pair"] =
+      benchmark::Counter(static_cast<double>(ev.num_elements()) * static_cast<double>(state.iterations()) * 1e-9,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 // seed 1 at t = 214.8 s (contracting), seed 3 at t = 426.9 s (contracted, about 2,400
 // excluded-volume pairs against 1,500) and at t = 1208.4 s (filaments near their final
 // length, about 3,700 pairs); all runs have the parameters of C33_seed1_config.toml (the seed
@@ -216,6 +241,13 @@ void register_cycle_benchmarks() {
           ->Arg(100)
           ->Unit(benchmark::kMillisecond)
           ->Iterations(1);
+  for (const auto& [name, file] : states)
+    if (std::string_view(name) == "seed3_t1208" || std::string_view(name) == "seed11_t2000")
+      benchmark::RegisterBenchmark((std::string("BM_C33ExcludedVolume/") + name).c_str(), BM_C33ExcludedVolume, file)
+          ->ArgName("update")
+          ->Arg(0)
+          ->Arg(1)
+          ->Unit(benchmark::kMicrosecond);
   for (const int cycles : {10, 100})
     for (const auto& [name, file] : states)
       benchmark::RegisterBenchmark((std::string("BM_C33Cycle/") + name).c_str(), BM_C33Cycle, file)
@@ -225,30 +257,7 @@ void register_cycle_benchmarks() {
           ->Iterations(cycles == 10 ? 3 : 1);
 }
 
-// The excluded-volume forces alone on the t = 1208 s state (pair list prepared once): the
-// largest part of a cycle's minimisation. `update` measures the per-evaluation refresh of
-// the pair set (no list rebuild: the positions do not move).
-void BM_C33ExcludedVolume(benchmark::State& state) {
-  const io::Config cfg = bench_config();
-  const sim::SimulationState s0 = bench_state(cfg, "C33_seed3_t1208_checkpoint.json");
-  sim::ExcludedVolume ev(s0.network, cfg.mechanics);
-  const auto x = s0.network.positions();
-  ev.update(x);
-  std::vector<double> f(x.size());
-  const bool refresh = state.range(0) != 0;
-  for (auto _ : state) {
-    if (refresh)
-      ev.update(x);
-    else
-      benchmark::DoNotOptimize(ev.add_forces(x, f));
-  }
-  state.counters["pairs"] = static_cast<double>(ev.num_elements());
-  state.counters["candidates"] = static_cast<double>(ev.neighbor_list().num_candidates());
-  state.counters["ns_per_pair"] =
-      benchmark::Counter(static_cast<double>(ev.num_elements()) * static_cast<double>(state.iterations()) * 1e-9,
-                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-}
-BENCHMARK(BM_C33ExcludedVolume)->ArgName("update")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
 
 // Step (4) of a cycle alone on the contracting t = 214.8 s state, with one minifilament made
 // free so that the NMIIA site pairs are rebuilt: tensions, force-sensitive rates, end loads
