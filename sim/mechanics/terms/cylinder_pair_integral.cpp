@@ -750,12 +750,10 @@ std::array<double, 7> tensor_integrals(const Vec3& P, const Vec3& a, const Vec3&
   return v;
 }
 
-// I and the moments by the tensor rule when the pair is distant enough; false otherwise.
-bool tensor_rule(const Vec3& P, const Vec3& a, const Vec3& b, CylinderPairIntegral& out) {
-  const double d = segment_distance(P, a, Vec3{0.0, 0.0, 0.0}, b);
-  const int ns = tensor_nodes(d, norm(a)), nt = tensor_nodes(d, norm(b));
-  if (ns == 0 || nt == 0) return false;
-  const std::array<double, 7> v = tensor_integrals(P, a, b, ns, nt);
+// I and the six moments (I, M00, M10, M20, M01, M11, M02) into out, and the gradient of I
+// from them by the chain rule through Q = |P + s a - t b|^2 (dQ^-2 = -2 Q^-3 dQ).
+void set_from_moments(const std::array<double, 7>& v, const Vec3& P, const Vec3& a, const Vec3& b,
+                      CylinderPairIntegral& out) {
   out.I = v[0];
   out.m00 = v[1];
   out.m10 = v[2];
@@ -763,15 +761,20 @@ bool tensor_rule(const Vec3& P, const Vec3& a, const Vec3& b, CylinderPairIntegr
   out.m01 = v[4];
   out.m11 = v[5];
   out.m02 = v[6];
-  out.tensor_nodes = ns * nt;
-  return true;
-}
-
-// dI/d(P, a, b) by the chain rule through Q = |P + s a - t b|^2 (dQ^-2 = -2 Q^-3 dQ).
-void gradient_from_moments(const Vec3& P, const Vec3& a, const Vec3& b, CylinderPairIntegral& out) {
   out.dP = -4.0 * (out.m00 * P + out.m10 * a - out.m01 * b);
   out.da = -4.0 * (out.m10 * P + out.m20 * a - out.m11 * b);
   out.db = 4.0 * (out.m01 * P + out.m11 * a - out.m02 * b);
+}
+
+// I, the moments and the gradient by the tensor rule when the pair is distant enough; false
+// otherwise.
+bool tensor_rule(const Vec3& P, const Vec3& a, const Vec3& b, CylinderPairIntegral& out) {
+  const double d = segment_distance(P, a, Vec3{0.0, 0.0, 0.0}, b);
+  const int ns = tensor_nodes(d, norm(a)), nt = tensor_nodes(d, norm(b));
+  if (ns == 0 || nt == 0) return false;
+  set_from_moments(tensor_integrals(P, a, b, ns, nt), P, a, b, out);
+  out.tensor_nodes = ns * nt;
+  return true;
 }
 
 }  // namespace
@@ -783,14 +786,10 @@ CylinderPairIntegral cylinder_pair_integral(const Vec3& P, const Vec3& a, const 
   // always covers the gradient.
   if (!closed_form(P, a, b, out)) {
     out = CylinderPairIntegral{};
-    if (tensor_rule(P, a, b, out)) {
-      gradient_from_moments(P, a, b, out);
-    } else {
-      // The adaptive rule refines until I and the moments all meet the tolerance; with I
-      // alone it would stop elsewhere and give a different last digit, so it always runs
-      // with the moments: I is then the same number whether or not the gradient is wanted.
-      out = cylinder_pair_integral_quadrature(P, a, b, true);
-    }
+    // The adaptive rule refines until I and the moments all meet the tolerance; with I alone
+    // it would stop elsewhere and give a different last digit, so it always runs with the
+    // moments: I is then the same number whether or not the gradient is wanted.
+    if (!tensor_rule(P, a, b, out)) out = cylinder_pair_integral_quadrature(P, a, b, true);
   }
   if (!with_moments) out.dP = out.da = out.db = Vec3{};
   return out;
@@ -799,15 +798,7 @@ CylinderPairIntegral cylinder_pair_integral(const Vec3& P, const Vec3& a, const 
 CylinderPairIntegral cylinder_pair_integral_quadrature(const Vec3& P, const Vec3& a, const Vec3& b, bool with_moments) {
   CylinderPairIntegral out;
   if (with_moments) {
-    const auto v = adaptive<7>(P, a, b, out.panels);
-    out.I = v[0];
-    out.m00 = v[1];
-    out.m10 = v[2];
-    out.m20 = v[3];
-    out.m01 = v[4];
-    out.m11 = v[5];
-    out.m02 = v[6];
-    gradient_from_moments(P, a, b, out);
+    set_from_moments(adaptive<7>(P, a, b, out.panels), P, a, b, out);
   } else {
     out.I = adaptive<1>(P, a, b, out.panels)[0];
   }

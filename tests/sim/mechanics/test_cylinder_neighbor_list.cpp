@@ -3,8 +3,10 @@
 // (through the term that uses them: energies bit for bit against a fresh term).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 #include <set>
+#include <span>
 #include <string>
 
 #include "sim/core/segment_distance.hpp"
@@ -14,6 +16,39 @@
 
 using namespace cytoquake::sim;
 using cqtest::random_two_cylinder_filaments;
+
+namespace {
+
+using PairSet = std::set<std::pair<std::uint32_t, std::uint32_t>>;
+
+// The term's pairs, by their cylinders' first beads.
+PairSet active_pairs(const ExcludedVolume& ev) {
+  PairSet got;
+  for (std::size_t e = 0; e < ev.num_elements(); ++e) {
+    const ElementBeads b = ev.element_beads(e);
+    got.insert({b.index[0], b.index[2]});
+  }
+  return got;
+}
+
+// Every pair of cylinders of a random_two_cylinder_filaments network (cylinder k of filament f
+// starts at bead 3 f + k) closer than the cut-off at x; `near_cutoff` counts the pairs within
+// a skin of it.
+PairSet brute_force_pairs(std::span<const double> x, double cutoff, std::size_t* near_cutoff = nullptr) {
+  PairSet want;
+  const std::size_t nb = x.size() / 3;
+  for (std::uint32_t i = 0; i + 1 < nb; ++i)
+    for (std::uint32_t j = i + 1; j + 1 < nb; ++j) {
+      if (i % 3 == 2 || j % 3 == 2 || j == i + 1) continue;  // last bead of a filament; adjacent
+      const Vec3 ri = bead(x, i), rj = bead(x, j);
+      const double d = segment_distance(ri, bead(x, i + 1) - ri, rj, bead(x, j + 1) - rj);
+      if (near_cutoff != nullptr && std::abs(d - cutoff) < CylinderNeighborList::kSkin) ++*near_cutoff;
+      if (d < cutoff) want.insert({i, j});
+    }
+  return want;
+}
+
+}  // namespace
 
 TEST(CylinderNeighborList, NeighborListGivesAFunctionOfPositionsAlone) {
   // Energy after a random walk of the beads (with list rebuilds along the way) equals the
@@ -47,7 +82,6 @@ TEST(CylinderNeighborList, PairSetEqualsBruteForceAlongAWalk) {
   const Network net = random_two_cylinder_filaments(40, 400.0, rng);
   ExcludedVolume ev(net, p);
   auto x = net.positions();
-  const std::size_t nb = x.size() / 3;
   std::normal_distribution<double> step(0.0, 0.4);
   std::size_t near_cutoff = 0;
   for (int it = 0; it < 60; ++it) {
@@ -56,21 +90,7 @@ TEST(CylinderNeighborList, PairSetEqualsBruteForceAlongAWalk) {
     for (std::size_t b : {11, 14, 17}) x[3 * b + 1] += 1.0;  // and three plus ends alone
     ev.update(x);
     if (it % 2 == 0) ev.update(x);  // the same x again (as the end loads after the last exact evaluation)
-    std::set<std::pair<std::uint32_t, std::uint32_t>> got, want;
-    for (std::size_t e = 0; e < ev.num_elements(); ++e) {
-      const ElementBeads b = ev.element_beads(e);
-      got.insert({b.index[0], b.index[2]});
-    }
-    // cylinder k of filament f starts at bead 3 f + k
-    for (std::uint32_t i = 0; i + 1 < nb; ++i)
-      for (std::uint32_t j = i + 1; j + 1 < nb; ++j) {
-        if (i % 3 == 2 || j % 3 == 2 || j == i + 1) continue;  // last bead of a filament; adjacent
-        const Vec3 ri = bead(x, i), rj = bead(x, j);
-        const double d = segment_distance(ri, bead(x, i + 1) - ri, rj, bead(x, j + 1) - rj);
-        if (std::abs(d - p.excluded_volume_cutoff) < CylinderNeighborList::kSkin) ++near_cutoff;
-        if (d < p.excluded_volume_cutoff) want.insert({i, j});
-      }
-    ASSERT_EQ(got, want) << "step " << it;
+    ASSERT_EQ(active_pairs(ev), brute_force_pairs(x, p.excluded_volume_cutoff, &near_cutoff)) << "step " << it;
   }
   EXPECT_GT(ev.neighbor_list().num_fresh_searches(), 10u);  // beads beyond half the skin: their cylinders searched afresh
   EXPECT_GT(near_cutoff, 100u);
@@ -95,19 +115,7 @@ TEST(CylinderNeighborList, ManyFreshCylindersFoundThroughCellsAsByTheFullScan) {
       for (int c = 0; c < 3; ++c) x[3 * b + c] += jump(rng);
     }
     ev.update(x);
-    std::set<std::pair<std::uint32_t, std::uint32_t>> got, want;
-    for (std::size_t e = 0; e < ev.num_elements(); ++e) {
-      const ElementBeads b = ev.element_beads(e);
-      got.insert({b.index[0], b.index[2]});
-    }
-    for (std::uint32_t i = 0; i + 1 < nb; ++i)
-      for (std::uint32_t j = i + 1; j + 1 < nb; ++j) {
-        if (i % 3 == 2 || j % 3 == 2 || j == i + 1) continue;
-        const Vec3 ri = bead(x, i), rj = bead(x, j);
-        if (segment_distance(ri, bead(x, i + 1) - ri, rj, bead(x, j + 1) - rj) < p.excluded_volume_cutoff)
-          want.insert({i, j});
-      }
-    ASSERT_EQ(got, want) << "step " << it;
+    ASSERT_EQ(active_pairs(ev), brute_force_pairs(x, p.excluded_volume_cutoff)) << "step " << it;
   }
   EXPECT_EQ(ev.neighbor_list().num_rebuilds(), rebuilds);  // partial searches only
   EXPECT_GT(ev.neighbor_list().num_fresh_searches(), 12u * CylinderNeighborList::kFreshCellListFrom);
