@@ -66,17 +66,8 @@ class PairMemo {
   }
   /// Adds an entry to the new generation (a repeated key keeps the first).
   void add(const Entry& e) {
-    const std::size_t mask = next_slots_.size() - 1;
-    for (std::size_t s = hash(e.y) & mask;; s = (s + 1) & mask) {
-      const std::int32_t k = next_slots_[s];
-      if (k < 0) {
-        if (next_entries_.size() * 2 >= next_slots_.size()) return;  // full: not stored
-        next_slots_[s] = static_cast<std::int32_t>(next_entries_.size());
-        next_entries_.push_back(e);
-        return;
-      }
-      if (same(next_entries_[static_cast<std::size_t>(k)].y, e.y)) return;
-    }
+    if (next_entries_.size() * 2 >= next_slots_.size()) return;  // full: not stored
+    if (index_new(next_entries_, e.y, next_entries_.size())) next_entries_.push_back(e);
   }
   /// A new generation made of `entries` (taken over, not copied) replaces the old at once:
   /// the same as begin(n), add() of each entry and commit(). (A repeated key stays in the
@@ -86,16 +77,7 @@ class PairMemo {
     std::size_t cap = 16;
     while (cap < 2 * entries.size()) cap *= 2;
     next_slots_.assign(cap, -1);
-    const std::size_t mask = cap - 1;
-    for (std::size_t k = 0; k < entries.size(); ++k)
-      for (std::size_t s = hash(entries[k].y) & mask;; s = (s + 1) & mask) {
-        const std::int32_t q = next_slots_[s];
-        if (q < 0) {
-          next_slots_[s] = static_cast<std::int32_t>(k);
-          break;
-        }
-        if (same(entries[static_cast<std::size_t>(q)].y, entries[k].y)) break;
-      }
+    for (std::size_t k = 0; k < entries.size(); ++k) index_new(entries, entries[k].y, k);
     entries_ = std::move(entries);
     slots_.swap(next_slots_);
     next_entries_.clear();
@@ -116,6 +98,19 @@ class PairMemo {
       h ^= h >> 29;
     }
     return h;
+  }
+  // Points a free slot of next_slots_ at entry k for key y and returns true, or returns false
+  // when `entries` already holds y at an indexed slot.
+  bool index_new(const std::vector<Entry>& entries, const Coords& y, std::size_t k) {
+    const std::size_t mask = next_slots_.size() - 1;
+    for (std::size_t s = hash(y) & mask;; s = (s + 1) & mask) {
+      const std::int32_t q = next_slots_[s];
+      if (q < 0) {
+        next_slots_[s] = static_cast<std::int32_t>(k);
+        return true;
+      }
+      if (same(entries[static_cast<std::size_t>(q)].y, y)) return false;
+    }
   }
   static bool same(const Coords& a, const Coords& b) {
     for (std::size_t i = 0; i < a.size(); ++i)

@@ -4,6 +4,7 @@
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -94,15 +95,11 @@ void BlockCholesky::analyze(std::size_t n, std::span<const std::pair<std::uint32
     bool inside = true;
     pair_slots_.resize(pairs.size());
     for (std::size_t q = 0; q < pairs.size() && inside; ++q) {
-      const std::uint32_t a = pos_[pairs[q].first], b = pos_[pairs[q].second];
-      const std::uint32_t col = std::max(a, b), row = std::min(a, b);
-      const auto first = ai_.begin() + ap_[col], last = ai_.begin() + ap_[col + 1];
-      const auto it = std::lower_bound(first, last, row);
-      inside = it != last && *it == row;
+      const std::optional<Slot> s = find_slot(pairs[q].first, pairs[q].second);
+      inside = s.has_value();
       if (!inside) break;
-      const auto index = static_cast<std::uint32_t>(it - ai_.begin());
-      if (seen_[index] != stamp_) seen_[index] = stamp_, ++distinct;
-      pair_slots_[q] = {index, a > b};
+      if (seen_[s->index] != stamp_) seen_[s->index] = stamp_, ++distinct;
+      pair_slots_[q] = *s;
     }
     if (inside && distinct + n == ai_.size()) {
       clear_values();
@@ -198,15 +195,19 @@ void BlockCholesky::analyze(std::size_t n, std::span<const std::pair<std::uint32
   analyzed_ = true;
 }
 
-BlockCholesky::Slot BlockCholesky::slot(std::uint32_t i, std::uint32_t j) const {
+std::optional<BlockCholesky::Slot> BlockCholesky::find_slot(std::uint32_t i, std::uint32_t j) const {
   const std::uint32_t a = pos_.at(i), b = pos_.at(j);
   const std::uint32_t col = std::max(a, b), row = std::min(a, b);
   const auto first = ai_.begin() + ap_[col], last = ai_.begin() + ap_[col + 1];
   const auto it = std::lower_bound(first, last, row);
-  if (it == last || *it != row)
-    throw std::invalid_argument("BlockCholesky: block (" + std::to_string(i) + ", " + std::to_string(j) +
-                                ") is not in the pattern");
-  return {static_cast<std::uint32_t>(it - ai_.begin()), a > b};
+  if (it == last || *it != row) return std::nullopt;
+  return Slot{static_cast<std::uint32_t>(it - ai_.begin()), a > b};
+}
+
+BlockCholesky::Slot BlockCholesky::slot(std::uint32_t i, std::uint32_t j) const {
+  if (const std::optional<Slot> s = find_slot(i, j)) return *s;
+  throw std::invalid_argument("BlockCholesky: block (" + std::to_string(i) + ", " + std::to_string(j) +
+                              ") is not in the pattern");
 }
 
 void BlockCholesky::clear_values() { std::fill(ax_.begin(), ax_.end(), 0.0); }

@@ -9,6 +9,7 @@
 // simplicial LDL^T on the C33 preconditioner).
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <utility>
 #include <vector>
@@ -35,6 +36,8 @@ class BlockCholesky {
   std::size_t size() const { return n_; }
   /// Storage of block (i, j); i, j < size(), and (i, j) in the pattern or i == j.
   Slot slot(std::uint32_t i, std::uint32_t j) const;
+  /// The same, or nothing when (i, j) is not in the pattern (i, j < size()).
+  std::optional<Slot> find_slot(std::uint32_t i, std::uint32_t j) const;
   /// The stored blocks of A, 9 doubles each.
   std::span<double> values() { return ax_; }
   void clear_values();
