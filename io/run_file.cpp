@@ -18,7 +18,9 @@ namespace cytoquake::io {
 namespace {
 
 using nlohmann::json;
-constexpr std::int64_t kCheckpointVersion = 1;
+// Version 2: the NRM state in reaction layout 2 (sim::Mechanochemistry::kReactionLayout);
+// version 1 (layout 1) is read and converted when the simulation is restored.
+constexpr std::int64_t kCheckpointVersion = 2;
 
 // The per-term energy columns: every term the force field can have, in its order.
 const std::vector<std::string>& term_names() {
@@ -429,10 +431,12 @@ sim::SimulationState parse_checkpoint(const std::string& text, const sim::Mechan
                                       const std::string& source) {
   try {
     const json j = parse_json(text, source + " (checkpoint)");
-    if (j.at("version").get<std::int64_t>() != kCheckpointVersion)
-      throw FormatError(source + ": checkpoint version " + j.at("version").dump() + " is not supported (expected " +
+    const auto version = j.at("version").get<std::int64_t>();
+    if (version < 1 || version > kCheckpointVersion)
+      throw FormatError(source + ": checkpoint version " + j.at("version").dump() + " is not supported (valid: 1 to " +
                         std::to_string(kCheckpointVersion) + ")");
     sim::SimulationState s;
+    s.reaction_layout = version == 1 ? 1 : sim::Mechanochemistry::kReactionLayout;
     s.network = parse_network(j.at("network").dump(), p, source + " (checkpoint network)").network;
     s.chemistry.copies = j.at("copies").get<std::vector<std::vector<std::int64_t>>>();
     s.chemistry.linker_tension = j.at("linker_tension").get<std::vector<double>>();

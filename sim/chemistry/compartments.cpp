@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
+
+#include "sim/chemistry/uniform_index.hpp"
 
 namespace cytoquake::sim {
 
@@ -58,39 +61,30 @@ std::size_t CompartmentGrid::index_of(const Vec3& p) const {
 }
 
 DiffusionSystem::DiffusionSystem(const CompartmentGrid& grid, std::vector<double> rates,
-                                 std::vector<std::vector<std::int64_t>> copies)
-    : grid_(grid), rate_(std::move(rates)), copies_(std::move(copies)) {
+                                 std::vector<std::vector<std::int64_t>> copies, std::mt19937_64& rng)
+    : grid_(grid), rate_(std::move(rates)), copies_(std::move(copies)), rng_(rng) {
   if (rate_.size() != copies_.size()) throw std::invalid_argument("DiffusionSystem: one rate per species");
   for (const auto& c : copies_)
     if (c.size() != grid.size()) throw std::invalid_argument("DiffusionSystem: one copy number per compartment");
-  first_channel_.assign(rate_.size() * grid.size() + 1, 0);
-  for (std::size_t s = 0; s < rate_.size(); ++s)
-    for (std::size_t c = 0; c < grid.size(); ++c) {
-      first_channel_[s * grid.size() + c] = channels_.size();
-      for (const auto to : grid.neighbors(c))
-        channels_.push_back({static_cast<std::uint32_t>(s), static_cast<std::uint32_t>(c), to});
-    }
-  first_channel_.back() = channels_.size();
+  degree_.resize(grid.size());
+  for (std::size_t c = 0; c < grid.size(); ++c) degree_[c] = static_cast<double>(grid.neighbors(c).size());
 }
 
 void DiffusionSystem::fire(std::size_t r) {
-  const Channel& ch = channels_[r];
-  auto& n = copies_[ch.species];
-  if (n[ch.from] <= 0) throw std::logic_error("diffusion from an empty compartment");
-  --n[ch.from];
-  ++n[ch.to];
+  const std::size_t s = r / grid_.size(), c = r % grid_.size();
+  auto& n = copies_[s];
+  const auto nbrs = grid_.neighbors(c);
+  if (n[c] <= 0 || nbrs.empty()) throw std::logic_error("diffusion from an empty or isolated compartment");
+  const std::size_t to = nbrs[uniform_index(rng_, nbrs.size())];
+  --n[c];
+  ++n[to];
+  hop_ = {s, c, to};
 }
 
-std::span<const std::uint32_t> DiffusionSystem::dependents(std::size_t r) const {
-  // Every channel leaving the source and the target compartment for this species.
-  const Channel& ch = channels_[r];
-  dep_buf_.clear();
-  for (const std::uint32_t c : {ch.from, ch.to}) {
-    const std::size_t k = ch.species * grid_.size() + c;
-    for (std::size_t q = first_channel_[k]; q < first_channel_[k + 1]; ++q)
-      dep_buf_.push_back(static_cast<std::uint32_t>(q));
-  }
-  return dep_buf_;
+std::span<const std::uint32_t> DiffusionSystem::dependents(std::size_t) const {
+  deps_ = {static_cast<std::uint32_t>(reaction(hop_.species, hop_.from)),
+           static_cast<std::uint32_t>(reaction(hop_.species, hop_.to))};
+  return deps_;
 }
 
 void DiffusionSystem::add_copies(std::size_t species, std::size_t c, std::int64_t delta) {

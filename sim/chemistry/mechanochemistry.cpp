@@ -88,8 +88,8 @@ Mechanochemistry::Mechanochemistry(Network& net, const MechanicsParams& mech, co
       chem_(chem),
       rng_(rng),
       grid_(net.box, chem.compartment_size),
-      diffusion_(grid_, diffusion_rates(chem),
-                 st.copies.empty() ? initial_copies(net, chem, grid_) : st.copies),
+      diffusion_(grid_, diffusion_rates(chem), st.copies.empty() ? initial_copies(net, chem, grid_) : st.copies,
+                 rng),
       copies_per_uM_(copies_per_micromolar(chem.compartment_size)),
       full_cylinder_length_(MechanicsDerived(mech).full_cylinder_length),
       motor_binding_constant_(0.5 * static_cast<double>(chem.motor_heads_min + chem.motor_heads_max) *
@@ -98,9 +98,9 @@ Mechanochemistry::Mechanochemistry(Network& net, const MechanicsParams& mech, co
   const bool fresh = st.copies.empty();
   linker_slots_ = static_cast<std::size_t>(free_total(Species::Linker)) + net_.linkers.size();
   motor_slots_ = static_cast<std::size_t>(free_total(Species::Motor)) + net_.motors.size();
-  diffusion_reactions_ = diffusion_.num_reactions();
-  end_base_ = diffusion_reactions_;
-  binding_base_ = end_base_ + 4 * net_.filaments.size();
+  poly_base_ = diffusion_.num_reactions();
+  depoly_base_ = poly_base_ + 2 * grid_.size();
+  binding_base_ = depoly_base_ + 2 * net_.filaments.size();
   linker_slot_base_ = binding_base_ + 2 * grid_.size();
   motor_slot_base_ = linker_slot_base_ + linker_slots_;
   num_reactions_ = motor_slot_base_ + 3 * motor_slots_;
@@ -128,7 +128,6 @@ Mechanochemistry::Mechanochemistry(Network& net, const MechanicsParams& mech, co
     motor_slot_ = st.motor_slot;
     end_load_ = st.end_load;
   }
-  set_end_ratchets();
   for (std::size_t i = 0; i < linker_slot_.size(); ++i) {
     const auto s = static_cast<std::size_t>(linker_slot_[i]);
     if (s >= linker_slots_ || linker_of_slot_[s] >= 0) throw std::invalid_argument("chemistry checkpoint: bad linker slot");
@@ -145,47 +144,53 @@ Mechanochemistry::Mechanochemistry(Network& net, const MechanicsParams& mech, co
     motor_walk_rate_[s] = motor_rates_[s].walking(chem_, motor_tension_[i]);
   }
   end_comp_.assign(2 * net_.filaments.size(), 0);
-  ends_in_comp_.assign(grid_.size(), {});
+  ends_in_comp_.assign(2 * grid_.size(), {});
   for (std::size_t f = 0; f < net_.filaments.size(); ++f) {
     for (int e : {kMinus, kPlus}) {
       const auto& fil = net_.filaments[f];
       const std::size_t c = grid_.index_of(e == kPlus ? fil.beads.back() : fil.beads.front());
       end_comp_[2 * f + e] = static_cast<std::uint32_t>(c);
-      ends_in_comp_[c].push_back(static_cast<std::uint32_t>(end_base_ + 4 * f + (e == kPlus ? 0 : 1)));
+      ends_in_comp_[2 * c + e].push_back(static_cast<std::uint32_t>(f));  // ascending: f grows
     }
   }
+  set_end_ratchets();
   cylinder_shift_.assign(net_.filaments.size(), 0);
   build_pairs(Species::Linker);
   if (free_total(Species::Motor) > 0) build_pairs(Species::Motor);
 }
 
+std::size_t Mechanochemistry::polymerization_reaction(std::size_t comp, int end) const {
+  return poly_base_ + 2 * comp + (end == kPlus ? 0 : 1);
+}
+
+std::size_t Mechanochemistry::depolymerization_reaction(std::size_t f, int end) const {
+  return depoly_base_ + 2 * f + (end == kPlus ? 0 : 1);
+}
+
 ReactionKind Mechanochemistry::kind(std::size_t r) const {
-  if (r < end_base_) return ReactionKind::Diffusion;
-  if (r < binding_base_) {
-    switch ((r - end_base_) % 4) {
-      case 0: return ReactionKind::PolymerizationPlus;
-      case 1: return ReactionKind::PolymerizationMinus;
-      case 2: return ReactionKind::DepolymerizationPlus;
-      default: return ReactionKind::DepolymerizationMinus;
-    }
-  }
+  if (r < poly_base_) return ReactionKind::Diffusion;
+  if (r < depoly_base_)
+    return (r - poly_base_) % 2 == 0 ? ReactionKind::PolymerizationPlus : ReactionKind::PolymerizationMinus;
+  if (r < binding_base_)
+    return (r - depoly_base_) % 2 == 0 ? ReactionKind::DepolymerizationPlus : ReactionKind::DepolymerizationMinus;
   if (r < linker_slot_base_) return (r - binding_base_) % 2 == 0 ? ReactionKind::LinkerBinding : ReactionKind::MotorBinding;
   if (r < motor_slot_base_) return ReactionKind::LinkerUnbinding;
   return (r - motor_slot_base_) % 3 == 0 ? ReactionKind::MotorUnbinding : ReactionKind::MotorWalking;
 }
 
 double Mechanochemistry::propensity(std::size_t r) const {
-  if (r < end_base_) return diffusion_.propensity(r);
+  if (r < poly_base_) return diffusion_.propensity(r);
+  if (r < depoly_base_) {
+    const std::size_t c = (r - poly_base_) / 2;
+    const int end = (r - poly_base_) % 2 == 0 ? kPlus : kMinus;
+    const double k0 = end == kPlus ? chem_.polymerization_plus : chem_.polymerization_minus;
+    const auto n = static_cast<double>(copies(Species::Actin, c));
+    return k0 / copies_per_uM_ * n * ratchet_sum_[2 * c + end];
+  }
   if (r < binding_base_) {
-    const std::size_t f = (r - end_base_) / 4, k = (r - end_base_) % 4;
-    if (k < 2) {
-      const int end = k == 0 ? kPlus : kMinus;
-      const double k0 = end == kPlus ? chem_.polymerization_plus : chem_.polymerization_minus;
-      const auto n = static_cast<double>(copies(Species::Actin, end_comp_[2 * f + end]));
-      return k0 / copies_per_uM_ * n * end_ratchet_[2 * f + end];
-    }
+    const std::size_t f = (r - depoly_base_) / 2;
     if (!can_depolymerize(net_, f)) return 0.0;
-    return k == 2 ? chem_.depolymerization_plus : chem_.depolymerization_minus;
+    return (r - depoly_base_) % 2 == 0 ? chem_.depolymerization_plus : chem_.depolymerization_minus;
   }
   if (r < linker_slot_base_) {
     const std::size_t c = (r - binding_base_) / 2;
@@ -212,10 +217,10 @@ std::span<const std::uint32_t> Mechanochemistry::dependents(std::size_t) const {
 // the NRM reads them through dependents() right after.
 
 void Mechanochemistry::note_species_change(Species s, std::size_t comp) {
-  const auto [first, last] = diffusion_.channels_from(sp(s), comp);
-  for (std::size_t q = first; q < last; ++q) deps_.push_back(static_cast<std::uint32_t>(q));
+  deps_.push_back(static_cast<std::uint32_t>(diffusion_.reaction(sp(s), comp)));
   if (s == Species::Actin) {
-    deps_.insert(deps_.end(), ends_in_comp_[comp].begin(), ends_in_comp_[comp].end());
+    deps_.push_back(static_cast<std::uint32_t>(polymerization_reaction(comp, kPlus)));
+    deps_.push_back(static_cast<std::uint32_t>(polymerization_reaction(comp, kMinus)));
   } else {
     note_binding_change(s, comp);
   }
@@ -229,16 +234,27 @@ void Mechanochemistry::add_slot_dependents(std::size_t first, std::size_t count)
   for (std::size_t q = 0; q < count; ++q) deps_.push_back(static_cast<std::uint32_t>(first + q));
 }
 
-void Mechanochemistry::update_end_compartment(std::size_t f, int end) {
+bool Mechanochemistry::update_end_compartment(std::size_t f, int end) {
   const auto& fil = net_.filaments[f];
   const auto c = static_cast<std::uint32_t>(grid_.index_of(end == kPlus ? fil.beads.back() : fil.beads.front()));
   const std::uint32_t old = end_comp_[2 * f + end];
-  if (c == old) return;
-  const auto r = static_cast<std::uint32_t>(end_base_ + 4 * f + (end == kPlus ? 0 : 1));
-  auto& v = ends_in_comp_[old];
-  v.erase(std::find(v.begin(), v.end(), r));
-  ends_in_comp_[c].push_back(r);
+  if (c == old) return false;
+  const auto id = static_cast<std::uint32_t>(f);
+  auto& from = ends_in_comp_[2 * old + end];
+  from.erase(std::lower_bound(from.begin(), from.end(), id));
+  auto& to = ends_in_comp_[2 * c + end];
+  to.insert(std::lower_bound(to.begin(), to.end(), id), id);
   end_comp_[2 * f + end] = c;
+  sum_ratchets(2 * old + end);
+  sum_ratchets(2 * c + end);
+  return true;
+}
+
+void Mechanochemistry::sum_ratchets(std::size_t list) {
+  const auto end = static_cast<std::size_t>(list % 2);
+  double sum = 0.0;
+  for (const std::uint32_t f : ends_in_comp_[list]) sum += end_ratchet_[2 * f + end];
+  ratchet_sum_[list] = sum;
 }
 
 std::size_t Mechanochemistry::compartment_of_element(const BindingSite& a, const BindingSite& b) const {
@@ -307,24 +323,29 @@ double Mechanochemistry::candidate_pairs(Species s, std::size_t c) const {
 
 void Mechanochemistry::fire(std::size_t r) {
   deps_.clear();
-  if (r < end_base_) {
+  if (r < poly_base_) {
     diffusion_.fire(r);
     const auto d = diffusion_.dependents(r);
     deps_.assign(d.begin(), d.end());
-    const auto s = static_cast<Species>(diffusion_.channel_species(r));
-    const auto [from, to] = diffusion_.channel_compartments(r);
-    if (s == Species::Actin) {
-      deps_.insert(deps_.end(), ends_in_comp_[from].begin(), ends_in_comp_[from].end());
-      deps_.insert(deps_.end(), ends_in_comp_[to].begin(), ends_in_comp_[to].end());
-    } else {
-      note_binding_change(s, from);
-      note_binding_change(s, to);
+    const auto& hop = diffusion_.last_hop();
+    const auto s = static_cast<Species>(hop.species);
+    for (const std::size_t c : {hop.from, hop.to}) {
+      if (s == Species::Actin) {
+        deps_.push_back(static_cast<std::uint32_t>(polymerization_reaction(c, kPlus)));
+        deps_.push_back(static_cast<std::uint32_t>(polymerization_reaction(c, kMinus)));
+      } else {
+        note_binding_change(s, c);
+      }
     }
     ++counts_[static_cast<std::size_t>(ReactionKind::Diffusion)];
     return;
   }
+  if (r < depoly_base_) {
+    fire_polymerization((r - poly_base_) / 2, (r - poly_base_) % 2 == 0 ? kPlus : kMinus);
+    return;
+  }
   if (r < binding_base_) {
-    fire_end((r - end_base_) / 4, static_cast<int>((r - end_base_) % 4));
+    fire_end((r - depoly_base_) / 2, (r - depoly_base_) % 2 == 0 ? kPlus : kMinus, false);
     return;
   }
   if (r < linker_slot_base_) {
@@ -385,9 +406,24 @@ bool Mechanochemistry::walk_target(const Motor& m, int end, BindingSite& target)
   return true;
 }
 
-void Mechanochemistry::fire_end(std::size_t f, int k) {
-  const bool poly = k < 2;
-  const int end = (k == 0 || k == 2) ? kPlus : kMinus;
+void Mechanochemistry::fire_polymerization(std::size_t comp, int end) {
+  // The growing end, with probability r_e / sum r_e over the ends of this kind in comp.
+  const auto& ends = ends_in_comp_[2 * comp + end];
+  if (ends.empty()) throw std::logic_error("polymerisation in a compartment without such an end");
+  const double u = unit_uniform(rng_) * ratchet_sum_[2 * comp + end];
+  std::size_t pick = ends.size() - 1;  // (where rounding leaves u at the sum)
+  double cumulative = 0.0;
+  for (std::size_t k = 0; k < ends.size(); ++k) {
+    cumulative += end_ratchet_[2 * ends[k] + end];
+    if (u < cumulative) {
+      pick = k;
+      break;
+    }
+  }
+  fire_end(ends[pick], end, true);
+}
+
+void Mechanochemistry::fire_end(std::size_t f, int end, bool poly) {
   const FilamentEnd fe = end == kPlus ? FilamentEnd::Plus : FilamentEnd::Minus;
   const std::size_t comp = end_comp_[2 * f + end];
   const std::size_t nc_before = net_.filaments[f].num_cylinders();
@@ -427,8 +463,12 @@ void Mechanochemistry::fire_end(std::size_t f, int k) {
   const std::size_t nc_after = net_.filaments[f].num_cylinders();
   if (end == kMinus) cylinder_shift_[f] += static_cast<std::int32_t>(nc_after) - static_cast<std::int32_t>(nc_before);
   invalidate_filament_sites(static_cast<std::uint32_t>(f));
-  update_end_compartment(f, end);
-  for (std::size_t q = 0; q < 4; ++q) deps_.push_back(static_cast<std::uint32_t>(end_base_ + 4 * f + q));
+  // (comp's polymerisation reactions are listed with its actin change above)
+  if (update_end_compartment(f, end))
+    deps_.push_back(static_cast<std::uint32_t>(polymerization_reaction(end_comp_[2 * f + end], end)));
+  // the filament's length decides whether either end can depolymerise
+  deps_.push_back(static_cast<std::uint32_t>(depolymerization_reaction(f, kPlus)));
+  deps_.push_back(static_cast<std::uint32_t>(depolymerization_reaction(f, kMinus)));
 }
 
 void Mechanochemistry::fire_binding(Species s, std::size_t comp) {
@@ -561,6 +601,33 @@ void Mechanochemistry::update_mechanics(ForceField& ff, const PairMemo* exact_pa
 void Mechanochemistry::set_end_ratchets() {
   end_ratchet_.resize(end_load_.size());
   for (std::size_t k = 0; k < end_load_.size(); ++k) end_ratchet_[k] = ratchet_factor(end_load_[k], chem_.ratchet_force);
+  ratchet_sum_.resize(ends_in_comp_.size());
+  for (std::size_t list = 0; list < ends_in_comp_.size(); ++list) sum_ratchets(list);
+}
+
+std::vector<ReactionState> Mechanochemistry::reactions_from_layout_1(const std::vector<ReactionState>& old, double t) {
+  // Layout 1: a jump reaction per (species, compartment, neighbour), species-major; four
+  // reactions per filament (polymerisation plus, minus, depolymerisation plus, minus); then
+  // binding and the slots as now.
+  std::size_t jumps = 0;
+  for (std::size_t c = 0; c < grid_.size(); ++c) jumps += grid_.neighbors(c).size();
+  jumps *= kNumSpecies;
+  const std::size_t filaments = net_.filaments.size();
+  const std::size_t shared = num_reactions_ - binding_base_;
+  const std::size_t expected = jumps + 4 * filaments + shared;
+  if (old.size() != expected)
+    throw std::invalid_argument("checkpoint of reaction layout 1: " + std::to_string(old.size()) +
+                                " reactions saved, " + std::to_string(expected) +
+                                " expected for its network and compartment grid");
+  std::vector<ReactionState> s(num_reactions_);
+  for (std::size_t r = 0; r < depoly_base_; ++r) s[r] = {unit_exponential(rng_), t, propensity(r)};
+  for (std::size_t f = 0; f < filaments; ++f) {
+    s[depolymerization_reaction(f, kPlus)] = old[jumps + 4 * f + 2];
+    s[depolymerization_reaction(f, kMinus)] = old[jumps + 4 * f + 3];
+  }
+  std::copy(old.end() - static_cast<std::ptrdiff_t>(shared), old.end(),
+            s.begin() + static_cast<std::ptrdiff_t>(binding_base_));
+  return s;
 }
 
 ChemistryState Mechanochemistry::state() const {

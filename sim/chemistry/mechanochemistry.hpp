@@ -2,8 +2,13 @@
 // The reactions of the mechanochemical model as one ReactionSystem for the Next Reaction
 // Method (docs/model.md, "Chemistry"; docs/simulator-design.md):
 //
-//   diffusion of G-actin, free alpha-actinin and free NMIIA between compartments;
-//   (de)polymerisation at both ends of every filament (Brownian ratchet on polymerisation);
+//   diffusion of G-actin, free alpha-actinin and free NMIIA between compartments (one jump
+//   reaction per species and compartment, sim/chemistry/compartments.hpp);
+//   polymerisation at the plus and at the minus ends, one reaction per compartment and end
+//   kind whose propensity is k / N_c * n_actin(c) * sum_e r_e over the ends e of that kind in
+//   c, r_e the end's Brownian-ratchet factor (a sum of the per-end reactions; the end that
+//   grows is drawn with probability r_e / sum r_e);
+//   depolymerisation at both ends of every filament;
 //   binding of alpha-actinin and of NMIIA to free site pairs in the binding windows, one
 //   reaction per compartment and species whose propensity is k / N_c * n_free(c) * P(c),
 //   P(c) the number of free site pairs whose midpoint lies in compartment c (a sum of
@@ -94,7 +99,20 @@ class Mechanochemistry : public ReactionSystem {
   /// again, which gives the same loads to the last bit.
   void update_mechanics(ForceField& ff, const PairMemo* exact_pairs = nullptr);
   /// Reactions whose propensities update_mechanics() may have changed: [first, last).
-  std::pair<std::size_t, std::size_t> refresh_range() const { return {diffusion_reactions_, num_reactions_}; }
+  std::pair<std::size_t, std::size_t> refresh_range() const { return {poly_base_, num_reactions_}; }
+
+  /// The order of the reactions, which a checkpoint's NRM state follows. Layout 1 (written
+  /// before 2026-12-25) had one jump reaction per neighbour and a polymerisation reaction per
+  /// filament end; layout 2 is the one above.
+  static constexpr std::int64_t kReactionLayout = 2;
+  /// The NRM state of a layout-1 checkpoint of this chemistry (restored from the same
+  /// checkpoint) at time t, in this layout: the reactions that both layouts have keep their
+  /// budgets; the jump and polymerisation reactions, which layout 1 split, start with fresh
+  /// unit budgets drawn from the engine, in reaction order (an exponential budget of a
+  /// process that has not fired is again exponential: the resumed process is the same, its
+  /// random numbers are not those layout 1 would have used). Throws std::invalid_argument when
+  /// `old` does not have layout 1's number of reactions.
+  std::vector<ReactionState> reactions_from_layout_1(const std::vector<ReactionState>& old, double t);
 
   ChemistryState state() const;
   /// Events that changed the state, by kind, since the last call (a walking step blocked at
@@ -131,14 +149,20 @@ class Mechanochemistry : public ReactionSystem {
   void note_binding_change(Species s, std::size_t comp);
   void note_species_change(Species s, std::size_t comp);
   void add_slot_dependents(std::size_t slot_reaction_first, std::size_t count);
-  void update_end_compartment(std::size_t f, int end);
+  /// Moves end (f, end) to the compartment of its bead; true if that changed it.
+  bool update_end_compartment(std::size_t f, int end);
+  std::size_t polymerization_reaction(std::size_t comp, int end) const;
+  std::size_t depolymerization_reaction(std::size_t f, int end) const;
+  /// ratchet_sum_ of list 2 comp + end, summed in the list's (filament) order.
+  void sum_ratchets(std::size_t list);
+  void fire_polymerization(std::size_t comp, int end);
   std::size_t compartment_of_element(const BindingSite& a, const BindingSite& b) const;
   /// Drops element i from the slot bookkeeping, and from the network unless depolymerize
   /// already removed it.
   void remove_linker(std::size_t i, bool from_network);
   void remove_motor(std::size_t i, bool from_network);
   bool walk_target(const Motor& m, int end, BindingSite& target) const;
-  void fire_end(std::size_t f, int k);
+  void fire_end(std::size_t f, int end, bool poly);
   void fire_binding(Species s, std::size_t comp);
 
   Network& net_;
@@ -151,8 +175,13 @@ class Mechanochemistry : public ReactionSystem {
   double full_cylinder_length_;
   double motor_binding_constant_;  ///< uM^-1 s^-1: E[N_total] k_head,bind
 
-  std::size_t diffusion_reactions_ = 0, end_base_ = 0, binding_base_ = 0, linker_slot_base_ = 0,
-              motor_slot_base_ = 0, num_reactions_ = 0;
+  // Reaction layout: jumps [0, poly_base_) (species-major, DiffusionSystem's order);
+  // polymerisation [poly_base_, depoly_base_), 2 per compartment (plus, minus);
+  // depolymerisation [depoly_base_, binding_base_), 2 per filament (plus, minus); binding, 2
+  // per compartment (alpha-actinin, NMIIA); one unbinding per linker slot; per motor slot its
+  // unbinding and the walking of its two ends.
+  std::size_t poly_base_ = 0, depoly_base_ = 0, binding_base_ = 0, linker_slot_base_ = 0, motor_slot_base_ = 0,
+              num_reactions_ = 0;
   std::size_t linker_slots_ = 0, motor_slots_ = 0;
 
   // Per network element (parallel to net_.linkers / net_.motors).
@@ -164,13 +193,16 @@ class Mechanochemistry : public ReactionSystem {
   std::vector<double> linker_slot_rate_, motor_unbind_rate_, motor_walk_rate_;  ///< per slot, 1/s
 
   std::vector<double> end_load_;             ///< [2 f + end]
-  /// ratchet_factor(end_load_, ratchet_force), kept with end_load_: the polymerisation
-  /// propensities are re-read after every diffusion step of actin, the loads change only in
-  /// update_mechanics().
+  /// ratchet_factor(end_load_, ratchet_force), kept with end_load_ (the loads change only in
+  /// update_mechanics()).
   std::vector<double> end_ratchet_;
+  /// end_ratchet_ and every ratchet_sum_ from end_load_.
   void set_end_ratchets();
-  std::vector<std::uint32_t> end_comp_;      ///< [2 f + end]
-  std::vector<std::vector<std::uint32_t>> ends_in_comp_;  ///< poly reactions per compartment
+  std::vector<std::uint32_t> end_comp_;  ///< [2 f + end]
+  /// [2 comp + end]: the filaments whose end of that kind lies in comp, ascending (so that
+  /// the sums and the draw do not depend on the order of earlier moves).
+  std::vector<std::vector<std::uint32_t>> ends_in_comp_;
+  std::vector<double> ratchet_sum_;  ///< [2 comp + end]: sum of end_ratchet_ over ends_in_comp_
   std::vector<std::int32_t> cylinder_shift_;  ///< per filament: minus-end cylinders added since the pairs were built
 
   BindingSitePairs linker_pairs_, motor_pairs_;

@@ -15,4 +15,9 @@ std::uint64_t uniform_index(std::mt19937_64& rng, std::uint64_t n) {
   }
 }
 
+double unit_uniform(std::mt19937_64& rng) {
+  constexpr double kTwoToMinus53 = 1.0 / 9007199254740992.0;
+  return static_cast<double>(rng() >> 11) * kTwoToMinus53;
+}
+
 }  // namespace cytoquake::sim

@@ -1,5 +1,5 @@
 #pragma once
-// Uniform integers from the simulation's engine, reproducible on every platform.
+// Uniform integers and reals from the simulation's engine, reproducible on every platform.
 #include <cstdint>
 #include <random>
 
@@ -9,5 +9,8 @@ namespace cytoquake::sim {
 /// (std::uniform_int_distribution is not specified exactly). Throws std::invalid_argument
 /// for n = 0.
 std::uint64_t uniform_index(std::mt19937_64& rng, std::uint64_t n);
+
+/// Uniform double in [0, 1) from the top 53 bits of one raw engine output.
+double unit_uniform(std::mt19937_64& rng);
 
 }  // namespace cytoquake::sim

@@ -101,7 +101,15 @@ Simulation::Simulation(const SimulationParams& p, const SimulationState& s) : p_
   net_ = std::make_unique<Network>(s.network);
   net_->validate(p_.mechanics);
   chem_ = std::make_unique<Mechanochemistry>(*net_, p_.mechanics, p_.chemistry, rng_, s.chemistry);
-  nrm_ = std::make_unique<NextReactionMethod>(*chem_, rng_, s.reactions, s.time);
+  if (s.reaction_layout == 1) {
+    nrm_ = std::make_unique<NextReactionMethod>(*chem_, rng_, chem_->reactions_from_layout_1(s.reactions, s.time),
+                                                s.time);
+  } else if (s.reaction_layout == Mechanochemistry::kReactionLayout) {
+    nrm_ = std::make_unique<NextReactionMethod>(*chem_, rng_, s.reactions, s.time);
+  } else {
+    throw std::invalid_argument("checkpoint: reaction layout " + std::to_string(s.reaction_layout) +
+                                " is not one of 1 and " + std::to_string(Mechanochemistry::kReactionLayout));
+  }
   cycle_ = s.cycle;
   energy_ = s.energy;
   configuration_heads_bound_ = s.configuration_heads_bound;

@@ -52,6 +52,9 @@ struct SimulationState {
   /// N_bound of each motor in the last minimised configuration: the rate update after the
   /// minimisation changes it, and observers that resume need that configuration exactly.
   std::vector<double> configuration_heads_bound;
+  /// The reaction order `reactions` follows (Mechanochemistry::kReactionLayout; layout 1 is
+  /// converted on restore).
+  std::int64_t reaction_layout = Mechanochemistry::kReactionLayout;
 };
 
 /// Thrown by Simulation::run_cycle when its cancel check asks to stop inside the chemistry

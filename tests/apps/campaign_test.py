@@ -471,7 +471,7 @@ duration = {duration}
 """, name)
 
         out = os.path.join(self.d, "pause")
-        short, long = plan(6.0, "pause_short.toml"), plan(8.0, "pause_long.toml")
+        short, long = plan(20.0, "pause_short.toml"), plan(22.0, "pause_long.toml")
         run_file = os.path.join(out, "runs", "pause-C33-s6.h5")
         proc = subprocess.Popen([BIN, "campaign", short, "--out", out, "-j", "1"], env=ENV,
                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -489,7 +489,7 @@ duration = {duration}
                     child = int(pid)
             time.sleep(0.05)
         self.assertIsNotNone(child, "the campaign's simulate process")
-        time.sleep(1.0)  # into its cycles (a 6 s C33 run takes several seconds)
+        time.sleep(1.0)  # into its cycles (a 20 s C33 run takes a few seconds)
         os.kill(child, signal.SIGSTOP)
         time.sleep(3.0)
         os.kill(child, signal.SIGCONT)

@@ -122,7 +122,12 @@ class Forecast(unittest.TestCase):
         self.assertEqual(a["provenance"]["l2"], 0.05)  # the study's penalty
         d = forecast_json(self.stab, *QUICK, "--inputs", "lambda+ipr+U", "--l2", "0")
         self.assertEqual(d["provenance"]["l2"], 0.0)
-        self.assertNotEqual(a["evaluations"], d["evaluations"])
+        # The penalty reaches the fit: a strong one shrinks the weights and reorders the test
+        # scores (a weak one, such as the study's 0.05 on these 57 samples, may leave the
+        # ranking, and with it both rank measures, as they are).
+        e = forecast_json(self.stab, *QUICK, "--inputs", "lambda+ipr+U", "--l2", "10")
+        self.assertEqual(e["provenance"]["l2"], 10.0)
+        self.assertNotEqual(d["evaluations"], e["evaluations"])
 
     def test_variants(self):
         for args, inputs, model in [(("--inputs", "soft"), "soft", "network 8x8"),

@@ -53,8 +53,10 @@ class Simulate(unittest.TestCase):
         cls.d = cls.tmp.name
         # The reference: 1.5 s of C33, uninterrupted.
         cls.ref = os.path.join(cls.d, "ref.h5")
+        start = time.monotonic()
         run("simulate", C33, "--out", cls.ref, "--duration", "1.5", "--snapshot-every", "3", "--seed", "4",
             "--quiet")
+        cls.ref_seconds = time.monotonic() - start  # its wall time here, start-up included
 
     @classmethod
     def tearDownClass(cls):
@@ -281,7 +283,10 @@ class Simulate(unittest.TestCase):
                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
             while not os.path.exists(path):
                 time.sleep(0.01)
-            time.sleep(rng.uniform(0.3, 1.5))
+            # Within the run: from a tenth to three fifths of the reference run's wall time on
+            # this machine (a fixed delay outlasted the whole run on a fast one).
+            time.sleep(rng.uniform(0.1, 0.6) * self.ref_seconds)
+            self.assertIsNone(p.poll(), "the run finished before the kill")
             p.send_signal(signal.SIGKILL)
             p.wait()
             with h5py.File(path, "r") as f:  # no repair step

@@ -81,8 +81,14 @@ TEST(BindingSitePairs, BuiltAfterAMinusEndCylinderChangeUseCurrentIndices) {
       if (mc.kind(r) == k) return r;
     return mc.num_reactions();
   };
-  // A new minus-end cylinder on filament 0 shifts its cylinder indices by one.
-  mc.fire(first(ReactionKind::PolymerizationMinus));
+  // A new minus-end cylinder on filament 0 shifts its cylinder indices by one. (Both minus
+  // ends share a compartment, whose one polymerisation reaction grows either; filament 1
+  // may gain its new cylinder first.)
+  std::size_t poly_minus = mc.num_reactions();
+  for (std::size_t r = 0; r < mc.num_reactions(); ++r)
+    if (mc.kind(r) == ReactionKind::PolymerizationMinus && mc.propensity(r) > 0.0) poly_minus = r;
+  ASSERT_LT(poly_minus, mc.num_reactions());
+  for (int tries = 0; tries < 64 && net.filaments[0].num_cylinders() < 4; ++tries) mc.fire(poly_minus);
   ASSERT_EQ(net.filaments[0].num_cylinders(), 4u);
   // Freeing the minifilament builds the NMIIA pairs now, then it binds again.
   mc.fire(first(ReactionKind::MotorUnbinding));

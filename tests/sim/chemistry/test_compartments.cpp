@@ -3,7 +3,9 @@
 // of the master equation's first moment.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <random>
 
 #include "sim/chemistry/compartments.hpp"
@@ -23,6 +25,39 @@ TEST(CompartmentGrid, GeometryAndNeighbors) {
   EXPECT_THROW(CompartmentGrid({1000, 1200, 500}, 500), std::invalid_argument);
 }
 
+TEST(Diffusion, OneReactionPerCompartmentJumpsToAUniformNeighbor) {
+  // The centre of 3 x 3 x 3 compartments has six neighbours: its one jump reaction has six
+  // times the single-channel propensity, and its jumps split evenly between them.
+  const CompartmentGrid g({1500, 1500, 1500}, 500);
+  const std::size_t centre = g.index_of({750, 750, 750});
+  std::vector<std::int64_t> start(g.size(), 0);
+  start[centre] = 100000;
+  std::mt19937_64 rng(4);
+  DiffusionSystem sys(g, {2.0}, {start}, rng);
+  ASSERT_EQ(sys.num_reactions(), g.size());
+  EXPECT_DOUBLE_EQ(sys.propensity(sys.reaction(0, centre)), 2.0 * 100000 * 6);
+  EXPECT_DOUBLE_EQ(sys.propensity(sys.reaction(0, 0)), 0.0);
+  std::map<std::size_t, int> hits;
+  const int jumps = 6000;
+  for (int k = 0; k < jumps; ++k) {
+    sys.fire(sys.reaction(0, centre));
+    const auto hop = sys.last_hop();
+    ASSERT_EQ(hop.from, centre);
+    ++hits[hop.to];
+    const auto deps = sys.dependents(sys.reaction(0, centre));
+    ASSERT_EQ(deps.size(), 2u);
+    EXPECT_EQ(deps[0], sys.reaction(0, centre));
+    EXPECT_EQ(deps[1], sys.reaction(0, hop.to));
+  }
+  ASSERT_EQ(hits.size(), 6u);
+  // Binomial(6000, 1/6) per neighbour: sd 28.9; 4 sd.
+  for (const auto& [c, n] : hits) {
+    EXPECT_NE(std::find(g.neighbors(centre).begin(), g.neighbors(centre).end(), c), g.neighbors(centre).end());
+    EXPECT_NEAR(n, jumps / 6.0, 4.0 * std::sqrt(jumps / 6.0 * 5.0 / 6.0)) << c;
+  }
+  EXPECT_EQ(sys.total(0), 100000);
+}
+
 TEST(Diffusion, RelaxesToUniformAndConserves) {
   // 1 um box, 2x2x2 compartments of 500 nm; 8,000 copies start in one corner.
   const CompartmentGrid g({1000, 1000, 1000}, 500);
@@ -30,8 +65,8 @@ TEST(Diffusion, RelaxesToUniformAndConserves) {
   const double rate = D / (500.0 * 500.0);
   std::vector<std::int64_t> start(g.size(), 0);
   start[0] = 8000;
-  DiffusionSystem sys(g, {rate}, {start});
   std::mt19937_64 rng(1);
+  DiffusionSystem sys(g, {rate}, {start}, rng);
   NextReactionMethod nrm(sys, rng);
   nrm.run_until(0.2);  // the slowest mode decays at 2 D/L^2 = 160/s
   double var = 0.0;
@@ -81,7 +116,7 @@ TEST(Diffusion, MeanFollowsTheDiffusionEquation) {
   const int runs = 2000;
   std::vector<double> mean(4, 0.0);
   for (int r = 0; r < runs; ++r) {
-    DiffusionSystem sys(g, {k}, {{400, 0, 0, 0}});
+    DiffusionSystem sys(g, {k}, {{400, 0, 0, 0}}, rng);
     NextReactionMethod nrm(sys, rng);
     nrm.run_until(t_end);
     for (int i = 0; i < 4; ++i) mean[i] += static_cast<double>(sys.copies(0, i)) / runs;

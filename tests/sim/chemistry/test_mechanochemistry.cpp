@@ -3,6 +3,7 @@
 // minimised tensions and loads, binding rates per valid pair and uniform choice, determinism.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <random>
@@ -231,16 +232,117 @@ TEST(Mechanochemistry, RatesFollowTheMinimizedTensionsAndLoads) {
                           static_cast<double>(mc.copies(Species::Actin, comp));
   // The wall's force on the tip bead: eps_b / lambda exp(-d / lambda), straight against growth.
   const double load = mech.boundary_eps / mech.boundary_screening_length * std::exp(-1.0 / mech.boundary_screening_length);
-  double poly_plus0 = -1.0, linker_unbind = -1.0;
+  // Both plus ends lie 1 nm from the wall, in one compartment: its plus-end polymerisation
+  // reaction sums their two (equal) ratchet factors; no other compartment has a plus end.
+  ASSERT_EQ(mc.grid().index_of(net.filaments[1].beads.back()), comp);
+  double poly_plus = 0.0, linker_unbind = -1.0;
   for (std::size_t r = 0; r < mc.num_reactions(); ++r) {
-    if (mc.kind(r) == ReactionKind::PolymerizationPlus && poly_plus0 < 0.0) poly_plus0 = mc.propensity(r);
+    if (mc.kind(r) == ReactionKind::PolymerizationPlus) poly_plus += mc.propensity(r);
     if (mc.kind(r) == ReactionKind::LinkerUnbinding && mc.propensity(r) > 0.0) linker_unbind = mc.propensity(r);
   }
-  EXPECT_NEAR(poly_plus0, unloaded * std::exp(-load / chem.ratchet_force), 1e-9 * unloaded);
-  EXPECT_LT(poly_plus0, 0.01 * unloaded);
+  EXPECT_NEAR(poly_plus, 2.0 * unloaded * std::exp(-load / chem.ratchet_force), 1e-9 * unloaded);
+  EXPECT_LT(poly_plus, 0.02 * unloaded);
   // Linker: T = K (l - l0) = 8 pN/nm x 5 nm = 40 pN, slip bond k0 exp(T / F0).
   EXPECT_NEAR(linker_unbind, chem.linker_unbinding * std::exp(40.0 / chem.linker_slip_force), 1e-9);
   EXPECT_NEAR(mc.linker_tensions()[0], 40.0, 1e-9);
+}
+
+TEST(Mechanochemistry, PolymerizationPicksTheEndByItsRatchetFactor) {
+  // Two plus ends in one compartment, one unloaded (factor 1) and one under F0 ln 4 (factor
+  // 1/4): the compartment's reaction has k / N_c * n * 1.25 and grows the loaded end in 1/5
+  // of its firings. Each growth is undone by the filament's depolymerisation, so the ends
+  // stay where they are.
+  MechanicsParams mech;
+  ChemistryParams chem;
+  chem.linker_concentration = 0.0;
+  chem.motor_concentration = 0.0;
+  Network net = cqtest::parallel_pair();
+  std::mt19937_64 rng(13);
+  ChemistryState st;
+  const CompartmentGrid grid(net.box, chem.compartment_size);
+  st.copies = {std::vector<std::int64_t>(grid.size(), 1000), std::vector<std::int64_t>(grid.size(), 0),
+               std::vector<std::int64_t>(grid.size(), 0)};
+  st.end_load = {0.0, 0.0, 0.0, chem.ratchet_force * std::log(4.0)};  // [2 f + (minus, plus)]
+  Mechanochemistry mc(net, mech, chem, rng, st);
+  const std::size_t comp = grid.index_of(net.filaments[0].beads.back());
+  ASSERT_EQ(grid.index_of(net.filaments[1].beads.back()), comp);
+  std::size_t poly = mc.num_reactions();
+  std::vector<std::size_t> depoly;
+  double poly_total = 0.0;
+  for (std::size_t r = 0; r < mc.num_reactions(); ++r) {
+    if (mc.kind(r) == ReactionKind::PolymerizationPlus && mc.propensity(r) > 0.0) {
+      EXPECT_EQ(poly, mc.num_reactions());  // one compartment holds the plus ends
+      poly = r;
+      poly_total += mc.propensity(r);
+    }
+    if (mc.kind(r) == ReactionKind::DepolymerizationPlus) depoly.push_back(r);  // by filament
+  }
+  ASSERT_LT(poly, mc.num_reactions());
+  ASSERT_EQ(depoly.size(), 2u);
+  const double per_end = chem.polymerization_plus / copies_per_micromolar(chem.compartment_size) * 1000.0;
+  EXPECT_NEAR(poly_total, 1.25 * per_end, 1e-12 * per_end);
+  const int firings = 4000;
+  int loaded = 0;
+  for (int k = 0; k < firings; ++k) {
+    const std::int64_t before0 = polymer_monomers(net);
+    const auto m1 = net.filaments[1].cylinder_monomers;
+    mc.fire(poly);
+    ASSERT_EQ(polymer_monomers(net), before0 + 1);
+    const bool grew1 = net.filaments[1].cylinder_monomers != m1;
+    loaded += grew1 ? 1 : 0;
+    mc.fire(depoly[grew1 ? 1 : 0]);
+    ASSERT_EQ(polymer_monomers(net), before0);
+  }
+  // Binomial(4000, 1/5): sd 25.3; 4 sd.
+  EXPECT_NEAR(loaded, firings / 5.0, 4.0 * std::sqrt(firings * 0.2 * 0.8));
+}
+
+TEST(Mechanochemistry, ALayoutOneCheckpointKeepsTheSharedReactionsBudgets) {
+  // Layout 1 had a jump reaction per neighbour and four reactions per filament: converted,
+  // depolymerisation, binding and slot reactions keep their states, the others start afresh
+  // with finite budgets at the checkpoint's time.
+  MechanicsParams mech;
+  ChemistryParams chem;
+  Network net = cqtest::parallel_pair();
+  net.linkers.push_back({{0, 1, 0.5}, {1, 1, 0.5}, 35.0});
+  std::mt19937_64 rng(3);
+  Mechanochemistry mc(net, mech, chem, rng);
+  const CompartmentGrid& grid = mc.grid();
+  std::size_t jumps = 0;
+  for (std::size_t c = 0; c < grid.size(); ++c) jumps += grid.neighbors(c).size();
+  jumps *= kNumSpecies;
+  std::size_t shared = 0, first_shared = mc.num_reactions();
+  for (std::size_t r = 0; r < mc.num_reactions(); ++r)
+    if (mc.kind(r) != ReactionKind::Diffusion && mc.kind(r) != ReactionKind::PolymerizationPlus &&
+        mc.kind(r) != ReactionKind::PolymerizationMinus && mc.kind(r) != ReactionKind::DepolymerizationPlus &&
+        mc.kind(r) != ReactionKind::DepolymerizationMinus) {
+      first_shared = std::min(first_shared, r);
+      ++shared;
+    }
+  std::vector<ReactionState> old(jumps + 4 * net.filaments.size() + shared);
+  for (std::size_t r = 0; r < old.size(); ++r) old[r] = {1000.0 + r, 7.0, 0.5 + r};
+  const double t = 9.5;
+  const auto s = mc.reactions_from_layout_1(old, t);
+  ASSERT_EQ(s.size(), mc.num_reactions());
+  std::size_t depoly_seen = 0;
+  for (std::size_t r = 0; r < s.size(); ++r) {
+    const ReactionKind k = mc.kind(r);
+    if (k == ReactionKind::Diffusion || k == ReactionKind::PolymerizationPlus || k == ReactionKind::PolymerizationMinus) {
+      EXPECT_TRUE(std::isfinite(s[r].budget) && s[r].budget >= 0.0 && s[r].budget < 100.0) << r;
+      EXPECT_EQ(s[r].reference_time, t);
+      EXPECT_EQ(s[r].propensity, mc.propensity(r));
+    } else if (k == ReactionKind::DepolymerizationPlus || k == ReactionKind::DepolymerizationMinus) {
+      // filament f's plus (old 4 f + 2) and minus (old 4 f + 3), in that order
+      const std::size_t f = depoly_seen / 2, old_r = jumps + 4 * f + (k == ReactionKind::DepolymerizationPlus ? 2 : 3);
+      EXPECT_EQ(s[r].budget, old[old_r].budget) << r;
+      ++depoly_seen;
+    } else {
+      EXPECT_EQ(s[r].budget, old[jumps + 4 * net.filaments.size() + (r - first_shared)].budget) << r;
+    }
+  }
+  EXPECT_EQ(depoly_seen, 2 * net.filaments.size());
+  old.pop_back();
+  EXPECT_THROW(mc.reactions_from_layout_1(old, t), std::invalid_argument);
 }
 
 namespace {
