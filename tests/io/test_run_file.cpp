@@ -72,6 +72,42 @@ TEST(RunFile, ReadsEveryOlderVersion) {
     ASSERT_TRUE(cp.has_value());
     const SimulationState s = io::parse_checkpoint(*cp, cfg.mechanics, run.path);
     EXPECT_EQ(s.cycle, 10);
+    // Every stored file's checkpoint is of version 1 (reaction layout 1): a simulation
+    // restores from it, converted, and goes on.
+    EXPECT_EQ(s.reaction_layout, 1);
+    Simulation sim({cfg.mechanics, cfg.minimizer, cfg.chemistry, cfg.run}, s);
+    const CycleRecord rec = sim.run_cycle();
+    EXPECT_EQ(rec.cycle, 10);
+    EXPECT_EQ(sim.state().reaction_layout, Mechanochemistry::kReactionLayout);
+  }
+}
+
+TEST(RunFile, CheckpointVersions) {
+  // The current version round trips with its layout; version 1 reads as layout 1; others are
+  // refused, naming the source and the valid range.
+  const LegacyRun run(1);
+  const io::TrajectoryReader r(run.path);
+  const io::Config cfg = io::read_run_config(r);
+  const SimulationState old = io::parse_checkpoint(*r.checkpoint(), cfg.mechanics, run.path);
+  const Simulation sim({cfg.mechanics, cfg.minimizer, cfg.chemistry, cfg.run}, old);
+  const std::string text = io::format_checkpoint(sim.state(), cfg.mechanics);
+  const SimulationState back = io::parse_checkpoint(text, cfg.mechanics, "current");
+  EXPECT_EQ(back.reaction_layout, Mechanochemistry::kReactionLayout);
+  EXPECT_EQ(back.reactions.size(), sim.state().reactions.size());
+  for (const char* version : {"0", "3"}) {
+    std::string bad = text;
+    const auto at = bad.find("\"version\":2");
+    ASSERT_NE(at, std::string::npos);
+    bad.replace(at, 11, std::string("\"version\":") + version);
+    try {
+      io::parse_checkpoint(bad, cfg.mechanics, "cp.json");
+      ADD_FAILURE() << "version " << version << " was read";
+    } catch (const io::FormatError& e) {
+      EXPECT_NE(std::string(e.what()).find("cp.json: checkpoint version " + std::string(version) +
+                                           " is not supported (valid: 1 to 2)"),
+                std::string::npos)
+          << e.what();
+    }
   }
 }
 
