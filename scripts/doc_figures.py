@@ -409,12 +409,12 @@ def fig_validation_forecast(build):
 
 
 def fig_physics_comparison(build):
-    """Issue 19's check that the excluded volume's tensor rule keeps the physics of the code
-    before it (the current minimiser defaults' five runs), from the committed `stats --json`
-    reports of five runs each (docs/performance.md)."""
+    """Issue 19's check that the chemistry's summed reactions keep the physics of the code
+    before them, from the committed `stats --json` reports of ten runs each
+    (docs/performance.md)."""
     return run(sys.executable, os.path.join(ROOT, "scripts", "physics_comparison.py"),
-               os.path.join(VALIDATION, "physics_far7_cap4.json"),
-               os.path.join(VALIDATION, "physics_tensor_rule.json"))
+               os.path.join(VALIDATION, "physics_before_summed_reactions.json"),
+               os.path.join(VALIDATION, "physics_summed_reactions.json"))
 
 
 def campaign_table(report, kind, *extra):
