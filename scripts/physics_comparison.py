@@ -6,9 +6,10 @@ quantity by quantity (the check that a faster simulator keeps the physics, issue
 
 BEFORE.json and AFTER.json are `cytoquake stats RUN.h5 ... --json` reports (one entry per run
 under "runs"). For every quantity below: each set's mean and sd over its runs, and the
-two-sided p-value of an exact permutation test of the difference of the means (every split of
-the pooled runs into two sets of the original sizes: 252 for 5 against 5), which assumes
-nothing about the distributions. A quantity a run lacks (null, e.g. the Hessian measures of a
+two-sided p-value of a permutation test of the difference of the means (every split of
+the pooled runs into two sets of the original sizes: 252 for 5 against 5; 200,000 random
+splits, seeded, where there are more than a million), which assumes nothing about the
+distributions. A quantity a run lacks (null, e.g. the Hessian measures of a
 run without /stability records) leaves that run out of that test; with fewer than two runs on
 a side the test is n/a. With 5 against 5 the smallest possible p-value is 2/252 = 0.008.
 """
@@ -16,6 +17,7 @@ import argparse
 import itertools
 import json
 import math
+import random
 import sys
 
 # (key in the stats report, label)
@@ -55,10 +57,18 @@ def mean_sd(v):
     return m, math.sqrt(sum((x - m) ** 2 for x in v) / (len(v) - 1))
 
 
-def permutation_p(a, b):
-    """Two-sided exact permutation p-value of mean(a) - mean(b): the share of the splits of
-    a + b into sets of len(a) and len(b) whose difference is at least as large in magnitude
-    (the observed split included)."""
+# Up to this many splits the test enumerates them all (10 against 10: 184,756); beyond, it
+# draws MONTE_CARLO_SPLITS of them at random (seeded, so the p-value repeats).
+MAX_EXACT_SPLITS = 1_000_000
+MONTE_CARLO_SPLITS = 200_000
+
+
+def permutation_p(a, b, max_exact=MAX_EXACT_SPLITS, samples=MONTE_CARLO_SPLITS, seed=1):
+    """Two-sided permutation p-value of mean(a) - mean(b): the share of the splits of a + b
+    into sets of len(a) and len(b) whose difference is at least as large in magnitude (the
+    observed split included). Exact while there are at most max_exact splits; otherwise from
+    `samples` random splits, (hits + 1) / (samples + 1) with the observed split counted once
+    (a valid p-value; its Monte Carlo error is sqrt(p (1 - p) / samples))."""
     if len(a) < 2 or len(b) < 2:
         return None
     pooled = a + b
@@ -67,13 +77,19 @@ def permutation_p(a, b):
     observed = abs(sum(a) / na - sum(b) / nb)
     # a tolerance for the rounding of equal differences summed in other orders
     tol = 1e-12 * max(1.0, max(abs(x) for x in pooled))
-    hits = count = 0
-    for idx in itertools.combinations(range(len(pooled)), na):
-        sa = sum(pooled[i] for i in idx)
-        d = abs(sa / na - (total - sa) / nb)
-        hits += d >= observed - tol
-        count += 1
-    return hits / count
+
+    def extreme(sa):
+        return abs(sa / na - (total - sa) / nb) >= observed - tol
+
+    if math.comb(len(pooled), na) <= max_exact:
+        hits = count = 0
+        for idx in itertools.combinations(range(len(pooled)), na):
+            hits += extreme(sum(pooled[i] for i in idx))
+            count += 1
+        return hits / count
+    rng = random.Random(seed)
+    hits = sum(extreme(sum(rng.sample(pooled, na))) for _ in range(samples))
+    return (hits + 1) / (samples + 1)
 
 
 def compare(before, after):
@@ -121,7 +137,10 @@ def main():
         json.dump({"alpha": args.alpha, "quantities": rows}, sys.stdout, indent=1)
         print()
         return 0
-    print("| quantity | before (n: mean ± sd) | after (n: mean ± sd) | p (exact permutation) |")
+    exact = all(math.comb(r["before"]["n"] + r["after"]["n"], r["before"]["n"]) <= MAX_EXACT_SPLITS for r in rows)
+    method = "exact permutation" if exact else "permutation; %s random splits beyond %s" % (
+        "{:,}".format(MONTE_CARLO_SPLITS), "{:,}".format(MAX_EXACT_SPLITS))
+    print("| quantity | before (n: mean ± sd) | after (n: mean ± sd) | p (%s) |" % method)
     print("| --- | --- | --- | --- |")
     for r in rows:
         cell = lambda s: "%d: %s ± %s" % (s["n"], fmt(s["mean"]), fmt(s["sd"]))

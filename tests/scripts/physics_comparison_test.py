@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """scripts/physics_comparison.py: the exact permutation test (identical sets give p = 1,
 sets apart give the smallest possible p, 2/252 for 5 against 5, and a shifted run moves it),
+random splits beyond a million (they agree with the exact p, repeat, and bound p below),
 runs without a value are left out of that quantity, the committed C33 report against itself,
 and bad input (exit 1 naming the file)."""
 import json
@@ -32,6 +33,20 @@ class PhysicsComparison(unittest.TestCase):
         # and their mirrors: 2 of 6 at least 2
         self.assertAlmostEqual(pc.permutation_p([1, 2], [3, 4]), 2 / 6)
         self.assertIsNone(pc.permutation_p([1], [2, 3]))
+
+    def test_random_splits_beyond_the_exact_limit(self):
+        # 10 against 10 both ways: the random splits' p within 4 of their standard errors of
+        # the exact one, and the same number again (seeded)
+        a = [1.0, 2.5, 3.1, 4.0, 5.2, 6.3, 7.0, 8.8, 9.1, 10.4]
+        b = [x + 2.0 for x in a]
+        exact = pc.permutation_p(a, b)
+        drawn = pc.permutation_p(a, b, max_exact=0, samples=20000)
+        self.assertLess(abs(drawn - exact), 4.0 * (exact * (1 - exact) / 20000) ** 0.5 + 1e-4)
+        self.assertEqual(drawn, pc.permutation_p(a, b, max_exact=0, samples=20000))
+        # 15 against 15 (155 million splits) draws: sets apart give the smallest value, 1 / (N + 1)
+        far = pc.permutation_p(list(range(15)), [x + 100.0 for x in range(15)], samples=1000)
+        self.assertAlmostEqual(far, 1 / 1001)
+        self.assertEqual(pc.permutation_p(list(range(15)), list(range(15)), samples=1000), 1.0)
 
     def test_missing_values_and_table(self):
         before = report([{"eta_neg": v, "unstable_fraction": None} for v in (5.0, 5.5, 6.0, 6.5, 7.0)])
